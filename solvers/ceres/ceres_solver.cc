@@ -12,6 +12,7 @@
 #include "problems/metrics.h"
 #include "solvers/ceres/ceres_internal.h"
 #include "solvers/ceres/cost_functions.h"
+#include "solvers/cut_search.h"
 #include "solvers/registry.h"
 
 namespace bladepath {
@@ -70,6 +71,7 @@ struct Settings {
   double feasibility_tol = 0.0;
   bool project = true;
   bool polish = true;
+  bool cut_search = true;
   int threads = 1;
   double temperature = 0.0;
   double face_temperature = 0.0;
@@ -112,6 +114,7 @@ Settings ReadSettings(const SolveRequest& request) {
   s.feasibility_tol = PositiveDouble(o, "feasibility_tol");
   s.project = o.at("project").get<bool>();
   s.polish = o.at("polish").get<bool>();
+  s.cut_search = o.at("cut_search").get<bool>();
   s.threads = IntAtLeast(o, "threads", 1);
   s.temperature = PositiveDouble(o, "temperature");
   s.face_temperature = PositiveDouble(o, "face_temperature");
@@ -752,6 +755,28 @@ SolveResult SolveFeasibility(const Problem& problem,
   if (details.contains("multistart")) {
     details["multistart"]["refined_energies"] = refined;
   }
+  // How many waypoints lie on each side of a jump through the solid is a
+  // discrete choice the continuation cannot change: the shared search.
+  CutSearchResult cuts;
+  if (s.cut_search && best.c.met_tolerance && !budget->Exhausted() &&
+      !CutSegments(problem, best.path).empty()) {
+    Refined trial_result;
+    const auto resolve = [&](Path* trial) {
+      trial_result = RefineAtN(problem, s, budget, *trial, true);
+      *trial = trial_result.path;
+      const bool ok = trial_result.c.met_tolerance &&
+                      trial_result.c.status != SolveStatus::kNumericalError;
+      return ok ? trial_result.energy : std::numeric_limits<double>::infinity();
+    };
+    const auto accept = [&] { best = std::move(trial_result); };
+    const auto exhausted = [&] { return budget->Exhausted(); };
+    Path start = best.path;
+    cuts = SearchCuts(problem, CutSearchSettings{},
+                      ProjectedEnergy(problem, best.path), &start, resolve,
+                      accept, exhausted);
+  }
+  details["cut_search"] = {{"trials", cuts.trials},
+                           {"accepted", cuts.accepted}};
   path = best.path;
   Continuation& c = best.c;
   const int flips = best.flips;
@@ -936,6 +961,12 @@ std::vector<OptionSpec> CeresSolver::option_specs() const {
        true,
        {},
        "L-BFGS on the faces (Manifold) after the continuation"},
+      {"cut_search",
+       T::kBool,
+       true,
+       {},
+       "move waypoints across each segment that cuts through the solid "
+       "while that lowers the energy (docs/cut_search.md)"},
       {"project",
        T::kBool,
        true,

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "solvers/cut_search.h"
 #include "solvers/ipopt/face_assignment.h"
 #include "solvers/ipopt/path_nlp.h"
 #include "solvers/registry.h"
@@ -95,7 +96,7 @@ Ipopt::SmartPtr<Ipopt::RegisteredOptions> Registry() {
 // bladepath's own keys; everything else under ipopt.* goes to Ipopt.
 const char* const kOwnKeys[] = {
     "init",   "coarse_waypoints", "refine_ratio", "max_rounds",
-    "polish", "multi_start",      "edge_search"};
+    "polish", "multi_start",      "edge_search",  "cut_search"};
 bool IsOwnKey(const std::string& key) {
   for (const char* k : kOwnKeys) {
     if (key == k) return true;
@@ -162,11 +163,11 @@ nlohmann::json TypeIpoptOption(const std::string& key, const std::string& raw,
   Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt =
       Registry()->GetOption(key);
   if (!Ipopt::IsValid(opt)) {
-    throw InputError(
-        field,
-        "unknown option; expected one of init, coarse_waypoints, "
-        "refine_ratio, max_rounds, polish, multi_start, edge_search or an "
-        "Ipopt 3.11 option");
+    throw InputError(field,
+                     "unknown option; expected one of init, coarse_waypoints, "
+                     "refine_ratio, max_rounds, polish, multi_start, "
+                     "edge_search, cut_search or an "
+                     "Ipopt 3.11 option");
   }
   const std::string value = Unquote(raw);
   switch (opt->Type()) {
@@ -367,6 +368,7 @@ struct SolveSettings {
   bool polish = true;
   bool multi_start = true;
   bool edge_search = true;
+  bool cut_search = true;
   nlohmann::json ipopt = nlohmann::json::object();  // typed Ipopt options
   double tol = kDefaultTol;
   int max_iterations = -1;  // total over all Ipopt runs; -1: Ipopt's own
@@ -594,6 +596,12 @@ std::vector<OptionSpec> IpoptSolver::option_specs() const {
        {},
        "shift each change of face by one waypoint either way while that "
        "lowers the energy"},
+      {"cut_search",
+       T::kBool,
+       true,
+       {},
+       "move waypoints across each segment that cuts through the solid "
+       "while that lowers the energy (docs/cut_search.md)"},
   };
 }
 
@@ -645,6 +653,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   s.polish = options.at("polish").get<bool>();
   s.multi_start = options.at("multi_start").get<bool>();
   s.edge_search = options.at("edge_search").get<bool>();
+  s.cut_search = options.at("cut_search").get<bool>();
   for (auto it = options.begin(); it != options.end(); ++it) {
     if (!ipopt::IsOwnKey(it.key())) s.ipopt[it.key()] = it.value();
   }
@@ -807,6 +816,39 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       }
     }
   }
+  // How many waypoints lie on each side of a jump through the solid is a
+  // discrete choice too (a thin edge, a trailing edge): the shared search.
+  CutSearchResult cuts;
+  if (!stop && IsSuccess(status) && s.cut_search && path.rows() == n &&
+      !CutSegments(problem, path).empty()) {
+    Path polished = path;
+    ipopt::PolishPath(solid, feasibility, faces, &polished);
+    ipopt::Assignment trial_faces;
+    ipopt::LevelOutcome trial_outcome;
+    const auto resolve = [&](Path* trial) {
+      trial_faces = ipopt::AssignFromPath(solid, *trial, feasibility);
+      trial_outcome = ipopt::SolveLevel(*app, problem, s, &total_iterations,
+                                        trial, &trial_faces, ipopt::kDetourCap);
+      total_rounds += trial_outcome.rounds;
+      if (!IsSuccess(trial_outcome.status) || !trial_outcome.stable) {
+        return std::numeric_limits<double>::infinity();
+      }
+      Path p = *trial;
+      ipopt::PolishPath(solid, feasibility, trial_faces, &p);
+      return PathEnergy(p);
+    };
+    const auto accept = [&] {
+      faces = trial_faces;
+      last = trial_outcome.last;
+      stable = trial_outcome.stable;
+    };
+    const auto budget_spent = [&] {
+      return (s.max_iterations >= 0 && total_iterations >= s.max_iterations) ||
+             (s.timed && ipopt::Clock::now() >= s.deadline);
+    };
+    cuts = SearchCuts(problem, CutSearchSettings{}, PathEnergy(polished), &path,
+                      resolve, accept, budget_spent);
+  }
   // A run cut short at a coarse level still returns N waypoints.
   if (path.rows() != n) {
     ipopt::Assignment fine;
@@ -842,6 +884,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       {"levels", level_log},
       {"starts", start_log.size()},
       {"crossing_trials", crossing_log},
+      {"cut_search", {{"trials", cuts.trials}, {"accepted", cuts.accepted}}},
       {"start_log", start_log},
       {"init", init},
       {"tol",

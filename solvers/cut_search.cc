@@ -1,0 +1,150 @@
+#include "solvers/cut_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace bladepath {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The nearest point to p on the part of some face's surface that bounds the
+// solid (the other faces' values >= 0 up to round-off). False if no face
+// has one.
+bool NearestBoundaryPoint(const Solid& solid, const Vec3& p, Vec3* nearest) {
+  double best = kInf;
+  for (int m = 0; m < solid.num_faces(); ++m) {
+    Vec3 q;
+    if (!solid.face(m).NearestSurfacePoint(p, &q)) continue;
+    bool bounds = true;
+    for (int b = 0; b < solid.num_faces() && bounds; ++b) {
+      if (b == m) continue;
+      const Face& f = solid.face(b);
+      const double slack = 1e-9 * (1.0 + f.Gradient(q).norm());
+      bounds = f.Value(q) >= -slack;
+    }
+    const double d = (q - p).norm();
+    if (bounds && d < best) {
+      best = d;
+      *nearest = q;
+    }
+  }
+  return best < kInf;
+}
+
+}  // namespace
+
+std::vector<int> CutSegments(const Problem& problem,
+                             const Eigen::Ref<const Path>& path) {
+  std::vector<int> cuts;
+  for (int j = 0; j + 1 < path.rows(); ++j) {
+    const Vec3 a = path.row(j).transpose();
+    const Vec3 b = path.row(j + 1).transpose();
+    const double length = (b - a).norm();
+    if (length == 0.0) continue;
+    const Vec3 mid = 0.5 * (a + b);
+    if (problem.solid->Penetration(mid) > kCutDepthRatio * length) {
+      cuts.push_back(j);
+    }
+  }
+  return cuts;
+}
+
+std::vector<int> FaceChangeSegments(const Problem& problem,
+                                    const Eigen::Ref<const Path>& path) {
+  const Solid& solid = *problem.solid;
+  const double on_surface = 1e-9 * problem.Size();
+  std::vector<int> face(path.rows(), -1);
+  for (int i = 0; i < path.rows(); ++i) {
+    const Vec3 p = path.row(i).transpose();
+    if (solid.BoundaryDistance(p) <= on_surface) face[i] = solid.NearestFace(p);
+  }
+  std::vector<int> changes;
+  for (int j = 0; j + 1 < path.rows(); ++j) {
+    if (face[j] >= 0 && face[j + 1] >= 0 && face[j] != face[j + 1]) {
+      changes.push_back(j);
+    }
+  }
+  return changes;
+}
+
+std::vector<CutMove> CutMoves(const Problem& problem,
+                              const Eigen::Ref<const Path>& path,
+                              const std::string& preferred) {
+  const int last = static_cast<int>(path.rows()) - 1;
+  const std::vector<int> cuts = CutSegments(problem, path);
+  std::vector<int> breaks = FaceChangeSegments(problem, path);
+  breaks.insert(breaks.end(), cuts.begin(), cuts.end());
+  std::sort(breaks.begin(), breaks.end());
+  breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
+  auto row = [&](int i) -> Vec3 { return path.row(i).transpose(); };
+  std::vector<CutMove> moves;
+  for (size_t k = 0; k < breaks.size(); ++k) {
+    const int j = breaks[k];
+    std::vector<CutMove> here;
+    if (j > 0) here.push_back({j, "retreat", {{j, row(j + 1)}}});
+    if (j + 1 < last) here.push_back({j, "advance", {{j + 1, row(j)}}});
+    Vec3 bridge;
+    if (std::binary_search(cuts.begin(), cuts.end(), j) &&
+        NearestBoundaryPoint(*problem.solid, 0.5 * (row(j) + row(j + 1)),
+                             &bridge)) {
+      if (j > 0) here.push_back({j, "bridge", {{j, bridge}}});
+      if (j + 1 < last) here.push_back({j, "bridge", {{j + 1, bridge}}});
+    }
+    if (k + 1 < breaks.size()) {
+      const int j2 = breaks[k + 1];
+      if (j2 + 1 < last) {
+        here.push_back(
+            {j, "run_advance", {{j + 1, row(j)}, {j2 + 1, row(j2)}}});
+      }
+      if (j > 0) {
+        here.push_back(
+            {j, "run_retreat", {{j, row(j + 1)}, {j2, row(j2 + 1)}}});
+      }
+    }
+    for (const CutMove& m : here) {
+      if (m.kind == preferred) moves.push_back(m);
+    }
+    for (const CutMove& m : here) {
+      if (m.kind != preferred) moves.push_back(m);
+    }
+  }
+  return moves;
+}
+
+CutSearchResult SearchCuts(const Problem& problem, const CutSearchSettings& s,
+                           double energy, Path* path,
+                           const std::function<double(Path*)>& resolve,
+                           const std::function<void()>& accept,
+                           const std::function<bool()>& stop) {
+  CutSearchResult out;
+  out.energy = energy;
+  std::string preferred;
+  bool improved = true;
+  while (improved && out.trials < s.max_trials) {
+    improved = false;
+    for (const CutMove& move : CutMoves(problem, *path, preferred)) {
+      if (out.trials >= s.max_trials || stop()) return out;
+      Path trial = *path;
+      for (const auto& [i, target] : move.moves) {
+        trial.row(i) = target.transpose();
+      }
+      ++out.trials;
+      const double e = resolve(&trial);
+      out.trial_energies.push_back(e);
+      if (e < out.energy * (1.0 - s.min_gain)) {
+        out.energy = e;
+        *path = std::move(trial);
+        ++out.accepted;
+        preferred = move.kind;
+        accept();
+        improved = true;
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace bladepath
