@@ -54,7 +54,8 @@ std::vector<CutMove> CutMoves(const Problem& problem,
                               const std::string& preferred = "");
 
 struct CutSearchSettings {
-  int max_trials = 32;  // re-solves the search may spend
+  int max_trials = 32;      // re-solves the search may spend
+  int max_waypoints = 200;  // above this a one-waypoint shift is noise
   // A move is kept if it lowers the energy by more than this, relative.
   double min_gain = 1e-10;
 };

@@ -13,6 +13,7 @@
 #include "solvers/ceres/ceres_internal.h"
 #include "solvers/ceres/cost_functions.h"
 #include "solvers/cut_search.h"
+#include "solvers/discrete_start.h"
 #include "solvers/registry.h"
 
 namespace bladepath {
@@ -72,6 +73,7 @@ struct Settings {
   bool project = true;
   bool polish = true;
   bool cut_search = true;
+  bool discrete_start = true;
   int threads = 1;
   double temperature = 0.0;
   double face_temperature = 0.0;
@@ -115,6 +117,7 @@ Settings ReadSettings(const SolveRequest& request) {
   s.project = o.at("project").get<bool>();
   s.polish = o.at("polish").get<bool>();
   s.cut_search = o.at("cut_search").get<bool>();
+  s.discrete_start = o.at("discrete_start").get<bool>();
   s.threads = IntAtLeast(o, "threads", 1);
   s.temperature = PositiveDouble(o, "temperature");
   s.face_temperature = PositiveDouble(o, "face_temperature");
@@ -755,28 +758,70 @@ SolveResult SolveFeasibility(const Problem& problem,
   if (details.contains("multistart")) {
     details["multistart"]["refined_energies"] = refined;
   }
-  // How many waypoints lie on each side of a jump through the solid is a
-  // discrete choice the continuation cannot change: the shared search.
+  // Two discrete choices the continuation cannot make (docs/cut_search.md):
+  // how many waypoints lie on each side of a jump through the solid or a
+  // change of face (the shared local search), and which basin the path is
+  // in (the shared discrete program over boundary samples, re-solved from
+  // if it finds another one).
   CutSearchResult cuts;
-  if (s.cut_search && best.c.met_tolerance && !budget->Exhausted() &&
-      !CutSegments(problem, best.path).empty()) {
+  DiscreteStart discrete;
+  bool discrete_won = false;
+  // Settled: the continuation met its tolerance, or the polish converged
+  // on the faces where it crawled.
+  const auto settled = [](const Refined& r) {
+    return r.c.status != SolveStatus::kNumericalError &&
+           (r.c.met_tolerance || (r.polish.accepted && r.polish.converged));
+  };
+  if (settled(best) && !budget->Exhausted() &&
+      n <= CutSearchSettings{}.max_waypoints &&
+      (s.cut_search || s.discrete_start)) {
     Refined trial_result;
     const auto resolve = [&](Path* trial) {
       trial_result = RefineAtN(problem, s, budget, *trial, true);
       *trial = trial_result.path;
-      const bool ok = trial_result.c.met_tolerance &&
-                      trial_result.c.status != SolveStatus::kNumericalError;
-      return ok ? trial_result.energy : std::numeric_limits<double>::infinity();
+      return settled(trial_result) ? trial_result.energy
+                                   : std::numeric_limits<double>::infinity();
     };
-    const auto accept = [&] { best = std::move(trial_result); };
     const auto exhausted = [&] { return budget->Exhausted(); };
-    Path start = best.path;
-    cuts = SearchCuts(problem, CutSearchSettings{},
-                      ProjectedEnergy(problem, best.path), &start, resolve,
-                      accept, exhausted);
+    const auto search = [&](Refined* r) {
+      if (!s.cut_search) return;
+      const auto accept = [&] { *r = std::move(trial_result); };
+      Path start = r->path;
+      const CutSearchResult result =
+          SearchCuts(problem, CutSearchSettings{}, r->energy, &start, resolve,
+                     accept, exhausted);
+      cuts.trials += result.trials;
+      cuts.accepted += result.accepted;
+    };
+    best.energy = ProjectedEnergy(problem, best.path);
+    search(&best);
+    if (s.discrete_start && !budget->Exhausted()) {
+      Path incumbent = best.path;
+      int moved = 0;
+      ProjectPath(problem, &incumbent, &moved);
+      discrete = DiscretePath(problem, DiscreteStartSettings{}, best.energy);
+      if (IsChallenger(problem, DiscreteStartSettings{}, discrete, incumbent,
+                       best.energy)) {
+        Path start = discrete.path;
+        if (std::isfinite(resolve(&start))) {
+          Refined challenger = std::move(trial_result);
+          search(&challenger);
+          if (challenger.energy < best.energy * (1.0 - 1e-12)) {
+            best = std::move(challenger);
+            discrete_won = true;
+          }
+        }
+      }
+    }
   }
   details["cut_search"] = {{"trials", cuts.trials},
                            {"accepted", cuts.accepted}};
+  details["discrete_start"] = {
+      {"run", discrete.run},
+      {"samples", discrete.samples},
+      {"candidates", discrete.candidates},
+      {"energy", discrete.run ? json(discrete.energy) : json(nullptr)},
+      {"won", discrete_won}};
   path = best.path;
   Continuation& c = best.c;
   const int flips = best.flips;
@@ -967,6 +1012,12 @@ std::vector<OptionSpec> CeresSolver::option_specs() const {
        {},
        "move waypoints across each segment that cuts through the solid "
        "while that lowers the energy (docs/cut_search.md)"},
+      {"discrete_start",
+       T::kBool,
+       true,
+       {},
+       "re-solve from the best path over boundary samples (a dynamic "
+       "program) if it lies in another basin (docs/cut_search.md)"},
       {"project",
        T::kBool,
        true,

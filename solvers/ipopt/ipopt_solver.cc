@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "solvers/cut_search.h"
+#include "solvers/discrete_start.h"
 #include "solvers/ipopt/face_assignment.h"
 #include "solvers/ipopt/path_nlp.h"
 #include "solvers/registry.h"
@@ -95,8 +96,9 @@ Ipopt::SmartPtr<Ipopt::RegisteredOptions> Registry() {
 
 // bladepath's own keys; everything else under ipopt.* goes to Ipopt.
 const char* const kOwnKeys[] = {
-    "init",   "coarse_waypoints", "refine_ratio", "max_rounds",
-    "polish", "multi_start",      "edge_search",  "cut_search"};
+    "init",        "coarse_waypoints", "refine_ratio",
+    "max_rounds",  "polish",           "multi_start",
+    "edge_search", "cut_search",       "discrete_start"};
 bool IsOwnKey(const std::string& key) {
   for (const char* k : kOwnKeys) {
     if (key == k) return true;
@@ -166,7 +168,7 @@ nlohmann::json TypeIpoptOption(const std::string& key, const std::string& raw,
     throw InputError(field,
                      "unknown option; expected one of init, coarse_waypoints, "
                      "refine_ratio, max_rounds, polish, multi_start, "
-                     "edge_search, cut_search or an "
+                     "edge_search, cut_search, discrete_start or an "
                      "Ipopt 3.11 option");
   }
   const std::string value = Unquote(raw);
@@ -369,6 +371,7 @@ struct SolveSettings {
   bool multi_start = true;
   bool edge_search = true;
   bool cut_search = true;
+  bool discrete_start = true;
   nlohmann::json ipopt = nlohmann::json::object();  // typed Ipopt options
   double tol = kDefaultTol;
   int max_iterations = -1;  // total over all Ipopt runs; -1: Ipopt's own
@@ -602,6 +605,12 @@ std::vector<OptionSpec> IpoptSolver::option_specs() const {
        {},
        "move waypoints across each segment that cuts through the solid "
        "while that lowers the energy (docs/cut_search.md)"},
+      {"discrete_start",
+       T::kBool,
+       true,
+       {},
+       "re-solve from the best path over boundary samples (a dynamic "
+       "program) if it lies in another basin (docs/cut_search.md)"},
   };
 }
 
@@ -654,6 +663,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   s.multi_start = options.at("multi_start").get<bool>();
   s.edge_search = options.at("edge_search").get<bool>();
   s.cut_search = options.at("cut_search").get<bool>();
+  s.discrete_start = options.at("discrete_start").get<bool>();
   for (auto it = options.begin(); it != options.end(); ++it) {
     if (!ipopt::IsOwnKey(it.key())) s.ipopt[it.key()] = it.value();
   }
@@ -816,15 +826,27 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       }
     }
   }
-  // How many waypoints lie on each side of a jump through the solid is a
-  // discrete choice too (a thin edge, a trailing edge): the shared search.
+  // Two discrete choices the smooth NLP cannot make (docs/cut_search.md):
+  // how many waypoints lie on each side of a jump through the solid or a
+  // change of face (the shared local search), and which basin the path is
+  // in (the shared discrete program over boundary samples, re-solved from
+  // if it finds another one).
   CutSearchResult cuts;
-  if (!stop && IsSuccess(status) && s.cut_search && path.rows() == n &&
-      !CutSegments(problem, path).empty()) {
-    Path polished = path;
-    ipopt::PolishPath(solid, feasibility, faces, &polished);
+  DiscreteStart discrete;
+  bool discrete_won = false;
+  const auto budget_spent = [&] {
+    return (s.max_iterations >= 0 && total_iterations >= s.max_iterations) ||
+           (s.timed && ipopt::Clock::now() >= s.deadline);
+  };
+  if (!stop && IsSuccess(status) && path.rows() == n &&
+      n <= CutSearchSettings{}.max_waypoints &&
+      (s.cut_search || s.discrete_start)) {
     ipopt::Assignment trial_faces;
     ipopt::LevelOutcome trial_outcome;
+    const auto polished = [&](Path p, const ipopt::Assignment& f) {
+      ipopt::PolishPath(solid, feasibility, f, &p);
+      return p;
+    };
     const auto resolve = [&](Path* trial) {
       trial_faces = ipopt::AssignFromPath(solid, *trial, feasibility);
       trial_outcome = ipopt::SolveLevel(*app, problem, s, &total_iterations,
@@ -833,21 +855,56 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       if (!IsSuccess(trial_outcome.status) || !trial_outcome.stable) {
         return std::numeric_limits<double>::infinity();
       }
-      Path p = *trial;
-      ipopt::PolishPath(solid, feasibility, trial_faces, &p);
-      return PathEnergy(p);
+      return PathEnergy(polished(*trial, trial_faces));
     };
-    const auto accept = [&] {
-      faces = trial_faces;
-      last = trial_outcome.last;
-      stable = trial_outcome.stable;
+    // A path being improved, with the state of the solve that gave it.
+    struct Branch {
+      Path path;
+      ipopt::Assignment faces;
+      ipopt::RunOutcome last;
+      bool stable = false;
+      double energy = 0.0;
     };
-    const auto budget_spent = [&] {
-      return (s.max_iterations >= 0 && total_iterations >= s.max_iterations) ||
-             (s.timed && ipopt::Clock::now() >= s.deadline);
+    const auto search = [&](Branch* b) {
+      if (!s.cut_search) return;
+      const auto accept = [&] {
+        b->faces = trial_faces;
+        b->last = trial_outcome.last;
+        b->stable = trial_outcome.stable;
+      };
+      const CutSearchResult r =
+          SearchCuts(problem, CutSearchSettings{}, b->energy, &b->path, resolve,
+                     accept, budget_spent);
+      b->energy = r.energy;
+      cuts.trials += r.trials;
+      cuts.accepted += r.accepted;
     };
-    cuts = SearchCuts(problem, CutSearchSettings{}, PathEnergy(polished), &path,
-                      resolve, accept, budget_spent);
+    Branch best{path, faces, last, stable, PathEnergy(polished(path, faces))};
+    search(&best);
+    if (s.discrete_start && !budget_spent()) {
+      const Path incumbent = polished(best.path, best.faces);
+      discrete = DiscretePath(problem, DiscreteStartSettings{}, best.energy);
+      if (IsChallenger(problem, DiscreteStartSettings{}, discrete, incumbent,
+                       best.energy)) {
+        Branch challenger;
+        challenger.path = discrete.path;
+        challenger.energy = resolve(&challenger.path);
+        if (std::isfinite(challenger.energy)) {
+          challenger.faces = trial_faces;
+          challenger.last = trial_outcome.last;
+          challenger.stable = trial_outcome.stable;
+          search(&challenger);
+          if (challenger.energy < best.energy * (1.0 - 1e-12)) {
+            best = std::move(challenger);
+            discrete_won = true;
+          }
+        }
+      }
+    }
+    path = std::move(best.path);
+    faces = std::move(best.faces);
+    last = best.last;
+    stable = best.stable;
   }
   // A run cut short at a coarse level still returns N waypoints.
   if (path.rows() != n) {
@@ -885,6 +942,13 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       {"starts", start_log.size()},
       {"crossing_trials", crossing_log},
       {"cut_search", {{"trials", cuts.trials}, {"accepted", cuts.accepted}}},
+      {"discrete_start",
+       {{"run", discrete.run},
+        {"samples", discrete.samples},
+        {"candidates", discrete.candidates},
+        {"energy", discrete.run ? nlohmann::json(discrete.energy)
+                                : nlohmann::json(nullptr)},
+        {"won", discrete_won}}},
       {"start_log", start_log},
       {"init", init},
       {"tol",

@@ -1,0 +1,179 @@
+#include "solvers/discrete_start.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace bladepath {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Real roots of alpha t^2 + beta t + gamma = 0, appended to *roots.
+void QuadraticRoots(double alpha, double beta, double gamma,
+                    std::vector<double>* roots) {
+  const double scale = std::abs(alpha) + std::abs(beta) + std::abs(gamma);
+  if (std::abs(alpha) <= 1e-14 * scale) {
+    if (beta != 0.0) roots->push_back(-gamma / beta);
+    return;
+  }
+  const double disc = beta * beta - 4.0 * alpha * gamma;
+  if (disc < 0.0) return;
+  // Stable: q = -(beta + sign(beta) sqrt(disc)) / 2, roots q/alpha, gamma/q.
+  const double q = -0.5 * (beta + std::copysign(std::sqrt(disc), beta));
+  roots->push_back(q / alpha);
+  if (q != 0.0) roots->push_back(gamma / q);
+}
+
+// Appends the points where the line o + t w enters and leaves the solid.
+// False if a face is not a quadric.
+bool LineCrossings(const Solid& solid, const Vec3& o, const Vec3& w,
+                   std::vector<Vec3>* points) {
+  std::vector<double> roots;
+  for (int m = 0; m < solid.num_faces(); ++m) {
+    const QuadricCoefficients* q = solid.face(m).quadric();
+    if (q == nullptr) return false;
+    QuadraticRoots(w.dot(q->A * w), 2.0 * w.dot(q->A * o) + q->b.dot(w),
+                   solid.face(m).Value(o), &roots);
+  }
+  std::sort(roots.begin(), roots.end());
+  // Between consecutive roots every face keeps its sign: test midpoints.
+  bool was_inside = false;
+  for (size_t k = 0; k + 1 < roots.size(); ++k) {
+    if (roots[k + 1] - roots[k] <= 0.0) continue;
+    const bool inside = solid.Inside(o + 0.5 * (roots[k] + roots[k + 1]) * w);
+    if (inside != was_inside) points->push_back(o + roots[k] * w);
+    was_inside = inside;
+  }
+  if (was_inside && !roots.empty()) points->push_back(o + roots.back() * w);
+  return true;
+}
+
+}  // namespace
+
+std::vector<Vec3> SampleBoundary(const Problem& problem,
+                                 const DiscreteStartSettings& s) {
+  const Solid& solid = *problem.solid;
+  const Vec3 chord = problem.goal - problem.start;
+  const double length = chord.norm();
+  std::vector<Vec3> points;
+  if (length == 0.0) return points;
+  const Vec3 e = chord / length;
+  int axis = 0;
+  e.cwiseAbs().minCoeff(&axis);
+  const Vec3 u = e.cross(Vec3::Unit(axis)).normalized();
+  const Vec3 v = e.cross(u);
+  const BoundingBox& box = solid.bounding_box();
+  const Vec3 centre = 0.5 * (box.min + box.max);
+  const int planes =
+      std::max(2, s.lines_per_waypoint * (problem.num_waypoints - 1));
+  for (int j = 0; j < planes; ++j) {
+    const double t = (j + 0.5) / planes;
+    const Vec3 c = problem.start + t * chord;
+    // Lines through the point of the plane nearest the part's centre.
+    const Vec3 o = centre + (c - centre).dot(e) * e;
+    for (int k = 0; k < s.directions; ++k) {
+      const double angle = M_PI * k / s.directions;
+      const Vec3 w = std::cos(angle) * u + std::sin(angle) * v;
+      if (!LineCrossings(solid, o, w, &points)) return {};
+    }
+  }
+  return points;
+}
+
+DiscreteStart DiscretePath(const Problem& problem,
+                           const DiscreteStartSettings& s, double bound) {
+  DiscreteStart out;
+  const int n_points = problem.num_waypoints;
+  if (n_points < 3 || n_points > s.max_waypoints) return out;
+  const std::vector<Vec3> samples = SampleBoundary(problem, s);
+  if (samples.empty()) return out;
+  out.samples = static_cast<int>(samples.size());
+  const int n = n_points - 1;  // segments
+  const Vec3 chord = problem.goal - problem.start;
+  const double excess = bound * (1.0 + s.margin) - chord.squaredNorm() / n;
+
+  // Candidates per waypoint: samples in its ball, its straight-line point if
+  // feasible.
+  std::vector<std::vector<Vec3>> layer(n_points);
+  layer[0] = {problem.start};
+  layer[n] = {problem.goal};
+  for (int i = 1; i < n; ++i) {
+    const Vec3 c = problem.start + (static_cast<double>(i) / n) * chord;
+    const double r2 = std::max(0.0, excess) * i * (n - i) / n;
+    for (const Vec3& p : samples) {
+      if ((p - c).squaredNorm() <= r2) layer[i].push_back(p);
+    }
+    const bool straight_ok = problem.feasibility == Feasibility::kOutside &&
+                             !problem.solid->Inside(c);
+    if (straight_ok) layer[i].push_back(c);
+    if (layer[i].empty()) return out;
+    // Thinned evenly past the cap: the cost is quadratic in it.
+    const size_t size = layer[i].size();
+    if (size > static_cast<size_t>(s.max_candidates)) {
+      std::vector<Vec3> kept;
+      for (int k = 0; k < s.max_candidates; ++k) {
+        kept.push_back(layer[i][k * size / s.max_candidates]);
+      }
+      layer[i] = std::move(kept);
+    }
+    out.candidates += static_cast<int>(layer[i].size());
+  }
+
+  // Viterbi over the chain. A candidate whose cost so far plus the least
+  // cost of reaching the goal from it, |G - q|^2 / (n - i), exceeds the
+  // bound is dropped before the next layer looks at it.
+  const double limit = bound * (1.0 + s.margin);
+  std::vector<std::vector<double>> cost(n_points);
+  std::vector<std::vector<int>> from(n_points);
+  std::vector<std::vector<int>> alive(n_points);
+  cost[0] = {0.0};
+  alive[0] = {0};
+  for (int i = 1; i <= n; ++i) {
+    const std::vector<Vec3>& prev = layer[i - 1];
+    cost[i].assign(layer[i].size(), kInf);
+    from[i].assign(layer[i].size(), -1);
+    for (size_t b = 0; b < layer[i].size(); ++b) {
+      const Vec3& q = layer[i][b];
+      double best = kInf;
+      int arg = -1;
+      for (const int a : alive[i - 1]) {
+        const double c = cost[i - 1][a] + (q - prev[a]).squaredNorm();
+        if (c < best) {
+          best = c;
+          arg = a;
+        }
+      }
+      cost[i][b] = best;
+      from[i][b] = arg;
+      const double to_go =
+          i < n ? (problem.goal - q).squaredNorm() / (n - i) : 0.0;
+      if (i == n || best + to_go <= limit) {
+        alive[i].push_back(static_cast<int>(b));
+      }
+    }
+    if (alive[i].empty()) return out;  // nothing within the bound
+  }
+  out.run = true;
+  out.energy = cost[n][0];
+  out.path.resize(n_points, 3);
+  int k = 0;
+  for (int i = n; i >= 0; --i) {
+    out.path.row(i) = layer[i][k].transpose();
+    if (i > 0) k = from[i][k];
+  }
+  return out;
+}
+
+bool IsChallenger(const Problem& problem, const DiscreteStartSettings& s,
+                  const DiscreteStart& d,
+                  const Eigen::Ref<const Path>& incumbent, double energy) {
+  if (!d.run || d.path.rows() != incumbent.rows()) return false;
+  if (d.energy < energy * (1.0 - 1e-9)) return true;
+  if (d.energy > energy * (1.0 + s.margin)) return false;
+  const double apart = (d.path - incumbent).rowwise().norm().maxCoeff();
+  return apart > 0.05 * problem.Size();
+}
+
+}  // namespace bladepath
