@@ -5,12 +5,14 @@ Families (fixed seed): thin elliptic cones and cambered middle segments, each
 with "outside" and "on_surface" feasibility; start and goal on the surface.
 Prints, per backend, the cases where it failed or is more than 1e-8 relative
 above the best feasible converged energy of all backends. Run from the
-repository root after building: scripts/cross_check.py [COUNT] [SEED].
+repository root after building: scripts/cross_check.py [COUNT] [SEED] [off],
+where "off" turns the shared cut search and discrete start off.
 """
 import json, math, random, subprocess, sys
 
 COUNT = int(sys.argv[1]) if len(sys.argv) > 1 else 20
 SEED = int(sys.argv[2]) if len(sys.argv) > 2 else 1
+OFF = len(sys.argv) > 3 and sys.argv[3] == "off"
 SOLVERS = ("ipopt", "ceres")
 rng = random.Random(SEED)
 
@@ -52,11 +54,15 @@ for family in (cone, middle):
             name = f"{family.__name__}{k}-{mode}"
             p = {"name": name, "solid": solid, "start": start, "goal": goal,
                  "waypoints": n, "feasibility": mode}
-            path = f"/tmp/xc/{name}.json"
+            path = f"/tmp/xc/s{SEED}-{name}.json"
             json.dump(p, open(path, "w"))
             e = {}
             for s in SOLVERS:
-                out = subprocess.run(["build/apps/bladepath", "solve", path, "--solver", s],
+                extra = []
+                if OFF:
+                    for key in ("cut_search", "discrete_start"):
+                        extra += ["--set", f"{s}.{key}=false"]
+                out = subprocess.run(["build/apps/bladepath", "solve", path, "--solver", s] + extra,
                                      capture_output=True, text=True)
                 try:
                     r = json.loads(out.stdout)

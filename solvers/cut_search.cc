@@ -6,12 +6,9 @@
 
 namespace bladepath {
 namespace {
-
 constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
 
-// The nearest point to p on the part of some face's surface that bounds the
-// solid (the other faces' values >= 0 up to round-off). False if no face
-// has one.
 bool NearestBoundaryPoint(const Solid& solid, const Vec3& p, Vec3* nearest) {
   double best = kInf;
   for (int m = 0; m < solid.num_faces(); ++m) {
@@ -33,8 +30,6 @@ bool NearestBoundaryPoint(const Solid& solid, const Vec3& p, Vec3* nearest) {
   return best < kInf;
 }
 
-}  // namespace
-
 std::vector<int> CutSegments(const Problem& problem,
                              const Eigen::Ref<const Path>& path) {
   std::vector<int> cuts;
@@ -51,22 +46,28 @@ std::vector<int> CutSegments(const Problem& problem,
   return cuts;
 }
 
-std::vector<int> FaceChangeSegments(const Problem& problem,
-                                    const Eigen::Ref<const Path>& path) {
+std::vector<int> CornerSegments(const Problem& problem,
+                                const Eigen::Ref<const Path>& path) {
   const Solid& solid = *problem.solid;
   const double on_surface = 1e-9 * problem.Size();
+  const double cos_corner = std::cos(kCornerAngle);
   std::vector<int> face(path.rows(), -1);
+  std::vector<Vec3> normal(path.rows(), Vec3::Zero());
   for (int i = 0; i < path.rows(); ++i) {
     const Vec3 p = path.row(i).transpose();
-    if (solid.BoundaryDistance(p) <= on_surface) face[i] = solid.NearestFace(p);
+    if (solid.BoundaryDistance(p) > on_surface) continue;
+    face[i] = solid.NearestFace(p);
+    // Outward is where F decreases.
+    normal[i] = -solid.face(face[i]).Gradient(p).normalized();
   }
-  std::vector<int> changes;
+  std::vector<int> corners;
   for (int j = 0; j + 1 < path.rows(); ++j) {
-    if (face[j] >= 0 && face[j + 1] >= 0 && face[j] != face[j + 1]) {
-      changes.push_back(j);
+    if (face[j] < 0 || face[j + 1] < 0) continue;
+    if (face[j] != face[j + 1] || normal[j].dot(normal[j + 1]) < cos_corner) {
+      corners.push_back(j);
     }
   }
-  return changes;
+  return corners;
 }
 
 std::vector<CutMove> CutMoves(const Problem& problem,
@@ -74,7 +75,7 @@ std::vector<CutMove> CutMoves(const Problem& problem,
                               const std::string& preferred) {
   const int last = static_cast<int>(path.rows()) - 1;
   const std::vector<int> cuts = CutSegments(problem, path);
-  std::vector<int> breaks = FaceChangeSegments(problem, path);
+  std::vector<int> breaks = CornerSegments(problem, path);
   breaks.insert(breaks.end(), cuts.begin(), cuts.end());
   std::sort(breaks.begin(), breaks.end());
   breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());

@@ -9,6 +9,7 @@
 // (docs/cut_search.md). The search moves one waypoint across each cut, has
 // the backend re-solve from there, and keeps any move that lowers the energy.
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -23,14 +24,21 @@ namespace bladepath {
 // than about 45 degrees per segment.
 inline constexpr double kCutDepthRatio = 0.1;
 
+// The nearest point to p on the part of some face's surface that bounds the
+// solid. False if no face has one.
+bool NearestBoundaryPoint(const Solid& solid, const Vec3& p, Vec3* nearest);
+
 // Indices j of the segments P_j -> P_{j+1} that cut the solid.
 std::vector<int> CutSegments(const Problem& problem,
                              const Eigen::Ref<const Path>& path);
 
-// Indices j of the segments P_j -> P_{j+1} where the path changes face: both
-// ends on the boundary (within 1e-9 x the part's size), on different faces.
-std::vector<int> FaceChangeSegments(const Problem& problem,
-                                    const Eigen::Ref<const Path>& path);
+// Indices j of the segments P_j -> P_{j+1} that turn a corner: both ends on
+// the boundary (within 1e-9 x the part's size), on different faces, or with
+// outward normals more than kCornerAngle apart (round a thin edge, where a
+// jump through the solid may be the better choice).
+inline constexpr double kCornerAngle = M_PI / 3.0;
+std::vector<int> CornerSegments(const Problem& problem,
+                                const Eigen::Ref<const Path>& path);
 
 // One trial: each listed waypoint moved to its target (a boundary point or
 // a neighbour's position, taken from the path before the move).
@@ -40,7 +48,7 @@ struct CutMove {
   std::vector<std::pair<int, Vec3>> moves;  // waypoint, target
 };
 
-// The trials, in this order, at every break j (a cut, or a change of face):
+// The trials, in this order, at every break j (a cut, or a corner):
 // "retreat" (P_j onto P_{j+1}: the break moves one segment back) and
 // "advance" (P_{j+1} onto P_j: one segment on); at a cut also "bridge" (P_j,
 // then P_{j+1}, onto the boundary point nearest the segment's midpoint: a new

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "solvers/cut_search.h"
+
 namespace bladepath {
 namespace {
 
@@ -52,7 +54,7 @@ bool LineCrossings(const Solid& solid, const Vec3& o, const Vec3& w,
 
 }  // namespace
 
-std::vector<Vec3> SampleBoundary(const Problem& problem,
+std::vector<Vec3> SampleBoundary(const Problem& problem, int num_waypoints,
                                  const DiscreteStartSettings& s) {
   const Solid& solid = *problem.solid;
   const Vec3 chord = problem.goal - problem.start;
@@ -66,8 +68,7 @@ std::vector<Vec3> SampleBoundary(const Problem& problem,
   const Vec3 v = e.cross(u);
   const BoundingBox& box = solid.bounding_box();
   const Vec3 centre = 0.5 * (box.min + box.max);
-  const int planes =
-      std::max(2, s.lines_per_waypoint * (problem.num_waypoints - 1));
+  const int planes = std::max(2, s.lines_per_segment * (num_waypoints - 1));
   for (int j = 0; j < planes; ++j) {
     const double t = (j + 0.5) / planes;
     const Vec3 c = problem.start + t * chord;
@@ -85,14 +86,17 @@ std::vector<Vec3> SampleBoundary(const Problem& problem,
 DiscreteStart DiscretePath(const Problem& problem,
                            const DiscreteStartSettings& s, double bound) {
   DiscreteStart out;
-  const int n_points = problem.num_waypoints;
-  if (n_points < 3 || n_points > s.max_waypoints) return out;
-  const std::vector<Vec3> samples = SampleBoundary(problem, s);
+  const int fine = problem.num_waypoints;
+  if (fine < 3 || fine > s.max_waypoints) return out;
+  const int n_points = std::min(fine, s.coarse_waypoints);
+  out.waypoints = n_points;
+  const std::vector<Vec3> samples = SampleBoundary(problem, n_points, s);
   if (samples.empty()) return out;
   out.samples = static_cast<int>(samples.size());
   const int n = n_points - 1;  // segments
   const Vec3 chord = problem.goal - problem.start;
-  const double excess = bound * (1.0 + s.margin) - chord.squaredNorm() / n;
+  const double limit = bound * (1.0 + s.margin) * (fine - 1) / n;
+  const double excess = limit - chord.squaredNorm() / n;
 
   // Candidates per waypoint: samples in its ball, its straight-line point if
   // feasible.
@@ -124,7 +128,6 @@ DiscreteStart DiscretePath(const Problem& problem,
   // Viterbi over the chain. A candidate whose cost so far plus the least
   // cost of reaching the goal from it, |G - q|^2 / (n - i), exceeds the
   // bound is dropped before the next layer looks at it.
-  const double limit = bound * (1.0 + s.margin);
   std::vector<std::vector<double>> cost(n_points);
   std::vector<std::vector<int>> from(n_points);
   std::vector<std::vector<int>> alive(n_points);
@@ -157,21 +160,38 @@ DiscreteStart DiscretePath(const Problem& problem,
   }
   out.run = true;
   out.energy = cost[n][0];
-  out.path.resize(n_points, 3);
+  out.coarse.resize(n_points, 3);
   int k = 0;
   for (int i = n; i >= 0; --i) {
-    out.path.row(i) = layer[i][k].transpose();
+    out.coarse.row(i) = layer[i][k].transpose();
     if (i > 0) k = from[i][k];
   }
+  // To N: linear in the index, then every point that must move onto its
+  // nearest boundary point (inside ones; all of them for on_surface).
+  out.path.resize(fine, 3);
+  for (int i = 0; i < fine; ++i) {
+    const double t = static_cast<double>(i) * n / (fine - 1);
+    const int j = std::min(static_cast<int>(t), n - 1);
+    const double f = t - j;
+    out.path.row(i) = (1.0 - f) * out.coarse.row(j) + f * out.coarse.row(j + 1);
+    const Vec3 p = out.path.row(i).transpose();
+    const bool move = problem.feasibility == Feasibility::kOnSurface
+                          ? f != 0.0
+                          : problem.solid->Inside(p);
+    Vec3 q;
+    if (i > 0 && i + 1 < fine && move &&
+        NearestBoundaryPoint(*problem.solid, p, &q)) {
+      out.path.row(i) = q.transpose();
+    }
+  }
+  out.path.row(0) = problem.start.transpose();
+  out.path.row(fine - 1) = problem.goal.transpose();
   return out;
 }
 
-bool IsChallenger(const Problem& problem, const DiscreteStartSettings& s,
-                  const DiscreteStart& d,
-                  const Eigen::Ref<const Path>& incumbent, double energy) {
+bool IsChallenger(const Problem& problem, const DiscreteStart& d,
+                  const Eigen::Ref<const Path>& incumbent) {
   if (!d.run || d.path.rows() != incumbent.rows()) return false;
-  if (d.energy < energy * (1.0 - 1e-9)) return true;
-  if (d.energy > energy * (1.0 + s.margin)) return false;
   const double apart = (d.path - incumbent).rowwise().norm().maxCoeff();
   return apart > 0.05 * problem.Size();
 }

@@ -16,41 +16,48 @@
 namespace bladepath {
 
 struct DiscreteStartSettings {
-  int lines_per_waypoint = 2;  // sampling planes along the chord, per segment
-  int directions = 24;         // lines per plane (two boundary points each)
-  int max_waypoints = 200;     // above this the search is not run
-  int max_candidates = 600;    // per waypoint, thinned evenly beyond this
+  // The program runs at this many waypoints (or N if fewer), where a sample
+  // of a few thousand points is fine against the segment length; its path
+  // is then resampled to N. The basin, not the last digit, is what it finds.
+  int coarse_waypoints = 13;
+  int lines_per_segment = 3;  // sampling planes along the chord, per segment
+  int directions = 24;        // lines per plane (two boundary points each)
+  int max_waypoints = 200;    // above this the search is not run
+  int max_candidates = 600;   // per waypoint, thinned evenly beyond this
   // Candidates for waypoint i must allow a path with energy up to
   // bound x (1 + margin); see DiscretePath.
   double margin = 0.02;
 };
 
 struct DiscreteStart {
-  bool run = false;     // false: not run (too many waypoints, no samples)
+  bool run = false;     // false: not run, or nothing within the bound
+  int waypoints = 0;    // of the program
   int samples = 0;      // boundary points sampled
   int candidates = 0;   // candidate points kept over all waypoints
-  double energy = 0.0;  // of `path` (the sample path itself)
-  Path path;            // N x 3, feasible: every point is a candidate
+  double energy = 0.0;  // of `coarse` (the sample path itself)
+  Path coarse;          // the program's path (every point a candidate)
+  Path path;            // resampled to N, inside points onto the boundary
 };
 
 // Boundary points of the solid where lines in planes across the chord enter
-// and leave it. Quadric faces only (an empty sample otherwise).
-std::vector<Vec3> SampleBoundary(const Problem& problem,
+// and leave it, for a path of `num_waypoints`. Quadric faces only (an empty
+// sample otherwise).
+std::vector<Vec3> SampleBoundary(const Problem& problem, int num_waypoints,
                                  const DiscreteStartSettings& s);
 
-// The minimum-energy path whose free waypoints are candidates. Waypoint i
-// of a path with energy <= E lies within the ball about the straight line's
-// point c_i of radius^2 (E - |G - S|^2 / n) i (n - i) / n, so only those
-// candidates are kept, with E = bound x (1 + margin). The incumbent's own
-// waypoints are not candidates: the search is meant to look elsewhere.
+// The minimum-energy path over candidates, at the coarse count n_c. Waypoint
+// i of a path with energy <= E lies within the ball about the straight
+// line's point c_i of radius^2 (E - |G - S|^2 / n) i (n - i) / n (n = n_c - 1
+// segments), so only those candidates are kept, with E = bound x (1 +
+// margin) x (N - 1) / n: the coarse energy of a path of `bound` at N with
+// equal segments.
 DiscreteStart DiscretePath(const Problem& problem,
                            const DiscreteStartSettings& s, double bound);
 
-// Worth a re-solve: the discrete path is lower than the incumbent (with
-// energy `energy`, by more than 1e-9 relative), or lies in another basin
-// (a waypoint more than 5 % of the part's size away) within the margin.
-bool IsChallenger(const Problem& problem, const DiscreteStartSettings& s,
-                  const DiscreteStart& d,
-                  const Eigen::Ref<const Path>& incumbent, double energy);
+// Worth a re-solve: the program found a path within its bound, and it lies
+// in another basin than the incumbent (a waypoint of the resampled path
+// more than 5 % of the part's size away).
+bool IsChallenger(const Problem& problem, const DiscreteStart& d,
+                  const Eigen::Ref<const Path>& incumbent);
 
 }  // namespace bladepath

@@ -800,8 +800,7 @@ SolveResult SolveFeasibility(const Problem& problem,
       int moved = 0;
       ProjectPath(problem, &incumbent, &moved);
       discrete = DiscretePath(problem, DiscreteStartSettings{}, best.energy);
-      if (IsChallenger(problem, DiscreteStartSettings{}, discrete, incumbent,
-                       best.energy)) {
+      if (IsChallenger(problem, discrete, incumbent)) {
         Path start = discrete.path;
         if (std::isfinite(resolve(&start))) {
           Refined challenger = std::move(trial_result);
@@ -818,6 +817,7 @@ SolveResult SolveFeasibility(const Problem& problem,
                            {"accepted", cuts.accepted}};
   details["discrete_start"] = {
       {"run", discrete.run},
+      {"waypoints", discrete.waypoints},
       {"samples", discrete.samples},
       {"candidates", discrete.candidates},
       {"energy", discrete.run ? json(discrete.energy) : json(nullptr)},

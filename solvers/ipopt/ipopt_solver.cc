@@ -884,8 +884,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
     if (s.discrete_start && !budget_spent()) {
       const Path incumbent = polished(best.path, best.faces);
       discrete = DiscretePath(problem, DiscreteStartSettings{}, best.energy);
-      if (IsChallenger(problem, DiscreteStartSettings{}, discrete, incumbent,
-                       best.energy)) {
+      if (IsChallenger(problem, discrete, incumbent)) {
         Branch challenger;
         challenger.path = discrete.path;
         challenger.energy = resolve(&challenger.path);
@@ -944,6 +943,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       {"cut_search", {{"trials", cuts.trials}, {"accepted", cuts.accepted}}},
       {"discrete_start",
        {{"run", discrete.run},
+        {"waypoints", discrete.waypoints},
         {"samples", discrete.samples},
         {"candidates", discrete.candidates},
         {"energy", discrete.run ? nlohmann::json(discrete.energy)
