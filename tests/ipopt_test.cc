@@ -330,9 +330,18 @@ TEST(IpoptTwoFaces, LensPathWrapsOverTheEdgeAndIsStationary) {
     const SolveResult warm = SolveIpopt(p, {}, over_top);
     EXPECT_LE(std::abs(RelativeError(r.metrics.energy, warm.metrics.energy)),
               1e-9);
-    // The plain straight-line start stays in the cut: far worse.
-    const SolveResult straight = SolveIpopt(p, {{"ipopt.init", "straight"}});
+    // The plain straight-line start stays in the cut: far worse...
+    const SolveResult straight =
+        SolveIpopt(p, {{"ipopt.init", "straight"},
+                       {"ipopt.cut_search", "false"},
+                       {"ipopt.discrete_start", "false"}});
     EXPECT_GT(straight.metrics.energy, 2 * r.metrics.energy);
+    // ...and the shared discrete program finds the wrap from there too (the
+    // cut search then settles how many waypoints lie on each face).
+    const SolveResult rescued = SolveIpopt(p, {{"ipopt.init", "straight"}});
+    EXPECT_TRUE(rescued.details.at("discrete_start").at("won").get<bool>());
+    EXPECT_LE(std::abs(RelativeError(rescued.metrics.energy, r.metrics.energy)),
+              1e-9);
   }
 }
 
@@ -369,8 +378,12 @@ TEST(IpoptTwoFaces, CrossingSearchLowersTheMiddlePathAtN60) {
     SCOPED_TRACE(feasibility);
     Problem p = LoadPart("middle", feasibility);
     p.num_waypoints = 60;
-    const SolveResult with = SolveIpopt(p);
-    const SolveResult without = SolveIpopt(p, {{"ipopt.edge_search", "false"}});
+    const std::map<std::string, std::string> no_cuts = {
+        {"ipopt.cut_search", "false"}, {"ipopt.discrete_start", "false"}};
+    const SolveResult with = SolveIpopt(p, no_cuts);
+    std::map<std::string, std::string> neither = no_cuts;
+    neither["ipopt.edge_search"] = "false";
+    const SolveResult without = SolveIpopt(p, neither);
     EXPECT_EQ(with.status, SolveStatus::kConverged);
     EXPECT_GT(
         with.details.at("waypoints_per_face").at("trailing_edge").get<int>(),
@@ -378,6 +391,13 @@ TEST(IpoptTwoFaces, CrossingSearchLowersTheMiddlePathAtN60) {
     EXPECT_LT(with.metrics.energy, without.metrics.energy * (1 - 1e-6));
     EXPECT_LE(with.metrics.max_penetration, 1e-9);
     ExpectKkt(p, with.waypoints);
+    // The shared cut search (corners are breaks too) gets there on its own,
+    // and the defaults are no worse.
+    const SolveResult cuts_only = SolveIpopt(
+        p, {{"ipopt.edge_search", "false"}, {"ipopt.discrete_start", "false"}});
+    EXPECT_LT(cuts_only.metrics.energy, without.metrics.energy * (1 - 1e-6));
+    const SolveResult defaults = SolveIpopt(p);
+    EXPECT_LE(defaults.metrics.energy, with.metrics.energy * (1 + 1e-9));
   }
 }
 

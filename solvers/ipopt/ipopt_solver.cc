@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "solvers/cut_search.h"
@@ -473,6 +474,13 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
                         Path* path, Assignment* faces, int cap = -1) {
   const Solid& solid = *problem.solid;
   LevelOutcome out;
+  struct KktPoint {
+    Path path;
+    Assignment faces;
+    RunOutcome last;
+    double energy = 0.0;
+  };
+  std::optional<KktPoint> kkt;  // the last KKT point of the disjunction
   while (out.rounds < s.max_rounds) {
     int budget = -1;
     if (s.max_iterations >= 0) {
@@ -512,7 +520,18 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
     }
     if (UpdateAssignment(solid, problem.feasibility, *path, rows,
                          out.last.lambda, faces) == 0) {
-      // A KKT point of the disjunction; try moving waypoints across edges.
+      // A KKT point of the disjunction. If the edge moves since the last
+      // one did not lower the energy, they only cycle: keep the lower one.
+      const double energy = PathEnergy(*path);
+      if (kkt && !(energy < kkt->energy * (1.0 - 1e-12))) {
+        *path = kkt->path;
+        *faces = kkt->faces;
+        out.last = kkt->last;
+        out.stable = true;
+        return out;
+      }
+      kkt = KktPoint{*path, *faces, out.last, energy};
+      // Try moving waypoints across edges.
       Path moved = *path;
       if (ImproveAcrossEdges(solid, problem.feasibility, &moved, faces) == 0) {
         out.stable = true;
@@ -522,7 +541,16 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
       ++out.edge_moves;
     }
   }
-  // Still changing after max_rounds: the outer loop's own limit.
+  // Still changing after max_rounds: the outer loop's own limit, unless a
+  // KKT point was reached on the way (the later rounds only tried edge
+  // moves from it).
+  if (kkt) {
+    *path = kkt->path;
+    *faces = kkt->faces;
+    out.last = kkt->last;
+    out.stable = true;
+    return out;
+  }
   out.status = SolveStatus::kIterationLimit;
   return out;
 }

@@ -1,0 +1,238 @@
+// The shared discrete searches (solvers/cut_search, solvers/discrete_start)
+// on their own, and the agreement they buy between the constrained backends
+// on random parts.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "problems/metrics.h"
+#include "solvers/cut_search.h"
+#include "solvers/discrete_start.h"
+#include "solvers/registry.h"
+#include "tests/test_util.h"
+
+namespace bladepath {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Problem Parse(const nlohmann::json& j) { return ParseProblem(j); }
+
+// A thin elliptic cone; start and goal on its side at angles phi0, phi1.
+nlohmann::json ConeJson(double a, double b, double apex, double phi0, double z0,
+                        double phi1, double z1, int waypoints,
+                        const std::string& feasibility) {
+  auto point = [&](double phi, double z) {
+    const double s = 1.0 - z / apex;
+    return nlohmann::json::array(
+        {a * s * std::cos(phi), b * s * std::sin(phi), z});
+  };
+  return {{"name", "cone"},
+          {"solid",
+           {{"type", "elliptic_cone"},
+            {"semi_axis_a", a},
+            {"semi_axis_b", b},
+            {"apex_z", apex},
+            {"z_min", 0.0},
+            {"z_max", 3.5}}},
+          {"start", point(phi0, z0)},
+          {"goal", point(phi1, z1)},
+          {"waypoints", waypoints},
+          {"feasibility", feasibility}};
+}
+
+// A cambered middle segment; start on the suction face, goal on the pressure
+// face, at chord fractions x0, x1 of the half chord.
+nlohmann::json MiddleJson(double chord, double rise, double drop, double sag,
+                          double x0, double z0, double x1, double z1,
+                          int waypoints, const std::string& feasibility) {
+  const double h = 0.5 * chord;
+  const double r1 = (h * h + rise * rise) / (2 * rise);
+  const double y1 = rise - r1;
+  const double r2 = (h * h + sag * sag) / (2 * sag);
+  const double y2 = -drop + sag - r2;
+  const double xs = x0 * h, xp = x1 * h;
+  return {{"name", "middle"},
+          {"solid",
+           {{"type", "cambered_segment"},
+            {"chord", chord},
+            {"suction_rise", rise},
+            {"pressure_drop", drop},
+            {"pressure_sag", sag},
+            {"z_min", 0.0},
+            {"z_max", 3.0}}},
+          {"start", {xs, y1 + std::sqrt(r1 * r1 - xs * xs), z0}},
+          {"goal", {xp, y2 + std::sqrt(r2 * r2 - xp * xp), z1}},
+          {"waypoints", waypoints},
+          {"feasibility", feasibility}};
+}
+
+// ------------------------------------------------------------ cut search
+
+TEST(CutSearch, FindsTheJumpAcrossAThinConeAndNoneOnACylinderWrap) {
+  const Problem cone =
+      Parse(ConeJson(0.8, 0.1, 6.0, 0.5, 0.5, kPi - 0.5, 1.0, 10, "outside"));
+  // Five waypoints on each flat side of the thin cone, joined by one segment
+  // through the body.
+  Path path(10, 3);
+  for (int i = 0; i < 10; ++i) {
+    const double z = 0.5 + 0.5 * i / 9.0;
+    const double s = 1.0 - z / 6.0;
+    // Down to the flat side's middle, straight through, then on.
+    const double phi = i < 5 ? 1.0 + 0.15 * i : -1.6 - 0.15 * (i - 5);
+    path.row(i) << 0.8 * s * std::cos(phi), 0.1 * s * std::sin(phi), z;
+  }
+  EXPECT_EQ(CutSegments(cone, path), std::vector<int>{4});
+  // retreat, advance, and a bridge from each side.
+  const std::vector<CutMove> moves = CutMoves(cone, path);
+  ASSERT_GE(moves.size(), 2u);
+  EXPECT_EQ(moves[0].kind, "retreat");
+  EXPECT_EQ(moves[0].moves.front().first, 4);
+  EXPECT_EQ(moves[1].kind, "advance");
+  EXPECT_EQ(moves[1].moves.front().first, 5);
+
+  const Problem cylinder =
+      Parse(testing::CylinderProblemJson(1.0, 2.0, 1.0, 20));
+  const std::unique_ptr<Solver> ipopt = MakeSolver("ipopt");
+  const SolveResult r =
+      ipopt->Solve(cylinder, BuildRequest(cylinder, *ipopt, {}));
+  EXPECT_TRUE(CutSegments(cylinder, r.waypoints).empty());
+  EXPECT_TRUE(CornerSegments(cylinder, r.waypoints).empty());
+}
+
+TEST(CutSearch, KeepsOnlyMovesThatLowerTheEnergy) {
+  const Problem cone =
+      Parse(ConeJson(0.8, 0.1, 6.0, 0.5, 0.5, kPi - 0.5, 1.0, 10, "outside"));
+  Path path(10, 3);
+  for (int i = 0; i < 10; ++i) {
+    const double z = 0.5 + 0.5 * i / 9.0;
+    const double s = 1.0 - z / 6.0;
+    // Down to the flat side's middle, straight through, then on.
+    const double phi = i < 5 ? 1.0 + 0.15 * i : -1.6 - 0.15 * (i - 5);
+    path.row(i) << 0.8 * s * std::cos(phi), 0.1 * s * std::sin(phi), z;
+  }
+  // A "re-solve" that reports the trial's own energy: only strict descents
+  // may be accepted, and every accepted path is the trial that was scored.
+  int accepted = 0;
+  double last = PathEnergy(path);
+  const CutSearchResult r = SearchCuts(
+      cone, CutSearchSettings{}, PathEnergy(path), &path,
+      [](Path* trial) { return PathEnergy(*trial); }, [&] { ++accepted; },
+      [] { return false; });
+  EXPECT_EQ(r.accepted, accepted);
+  EXPECT_LE(r.energy, last);
+  EXPECT_DOUBLE_EQ(r.energy, PathEnergy(path));
+  for (double e : r.trial_energies) EXPECT_TRUE(std::isfinite(e));
+  EXPECT_LE(r.trials, CutSearchSettings{}.max_trials);
+}
+
+// --------------------------------------------------------- discrete start
+
+// With two free waypoints the program is a brute force over pairs: it must
+// find exactly the best pair of candidates.
+TEST(DiscreteStart, EqualsBruteForceOverTheSample) {
+  const Problem p = Parse(testing::CylinderProblemJson(1.0, 2.5, 0.5, 4));
+  DiscreteStartSettings s;
+  s.margin = 10.0;  // keep every candidate
+  const double bound = 10.0;
+  const DiscreteStart d = DiscretePath(p, s, bound);
+  ASSERT_TRUE(d.run);
+  const std::vector<Vec3> sample = SampleBoundary(p, 4, s);
+  ASSERT_FALSE(sample.empty());
+  double best = std::numeric_limits<double>::infinity();
+  for (const Vec3& a : sample) {
+    for (const Vec3& b : sample) {
+      best =
+          std::min(best, (a - p.start).squaredNorm() + (b - a).squaredNorm() +
+                             (p.goal - b).squaredNorm());
+    }
+  }
+  EXPECT_NEAR(d.energy, best, 1e-12 * best);
+  EXPECT_NEAR(PathEnergy(d.coarse), d.energy, 1e-12 * best);
+  // Every sample point is on the boundary, so the path is feasible.
+  const Metrics m = ComputeMetrics(*p.solid, d.coarse);
+  EXPECT_LE(m.max_penetration, 1e-9);
+}
+
+// On a cylinder the program's path is within its sampling error of the
+// closed form, never below it, and a denser sample comes closer.
+TEST(DiscreteStart, NearTheClosedFormOnACylinder) {
+  const Problem p = Parse(testing::CylinderProblemJson(0.95, 2.8, 1.0, 13));
+  double exact = 0.0;
+  ASSERT_TRUE(ClosedFormOptimalEnergy(p, &exact));
+  const DiscreteStart d = DiscretePath(p, DiscreteStartSettings{}, 2 * exact);
+  ASSERT_TRUE(d.run);
+  EXPECT_EQ(d.waypoints, 13);
+  EXPECT_EQ(d.path.rows(), 13);
+  EXPECT_GE(d.energy, exact * (1 - 1e-12));
+  EXPECT_LE(d.energy, exact * 1.08) << (d.energy / exact - 1);
+  DiscreteStartSettings dense;
+  dense.directions = 96;
+  dense.lines_per_segment = 8;
+  dense.max_candidates = 4000;
+  const DiscreteStart fine = DiscretePath(p, dense, 2 * exact);
+  ASSERT_TRUE(fine.run);
+  EXPECT_GE(fine.energy, exact * (1 - 1e-12));
+  EXPECT_LT(fine.energy, d.energy);
+  EXPECT_LE(fine.energy, exact * 1.02) << (fine.energy / exact - 1);
+}
+
+TEST(DiscreteStart, NotRunAboveItsWaypointCap) {
+  const Problem p = Parse(testing::CylinderProblemJson(1.0, 2.0, 1.0, 500));
+  EXPECT_FALSE(DiscretePath(p, DiscreteStartSettings{}, 10.0).run);
+}
+
+// ------------------------------------------------ agreement of backends
+
+// Random thin cones and middle segments (fixed seed), both modes: Ipopt and
+// Ceres, judged by the shared metrics, must both be feasible and converged,
+// and neither may be more than 1e-8 relative above the other.
+// scripts/cross_check.py runs a larger sample and reports the cases where
+// they still differ (docs/cut_search.md).
+TEST(BackendAgreement, RandomConesAndMiddles) {
+  std::mt19937 rng(20261213);
+  auto uniform = [&](double lo, double hi) {
+    return lo + (hi - lo) * (static_cast<double>(rng()) / 4294967296.0);
+  };
+  const std::unique_ptr<Solver> ipopt = MakeSolver("ipopt");
+  const std::unique_ptr<Solver> ceres = MakeSolver("ceres");
+  int cases = 0;
+  for (int k = 0; k < 12; ++k) {
+    nlohmann::json j;
+    const int n = 10 + 10 * (k % 3);
+    const std::string mode = k % 2 == 0 ? "outside" : "on_surface";
+    if (k < 6) {
+      const double phi0 = uniform(-kPi, kPi);
+      j = ConeJson(uniform(0.3, 1.0), uniform(0.05, 0.3), uniform(4, 8), phi0,
+                   uniform(0.1, 1.0), phi0 + uniform(0.5, 3.0),
+                   uniform(2.0, 3.4), n, mode);
+    } else {
+      const double drop = uniform(0.05, 0.35);
+      j = MiddleJson(uniform(1.5, 2.5), uniform(0.15, 0.35), drop,
+                     uniform(0.02, 0.05), uniform(-0.8, 0.8), uniform(0.3, 1.2),
+                     uniform(-0.8, 0.8), uniform(1.8, 2.7), n, mode);
+    }
+    SCOPED_TRACE(j.dump());
+    const Problem p = Parse(j);
+    const SolveResult a = ipopt->Solve(p, BuildRequest(p, *ipopt, {}));
+    const SolveResult b = ceres->Solve(p, BuildRequest(p, *ceres, {}));
+    for (const SolveResult* r : {&a, &b}) {
+      EXPECT_EQ(r->status, SolveStatus::kConverged);
+      EXPECT_LE(r->metrics.max_penetration, 1e-9);
+      if (mode == "on_surface") {
+        EXPECT_LE(r->metrics.max_surface_gap, 1e-9);
+      }
+    }
+    const double best = std::min(a.metrics.energy, b.metrics.energy);
+    EXPECT_LE(a.metrics.energy, best * (1 + 1e-8)) << "ipopt above ceres";
+    EXPECT_LE(b.metrics.energy, best * (1 + 1e-8)) << "ceres above ipopt";
+    ++cases;
+  }
+  EXPECT_EQ(cases, 12);
+}
+
+}  // namespace
+}  // namespace bladepath
