@@ -6,9 +6,10 @@ with "outside" and "on_surface" feasibility; start and goal on the surface.
 Prints, per backend, the cases where it failed or is more than 1e-8 relative
 above the best feasible converged energy of all backends. Run from the
 repository root after building: scripts/cross_check.py [COUNT] [SEED] [off],
-where "off" turns the shared cut search and discrete start off.
+where "off" turns the shared cut search and discrete start off; XC_SET
+(space-separated KEY=VALUE) adds --set options to the solvers they name.
 """
-import json, math, random, subprocess, sys
+import json, math, os, random, subprocess, sys
 
 COUNT = int(sys.argv[1]) if len(sys.argv) > 1 else 20
 SEED = int(sys.argv[2]) if len(sys.argv) > 2 else 1
@@ -58,7 +59,8 @@ for family in (cone, middle):
             json.dump(p, open(path, "w"))
             e = {}
             for s in SOLVERS:
-                extra = []
+                extra = [a for kv in os.environ.get("XC_SET", "").split()
+                         if kv.startswith(s + ".") for a in ("--set", kv)]
                 if OFF:
                     for key in ("cut_search", "discrete_start"):
                         extra += ["--set", f"{s}.{key}=false"]

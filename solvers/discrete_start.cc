@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "problems/metrics.h"
 #include "solvers/cut_search.h"
 
 namespace bladepath {
@@ -127,29 +128,44 @@ DiscreteStart DiscretePath(const Problem& problem,
 
   // Viterbi over the chain. A candidate whose cost so far plus the least
   // cost of reaching the goal from it, |G - q|^2 / (n - i), exceeds the
-  // bound is dropped before the next layer looks at it.
+  // bound is dropped before the next layer looks at it. The inner minimum
+  // is min_a (c_a + |p_a|^2 - 2 p_a . q) + |q|^2: one vectorised pass per
+  // candidate (the final energy is recomputed exactly from the path).
   std::vector<std::vector<double>> cost(n_points);
   std::vector<std::vector<int>> from(n_points);
   std::vector<std::vector<int>> alive(n_points);
   cost[0] = {0.0};
   alive[0] = {0};
+  Eigen::ArrayXd xs, ys, zs, offset, scores;
   for (int i = 1; i <= n; ++i) {
     const std::vector<Vec3>& prev = layer[i - 1];
+    const std::vector<int>& live = alive[i - 1];
+    const int k_live = static_cast<int>(live.size());
+    xs.resize(k_live);
+    ys.resize(k_live);
+    zs.resize(k_live);
+    offset.resize(k_live);
+    scores.resize(k_live);
+    for (int a = 0; a < k_live; ++a) {
+      const Vec3& p = prev[live[a]];
+      xs[a] = -2.0 * p.x();
+      ys[a] = -2.0 * p.y();
+      zs[a] = -2.0 * p.z();
+      offset[a] = cost[i - 1][live[a]] + p.squaredNorm();
+    }
     cost[i].assign(layer[i].size(), kInf);
     from[i].assign(layer[i].size(), -1);
     for (size_t b = 0; b < layer[i].size(); ++b) {
       const Vec3& q = layer[i][b];
-      double best = kInf;
-      int arg = -1;
-      for (const int a : alive[i - 1]) {
-        const double c = cost[i - 1][a] + (q - prev[a]).squaredNorm();
-        if (c < best) {
-          best = c;
-          arg = a;
-        }
-      }
+      scores = offset + xs * q.x() + ys * q.y() + zs * q.z();
+      // The minimum vectorises, a search with its index does not.
+      const double low = scores.minCoeff();
+      const int arg = static_cast<int>(
+          std::find(scores.data(), scores.data() + k_live, low) -
+          scores.data());
+      const double best = low + q.squaredNorm();
       cost[i][b] = best;
-      from[i][b] = arg;
+      from[i][b] = live[arg];
       const double to_go =
           i < n ? (problem.goal - q).squaredNorm() / (n - i) : 0.0;
       if (i == n || best + to_go <= limit) {
@@ -159,13 +175,13 @@ DiscreteStart DiscretePath(const Problem& problem,
     if (alive[i].empty()) return out;  // nothing within the bound
   }
   out.run = true;
-  out.energy = cost[n][0];
   out.coarse.resize(n_points, 3);
   int k = 0;
   for (int i = n; i >= 0; --i) {
     out.coarse.row(i) = layer[i][k].transpose();
     if (i > 0) k = from[i][k];
   }
+  out.energy = PathEnergy(out.coarse);
   // To N: linear in the index, then every point that must move onto its
   // nearest boundary point (inside ones; all of them for on_surface).
   out.path.resize(fine, 3);

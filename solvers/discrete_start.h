@@ -15,6 +15,11 @@
 
 namespace bladepath {
 
+// A challenger re-solved from the program's path is searched further (the
+// cut search) only if it is within this of the incumbent, relative: the
+// cut search's moves have gained a few percent at most on the test parts.
+inline constexpr double kChallengerSearchMargin = 0.05;
+
 struct DiscreteStartSettings {
   // The program runs at this many waypoints (or N if fewer), where a sample
   // of a few thousand points is fine against the segment length; its path

@@ -766,6 +766,7 @@ SolveResult SolveFeasibility(const Problem& problem,
   CutSearchResult cuts;
   DiscreteStart discrete;
   bool discrete_won = false;
+  double resolved_energy = std::numeric_limits<double>::quiet_NaN();
   // Settled: the continuation met its tolerance, or the polish converged
   // on the faces where it crawled.
   const auto settled = [](const Refined& r) {
@@ -802,8 +803,9 @@ SolveResult SolveFeasibility(const Problem& problem,
       discrete = DiscretePath(problem, DiscreteStartSettings{}, best.energy);
       if (IsChallenger(problem, discrete, incumbent)) {
         Path start = discrete.path;
-        if (std::isfinite(resolve(&start))) {
+        if (resolve(&start) <= best.energy * (1.0 + kChallengerSearchMargin)) {
           Refined challenger = std::move(trial_result);
+          resolved_energy = challenger.energy;
           search(&challenger);
           if (challenger.energy < best.energy * (1.0 - 1e-12)) {
             best = std::move(challenger);
@@ -821,6 +823,8 @@ SolveResult SolveFeasibility(const Problem& problem,
       {"samples", discrete.samples},
       {"candidates", discrete.candidates},
       {"energy", discrete.run ? json(discrete.energy) : json(nullptr)},
+      {"resolved_energy",
+       std::isfinite(resolved_energy) ? json(resolved_energy) : json(nullptr)},
       {"won", discrete_won}};
   path = best.path;
   Continuation& c = best.c;

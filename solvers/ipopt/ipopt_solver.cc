@@ -862,6 +862,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   CutSearchResult cuts;
   DiscreteStart discrete;
   bool discrete_won = false;
+  double resolved_energy = std::numeric_limits<double>::quiet_NaN();
   const auto budget_spent = [&] {
     return (s.max_iterations >= 0 && total_iterations >= s.max_iterations) ||
            (s.timed && ipopt::Clock::now() >= s.deadline);
@@ -916,7 +917,9 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
         Branch challenger;
         challenger.path = discrete.path;
         challenger.energy = resolve(&challenger.path);
-        if (std::isfinite(challenger.energy)) {
+        resolved_energy = challenger.energy;
+        if (challenger.energy <=
+            best.energy * (1.0 + kChallengerSearchMargin)) {
           challenger.faces = trial_faces;
           challenger.last = trial_outcome.last;
           challenger.stable = trial_outcome.stable;
@@ -975,6 +978,9 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
         {"samples", discrete.samples},
         {"candidates", discrete.candidates},
         {"energy", discrete.run ? nlohmann::json(discrete.energy)
+                                : nlohmann::json(nullptr)},
+        {"resolved_energy", std::isfinite(resolved_energy)
+                                ? nlohmann::json(resolved_energy)
                                 : nlohmann::json(nullptr)},
         {"won", discrete_won}}},
       {"start_log", start_log},
