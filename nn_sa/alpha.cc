@@ -4,23 +4,27 @@
 
 namespace bladepath::nn_sa {
 
-double CurvatureAlpha(const std::vector<CurvatureRange>& ranges,
-                      double length) {
+double CurvatureAlpha(const std::vector<CurvatureRange>& ranges, double length,
+                      AlphaForm form) {
   if (ranges.empty()) return 0.0;
   double variation = 0.0;
   for (const CurvatureRange& r : ranges) {
     variation += std::abs(r.k_max - r.k_min);
   }
-  const double d = length * variation / static_cast<double>(ranges.size());
+  if (form == AlphaForm::kMean) {
+    variation /= static_cast<double>(ranges.size());
+  }
+  const double d = length * variation;
   return d / (1.0 + d);
 }
 
-double CurvatureAlpha(const Problem& problem) {
+double CurvatureAlpha(const Problem& problem, AlphaForm form) {
   std::vector<CurvatureRange> ranges;
   for (int m = 0; m < problem.solid->num_faces(); ++m) {
     ranges.push_back(problem.solid->FaceCurvatureRange(m));
   }
-  return CurvatureAlpha(ranges, 0.5 * (problem.goal - problem.start).norm());
+  return CurvatureAlpha(ranges, 0.5 * (problem.goal - problem.start).norm(),
+                        form);
 }
 
 double AlphaPreset(const std::string& name, const std::string& field) {

@@ -2,6 +2,7 @@
 
 #include <cholmod.h>
 
+#include <Eigen/LU>
 #include <cmath>
 #include <stdexcept>
 
@@ -84,19 +85,60 @@ bool CovariantIntegrator::Advance(const PathRhs& f, double /*duration*/,
                                   Path* x) {
   const Eigen::Index n = x->rows();
   if (n < 3) return true;
-  if (!solver_ || solver_->size() != n - 2) {
+  if (sized_ != n) {
+    sized_ = n;
     const double segments = static_cast<double>(n - 1);
     a_ = kappa_ * segments * segments / (M_PI * M_PI);
     tau_ = step_ * std::sqrt(1.0 + 4.0 * a_);
-    solver_ =
-        std::make_unique<PathLaplacianSolver>(static_cast<int>(n - 2), a_);
+    // The implicit step refactors its own matrix every loop.
+    if (!stiffness_) {
+      solver_ =
+          std::make_unique<PathLaplacianSolver>(static_cast<int>(n - 2), a_);
+    }
   }
   if (v_.rows() != n) v_.resize(n, 3);
   f(*x, v_);
   ++evaluations_;
-  solver_->Solve(v_.middleRows(1, n - 2));
-  x->middleRows(1, n - 2) += tau_ * v_.middleRows(1, n - 2);
+  if (stiffness_) {
+    blocks_.resize(n);
+    stiffness_(*x, &blocks_);
+    // W + tau (length_rate L + K) = tridiag over b = a + tau length_rate.
+    SolveBlockTridiagonal(a_ + tau_ * length_rate_, tau_, &blocks_,
+                          v_.middleRows(1, n - 2));
+  } else {
+    solver_->Solve(v_.middleRows(1, n - 2));
+  }
+  double scale = tau_;
+  if (max_move_ > 0.0) {
+    const double largest =
+        tau_ * v_.middleRows(1, n - 2).rowwise().norm().maxCoeff();
+    if (largest > max_move_) scale *= max_move_ / largest;
+  }
+  x->middleRows(1, n - 2) += scale * v_.middleRows(1, n - 2);
   return true;
+}
+
+void SolveBlockTridiagonal(double b, double tau, std::vector<Mat3>* blocks,
+                           Eigen::Ref<Path> v) {
+  // Forward sweep: pivots D_i = A_i - b^2 D_{i-1}^{-1} (SPD, so invertible)
+  // and y_i = v_i + b D_{i-1}^{-1} y_{i-1}; back sweep:
+  // u_i = D_i^{-1} (y_i + b u_{i+1}).
+  std::vector<Mat3>& k = *blocks;
+  const Eigen::Index m = v.rows();
+  const Mat3 diagonal = (1.0 + 2.0 * b) * Mat3::Identity();
+  for (Eigen::Index i = 0; i < m; ++i) {
+    Mat3 d = diagonal + tau * k[i + 1];
+    if (i > 0) {
+      d -= (b * b) * k[i];
+      v.row(i) += (b * (k[i] * v.row(i - 1).transpose())).transpose();
+    }
+    k[i + 1] = d.inverse();
+  }
+  v.row(m - 1) = (k[m] * v.row(m - 1).transpose()).transpose();
+  for (Eigen::Index i = m - 2; i >= 0; --i) {
+    const Vec3 y = v.row(i).transpose() + b * v.row(i + 1).transpose();
+    v.row(i) = (k[i + 1] * y).transpose();
+  }
 }
 
 }  // namespace bladepath::nn_sa

@@ -34,6 +34,8 @@ class Rk4Integrator final : public Integrator {
  public:
   explicit Rk4Integrator(int substeps = 1) : substeps_(substeps) {}
   std::string name() const override { return "rk4"; }
+  // For the next Advance calls (the stability step control sets it per loop).
+  void set_substeps(int substeps) { substeps_ = substeps; }
   bool Advance(const PathRhs& f, double duration, Path* x) override;
 
  private:

@@ -25,6 +25,12 @@ std::vector<OptionSpec> Specs() {
        nullptr,
        {},
        "eq. 13 weight; unset: alpha_preset, else eq. 14 from the geometry"},
+      {"alpha_form",
+       Type::kString,
+       "mean",
+       {"mean", "sum"},
+       "eq. 14's sum over faces: mean, (1/M) sum_m; sum, sum_m (flat faces "
+       "add nothing)"},
       {"alpha_preset",
        Type::kString,
        "none",
@@ -45,6 +51,11 @@ std::vector<OptionSpec> Specs() {
       {"eta1", Type::kDouble, 1.0, {}, "eq. 11 rate (inside)"},
       {"eta2", Type::kDouble, 0.5, {}, "eq. 12 rate (outside); < eta1"},
       {"step", Type::kDouble, 0.05, {}, "ODE time advanced per loop"},
+      {"clock",
+       Type::kString,
+       "loop",
+       {"loop", "time"},
+       "eq. 13's t: loop, the loop number K; time, the ODE time K * step"},
       {"theta_i",
        Type::kDouble,
        nullptr,
@@ -61,6 +72,12 @@ std::vector<OptionSpec> Specs() {
        1,
        {},
        "rk4: equal steps per loop (1: the faithful one step per loop)"},
+      {"step_control",
+       Type::kString,
+       "none",
+       {"none", "stability"},
+       "rk4: none, substeps per loop; stability, at least enough sub-steps "
+       "for RK4's stability limit at the loop's start"},
       {"rtol", Type::kDouble, 1e-4, {}, "dopri5 relative tolerance"},
       {"atol", Type::kDouble, 1e-7, {}, "dopri5 absolute tolerance (m)"},
       {"quick", Type::kBool, false, {}, "Step two's start-point update"},
@@ -77,9 +94,22 @@ std::vector<OptionSpec> Specs() {
        "covariant: kappa in W = I + kappa (N-1)^2/pi^2 L"},
       {"covariant_step",
        Type::kDouble,
-       0.015,
+       0.5,
        {},
        "covariant: a waypoint's own step per loop (replaces step)"},
+      {"covariant_implicit",
+       Type::kString,
+       "penalty",
+       {"none", "penalty", "all"},
+       "covariant: terms treated linearly implicitly; none, the constant W "
+       "(thrown off the surface at N = 10^4); penalty; all, penalty and "
+       "length"},
+      {"covariant_trust",
+       Type::kDouble,
+       1.0,
+       {},
+       "covariant: a loop moves no waypoint farther than this times the "
+       "sigmoid width beta_m factor(t) (m); 0: unbounded"},
       {"step_three",
        Type::kString,
        "eq11",
@@ -104,6 +134,12 @@ std::vector<OptionSpec> Specs() {
        {},
        "write a CSV trace per loop to this file"},
   };
+}
+
+AlphaForm AlphaFormFromRequest(const SolveRequest& request) {
+  return request.options.at("alpha_form").get<std::string>() == "sum"
+             ? AlphaForm::kSum
+             : AlphaForm::kMean;
 }
 
 double PositiveOption(const nlohmann::json& o, const char* key) {
@@ -142,7 +178,7 @@ class NnSaSolver final : public Solver {
     d["rhs_evaluations"] = run.rhs_evaluations;
     d["alpha"] = alpha.value;
     d["alpha_source"] = alpha.source;
-    d["alpha_eq14"] = CurvatureAlpha(problem);
+    d["alpha_eq14"] = CurvatureAlpha(problem, AlphaFormFromRequest(request));
     d["E"] = run.energy.total;
     d["E_l"] = run.energy.length;
     d["E_c"] = run.energy.penalty;
@@ -178,7 +214,7 @@ ProcedureOptions ProcedureOptionsFromRequest(const Problem& problem,
     alpha->value = AlphaPreset(preset);
     alpha->source = "preset:" + preset;
   } else {
-    alpha->value = CurvatureAlpha(problem);
+    alpha->value = CurvatureAlpha(problem, AlphaFormFromRequest(request));
     alpha->source = "eq14";
   }
   p.schedule.alpha = alpha->value;
@@ -201,6 +237,9 @@ ProcedureOptions ProcedureOptionsFromRequest(const Problem& problem,
     throw InputError("nn_sa.eta2", "must be less than eta1 (eta1 > eta2)");
   }
   p.step = PositiveOption(o, "step");
+  p.clock = o.at("clock").get<std::string>() == "time"
+                ? ProcedureOptions::Clock::kOdeTime
+                : ProcedureOptions::Clock::kLoop;
   if (!o.at("theta_i").is_null()) p.theta_i = o.at("theta_i").get<double>();
   p.integrator = o.at("integrator").get<std::string>() == "dopri5"
                      ? IntegratorKind::kDormandPrince54
@@ -209,6 +248,9 @@ ProcedureOptions ProcedureOptionsFromRequest(const Problem& problem,
   if (p.rk4_substeps < 1) {
     throw InputError("nn_sa.substeps", "must be at least 1");
   }
+  p.step_control = o.at("step_control").get<std::string>() == "stability"
+                       ? ProcedureOptions::StepControl::kStability
+                       : ProcedureOptions::StepControl::kNone;
   p.dopri_rtol = PositiveOption(o, "rtol");
   p.dopri_atol = PositiveOption(o, "atol");
   p.quick = o.at("quick").get<bool>();
@@ -216,6 +258,15 @@ ProcedureOptions ProcedureOptionsFromRequest(const Problem& problem,
     p.flow = ProcedureOptions::Flow::kCovariant;
     p.covariant_smoothing = PositiveOption(o, "covariant_smoothing");
     p.covariant_step = PositiveOption(o, "covariant_step");
+    p.covariant_trust = o.at("covariant_trust").get<double>();
+    if (!(p.covariant_trust >= 0.0)) {
+      throw InputError("nn_sa.covariant_trust", "must not be negative");
+    }
+    const std::string implicit = o.at("covariant_implicit").get<std::string>();
+    p.covariant_implicit =
+        implicit == "none"  ? ProcedureOptions::CovariantImplicit::kNone
+        : implicit == "all" ? ProcedureOptions::CovariantImplicit::kAll
+                            : ProcedureOptions::CovariantImplicit::kPenalty;
     // W^{-1} would spread a moving waypoint's velocity onto fixed ones.
     if (p.quick) {
       throw InputError("nn_sa.quick",

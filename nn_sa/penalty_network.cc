@@ -1,5 +1,6 @@
 #include "nn_sa/penalty_network.h"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 namespace bladepath::nn_sa {
@@ -66,6 +67,37 @@ double PenaltyNetwork::PenaltyAndGradient(const Vec3& p, const Temperatures& t,
   const double c = Sigmoid(i_o, t.output);
   *gradient = (c * (1.0 - c) / t.output) * inner;
   return c;
+}
+
+Mat3 PenaltyNetwork::PenaltyStiffness(const Vec3& p,
+                                      const Temperatures& t) const {
+  // C = f(I_o), I_o = sum_m f(F_m) + theta_I, with f' = f (1 - f) / T and
+  // f'' = f' (1 - 2 f) / T:
+  //   d2C = f''(I_o) g g^T + f'(I_o) sum_m [f''(F_m) dF dF^T + f'(F_m) d2F].
+  double i_o = theta_i_;
+  Vec3 g = Vec3::Zero();
+  Mat3 inner = Mat3::Zero();
+  for (int m = 0; m < num_faces(); ++m) {
+    const Face& face = solid_->face(m);
+    const double tm = t.faces[m];
+    const double o_m = Sigmoid(face.Value(p), tm);
+    i_o += o_m;
+    const double d1 = o_m * (1.0 - o_m) / tm;
+    if (d1 == 0.0) continue;
+    const double d2 = d1 * (1.0 - 2.0 * o_m) / tm;
+    const Vec3 df = face.Gradient(p);
+    g += d1 * df;
+    inner += d2 * df * df.transpose() + d1 * face.Hessian(p);
+  }
+  const double c = Sigmoid(i_o, t.output);
+  const double c1 = c * (1.0 - c) / t.output;
+  const double c2 = c1 * (1.0 - 2.0 * c) / t.output;
+  const Mat3 h = c2 * g * g.transpose() + c1 * inner;
+  Eigen::SelfAdjointEigenSolver<Mat3> eig;
+  eig.computeDirect(h);
+  const Vec3 lambda = eig.eigenvalues().cwiseMax(0.0);
+  return eig.eigenvectors() * lambda.asDiagonal() *
+         eig.eigenvectors().transpose();
 }
 
 bool PenaltyNetwork::Inside(const Vec3& p) const {

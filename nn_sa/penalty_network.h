@@ -42,6 +42,9 @@ class PenaltyNetwork {
   // C and dC/dp in one pass without heap allocation (the flow's inner loop).
   double PenaltyAndGradient(const Vec3& p, const Temperatures& t,
                             Vec3* gradient) const;
+  // The positive semi-definite part of d^2C/dp^2 (negative eigenvalues set
+  // to 0): the stiffness a linearly implicit step treats implicitly.
+  Mat3 PenaltyStiffness(const Vec3& p, const Temperatures& t) const;
   // The seed's inside test (Step two): every I_m = F_m(p) > 0.
   bool Inside(const Vec3& p) const;
 

@@ -1,5 +1,6 @@
 #include "nn_sa/procedure.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -33,7 +34,37 @@ int CountInside(const PenaltyNetwork& network, const Path& path) {
   return inside;
 }
 
+// RK4 sub-steps that keep h lambda <= 2.5 for the stiffest waypoint, lambda
+// bounded by eta (8 + |K_i|): 8 bounds the length term's 2 (2L) by
+// Gershgorin, K_i is the PSD part of the penalty Hessian (Frobenius norm).
+int StabilitySubsteps(const ProcedureOptions& options,
+                      const PenaltyNetwork& network, const Temperatures& t,
+                      const std::vector<WaypointRule>& rules,
+                      const Path& path) {
+  double lambda = 0.0;
+  for (Eigen::Index i = 1; i + 1 < path.rows(); ++i) {
+    if (rules[i] == WaypointRule::kEq11) {
+      const double k =
+          network.PenaltyStiffness(path.row(i).transpose(), t).norm();
+      lambda = std::max(lambda, options.eta_1 * (8.0 + k));
+    } else if (rules[i] == WaypointRule::kEq12) {
+      lambda = std::max(lambda, options.eta_2 * 8.0);
+    }
+  }
+  const double needed = std::ceil(options.step * lambda / 2.5);
+  return static_cast<int>(
+      std::clamp(needed, static_cast<double>(options.rk4_substeps), 10000.0));
+}
+
 }  // namespace
+
+double ScheduleTime(const ProcedureOptions& options, int loop) {
+  if (options.clock == ProcedureOptions::Clock::kLoop) return loop;
+  const double h = options.flow == ProcedureOptions::Flow::kCovariant
+                       ? options.covariant_step
+                       : options.step;
+  return loop * h;
+}
 
 double FaceGradientScale(const Solid& solid, int m) {
   const BoundingBox& box = solid.bounding_box();
@@ -75,6 +106,27 @@ ProcedureResult RunProcedure(const Problem& problem,
   const PathRhs rhs = [&](const Eigen::Ref<const Path>& x, Eigen::Ref<Path> v) {
     dynamics.Velocity(x, temperatures, rules, v);
   };
+  if (options.flow == ProcedureOptions::Flow::kCovariant &&
+      options.covariant_implicit !=
+          ProcedureOptions::CovariantImplicit::kNone) {
+    // Only eq. 11 carries the penalty; eq. 12 and fixed rows get K = 0.
+    static_cast<CovariantIntegrator*>(integrator.get())
+        ->set_stiffness(
+            [&](const Eigen::Ref<const Path>& x, std::vector<Mat3>* blocks) {
+              for (Eigen::Index i = 0; i < x.rows(); ++i) {
+                (*blocks)[i] =
+                    rules[i] == WaypointRule::kEq11
+                        ? Mat3(options.eta_1 *
+                               network.PenaltyStiffness(x.row(i).transpose(),
+                                                        temperatures))
+                        : Mat3::Zero();
+              }
+            },
+            options.covariant_implicit ==
+                    ProcedureOptions::CovariantImplicit::kAll
+                ? 2.0 * options.eta_1
+                : 0.0);
+  }
 
   int step = 2;
   int start = 0;  // the quick variant's current start point (Step two only)
@@ -101,9 +153,9 @@ ProcedureResult RunProcedure(const Problem& problem,
       break;
     }
     ++loop;
-    // t counts loops; temperatures are held for the whole loop.
-    FillTemperatures(options.schedule, loop, options.beta_0, beta_faces,
-                     &temperatures);
+    // t counts loops (clock=loop); temperatures are held for the whole loop.
+    FillTemperatures(options.schedule, ScheduleTime(options, loop),
+                     options.beta_0, beta_faces, &temperatures);
     int moving = 0;
     for (int i = 1; i + 1 < n; ++i) {
       if (step == 2 && options.quick && i <= start) {
@@ -121,6 +173,20 @@ ProcedureResult RunProcedure(const Problem& problem,
       }
       if (rules[i] != WaypointRule::kFixed) ++moving;
     }
+    if (options.flow == ProcedureOptions::Flow::kFaithful &&
+        options.integrator == IntegratorKind::kRk4 &&
+        options.step_control == ProcedureOptions::StepControl::kStability) {
+      static_cast<Rk4Integrator*>(integrator.get())
+          ->set_substeps(
+              StabilitySubsteps(options, network, temperatures, rules, path));
+    }
+    if (options.flow == ProcedureOptions::Flow::kCovariant &&
+        options.covariant_trust > 0.0) {
+      static_cast<CovariantIntegrator*>(integrator.get())
+          ->set_max_move(
+              options.covariant_trust * options.beta_m *
+              ScheduleFactor(options.schedule, ScheduleTime(options, loop)));
+    }
     if (!integrator->Advance(rhs, options.step, &path) || !path.allFinite()) {
       result.status = SolveStatus::kNumericalError;
       break;
@@ -133,7 +199,8 @@ ProcedureResult RunProcedure(const Problem& problem,
       row.loop = loop;
       row.step = step;
       row.t0 = temperatures.output;
-      row.tm = options.beta_m * ScheduleFactor(options.schedule, loop);
+      row.tm = options.beta_m *
+               ScheduleFactor(options.schedule, ScheduleTime(options, loop));
       row.energy = energy;
       row.inside = CountInside(network, path);
       row.start_index = start;
@@ -171,7 +238,9 @@ ProcedureResult RunProcedure(const Problem& problem,
   result.waypoints = std::move(path);
   result.rhs_evaluations = integrator->evaluations();
   result.final_t0 = temperatures.output;
-  result.final_tm = options.beta_m * ScheduleFactor(options.schedule, loop);
+  result.final_tm =
+      options.beta_m *
+      ScheduleFactor(options.schedule, ScheduleTime(options, loop));
   return result;
 }
 

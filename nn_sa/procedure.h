@@ -32,9 +32,18 @@ struct ProcedureOptions {
   double eta_1 = 1.0;  // eq. 11 rate (inside)
   double eta_2 = 0.5;  // eq. 12 rate (outside), eta_1 > eta_2
   double step = 0.05;  // ODE time advanced per loop
+  // What eq. 13's t counts: kLoop, the loop number K; kOdeTime, the time of
+  // eqs. 8-12 at the loop's end, K * step (docs/nn_sa.md).
+  enum class Clock { kLoop, kOdeTime };
+  Clock clock = Clock::kLoop;
   double theta_i = std::numeric_limits<double>::quiet_NaN();  // NaN: -(M-1/2)
   IntegratorKind integrator = IntegratorKind::kRk4;
   int rk4_substeps = 1;  // RK4 steps per loop
+  // kStability: each loop takes at least ceil(step * lambda / 2.5) RK4
+  // sub-steps, lambda bounding the flow's stiffest rate at the loop's start
+  // (RK4 is stable for h lambda < 2.78); kNone: rk4_substeps.
+  enum class StepControl { kNone, kStability };
+  StepControl step_control = StepControl::kNone;
   double dopri_rtol = 1e-4;
   double dopri_atol = 1e-7;
   // kCovariant replaces the integrator by one step per loop preconditioned
@@ -42,7 +51,15 @@ struct ProcedureOptions {
   enum class Flow { kFaithful, kCovariant };
   Flow flow = Flow::kFaithful;
   double covariant_smoothing = 0.5;  // kappa (nn_sa/covariant.h)
-  double covariant_step = 0.015;     // its step (0.05 diverges at N = 22)
+  double covariant_step = 0.5;  // its step (explicit: 0.05 diverges at N = 22)
+  // Which terms a covariant loop treats linearly implicitly
+  // (nn_sa/covariant.h): kNone, the constant W (thrown off the surface at
+  // N = 10^4); kPenalty, the penalty; kAll, the penalty and the length term.
+  enum class CovariantImplicit { kNone, kPenalty, kAll };
+  CovariantImplicit covariant_implicit = CovariantImplicit::kPenalty;
+  // Trust region: a covariant loop moves no waypoint farther than this times
+  // the sigmoid width in metres, beta_m * factor(t). 0: unbounded.
+  double covariant_trust = 1.0;
   // clang-format off
   bool quick = false;  // Step two's start-point update
   // clang-format on
@@ -78,6 +95,9 @@ struct ProcedureResult {
   double final_tm = 0.0;
   std::vector<TraceRow> trace;
 };
+
+// Eq. 13's t during loop K (K >= 1) under options.clock.
+double ScheduleTime(const ProcedureOptions& options, int loop);
 
 // |grad F_m| at the point of face m nearest to the solid's bounding-box
 // centre: the scale that turns F_m into a distance near the surface (1 if
