@@ -1,9 +1,12 @@
-// The covariant NN/SA flow (nn_sa/covariant.h): the CHOLMOD solve, descent
-// at a fixed temperature, fixed ends, the cylinder acceptance of issue 3,
-// determinism and its option checks.
+// The covariant NN/SA flow (nn_sa/covariant.h): the CHOLMOD and block
+// solves, descent at a fixed temperature, fixed ends, the cylinder acceptance
+// of issue 3 up to N = 2000, the explicit option, determinism and its option
+// checks.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <string>
@@ -50,6 +53,54 @@ TEST(NnSaCovariant, LaplacianSolveInvertsTheTridiagonalMatrix) {
       worst = std::max(worst, (wx - b.row(i)).cwiseAbs().maxCoeff());
     }
     EXPECT_LT(worst, 1e-12) << "n = " << n;
+  }
+}
+
+TEST(NnSaCovariant, BlockSolveMatchesADenseSolveAndTheLaplacianSolve) {
+  for (int m : {1, 2, 9, 200}) {
+    const double b = 41.0, tau = 3.0;
+    std::vector<Mat3> blocks(m + 1, Mat3::Zero());
+    for (int i = 1; i <= m; ++i) {
+      Mat3 g;
+      g << std::sin(i), 0.3, std::cos(2.0 * i), 0.1 * i, 1.0, -0.2, 0.0,
+          std::sin(3.0 * i), 0.5;
+      blocks[i] = (i % 3 == 0) ? Mat3::Zero() : Mat3(g * g.transpose());
+    }
+    Path v(m, 3);
+    for (int i = 0; i < m; ++i) {
+      v.row(i) << std::sin(0.3 * i + 1.0), std::cos(1.7 * i), 0.01 * i - 1.0;
+    }
+    // The dense matrix tridiag(-b I, (1 + 2b) I + tau K_i, -b I).
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3 * m, 3 * m);
+    for (int i = 0; i < m; ++i) {
+      a.block<3, 3>(3 * i, 3 * i) =
+          (1.0 + 2.0 * b) * Mat3::Identity() + tau * blocks[i + 1];
+      if (i + 1 < m) {
+        a.block<3, 3>(3 * i, 3 * i + 3) = -b * Mat3::Identity();
+        a.block<3, 3>(3 * i + 3, 3 * i) = -b * Mat3::Identity();
+      }
+    }
+    Eigen::VectorXd rhs(3 * m);
+    for (int i = 0; i < m; ++i) rhs.segment<3>(3 * i) = v.row(i).transpose();
+    const Eigen::VectorXd dense = a.ldlt().solve(rhs);
+    std::vector<Mat3> k = blocks;
+    Path u = v;
+    nn_sa::SolveBlockTridiagonal(b, tau, &k, u);
+    double worst = 0.0;
+    for (int i = 0; i < m; ++i) {
+      worst = std::max(worst, (u.row(i).transpose() - dense.segment<3>(3 * i))
+                                  .cwiseAbs()
+                                  .maxCoeff());
+    }
+    EXPECT_LT(worst, 1e-11) << "m = " << m;
+    // K = 0: the constant W that CHOLMOD factors.
+    std::vector<Mat3> zero(m + 1, Mat3::Zero());
+    Path w = v;
+    nn_sa::SolveBlockTridiagonal(b, tau, &zero, w);
+    nn_sa::PathLaplacianSolver cholmod(m, b);
+    Path x = v;
+    cholmod.Solve(x);
+    EXPECT_LT((w - x).cwiseAbs().maxCoeff(), 1e-12) << "m = " << m;
   }
 }
 
@@ -110,6 +161,59 @@ TEST(NnSaCovariant, MeetsTheCylinderAcceptance) {
   }
 }
 
+// A moderately large N with the scaled tolerance 1e-5 * 21 / (N - 1)
+// (results/bench.md, section 3). Measured: converged in 1250 loops, E_l
+// 5.42% above E*, no penetration. Most of the excess is the penalty's own
+// equilibrium, not the flow: the path floats ~1.6 cm off the surface, and
+// the two end segments must climb from the fixed ends to that offset.
+TEST(NnSaCovariant, ConvergesAtN2000WithTheScaledTolerance) {
+  const int n = 2000;
+  const double dtheta = 0.75 * M_PI;
+  const Problem p = Cylinder(0.95, dtheta, n);
+  char tolerance[32];
+  std::snprintf(tolerance, sizeof tolerance, "%.3g", 1e-5 * 21.0 / (n - 1));
+  const SolveResult r = SolveCovariant(p, {{"tolerance", tolerance}});
+  const double optimum = CylinderOptimalEnergy(0.95, dtheta, 2.0, n);
+  EXPECT_EQ(r.status, SolveStatus::kConverged);
+  EXPECT_LE(r.metrics.max_penetration, 1e-9);
+  EXPECT_LE(r.metrics.energy, 1.07 * optimum);
+  EXPECT_GE(r.metrics.energy, optimum * (1.0 - 1e-9));
+  EXPECT_LE(r.metrics.max_surface_gap, 0.03);
+}
+
+// The first loops at N = 10^4: the explicit step throws the path metres off
+// the surface (12.6 m after 3 loops, as on main); the default trust region
+// keeps every waypoint within a few sigmoid widths of where it was.
+TEST(NnSaCovariant, LargeNFirstLoopsStayNearTheSolid) {
+  const Problem p = Cylinder(0.95, 0.75 * M_PI, 10000);
+  const SolveResult bounded = SolveCovariant(p, {{"max_iterations", "3"}});
+  EXPECT_LE(bounded.metrics.max_surface_gap, 0.6);
+  const SolveResult explicit_step =
+      SolveCovariant(p, {{"max_iterations", "3"},
+                         {"nn_sa.covariant_implicit", "none"},
+                         {"nn_sa.covariant_step", "0.015"},
+                         {"nn_sa.covariant_trust", "0"}});
+  EXPECT_GE(explicit_step.metrics.max_surface_gap, 5.0);
+}
+
+// The pre-implicit flow stays available: covariant_implicit=none,
+// covariant_step=0.015, covariant_trust=0 give main's documented root run
+// (468 loops, E_l 0.43457, +1.34%). At the new step 0.5 the explicit
+// penalty is unstable: the root hits the loop cap.
+TEST(NnSaCovariant, ExplicitOptionIsTheOldFlow) {
+  const Problem p = LoadProblem(testing::SourcePath("problems/root.json"));
+  const SolveResult old =
+      SolveCovariant(p, {{"nn_sa.covariant_implicit", "none"},
+                         {"nn_sa.covariant_step", "0.015"},
+                         {"nn_sa.covariant_trust", "0"}});
+  EXPECT_EQ(old.status, SolveStatus::kConverged);
+  EXPECT_EQ(old.iterations, 468);
+  EXPECT_NEAR(old.metrics.energy, 0.43457, 1e-5);
+  const SolveResult unstable =
+      SolveCovariant(p, {{"nn_sa.covariant_implicit", "none"}});
+  EXPECT_EQ(unstable.status, SolveStatus::kIterationLimit);
+}
+
 TEST(NnSaCovariant, IsDeterministic) {
   const Problem p = Cylinder(0.95, 0.8 * M_PI, 60);
   const SolveResult a = SolveCovariant(p);
@@ -154,6 +258,12 @@ TEST(NnSaCovariant, RejectsBadOptions) {
   EXPECT_EQ(
       field_of({{"nn_sa.flow", "covariant"}, {"nn_sa.covariant_step", "-1"}}),
       "nn_sa.covariant_step");
+  EXPECT_EQ(
+      field_of({{"nn_sa.flow", "covariant"}, {"nn_sa.covariant_trust", "-1"}}),
+      "nn_sa.covariant_trust");
+  EXPECT_NE(field_of({{"nn_sa.flow", "covariant"},
+                      {"nn_sa.covariant_implicit", "sometimes"}}),
+            "none");
   EXPECT_NE(field_of({{"nn_sa.flow", "sideways"}}), "none");
 }
 

@@ -2,6 +2,7 @@
 // integrators and the acceptance runs of issue 3.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -90,6 +91,36 @@ TEST(NnSaNetwork, PenaltyGradientMatchesCentralDifferences) {
       const double fd = (net.Penalty(a, t) - net.Penalty(b, t)) / (2 * h);
       EXPECT_NEAR(g[k], fd, 1e-6 * (1.0 + std::abs(fd)));
     }
+  }
+}
+
+// PenaltyStiffness is the PSD part of d2C/dp2: the central-difference
+// Hessian of PenaltyGradient with its negative eigenvalues set to zero.
+TEST(NnSaNetwork, PenaltyStiffnessIsThePsdPartOfTheHessian) {
+  const Problem p = LoadProblem(testing::SourcePath("problems/middle.json"));
+  const PenaltyNetwork net(*p.solid);
+  const Temperatures t = Uniform(p.solid->num_faces(), 0.4, 0.3);
+  for (const Vec3& x : {Vec3(0.5, 0.1, 1.0), Vec3(0.95, -0.05, 2.0),
+                        Vec3(0.2, 0.3, 0.4), Vec3(0.99, 0.0, 0.02)}) {
+    Mat3 fd;
+    const double h = 1e-6;
+    for (int k = 0; k < 3; ++k) {
+      Vec3 a = x, b = x;
+      a[k] += h;
+      b[k] -= h;
+      fd.col(k) =
+          (net.PenaltyGradient(a, t) - net.PenaltyGradient(b, t)) / (2 * h);
+    }
+    const Mat3 sym = 0.5 * (fd + fd.transpose());
+    Eigen::SelfAdjointEigenSolver<Mat3> eig(sym);
+    const Mat3 psd = eig.eigenvectors() *
+                     eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
+                     eig.eigenvectors().transpose();
+    const Mat3 k = net.PenaltyStiffness(x, t);
+    EXPECT_LT((k - psd).cwiseAbs().maxCoeff(), 1e-5 * (1.0 + psd.norm()))
+        << x.transpose();
+    Eigen::SelfAdjointEigenSolver<Mat3> keig(k);
+    EXPECT_GE(keig.eigenvalues().minCoeff(), -1e-12);
   }
 }
 
@@ -238,6 +269,18 @@ TEST(NnSaAlpha, InUnitIntervalAndMonotoneInCurvatureVariation) {
   // A wider variation on one face raises alpha; sign does not matter.
   EXPECT_GT(nn_sa::CurvatureAlpha({{-0.5, 0.5, 1}}, 1.0),
             nn_sa::CurvatureAlpha({{0.0, 0.5, 1}}, 1.0));
+  // alpha_form=sum drops the 1/M: D is M times the mean's.
+  const std::vector<CurvatureRange> two = {{0.0, 0.5, 1}, {0.0, 0.0, 1}};
+  EXPECT_DOUBLE_EQ(nn_sa::CurvatureAlpha(two, 2.0, nn_sa::AlphaForm::kSum),
+                   1.0 / 2.0);
+  EXPECT_DOUBLE_EQ(nn_sa::CurvatureAlpha(two, 2.0), 0.5 / 1.5);
+  // The default parts (docs/nn_sa.md): mean root 0.318, middle 0.102;
+  // sum root 0.583, middle 0.405.
+  const Problem middle =
+      LoadProblem(testing::SourcePath("problems/middle.json"));
+  EXPECT_NEAR(nn_sa::CurvatureAlpha(middle), 0.102, 0.001);
+  EXPECT_NEAR(nn_sa::CurvatureAlpha(middle, nn_sa::AlphaForm::kSum), 0.405,
+              0.001);
   EXPECT_DOUBLE_EQ(nn_sa::AlphaPreset("root"), 0.36);
   EXPECT_DOUBLE_EQ(nn_sa::AlphaPreset("middle"), 0.57);
   EXPECT_DOUBLE_EQ(nn_sa::AlphaPreset("tip"), 0.59);
@@ -374,6 +417,56 @@ TEST(NnSaAcceptance, TipPartAgainstIpopt) { ExpectPartAcceptance("tip", {}); }
 TEST(NnSaAcceptance, MiddlePartWithDormandPrinceAndAlpha03) {
   ExpectPartAcceptance(
       "middle", {{"nn_sa.integrator", "dopri5"}, {"nn_sa.alpha", "0.3"}});
+}
+
+// Why the defaults fail on the middle part (docs/nn_sa.md): at eq. 14's
+// alpha = 0.10 the temperatures fall so fast that a waypoint left midway
+// between the suction and pressure faces, where their pushes cancel, is
+// deeper than the sigmoid's width and feels no penalty gradient. Integrated
+// accurately (Dormand-Prince at MATLAB ode45's default tolerances), Step two
+// never ends; RK4 with one step per loop only gets out by going unstable.
+TEST(NnSaAcceptance, MiddleStepTwoStallsAtEq14Alpha) {
+  const Problem p = LoadProblem(testing::SourcePath("problems/middle.json"));
+  const SolveResult r = SolveNnSa(p, {{"nn_sa.integrator", "dopri5"},
+                                      {"nn_sa.rtol", "1e-3"},
+                                      {"nn_sa.atol", "1e-6"},
+                                      {"max_iterations", "2000"}});
+  EXPECT_EQ(r.status, SolveStatus::kIterationLimit);
+  EXPECT_EQ(r.details.at("step_two_loops").get<int>(), -1);
+  EXPECT_GE(r.metrics.max_penetration, 0.1);  // measured 0.138 m
+}
+
+// With alpha = 0.3 Step two ends in 5 loops, and what remains is RK4's
+// instability in Step three: one step per loop chatters to the loop cap
+// (E_l +85%), the stability step control converges (measured +2.25%,
+// 965 loops, no penetration). The optimum is the Ipopt backend's.
+TEST(NnSaAcceptance, MiddlePartWithStabilityControlAndAlpha03) {
+  const double optimum = 0.3254530197819;
+  const Problem p = LoadProblem(testing::SourcePath("problems/middle.json"));
+  const SolveResult r = SolveNnSa(
+      p, {{"nn_sa.step_control", "stability"}, {"nn_sa.alpha", "0.3"}});
+  EXPECT_EQ(r.status, SolveStatus::kConverged);
+  EXPECT_LE(r.metrics.max_penetration, 1e-9);
+  EXPECT_GE(r.metrics.energy, optimum * (1.0 - 1e-9));
+  EXPECT_LE(r.metrics.energy, 1.03 * optimum);
+  const SolveResult one_step =
+      SolveNnSa(p, {{"nn_sa.alpha", "0.3"}, {"max_iterations", "3000"}});
+  EXPECT_EQ(one_step.status, SolveStatus::kIterationLimit);
+}
+
+// The stability control adds sub-steps only where one RK4 step would be
+// unstable: on the root and tip it never does, so they are bit-identical.
+TEST(NnSaProcedure, StabilityControlLeavesRootAndTipBitIdentical) {
+  for (const char* part : {"root", "tip"}) {
+    const Problem p = LoadProblem(
+        testing::SourcePath(std::string("problems/") + part + ".json"));
+    const SolveResult a = SolveNnSa(p);
+    const SolveResult b = SolveNnSa(p, {{"nn_sa.step_control", "stability"}});
+    EXPECT_TRUE((a.waypoints.array() == b.waypoints.array()).all()) << part;
+    EXPECT_EQ(a.iterations, b.iterations) << part;
+    EXPECT_EQ(a.details.at("rhs_evaluations"), b.details.at("rhs_evaluations"))
+        << part;
+  }
 }
 
 TEST(NnSaProcedure, SameInputGivesBitIdenticalWaypoints) {
