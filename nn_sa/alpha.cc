@@ -11,10 +11,11 @@ double CurvatureAlpha(const std::vector<CurvatureRange>& ranges, double length,
   for (const CurvatureRange& r : ranges) {
     variation += std::abs(r.k_max - r.k_min);
   }
-  if (form == AlphaForm::kMean) {
-    variation /= static_cast<double>(ranges.size());
-  }
-  const double d = length * variation;
+  // (l * sum) / M, in this order, as before the sum form existed: alpha
+  // feeds a chaotic flow, and its last bit shows in capped runs.
+  const double faces =
+      form == AlphaForm::kMean ? static_cast<double>(ranges.size()) : 1.0;
+  const double d = length * variation / faces;
   return d / (1.0 + d);
 }
 
