@@ -148,4 +148,22 @@ CutSearchResult SearchCuts(const Problem& problem, const CutSearchSettings& s,
   return out;
 }
 
+std::vector<OptionSpec> SharedSearchOptionSpecs() {
+  using T = OptionSpec::Type;
+  return {
+      {"cut_search",
+       T::kBool,
+       true,
+       {},
+       "move waypoints across each segment that cuts through the solid "
+       "while that lowers the energy (docs/cut_search.md)"},
+      {"discrete_start",
+       T::kBool,
+       true,
+       {},
+       "re-solve from the best path over boundary samples (a dynamic "
+       "program) if it lies in another basin (docs/cut_search.md)"},
+  };
+}
+
 }  // namespace bladepath

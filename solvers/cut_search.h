@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "problems/problem.h"
+#include "problems/solver.h"
 
 namespace bladepath {
 
@@ -85,5 +86,9 @@ CutSearchResult SearchCuts(const Problem& problem, const CutSearchSettings& s,
                            const std::function<double(Path*)>& resolve,
                            const std::function<void()>& accept,
                            const std::function<bool()>& stop);
+
+// The options `cut_search` and `discrete_start` (both default true), as every
+// backend that runs the shared searches declares them.
+std::vector<OptionSpec> SharedSearchOptionSpecs();
 
 }  // namespace bladepath

@@ -72,19 +72,23 @@ nlohmann::json MiddleJson(double chord, double rise, double drop, double sag,
 
 // ------------------------------------------------------------ cut search
 
-TEST(CutSearch, FindsTheJumpAcrossAThinConeAndNoneOnACylinderWrap) {
-  const Problem cone =
-      Parse(ConeJson(0.8, 0.1, 6.0, 0.5, 0.5, kPi - 0.5, 1.0, 10, "outside"));
-  // Five waypoints on each flat side of the thin cone, joined by one segment
-  // through the body.
+// On the cone (a 0.8, b 0.1, apex 6) of the tests below: five waypoints on
+// each flat side, joined by one segment through the body.
+Path JumpPath() {
   Path path(10, 3);
   for (int i = 0; i < 10; ++i) {
     const double z = 0.5 + 0.5 * i / 9.0;
     const double s = 1.0 - z / 6.0;
-    // Down to the flat side's middle, straight through, then on.
     const double phi = i < 5 ? 1.0 + 0.15 * i : -1.6 - 0.15 * (i - 5);
     path.row(i) << 0.8 * s * std::cos(phi), 0.1 * s * std::sin(phi), z;
   }
+  return path;
+}
+
+TEST(CutSearch, FindsTheJumpAcrossAThinConeAndNoneOnACylinderWrap) {
+  const Problem cone =
+      Parse(ConeJson(0.8, 0.1, 6.0, 0.5, 0.5, kPi - 0.5, 1.0, 10, "outside"));
+  Path path = JumpPath();
   EXPECT_EQ(CutSegments(cone, path), std::vector<int>{4});
   // retreat, advance, and a bridge from each side.
   const std::vector<CutMove> moves = CutMoves(cone, path);
@@ -106,14 +110,7 @@ TEST(CutSearch, FindsTheJumpAcrossAThinConeAndNoneOnACylinderWrap) {
 TEST(CutSearch, KeepsOnlyMovesThatLowerTheEnergy) {
   const Problem cone =
       Parse(ConeJson(0.8, 0.1, 6.0, 0.5, 0.5, kPi - 0.5, 1.0, 10, "outside"));
-  Path path(10, 3);
-  for (int i = 0; i < 10; ++i) {
-    const double z = 0.5 + 0.5 * i / 9.0;
-    const double s = 1.0 - z / 6.0;
-    // Down to the flat side's middle, straight through, then on.
-    const double phi = i < 5 ? 1.0 + 0.15 * i : -1.6 - 0.15 * (i - 5);
-    path.row(i) << 0.8 * s * std::cos(phi), 0.1 * s * std::sin(phi), z;
-  }
+  Path path = JumpPath();
   // A "re-solve" that reports the trial's own energy: only strict descents
   // may be accepted, and every accepted path is the trial that was scored.
   int accepted = 0;

@@ -968,7 +968,7 @@ SolveResult SolveEnergy(const Problem& problem, const SolveRequest& request,
 
 std::vector<OptionSpec> CeresSolver::option_specs() const {
   using T = OptionSpec::Type;
-  return {
+  std::vector<OptionSpec> specs = {
       {"mode",
        T::kString,
        "feasibility",
@@ -1010,18 +1010,6 @@ std::vector<OptionSpec> CeresSolver::option_specs() const {
        true,
        {},
        "L-BFGS on the faces (Manifold) after the continuation"},
-      {"cut_search",
-       T::kBool,
-       true,
-       {},
-       "move waypoints across each segment that cuts through the solid "
-       "while that lowers the energy (docs/cut_search.md)"},
-      {"discrete_start",
-       T::kBool,
-       true,
-       {},
-       "re-solve from the best path over boundary samples (a dynamic "
-       "program) if it lies in another basin (docs/cut_search.md)"},
       {"project",
        T::kBool,
        true,
@@ -1049,6 +1037,10 @@ std::vector<OptionSpec> CeresSolver::option_specs() const {
        {"lbfgs", "levenberg_marquardt", "dogleg"},
        "energy mode: Ceres line-search L-BFGS or a trust region"},
   };
+  for (OptionSpec& spec : SharedSearchOptionSpecs()) {
+    specs.push_back(std::move(spec));
+  }
+  return specs;
 }
 
 SolveResult CeresSolver::DoSolve(const Problem& problem,

@@ -592,7 +592,7 @@ SolveStatus StatusFromReturnCode(int code) {
 
 std::vector<OptionSpec> IpoptSolver::option_specs() const {
   using T = OptionSpec::Type;
-  return {
+  std::vector<OptionSpec> specs = {
       {"init",
        T::kString,
        "surface",
@@ -627,19 +627,11 @@ std::vector<OptionSpec> IpoptSolver::option_specs() const {
        {},
        "shift each change of face by one waypoint either way while that "
        "lowers the energy"},
-      {"cut_search",
-       T::kBool,
-       true,
-       {},
-       "move waypoints across each segment that cuts through the solid "
-       "while that lowers the energy (docs/cut_search.md)"},
-      {"discrete_start",
-       T::kBool,
-       true,
-       {},
-       "re-solve from the best path over boundary samples (a dynamic "
-       "program) if it lies in another basin (docs/cut_search.md)"},
   };
+  for (OptionSpec& spec : SharedSearchOptionSpecs()) {
+    specs.push_back(std::move(spec));
+  }
+  return specs;
 }
 
 nlohmann::json IpoptSolver::ResolveOptions(
