@@ -84,48 +84,18 @@ std::vector<Vec3> SampleBoundary(const Problem& problem, int num_waypoints,
   return points;
 }
 
-DiscreteStart DiscretePath(const Problem& problem,
-                           const DiscreteStartSettings& s, double bound) {
-  DiscreteStart out;
+namespace {
+
+// The program over fixed candidate layers (waypoint 0 and n hold start and
+// goal) at n + 1 waypoints, resampled to the problem's N. `out.run` stays
+// false if no path is within `limit`.
+void SolveLayers(const Problem& problem,
+                 const std::vector<std::vector<Vec3>>& layer, double limit,
+                 DiscreteStart* result) {
+  DiscreteStart& out = *result;
+  const int n_points = static_cast<int>(layer.size());
+  const int n = n_points - 1;
   const int fine = problem.num_waypoints;
-  if (fine < 3 || fine > s.max_waypoints) return out;
-  const int n_points = std::min(fine, s.coarse_waypoints);
-  out.waypoints = n_points;
-  const std::vector<Vec3> samples = SampleBoundary(problem, n_points, s);
-  if (samples.empty()) return out;
-  out.samples = static_cast<int>(samples.size());
-  const int n = n_points - 1;  // segments
-  const Vec3 chord = problem.goal - problem.start;
-  const double limit = bound * (1.0 + s.margin) * (fine - 1) / n;
-  const double excess = limit - chord.squaredNorm() / n;
-
-  // Candidates per waypoint: samples in its ball, its straight-line point if
-  // feasible.
-  std::vector<std::vector<Vec3>> layer(n_points);
-  layer[0] = {problem.start};
-  layer[n] = {problem.goal};
-  for (int i = 1; i < n; ++i) {
-    const Vec3 c = problem.start + (static_cast<double>(i) / n) * chord;
-    const double r2 = std::max(0.0, excess) * i * (n - i) / n;
-    for (const Vec3& p : samples) {
-      if ((p - c).squaredNorm() <= r2) layer[i].push_back(p);
-    }
-    const bool straight_ok = problem.feasibility == Feasibility::kOutside &&
-                             !problem.solid->Inside(c);
-    if (straight_ok) layer[i].push_back(c);
-    if (layer[i].empty()) return out;
-    // Thinned evenly past the cap: the cost is quadratic in it.
-    const size_t size = layer[i].size();
-    if (size > static_cast<size_t>(s.max_candidates)) {
-      std::vector<Vec3> kept;
-      for (int k = 0; k < s.max_candidates; ++k) {
-        kept.push_back(layer[i][k * size / s.max_candidates]);
-      }
-      layer[i] = std::move(kept);
-    }
-    out.candidates += static_cast<int>(layer[i].size());
-  }
-
   // Viterbi over the chain. A candidate whose cost so far plus the least
   // cost of reaching the goal from it, |G - q|^2 / (n - i), exceeds the
   // bound is dropped before the next layer looks at it. The inner minimum
@@ -172,7 +142,7 @@ DiscreteStart DiscretePath(const Problem& problem,
         alive[i].push_back(static_cast<int>(b));
       }
     }
-    if (alive[i].empty()) return out;  // nothing within the bound
+    if (alive[i].empty()) return;  // nothing within the bound
   }
   out.run = true;
   out.coarse.resize(n_points, 3);
@@ -202,7 +172,84 @@ DiscreteStart DiscretePath(const Problem& problem,
   }
   out.path.row(0) = problem.start.transpose();
   out.path.row(fine - 1) = problem.goal.transpose();
-  return out;
+}
+
+}  // namespace
+
+std::vector<DiscreteStart> DiscretePaths(const Problem& problem,
+                                         const DiscreteStartSettings& s,
+                                         double bound) {
+  DiscreteStart out;
+  std::vector<DiscreteStart> none = {out};
+  const int fine = problem.num_waypoints;
+  if (fine < 3 || fine > s.max_waypoints) return none;
+  const int n_points = std::min(fine, s.coarse_waypoints);
+  out.waypoints = n_points;
+  none[0] = out;
+  const std::vector<Vec3> samples = SampleBoundary(problem, n_points, s);
+  if (samples.empty()) return none;
+  out.samples = static_cast<int>(samples.size());
+  const int n = n_points - 1;  // segments
+  const Vec3 chord = problem.goal - problem.start;
+  const double limit = bound * (1.0 + s.margin) * (fine - 1) / n;
+  const double excess = limit - chord.squaredNorm() / n;
+
+  // Candidates per waypoint: samples in its ball, its straight-line point if
+  // feasible.
+  std::vector<std::vector<Vec3>> layer(n_points);
+  layer[0] = {problem.start};
+  layer[n] = {problem.goal};
+  for (int i = 1; i < n; ++i) {
+    const Vec3 c = problem.start + (static_cast<double>(i) / n) * chord;
+    const double r2 = std::max(0.0, excess) * i * (n - i) / n;
+    for (const Vec3& p : samples) {
+      if ((p - c).squaredNorm() <= r2) layer[i].push_back(p);
+    }
+    const bool straight_ok = problem.feasibility == Feasibility::kOutside &&
+                             !problem.solid->Inside(c);
+    if (straight_ok) layer[i].push_back(c);
+    if (layer[i].empty()) {
+      none[0] = out;
+      return none;
+    }
+    // Thinned evenly past the cap: the cost is quadratic in it.
+    const size_t size = layer[i].size();
+    if (size > static_cast<size_t>(s.max_candidates)) {
+      std::vector<Vec3> kept;
+      for (int k = 0; k < s.max_candidates; ++k) {
+        kept.push_back(layer[i][k * size / s.max_candidates]);
+      }
+      layer[i] = std::move(kept);
+    }
+    out.candidates += static_cast<int>(layer[i].size());
+  }
+
+  SolveLayers(problem, layer, limit, &out);
+  std::vector<DiscreteStart> paths = {out};
+  if (!out.run || n < 2) return paths;
+  // The other way round: the best path whose middle waypoint lies on the
+  // other side of the chord from the best one's.
+  const int m = n / 2;
+  const Vec3 c = problem.start + (static_cast<double>(m) / n) * chord;
+  const Vec3 side = out.coarse.row(m).transpose() - c;
+  std::vector<Vec3> other;
+  for (const Vec3& q : layer[m]) {
+    if ((q - c).dot(side) < 0.0) other.push_back(q);
+  }
+  if (other.empty()) return paths;
+  layer[m] = std::move(other);
+  DiscreteStart second;
+  second.waypoints = out.waypoints;
+  second.samples = out.samples;
+  second.candidates = out.candidates;
+  SolveLayers(problem, layer, limit, &second);
+  if (second.run) paths.push_back(std::move(second));
+  return paths;
+}
+
+DiscreteStart DiscretePath(const Problem& problem,
+                           const DiscreteStartSettings& s, double bound) {
+  return DiscretePaths(problem, s, bound).front();
 }
 
 bool IsChallenger(const Problem& problem, const DiscreteStart& d,

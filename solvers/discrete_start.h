@@ -18,7 +18,7 @@ namespace bladepath {
 // A challenger re-solved from the program's path is searched further (the
 // cut search) only if it is within this of the incumbent, relative: the
 // cut search's moves have gained a few percent at most on the test parts.
-inline constexpr double kChallengerSearchMargin = 0.05;
+inline constexpr double kChallengerSearchMargin = 0.03;
 
 struct DiscreteStartSettings {
   // The program runs at this many waypoints (or N if fewer), where a sample
@@ -58,6 +58,14 @@ std::vector<Vec3> SampleBoundary(const Problem& problem, int num_waypoints,
 // equal segments.
 DiscreteStart DiscretePath(const Problem& problem,
                            const DiscreteStartSettings& s, double bound);
+
+// That path first, then (if one is within the bound) the best path "the
+// other way round": whose middle waypoint lies on the other side of the
+// chord from the first one's. Two basins that differ by which side of the
+// part the path passes are thus both offered, however close their energies.
+std::vector<DiscreteStart> DiscretePaths(const Problem& problem,
+                                         const DiscreteStartSettings& s,
+                                         double bound);
 
 // Worth a re-solve: the program found a path within its bound, and it lies
 // in another basin than the incumbent (a waypoint of the resampled path

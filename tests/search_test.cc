@@ -177,6 +177,28 @@ TEST(DiscreteStart, NearTheClosedFormOnACylinder) {
   EXPECT_LE(fine.energy, exact * 1.02) << (fine.energy / exact - 1);
 }
 
+// Near-antipodal on a cylinder the two ways round are both offered, the
+// second passing the other side of the chord at the middle waypoint.
+TEST(DiscreteStart, OffersTheOtherWayRound) {
+  const Problem p =
+      Parse(testing::CylinderProblemJson(1.0, 0.95 * kPi, 0.5, 13));
+  double exact = 0.0;
+  ASSERT_TRUE(ClosedFormOptimalEnergy(p, &exact));
+  const std::vector<DiscreteStart> paths =
+      DiscretePaths(p, DiscreteStartSettings{}, 1.5 * exact);
+  ASSERT_EQ(paths.size(), 2u);
+  const Vec3 chord = p.goal - p.start;
+  const Vec3 c = p.start + 0.5 * chord;
+  const Vec3 first = paths[0].coarse.row(6).transpose() - c;
+  const Vec3 second = paths[1].coarse.row(6).transpose() - c;
+  EXPECT_LT(first.dot(second), 0.0);
+  EXPECT_LE(paths[0].energy, paths[1].energy);
+  for (const DiscreteStart& d : paths) {
+    EXPECT_LE(ComputeMetrics(*p.solid, d.coarse).max_penetration, 1e-9);
+    EXPECT_GE(d.energy, exact * (1 - 1e-12));
+  }
+}
+
 TEST(DiscreteStart, NotRunAboveItsWaypointCap) {
   const Problem p = Parse(testing::CylinderProblemJson(1.0, 2.0, 1.0, 500));
   EXPECT_FALSE(DiscretePath(p, DiscreteStartSettings{}, 10.0).run);

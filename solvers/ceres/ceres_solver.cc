@@ -766,7 +766,7 @@ SolveResult SolveFeasibility(const Problem& problem,
   CutSearchResult cuts;
   DiscreteStart discrete;
   bool discrete_won = false;
-  double resolved_energy = std::numeric_limits<double>::quiet_NaN();
+  json resolved_energies = json::array();
   // Settled: the continuation met its tolerance, or the polish converged
   // on the faces where it crawled.
   const auto settled = [](const Refined& r) {
@@ -800,17 +800,25 @@ SolveResult SolveFeasibility(const Problem& problem,
       Path incumbent = best.path;
       int moved = 0;
       ProjectPath(problem, &incumbent, &moved);
-      discrete = DiscretePath(problem, DiscreteStartSettings{}, best.energy);
-      if (IsChallenger(problem, discrete, incumbent)) {
-        Path start = discrete.path;
-        if (resolve(&start) <= best.energy * (1.0 + kChallengerSearchMargin)) {
-          Refined challenger = std::move(trial_result);
-          resolved_energy = challenger.energy;
-          search(&challenger);
-          if (challenger.energy < best.energy * (1.0 - 1e-12)) {
-            best = std::move(challenger);
-            discrete_won = true;
-          }
+      const std::vector<DiscreteStart> found =
+          DiscretePaths(problem, DiscreteStartSettings{}, best.energy);
+      discrete = found.front();
+      const double incumbent_energy = best.energy;
+      for (const DiscreteStart& d : found) {
+        if (budget->Exhausted() || !IsChallenger(problem, d, incumbent)) {
+          continue;
+        }
+        Path start = d.path;
+        const double e = resolve(&start);
+        resolved_energies.push_back(std::isfinite(e) ? json(e) : json(nullptr));
+        if (!(e <= incumbent_energy * (1.0 + kChallengerSearchMargin))) {
+          continue;
+        }
+        Refined challenger = std::move(trial_result);
+        search(&challenger);
+        if (challenger.energy < best.energy * (1.0 - 1e-12)) {
+          best = std::move(challenger);
+          discrete_won = true;
         }
       }
     }
@@ -823,8 +831,7 @@ SolveResult SolveFeasibility(const Problem& problem,
       {"samples", discrete.samples},
       {"candidates", discrete.candidates},
       {"energy", discrete.run ? json(discrete.energy) : json(nullptr)},
-      {"resolved_energy",
-       std::isfinite(resolved_energy) ? json(resolved_energy) : json(nullptr)},
+      {"resolved_energies", resolved_energies},
       {"won", discrete_won}};
   path = best.path;
   Continuation& c = best.c;

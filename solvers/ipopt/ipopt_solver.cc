@@ -854,7 +854,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   CutSearchResult cuts;
   DiscreteStart discrete;
   bool discrete_won = false;
-  double resolved_energy = std::numeric_limits<double>::quiet_NaN();
+  nlohmann::json resolved_energies = nlohmann::json::array();
   const auto budget_spent = [&] {
     return (s.max_iterations >= 0 && total_iterations >= s.max_iterations) ||
            (s.timed && ipopt::Clock::now() >= s.deadline);
@@ -904,22 +904,29 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
     search(&best);
     if (s.discrete_start && !budget_spent()) {
       const Path incumbent = polished(best.path, best.faces);
-      discrete = DiscretePath(problem, DiscreteStartSettings{}, best.energy);
-      if (IsChallenger(problem, discrete, incumbent)) {
+      const std::vector<DiscreteStart> found =
+          DiscretePaths(problem, DiscreteStartSettings{}, best.energy);
+      discrete = found.front();
+      const double incumbent_energy = best.energy;
+      for (const DiscreteStart& d : found) {
+        if (budget_spent() || !IsChallenger(problem, d, incumbent)) continue;
         Branch challenger;
-        challenger.path = discrete.path;
+        challenger.path = d.path;
         challenger.energy = resolve(&challenger.path);
-        resolved_energy = challenger.energy;
-        if (challenger.energy <=
-            best.energy * (1.0 + kChallengerSearchMargin)) {
-          challenger.faces = trial_faces;
-          challenger.last = trial_outcome.last;
-          challenger.stable = trial_outcome.stable;
-          search(&challenger);
-          if (challenger.energy < best.energy * (1.0 - 1e-12)) {
-            best = std::move(challenger);
-            discrete_won = true;
-          }
+        resolved_energies.push_back(std::isfinite(challenger.energy)
+                                        ? nlohmann::json(challenger.energy)
+                                        : nlohmann::json(nullptr));
+        if (!(challenger.energy <=
+              incumbent_energy * (1.0 + kChallengerSearchMargin))) {
+          continue;
+        }
+        challenger.faces = trial_faces;
+        challenger.last = trial_outcome.last;
+        challenger.stable = trial_outcome.stable;
+        search(&challenger);
+        if (challenger.energy < best.energy * (1.0 - 1e-12)) {
+          best = std::move(challenger);
+          discrete_won = true;
         }
       }
     }
@@ -971,9 +978,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
         {"candidates", discrete.candidates},
         {"energy", discrete.run ? nlohmann::json(discrete.energy)
                                 : nlohmann::json(nullptr)},
-        {"resolved_energy", std::isfinite(resolved_energy)
-                                ? nlohmann::json(resolved_energy)
-                                : nlohmann::json(nullptr)},
+        {"resolved_energies", resolved_energies},
         {"won", discrete_won}}},
       {"start_log", start_log},
       {"init", init},
