@@ -87,11 +87,26 @@ std::vector<CutMove> CutMoves(const Problem& problem,
     if (j > 0) here.push_back({j, "retreat", {{j, row(j + 1)}}});
     if (j + 1 < last) here.push_back({j, "advance", {{j + 1, row(j)}}});
     Vec3 bridge;
-    if (std::binary_search(cuts.begin(), cuts.end(), j) &&
-        NearestBoundaryPoint(*problem.solid, 0.5 * (row(j) + row(j + 1)),
-                             &bridge)) {
+    const bool is_cut = std::binary_search(cuts.begin(), cuts.end(), j);
+    if (is_cut && NearestBoundaryPoint(*problem.solid,
+                                       0.5 * (row(j) + row(j + 1)), &bridge)) {
       if (j > 0) here.push_back({j, "bridge", {{j, bridge}}});
       if (j + 1 < last) here.push_back({j, "bridge", {{j + 1, bridge}}});
+    }
+    // A lone jump: also try it at either end of the path (every waypoint
+    // past it onto this side). The jump's position is a discrete choice
+    // whose energy need not fall one shift at a time.
+    if (breaks.size() == 1 && is_cut) {
+      if (j + 2 < last) {
+        CutMove m{j, "to_goal", {}};
+        for (int i = j + 1; i < last; ++i) m.moves.emplace_back(i, row(j));
+        here.push_back(std::move(m));
+      }
+      if (j > 1) {
+        CutMove m{j, "to_start", {}};
+        for (int i = 1; i <= j; ++i) m.moves.emplace_back(i, row(j + 1));
+        here.push_back(std::move(m));
+      }
     }
     if (k + 1 < breaks.size()) {
       const int j2 = breaks[k + 1];

@@ -97,6 +97,26 @@ TEST(CutSearch, FindsTheJumpAcrossAThinConeAndNoneOnACylinderWrap) {
   EXPECT_EQ(moves[0].moves.front().first, 4);
   EXPECT_EQ(moves[1].kind, "advance");
   EXPECT_EQ(moves[1].moves.front().first, 5);
+  // A lone jump is also tried at either end: waypoints 5..8 onto P_4, or
+  // 1..4 onto P_5.
+  int to_goal = 0, to_start = 0;
+  for (const CutMove& m : moves) {
+    if (m.kind == "to_goal") {
+      ++to_goal;
+      ASSERT_EQ(m.moves.size(), 4u);
+      EXPECT_EQ(m.moves.front().first, 5);
+      EXPECT_EQ(m.moves.back().first, 8);
+      EXPECT_EQ(m.moves.back().second, Vec3(path.row(4).transpose()));
+    }
+    if (m.kind == "to_start") {
+      ++to_start;
+      ASSERT_EQ(m.moves.size(), 4u);
+      EXPECT_EQ(m.moves.front().first, 1);
+      EXPECT_EQ(m.moves.front().second, Vec3(path.row(5).transpose()));
+    }
+  }
+  EXPECT_EQ(to_goal, 1);
+  EXPECT_EQ(to_start, 1);
 
   const Problem cylinder =
       Parse(testing::CylinderProblemJson(1.0, 2.0, 1.0, 20));
