@@ -265,4 +265,18 @@ Eigen::Vector2d PrincipalCurvatures(const Face& face, const Vec3& p) {
   return eig.eigenvalues();
 }
 
+Vec3 ProjectAlongGradient(const Face& face, const Vec3& p) {
+  Vec3 q = p;
+  for (int it = 0; it < 8; ++it) {
+    const double f = face.Value(q);
+    const Vec3 g = face.Gradient(q);
+    const double g2 = g.squaredNorm();
+    if (g2 == 0.0) break;
+    const Vec3 step = (f / g2) * g;
+    q -= step;
+    if (step.norm() <= 1e-16 * (1.0 + q.norm())) break;
+  }
+  return q;
+}
+
 }  // namespace bladepath

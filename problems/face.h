@@ -44,6 +44,11 @@ class Face {
   std::string name_;
 };
 
+// Newton steps along grad F onto F = 0, for a point near the surface: at
+// most 8, stopping once a step is below 1e-16 (1 + |q|). Cheaper than
+// NearestSurfacePoint and enough for a point already within round-off.
+Vec3 ProjectAlongGradient(const Face& face, const Vec3& p);
+
 class QuadricFace final : public Face {
  public:
   // Symmetrises A. Throws InputError(field) if A = 0 and b = 0.

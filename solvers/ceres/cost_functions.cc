@@ -94,16 +94,7 @@ Eigen::Matrix<double, 3, 2> FaceManifold::Tangent(const double* x) const {
 }
 
 Vec3 FaceManifold::ToSurface(Vec3 q) const {
-  for (int k = 0; k < 8; ++k) {
-    const double f = face_->Value(q);
-    const Vec3 g = face_->Gradient(q);
-    const double gg = g.squaredNorm();
-    if (gg == 0.0) break;
-    const Vec3 step = (f / gg) * g;
-    q -= step;
-    if (step.norm() <= 1e-16 * (1.0 + q.norm())) break;
-  }
-  return q;
+  return ProjectAlongGradient(*face_, q);
 }
 
 bool FaceManifold::Plus(const double* x, const double* delta,

@@ -87,20 +87,6 @@ double ApproxSignedDistance(const Face& face, const Vec3& p) {
   return f / gn;
 }
 
-Vec3 ProjectOntoFace(const Face& face, const Vec3& p) {
-  Vec3 q = p;
-  for (int it = 0; it < 8; ++it) {
-    const double f = face.Value(q);
-    const Vec3 g = face.Gradient(q);
-    const double g2 = g.squaredNorm();
-    if (g2 == 0.0) break;
-    const Vec3 step = (f / g2) * g;
-    q -= step;
-    if (step.norm() <= 1e-16 * (1.0 + q.norm())) break;
-  }
-  return q;
-}
-
 std::vector<ConstraintRow> BuildRows(const Solid& solid,
                                      const Assignment& assignment,
                                      Feasibility feasibility,
@@ -382,7 +368,7 @@ Path RefinePath(const Solid& solid, Feasibility feasibility,
       out.pinned = a.pinned && b.pinned;
       const Face& face = solid.face(out.face);
       if (on_surface || out.pinned || face.Value(p) > 0.0) {
-        p = ProjectOntoFace(face, p);
+        p = ProjectAlongGradient(face, p);
       }
     } else if (on_surface || solid.Inside(p)) {
       // A segment across an edge: start on the nearest face.
@@ -408,7 +394,7 @@ double PolishPath(const Solid& solid, Feasibility feasibility,
     const Vec3 p = path->row(i).transpose();
     if (feasibility == Feasibility::kOutside && !solid.Inside(p)) continue;
     const Face& face = solid.face(assignment[i].face);
-    Vec3 q = ProjectOntoFace(face, p);
+    Vec3 q = ProjectAlongGradient(face, p);
     if (feasibility == Feasibility::kOutside) {
       // Rounding may leave F = +1e-17: step out by a few ulps of |q|.
       for (int k = 0; k < 4 && solid.Inside(q); ++k) {

@@ -23,8 +23,6 @@ using Assignment = std::vector<WaypointFace>;
 
 // F / |grad F|: a first-order signed distance to face m (negative outside).
 double ApproxSignedDistance(const Face& face, const Vec3& p);
-// Newton steps along grad F onto F = 0 for a point near the surface.
-Vec3 ProjectOntoFace(const Face& face, const Vec3& p);
 
 // The constraint rows of an assignment. "outside": one row per waypoint,
 // F_m <= 0 (or = 0 if pinned). "on_surface": F_m = 0 and F_k >= 0 for every

@@ -11,6 +11,7 @@
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "solvers/cut_search.h"
@@ -95,16 +96,17 @@ Ipopt::SmartPtr<Ipopt::RegisteredOptions> Registry() {
   return app->RegOptions();
 }
 
-// bladepath's own keys; everything else under ipopt.* goes to Ipopt.
-const char* const kOwnKeys[] = {
-    "init",        "coarse_waypoints", "refine_ratio",
-    "max_rounds",  "polish",           "multi_start",
-    "edge_search", "cut_search",       "discrete_start"};
+// bladepath's own keys (option_specs); everything else under ipopt.* goes
+// to Ipopt.
 bool IsOwnKey(const std::string& key) {
-  for (const char* k : kOwnKeys) {
-    if (key == k) return true;
-  }
-  return false;
+  static const std::set<std::string> keys = [] {
+    std::set<std::string> k;
+    for (const OptionSpec& spec : IpoptSolver().option_specs()) {
+      k.insert(spec.key);
+    }
+    return k;
+  }();
+  return keys.count(key) > 0;
 }
 
 // Ipopt settings bladepath changes from Ipopt's defaults (all overridable).
@@ -718,6 +720,11 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   // First level: every start; the lowest polished energy wins.
   int total_iterations = 0;
   int total_rounds = 0;
+  // The user's iteration or time budget is spent (checked between solves).
+  const auto budget_spent = [&] {
+    return (s.max_iterations >= 0 && total_iterations >= s.max_iterations) ||
+           (s.timed && ipopt::Clock::now() >= s.deadline);
+  };
   nlohmann::json level_log = nlohmann::json::array();
   nlohmann::json start_log = nlohmann::json::array();
   Path path;
@@ -749,10 +756,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       faces = std::move(candidate_faces);
       outcome = o;
     }
-    const bool budget_spent =
-        (s.max_iterations >= 0 && total_iterations >= s.max_iterations) ||
-        (s.timed && ipopt::Clock::now() >= s.deadline);
-    if (budget_spent) break;
+    if (budget_spent()) break;
     // The projected start's solution still cuts deep through the solid: the
     // projection split it (start and goal nearly "antipodal"). Also try
     // going round each side.
@@ -838,10 +842,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
             improved = true;
             break;
           }
-          const bool budget_spent =
-              (s.max_iterations >= 0 && total_iterations >= s.max_iterations) ||
-              (s.timed && ipopt::Clock::now() >= s.deadline);
-          if (budget_spent) trials = ipopt::kMaxCrossingTrials;
+          if (budget_spent()) trials = ipopt::kMaxCrossingTrials;
         }
       }
     }
@@ -855,10 +856,6 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   DiscreteStart discrete;
   bool discrete_won = false;
   nlohmann::json resolved_energies = nlohmann::json::array();
-  const auto budget_spent = [&] {
-    return (s.max_iterations >= 0 && total_iterations >= s.max_iterations) ||
-           (s.timed && ipopt::Clock::now() >= s.deadline);
-  };
   if (!stop && IsSuccess(status) && path.rows() == n &&
       n <= CutSearchSettings{}.max_waypoints &&
       (s.cut_search || s.discrete_start)) {
