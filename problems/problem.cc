@@ -1,5 +1,6 @@
 #include "problems/problem.h"
 
+#include <Eigen/Geometry>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -114,6 +115,13 @@ Path StraightLinePath(const Problem& problem) {
   }
   path.row(n - 1) = problem.goal.transpose();
   return path;
+}
+
+void PerpendicularPair(const Vec3& e, Vec3* u, Vec3* v) {
+  int axis = 0;
+  e.cwiseAbs().minCoeff(&axis);
+  *u = e.cross(Vec3::Unit(axis)).normalized();
+  *v = e.cross(*u);
 }
 
 }  // namespace bladepath

@@ -34,6 +34,10 @@ nlohmann::json ProblemToJson(const Problem& problem, bool as_quadrics = false);
 // The seed's initial path (eq. 15): N points evenly spaced from start to goal.
 Path StraightLinePath(const Problem& problem);
 
+// u, v with (e, u, v) orthonormal, for a unit vector e (the chord's
+// direction): u = e x the coordinate axis e is least along, v = e x u.
+void PerpendicularPair(const Vec3& e, Vec3* u, Vec3* v);
+
 // Waypoints with fixed ends: counts from 0 to N-1.
 inline int NumFree(const Problem& problem) { return problem.num_waypoints - 2; }
 

@@ -63,10 +63,8 @@ std::vector<Vec3> SampleBoundary(const Problem& problem, int num_waypoints,
   std::vector<Vec3> points;
   if (length == 0.0) return points;
   const Vec3 e = chord / length;
-  int axis = 0;
-  e.cwiseAbs().minCoeff(&axis);
-  const Vec3 u = e.cross(Vec3::Unit(axis)).normalized();
-  const Vec3 v = e.cross(u);
+  Vec3 u, v;
+  PerpendicularPair(e, &u, &v);
   const BoundingBox& box = solid.bounding_box();
   const Vec3 centre = 0.5 * (box.min + box.max);
   const int planes = std::max(2, s.lines_per_segment * (num_waypoints - 1));

@@ -242,11 +242,8 @@ std::vector<Path> MultiStartPaths(const Problem& problem, int num_waypoints,
   }
   paths.push_back(nearest);
   // Candidates 2..K+1: pushed out sideways, one side of the chord each.
-  const Vec3 e = (problem.goal - problem.start).normalized();
-  int axis = 0;
-  e.cwiseAbs().minCoeff(&axis);
-  const Vec3 a = e.cross(Vec3::Unit(axis)).normalized();
-  const Vec3 b = e.cross(a);
+  Vec3 a, b;
+  PerpendicularPair((problem.goal - problem.start).normalized(), &a, &b);
   const double margin = 1e-6 * problem.Size();
   for (int k = 0; k < directions; ++k) {
     const double angle = 2.0 * M_PI * k / directions;
