@@ -132,6 +132,15 @@ void RegisterAll() {
   // loop cap there.
   Register("parts/nn_sa_dopri5_alpha0.3/middle", "nn_sa", "middle.json",
            {{"nn_sa.integrator", "dopri5"}, {"nn_sa.alpha", "0.3"}}, kNnSaGap);
+  // The shared searches' share of the time (docs/cut_search.md).
+  for (const char* part : {"root", "middle", "tip"}) {
+    const std::string file = std::string(part) + ".json";
+    for (const std::string s : {"ipopt", "ceres"}) {
+      Register("parts/" + s + "_no_search/" + part, s, file,
+               {{s + ".cut_search", "false"}, {s + ".discrete_start", "false"}},
+               kGap);
+    }
+  }
   Register("parts/nn_sa_rk4x8_alpha0.3/middle", "nn_sa", "middle.json",
            {{"nn_sa.substeps", "8"}, {"nn_sa.alpha", "0.3"}}, kNnSaGap);
   for (const char* part : {"root", "tip"}) {
