@@ -7,7 +7,9 @@ Prints, per backend, the cases where it failed or is more than 1e-8 relative
 above the best feasible converged energy of all backends. Run from the
 repository root after building: scripts/cross_check.py [COUNT] [SEED] [off],
 where "off" turns the shared cut search and discrete start off; XC_SET
-(space-separated KEY=VALUE) adds --set options to the solvers they name.
+(space-separated KEY=VALUE) adds --set options to the solvers they name;
+XC_DIR (default /tmp/xc) is where the problem files are written; XC_BIN
+(default build/apps/bladepath) is the binary that solves them.
 """
 import json, math, os, random, subprocess, sys
 
@@ -16,6 +18,9 @@ SEED = int(sys.argv[2]) if len(sys.argv) > 2 else 1
 OFF = len(sys.argv) > 3 and sys.argv[3] == "off"
 SOLVERS = ("ipopt", "ceres")
 rng = random.Random(SEED)
+XC_DIR = os.environ.get("XC_DIR", "/tmp/xc")
+os.makedirs(XC_DIR, exist_ok=True)
+XC_BIN = os.environ.get("XC_BIN", "build/apps/bladepath")
 
 
 def cone():
@@ -55,7 +60,7 @@ for family in (cone, middle):
             name = f"{family.__name__}{k}-{mode}"
             p = {"name": name, "solid": solid, "start": start, "goal": goal,
                  "waypoints": n, "feasibility": mode}
-            path = f"/tmp/xc/s{SEED}-{name}.json"
+            path = f"{XC_DIR}/s{SEED}-{name}.json"
             json.dump(p, open(path, "w"))
             e = {}
             for s in SOLVERS:
@@ -64,7 +69,7 @@ for family in (cone, middle):
                 if OFF:
                     for key in ("cut_search", "discrete_start"):
                         extra += ["--set", f"{s}.{key}=false"]
-                out = subprocess.run(["build/apps/bladepath", "solve", path, "--solver", s] + extra,
+                out = subprocess.run([XC_BIN, "solve", path, "--solver", s] + extra,
                                      capture_output=True, text=True)
                 try:
                     r = json.loads(out.stdout)
