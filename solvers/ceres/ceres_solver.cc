@@ -619,11 +619,13 @@ Refined RefineAtN(const Problem& problem, const Settings& s, Budget* budget,
   const int used = budget->used();
   r.c = Continue(problem, &r.path, s, s.feasibility_tol, s.max_stages, budget,
                  s.initial_weight);
+  const int continuation_iterations = budget->used() - used;
   r.flips = ShiftFaceBoundaries(problem, s, budget, &r.path, &r.c);
   // Polish only where Gauss-Newton crawled: an iteration limit, or many
-  // iterations for the continuation.
+  // iterations for the continuation (the boundary shifts' trials do not
+  // count: they are many short runs, not a crawl).
   const bool crawled = r.c.status == SolveStatus::kIterationLimit ||
-                       budget->used() - used > kPolishAfterIterations;
+                       continuation_iterations > kPolishAfterIterations;
   if (s.polish && crawled && !budget->Exhausted()) {
     r.polish = PolishOnFaces(problem, r.c.state, s, budget, &r.path);
   }
