@@ -1,8 +1,13 @@
 // The constraint layer: face derivatives, curvatures, projections, distances.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "problems/face.h"
 #include "problems/metrics.h"
@@ -223,6 +228,160 @@ TEST(Distance, QuadricsBoxIsConservative) {
   const Vec3 p(1.5, 0.2, 3.4);
   EXPECT_NEAR(solid->BoundaryDistance(p), cyl.solid->BoundaryDistance(p),
               1e-12);
+}
+
+// The distance enumeration before pruning (every face, edge and vertex, with
+// dynamic-size Eigen): the brute-force reference for BoundaryDistance.
+namespace reference {
+
+double ScaledValue(const Face& f, const Vec3& x) {
+  const double g = f.Gradient(x).norm();
+  return g > 0 ? f.Value(x) / g : f.Value(x);
+}
+
+bool OnSolid(const Solid& s, const Vec3& x, int except) {
+  const double tol = 1e-10 * (1.0 + s.bounding_box().Diagonal());
+  for (int k = 0; k < s.num_faces(); ++k) {
+    if (k != except && ScaledValue(s.face(k), x) < -tol) return false;
+  }
+  return true;
+}
+
+bool ProjectOnIntersection(const Solid& solid, const std::vector<int>& active,
+                           const Vec3& p, Vec3* x_inout) {
+  const int m = static_cast<int>(active.size());
+  Vec3 x = *x_inout;
+  for (int round = 0; round < 20; ++round) {
+    for (int k : active) {
+      const Face& f = solid.face(k);
+      const Vec3 g = f.Gradient(x);
+      const double gg = g.squaredNorm();
+      if (gg > 0) x -= f.Value(x) / gg * g;
+    }
+  }
+  Eigen::VectorXd nu = Eigen::VectorXd::Zero(m);
+  const int n = 3 + m;
+  for (int it = 0; it < 60; ++it) {
+    Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n, n);
+    Eigen::VectorXd rhs(n);
+    Mat3 h = 2.0 * Mat3::Identity();
+    Vec3 r = 2.0 * (x - p);
+    for (int a = 0; a < m; ++a) {
+      const Face& f = solid.face(active[a]);
+      const Vec3 g = f.Gradient(x);
+      h += nu[a] * f.Hessian(x);
+      r += nu[a] * g;
+      kkt.block<3, 1>(0, 3 + a) = g;
+      kkt.block<1, 3>(3 + a, 0) = g.transpose();
+      rhs[3 + a] = f.Value(x);
+    }
+    kkt.topLeftCorner<3, 3>() = h;
+    rhs.head<3>() = r;
+    const Eigen::VectorXd step = kkt.fullPivLu().solve(rhs);
+    if (!step.allFinite()) return false;
+    x -= step.head<3>();
+    nu -= step.tail(m);
+    if (step.head<3>().norm() <= 1e-15 * (1.0 + x.norm())) break;
+  }
+  for (int k : active) {
+    if (std::abs(ScaledValue(solid.face(k), x)) > 1e-11 * (1.0 + x.norm())) {
+      return false;
+    }
+  }
+  *x_inout = x;
+  return true;
+}
+
+double OutsideDistance(const Solid& s, const Vec3& p) {
+  const int n = s.num_faces();
+  double lower = 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  for (int m = 0; m < n; ++m) {
+    if (s.face(m).Value(p) >= 0.0) continue;
+    Vec3 q;
+    if (!s.face(m).NearestSurfacePoint(p, &q)) continue;
+    const double d = (q - p).norm();
+    lower = std::max(lower, d);
+    if (OnSolid(s, q, m)) best = std::min(best, d);
+  }
+  if (best <= lower) return best;
+  std::vector<std::vector<Vec3>> face_points(n);
+  for (int m = 0; m < n; ++m) {
+    face_points[m] = s.face(m).SurfaceStationaryPoints(p);
+    for (const Vec3& q : face_points[m]) {
+      if (OnSolid(s, q, m)) best = std::min(best, (q - p).norm());
+    }
+  }
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      std::vector<Vec3> seeds = face_points[a];
+      seeds.insert(seeds.end(), face_points[b].begin(), face_points[b].end());
+      seeds.push_back(p);
+      for (const Vec3& seed : seeds) {
+        Vec3 x = seed;
+        if (ProjectOnIntersection(s, {a, b}, p, &x) && OnSolid(s, x, -1)) {
+          best = std::min(best, (x - p).norm());
+        }
+        for (int c = b + 1; c < n; ++c) {
+          Vec3 v = seed;
+          if (ProjectOnIntersection(s, {a, b, c}, p, &v) && OnSolid(s, v, -1)) {
+            best = std::min(best, (v - p).norm());
+          }
+        }
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace reference
+
+// The pruned enumeration against the full one, on points spread around each
+// part and on points on or near its faces and edges (where the nearest point
+// is an edge or vertex and pruning is tightest).
+TEST(Distance, PrunedEnumerationMatchesFullEnumeration) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const char* file :
+       {"problems/middle.json", "problems/extra/middle-flatback.json",
+        "problems/root.json", "problems/tip.json"}) {
+    const Problem problem = LoadProblem(testing::SourcePath(file));
+    const Solid& s = *problem.solid;
+    const BoundingBox& box = s.bounding_box();
+    const Vec3 pad = 0.3 * (box.max - box.min);
+    auto random_point = [&] {
+      const Vec3 t(u(rng), u(rng), u(rng));
+      return Vec3(box.min - pad + t.cwiseProduct(box.max - box.min + 2 * pad));
+    };
+    int outside = 0, identical = 0;
+    for (int trial = 0; trial < 600; ++trial) {
+      Vec3 p = random_point();
+      const int kind = trial % 3;  // spread, near a face, near an edge
+      if (kind > 0) {
+        const int a = trial / 3 % s.num_faces();
+        Vec3 q;
+        if (!s.face(a).NearestSurfacePoint(p, &q)) continue;
+        const int b = (a + 1 + trial / 7 % (s.num_faces() - 1)) % s.num_faces();
+        if (kind == 2 && !reference::ProjectOnIntersection(s, {a, b}, p, &q)) {
+          continue;
+        }
+        // Exactly there, or off by 1e-12 .. 1e-2 in a random direction.
+        const double offset =
+            trial % 4 == 0 ? 0.0 : std::pow(10.0, -2.0 - 10.0 * u(rng));
+        p = q + offset * Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+      }
+      if (s.Inside(p)) continue;
+      ++outside;
+      const double expected = reference::OutsideDistance(s, p);
+      const double d = s.BoundaryDistance(p);
+      EXPECT_NEAR(d, expected, 1e-12 * expected)
+          << file << " p = " << p.transpose();
+      if (d == expected) ++identical;
+    }
+    EXPECT_GT(outside, 200) << file;
+    std::printf("%s: %d of %d outside points bit-identical\n", file, identical,
+                outside);
+  }
 }
 
 TEST(Metrics, HandComputedPath) {
