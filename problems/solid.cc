@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -9,6 +10,9 @@ namespace bladepath {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// ProjectOnIntersection accepts x within about this much times (1 + |x|) of
+// each active surface.
+constexpr double kOnIntersectionTol = 1e-11;
 
 // Signed distance estimate F / |grad F|, used only to accept candidates that
 // lie on the solid up to round-off.
@@ -17,26 +21,35 @@ double ScaledValue(const Face& f, const Vec3& x) {
   return g > 0 ? f.Value(x) / g : f.Value(x);
 }
 
-// Newton on the KKT system of min |x - p|^2 s.t. F_k(x) = 0 for k in `active`
-// (two or three faces). Returns false if it does not converge.
-bool ProjectOnIntersection(const Solid& solid, const std::vector<int>& active,
-                           const Vec3& p, Vec3* x_inout) {
-  const int m = static_cast<int>(active.size());
+// At most three active faces, so the KKT system is at most 6 x 6. Fixed
+// maximum sizes keep Eigen off the heap yet run the same dynamic-size kernels
+// as MatrixXd, hence the same results bit for bit.
+using KktMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
+                                Eigen::ColMajor, 6, 6>;
+using KktVector =
+    Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 6, 1>;
+using Multipliers =
+    Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 3, 1>;
+
+// Newton on the KKT system of min |x - p|^2 s.t. F_k(x) = 0 for the first m
+// (two or three) faces of `active`. Returns false if it does not converge.
+bool ProjectOnIntersection(const Solid& solid, const std::array<int, 3>& active,
+                           int m, const Vec3& p, Vec3* x_inout) {
   Vec3 x = *x_inout;
   // Seed: a few rounds of alternating linearised projections.
   for (int round = 0; round < 20; ++round) {
-    for (int k : active) {
-      const Face& f = solid.face(k);
+    for (int a = 0; a < m; ++a) {
+      const Face& f = solid.face(active[a]);
       const Vec3 g = f.Gradient(x);
       const double gg = g.squaredNorm();
       if (gg > 0) x -= f.Value(x) / gg * g;
     }
   }
-  Eigen::VectorXd nu = Eigen::VectorXd::Zero(m);
+  Multipliers nu = Multipliers::Zero(m);
   const int n = 3 + m;
   for (int it = 0; it < 60; ++it) {
-    Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n, n);
-    Eigen::VectorXd rhs(n);
+    KktMatrix kkt = KktMatrix::Zero(n, n);
+    KktVector rhs(n);
     Mat3 h = 2.0 * Mat3::Identity();
     Vec3 r = 2.0 * (x - p);
     for (int a = 0; a < m; ++a) {
@@ -50,14 +63,15 @@ bool ProjectOnIntersection(const Solid& solid, const std::vector<int>& active,
     }
     kkt.topLeftCorner<3, 3>() = h;
     rhs.head<3>() = r;
-    const Eigen::VectorXd step = kkt.fullPivLu().solve(rhs);
+    const KktVector step = kkt.fullPivLu().solve(rhs);
     if (!step.allFinite()) return false;
     x -= step.head<3>();
     nu -= step.tail(m);
     if (step.head<3>().norm() <= 1e-15 * (1.0 + x.norm())) break;
   }
-  for (int k : active) {
-    if (std::abs(ScaledValue(solid.face(k), x)) > 1e-11 * (1.0 + x.norm())) {
+  for (int a = 0; a < m; ++a) {
+    if (std::abs(ScaledValue(solid.face(active[a]), x)) >
+        kOnIntersectionTol * (1.0 + x.norm())) {
       return false;
     }
   }
@@ -132,12 +146,13 @@ double Solid::OutsideDistance(const Vec3& p) const {
       seeds.push_back(p);
       for (const Vec3& seed : seeds) {
         Vec3 x = seed;
-        if (ProjectOnIntersection(*this, {a, b}, p, &x) && OnSolid(x, -1)) {
+        if (ProjectOnIntersection(*this, {a, b, -1}, 2, p, &x) &&
+            OnSolid(x, -1)) {
           best = std::min(best, (x - p).norm());
         }
         for (int c = b + 1; c < num_faces(); ++c) {
           Vec3 v = seed;
-          if (ProjectOnIntersection(*this, {a, b, c}, p, &v) &&
+          if (ProjectOnIntersection(*this, {a, b, c}, 3, p, &v) &&
               OnSolid(v, -1)) {
             best = std::min(best, (v - p).norm());
           }
