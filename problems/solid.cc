@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 namespace bladepath {
 namespace {
@@ -131,31 +132,79 @@ double Solid::OutsideDistance(const Vec3& p) const {
   }
   if (best <= lower) return best;
   // Otherwise the nearest point is a stationary point on a face patch, an
-  // edge or a vertex: enumerate them and keep those on S.
-  std::vector<std::vector<Vec3>> face_points(num_faces());
-  for (int m = 0; m < num_faces(); ++m) {
+  // edge or a vertex: enumerate them and keep those on S. A point on face m
+  // is at least bound[m] = dist(p, F_m = 0) from p (0: no bound), so a face,
+  // edge or vertex whose bound cannot beat `best` is skipped; that leaves the
+  // minimum unchanged. Each face's nearest point is the first of its
+  // stationary points, so taking it now only tightens `best` sooner.
+  const int n = num_faces();
+  std::vector<double> bound(n, 0.0);
+  for (int m = 0; m < n; ++m) {
+    Vec3 q;
+    if (!faces_[m]->NearestSurfacePoint(p, &q)) continue;
+    const double d = (q - p).norm();
+    if (std::isfinite(d)) bound[m] = d;
+    if (OnSolid(q, m)) best = std::min(best, d);
+  }
+  if (best == 0.0) return best;  // p is on the boundary: nothing is nearer
+  // An edge or vertex candidate lies on its surfaces only to within
+  // kOnIntersectionTol (1 + |x|), so it may undercut its bound by about that
+  // much: prune only past ten times that (|x| < |p| + best). With no margin,
+  // edge points tangent to a face changed the result's last bit.
+  const double scale = 1.0 + p.norm();
+  auto pruned = [&](double candidate_bound) {
+    return best == 0.0 ||
+           candidate_bound >= best + 10.0 * kOnIntersectionTol * (scale + best);
+  };
+  // Nearest faces first; once one is pruned so is every later one, and so is
+  // every edge or vertex on it (best only decreases).
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int i, int j) { return bound[i] < bound[j]; });
+  std::vector<std::vector<Vec3>> face_points(n);
+  for (int m : order) {
+    if (pruned(bound[m])) break;
     face_points[m] = faces_[m]->SurfaceStationaryPoints(p);
     for (const Vec3& q : face_points[m]) {
       if (OnSolid(q, m)) best = std::min(best, (q - p).norm());
     }
   }
-  for (int a = 0; a < num_faces(); ++a) {
-    for (int b = a + 1; b < num_faces(); ++b) {
-      std::vector<Vec3> seeds = face_points[a];
-      seeds.insert(seeds.end(), face_points[b].begin(), face_points[b].end());
-      seeds.push_back(p);
-      for (const Vec3& seed : seeds) {
-        Vec3 x = seed;
-        if (ProjectOnIntersection(*this, {a, b, -1}, 2, p, &x) &&
-            OnSolid(x, -1)) {
-          best = std::min(best, (x - p).norm());
-        }
-        for (int c = b + 1; c < num_faces(); ++c) {
-          Vec3 v = seed;
-          if (ProjectOnIntersection(*this, {a, b, c}, 3, p, &v) &&
-              OnSolid(v, -1)) {
-            best = std::min(best, (v - p).norm());
-          }
+  struct Edge {
+    double bound;
+    int a, b;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(n * (n - 1) / 2);
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      edges.push_back({std::max(bound[a], bound[b]), a, b});
+    }
+  }
+  std::stable_sort(
+      edges.begin(), edges.end(),
+      [](const Edge& e, const Edge& f) { return e.bound < f.bound; });
+  for (const Edge& e : edges) {
+    if (pruned(e.bound)) break;  // and every later edge
+    // Seeds: the stationary points of both faces, then p.
+    const std::vector<Vec3>& points_a = face_points[e.a];
+    const std::vector<Vec3>& points_b = face_points[e.b];
+    const size_t num_seeds = points_a.size() + points_b.size() + 1;
+    for (size_t s = 0; s < num_seeds && !pruned(e.bound); ++s) {
+      const Vec3& seed = s < points_a.size() ? points_a[s]
+                         : s < num_seeds - 1 ? points_b[s - points_a.size()]
+                                             : p;
+      Vec3 x = seed;
+      if (ProjectOnIntersection(*this, {e.a, e.b, -1}, 2, p, &x) &&
+          OnSolid(x, -1)) {
+        best = std::min(best, (x - p).norm());
+      }
+      for (int c = e.b + 1; c < n; ++c) {
+        if (pruned(std::max(e.bound, bound[c]))) continue;
+        Vec3 v = seed;
+        if (ProjectOnIntersection(*this, {e.a, e.b, c}, 3, p, &v) &&
+            OnSolid(v, -1)) {
+          best = std::min(best, (v - p).norm());
         }
       }
     }
