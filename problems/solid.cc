@@ -2,13 +2,18 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 namespace bladepath {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// ProjectOnIntersection accepts x within about this much times (1 + |x|) of
+// each active surface.
+constexpr double kOnIntersectionTol = 1e-11;
 
 // Signed distance estimate F / |grad F|, used only to accept candidates that
 // lie on the solid up to round-off.
@@ -17,26 +22,35 @@ double ScaledValue(const Face& f, const Vec3& x) {
   return g > 0 ? f.Value(x) / g : f.Value(x);
 }
 
-// Newton on the KKT system of min |x - p|^2 s.t. F_k(x) = 0 for k in `active`
-// (two or three faces). Returns false if it does not converge.
-bool ProjectOnIntersection(const Solid& solid, const std::vector<int>& active,
-                           const Vec3& p, Vec3* x_inout) {
-  const int m = static_cast<int>(active.size());
+// At most three active faces, so the KKT system is at most 6 x 6. Fixed
+// maximum sizes keep Eigen off the heap yet run the same dynamic-size kernels
+// as MatrixXd, hence the same results bit for bit.
+using KktMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
+                                Eigen::ColMajor, 6, 6>;
+using KktVector =
+    Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 6, 1>;
+using Multipliers =
+    Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 3, 1>;
+
+// Newton on the KKT system of min |x - p|^2 s.t. F_k(x) = 0 for the first m
+// (two or three) faces of `active`. Returns false if it does not converge.
+bool ProjectOnIntersection(const Solid& solid, const std::array<int, 3>& active,
+                           int m, const Vec3& p, Vec3* x_inout) {
   Vec3 x = *x_inout;
   // Seed: a few rounds of alternating linearised projections.
   for (int round = 0; round < 20; ++round) {
-    for (int k : active) {
-      const Face& f = solid.face(k);
+    for (int a = 0; a < m; ++a) {
+      const Face& f = solid.face(active[a]);
       const Vec3 g = f.Gradient(x);
       const double gg = g.squaredNorm();
       if (gg > 0) x -= f.Value(x) / gg * g;
     }
   }
-  Eigen::VectorXd nu = Eigen::VectorXd::Zero(m);
+  Multipliers nu = Multipliers::Zero(m);
   const int n = 3 + m;
   for (int it = 0; it < 60; ++it) {
-    Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n, n);
-    Eigen::VectorXd rhs(n);
+    KktMatrix kkt = KktMatrix::Zero(n, n);
+    KktVector rhs(n);
     Mat3 h = 2.0 * Mat3::Identity();
     Vec3 r = 2.0 * (x - p);
     for (int a = 0; a < m; ++a) {
@@ -50,14 +64,15 @@ bool ProjectOnIntersection(const Solid& solid, const std::vector<int>& active,
     }
     kkt.topLeftCorner<3, 3>() = h;
     rhs.head<3>() = r;
-    const Eigen::VectorXd step = kkt.fullPivLu().solve(rhs);
+    const KktVector step = kkt.fullPivLu().solve(rhs);
     if (!step.allFinite()) return false;
     x -= step.head<3>();
     nu -= step.tail(m);
     if (step.head<3>().norm() <= 1e-15 * (1.0 + x.norm())) break;
   }
-  for (int k : active) {
-    if (std::abs(ScaledValue(solid.face(k), x)) > 1e-11 * (1.0 + x.norm())) {
+  for (int a = 0; a < m; ++a) {
+    if (std::abs(ScaledValue(solid.face(active[a]), x)) >
+        kOnIntersectionTol * (1.0 + x.norm())) {
       return false;
     }
   }
@@ -117,30 +132,79 @@ double Solid::OutsideDistance(const Vec3& p) const {
   }
   if (best <= lower) return best;
   // Otherwise the nearest point is a stationary point on a face patch, an
-  // edge or a vertex: enumerate them and keep those on S.
-  std::vector<std::vector<Vec3>> face_points(num_faces());
-  for (int m = 0; m < num_faces(); ++m) {
+  // edge or a vertex: enumerate them and keep those on S. A point on face m
+  // is at least bound[m] = dist(p, F_m = 0) from p (0: no bound), so a face,
+  // edge or vertex whose bound cannot beat `best` is skipped; that leaves the
+  // minimum unchanged. Each face's nearest point is the first of its
+  // stationary points, so taking it now only tightens `best` sooner.
+  const int n = num_faces();
+  std::vector<double> bound(n, 0.0);
+  for (int m = 0; m < n; ++m) {
+    Vec3 q;
+    if (!faces_[m]->NearestSurfacePoint(p, &q)) continue;
+    const double d = (q - p).norm();
+    if (std::isfinite(d)) bound[m] = d;
+    if (OnSolid(q, m)) best = std::min(best, d);
+  }
+  if (best == 0.0) return best;  // p is on the boundary: nothing is nearer
+  // An edge or vertex candidate lies on its surfaces only to within
+  // kOnIntersectionTol (1 + |x|), so it may undercut its bound by about that
+  // much: prune only past ten times that (|x| < |p| + best). With no margin,
+  // edge points tangent to a face changed the result's last bit.
+  const double scale = 1.0 + p.norm();
+  auto pruned = [&](double candidate_bound) {
+    return best == 0.0 ||
+           candidate_bound >= best + 10.0 * kOnIntersectionTol * (scale + best);
+  };
+  // Nearest faces first; once one is pruned so is every later one, and so is
+  // every edge or vertex on it (best only decreases).
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int i, int j) { return bound[i] < bound[j]; });
+  std::vector<std::vector<Vec3>> face_points(n);
+  for (int m : order) {
+    if (pruned(bound[m])) break;
     face_points[m] = faces_[m]->SurfaceStationaryPoints(p);
     for (const Vec3& q : face_points[m]) {
       if (OnSolid(q, m)) best = std::min(best, (q - p).norm());
     }
   }
-  for (int a = 0; a < num_faces(); ++a) {
-    for (int b = a + 1; b < num_faces(); ++b) {
-      std::vector<Vec3> seeds = face_points[a];
-      seeds.insert(seeds.end(), face_points[b].begin(), face_points[b].end());
-      seeds.push_back(p);
-      for (const Vec3& seed : seeds) {
-        Vec3 x = seed;
-        if (ProjectOnIntersection(*this, {a, b}, p, &x) && OnSolid(x, -1)) {
-          best = std::min(best, (x - p).norm());
-        }
-        for (int c = b + 1; c < num_faces(); ++c) {
-          Vec3 v = seed;
-          if (ProjectOnIntersection(*this, {a, b, c}, p, &v) &&
-              OnSolid(v, -1)) {
-            best = std::min(best, (v - p).norm());
-          }
+  struct Edge {
+    double bound;
+    int a, b;
+  };
+  std::vector<Edge> edges;
+  edges.reserve(n * (n - 1) / 2);
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      edges.push_back({std::max(bound[a], bound[b]), a, b});
+    }
+  }
+  std::stable_sort(
+      edges.begin(), edges.end(),
+      [](const Edge& e, const Edge& f) { return e.bound < f.bound; });
+  for (const Edge& e : edges) {
+    if (pruned(e.bound)) break;  // and every later edge
+    // Seeds: the stationary points of both faces, then p.
+    const std::vector<Vec3>& points_a = face_points[e.a];
+    const std::vector<Vec3>& points_b = face_points[e.b];
+    const size_t num_seeds = points_a.size() + points_b.size() + 1;
+    for (size_t s = 0; s < num_seeds && !pruned(e.bound); ++s) {
+      const Vec3& seed = s < points_a.size() ? points_a[s]
+                         : s < num_seeds - 1 ? points_b[s - points_a.size()]
+                                             : p;
+      Vec3 x = seed;
+      if (ProjectOnIntersection(*this, {e.a, e.b, -1}, 2, p, &x) &&
+          OnSolid(x, -1)) {
+        best = std::min(best, (x - p).norm());
+      }
+      for (int c = e.b + 1; c < n; ++c) {
+        if (pruned(std::max(e.bound, bound[c]))) continue;
+        Vec3 v = seed;
+        if (ProjectOnIntersection(*this, {e.a, e.b, c}, 3, p, &v) &&
+            OnSolid(v, -1)) {
+          best = std::min(best, (v - p).norm());
         }
       }
     }
