@@ -131,6 +131,9 @@ nlohmann::json DefaultIpoptOptions() {
       // Mehrotra-style probing mu: fewer iterations when inequalities bind.
       {"mu_strategy", "adaptive"},
       {"mu_oracle", "probing"},
+      // No forced refinement solve per step: one MUMPS call less each time;
+      // Ipopt still refines whenever the residual ratio exceeds its bound.
+      {"min_refinement_steps", 0},
   };
 }
 
