@@ -1,11 +1,13 @@
 // The Ipopt backend: closed-form optima, KKT stationarity against the shared
 // layer, derivatives against finite differences, the status mapping, option
 // pass-through, warm starts and both feasibility modes.
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <coin/IpUtils.hpp>
 #include <cstdio>
 #include <fstream>
 #include <random>
@@ -719,6 +721,25 @@ TEST(IpoptContract, DeterministicAndDetailed) {
   EXPECT_EQ(a.details.at("iterations").get<int>(), a.iterations);
   EXPECT_LE(a.details.at("kkt_error").get<double>(), 1e-6);
   EXPECT_GE(a.details.at("assignment_rounds").get<int>(), 1);
+}
+
+// ipopt_solver.cc replaces libipopt's getrusage-based task clocks. libipopt
+// calls them through its PLT, which binds to the first definition in the
+// global lookup scope: that must be ours, not libipopt's.
+TEST(IpoptSpeed, TimingHooksInterposeIpopts) {
+  for (const char* name : {"_ZN5Ipopt7CpuTimeEv", "_ZN5Ipopt7SysTimeEv"}) {
+    void* bound = dlsym(RTLD_DEFAULT, name);
+    ASSERT_NE(bound, nullptr) << name;
+    Dl_info info;
+    ASSERT_NE(dladdr(bound, &info), 0) << name;
+    EXPECT_EQ(std::string(info.dli_fname).find("libipopt"), std::string::npos)
+        << name << " resolves into " << info.dli_fname;
+  }
+  EXPECT_EQ(dlsym(RTLD_DEFAULT, "_ZN5Ipopt7CpuTimeEv"),
+            reinterpret_cast<void*>(&Ipopt::CpuTime));
+  EXPECT_EQ(Ipopt::SysTime(), 0.0);
+  const double t0 = Ipopt::CpuTime();
+  EXPECT_GE(Ipopt::CpuTime(), t0);  // monotonic
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <coin/IpIpoptCalculatedQuantities.hpp>
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
+#include <coin/IpUtils.hpp>
 #include <cstdlib>
 #include <limits>
 #include <mutex>
@@ -19,6 +20,23 @@
 #include "solvers/ipopt/face_assignment.h"
 #include "solvers/ipopt/path_nlp.h"
 #include "solvers/registry.h"
+
+// Ipopt 3.11 times every task (each evaluation, factorisation and solve)
+// with CpuTime and SysTime, two getrusage system calls each; on this VM they
+// were ~20% of a small solve. Nothing here reads those statistics, so these
+// definitions interpose libipopt's (called through its PLT): CpuTime is the
+// monotonic clock (vDSO, no system call), which also makes Ipopt's
+// max_cpu_time the wall-clock limit that max_time_s documents, and SysTime
+// is 0. IpoptSpeed.TimingHooksInterposeIpopts checks they are the ones
+// libipopt calls.
+namespace Ipopt {
+Number CpuTime() {
+  return std::chrono::duration<double>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+Number SysTime() { return 0.0; }
+}  // namespace Ipopt
 
 namespace bladepath {
 
