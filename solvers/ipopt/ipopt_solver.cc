@@ -152,6 +152,12 @@ nlohmann::json DefaultIpoptOptions() {
       // No forced refinement solve per step: one MUMPS call less each time;
       // Ipopt still refines whenever the residual ratio exceeds its bound.
       {"min_refinement_steps", 0},
+      // Inequality bound multipliers start near 0 instead of 1: most rows of
+      // a start are inactive or held by pins (equalities), and z = 1 set a
+      // large initial complementarity that mu then had to work off (the
+      // searches' re-solves took up to 14 iterations). The Newton steps
+      // find the multipliers, as with constr_mult_init_max = 0.
+      {"bound_mult_init_val", 1e-8},
   };
 }
 
