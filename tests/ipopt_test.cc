@@ -742,5 +742,19 @@ TEST(IpoptSpeed, TimingHooksInterposeIpopts) {
   EXPECT_GE(Ipopt::CpuTime(), t0);  // monotonic
 }
 
+// ... and MUMPS's per-call sizing of a save to disk (ipopt_solver.cc).
+TEST(IpoptSpeed, MumpsSaveSizingIsInterposed) {
+  const char* name = "__dmumps_save_restore_MOD_dmumps_compute_memory_save";
+  void* bound = dlsym(RTLD_DEFAULT, name);
+  ASSERT_NE(bound, nullptr);
+  Dl_info info;
+  ASSERT_NE(dladdr(bound, &info), 0);
+  EXPECT_EQ(std::string(info.dli_fname).find("dmumps"), std::string::npos)
+      << name << " resolves into " << info.dli_fname;
+  // The solves themselves are unchanged: see every other test here.
+  const SolveResult r = SolveIpopt(LoadPart("middle", "outside"));
+  EXPECT_EQ(r.status, SolveStatus::kConverged);
+}
+
 }  // namespace
 }  // namespace bladepath

@@ -1,5 +1,8 @@
 #include "solvers/ipopt/ipopt_solver.h"
 
+#include <dlfcn.h>
+#include <dmumps_c.h>  // MUMPS_VERSION
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,6 +11,7 @@
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
 #include <coin/IpUtils.hpp>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <mutex>
@@ -37,6 +41,31 @@ Number CpuTime() {
 }
 Number SysTime() { return 0.0; }
 }  // namespace Ipopt
+
+// MUMPS 5.5 ends every call (each factorisation and each solve) by sizing
+// what a save to disk (JOB=7) would write: DMUMPS_COMPUTE_MEMORY_SAVE walks
+// the ~200 fields of its structure by name, with gfortran string compares,
+// ~20% of a small solve here. The sizes only fill RINFO(7:8), RINFOG(17:18)
+// and KEEP8(55:58) for the save/restore feature, which Ipopt never uses, so
+// this definition interposes libdmumps's (called through its PLT) and
+// reports 0. Built against another MUMPS it forwards to the real one.
+extern "C" void __dmumps_save_restore_MOD_dmumps_compute_memory_save(
+    void* id, std::int64_t* total_file_size, std::int64_t* total_struc_size) {
+  constexpr bool kMumps55 = MUMPS_VERSION[0] == '5' &&
+                            MUMPS_VERSION[1] == '.' &&
+                            MUMPS_VERSION[2] == '5' && MUMPS_VERSION[3] == '.';
+  if (!kMumps55) {
+    using Real = void (*)(void*, std::int64_t*, std::int64_t*);
+    static const Real real = reinterpret_cast<Real>(dlsym(
+        RTLD_NEXT, "__dmumps_save_restore_MOD_dmumps_compute_memory_save"));
+    if (real != nullptr) {
+      real(id, total_file_size, total_struc_size);
+      return;
+    }
+  }
+  *total_file_size = 0;
+  *total_struc_size = 0;
+}
 
 namespace bladepath {
 
