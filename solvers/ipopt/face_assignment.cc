@@ -301,6 +301,7 @@ int ImproveAcrossEdges(const Solid& solid, Feasibility feasibility, Path* path,
     Vec3 q = mid;
     int face = -1;
     bool on_face = false;
+    bool projected = false;
     if (feasibility == Feasibility::kOutside && !solid.Inside(mid)) {
       double s = 0.0;
       face = MostOutsideFace(solid, mid, &s);
@@ -308,14 +309,17 @@ int ImproveAcrossEdges(const Solid& solid, Feasibility feasibility, Path* path,
     } else {
       face = solid.NearestFace(mid);
       if (!solid.face(face).NearestSurfacePoint(mid, &q)) continue;
-      // Must be a boundary point of the solid, not of the face's extension.
-      if (solid.BoundaryDistance(q) > eps) continue;
       on_face = true;
+      projected = true;
     }
     if (face == faces[i].face) continue;
     // Strictly better by more than round-off (relative to the step).
     const double gain = (p - mid).squaredNorm() - (q - mid).squaredNorm();
     if (!(gain > 1e-12 * (p - mid).squaredNorm() + 1e-300)) continue;
+    // A projected q must be a boundary point of the solid, not of the face's
+    // extension. Checked last: BoundaryDistance is the costly test, and most
+    // waypoints fail the two above.
+    if (projected && solid.BoundaryDistance(q) > eps) continue;
     path->row(i) = q.transpose();
     faces[i].face = face;
     faces[i].pinned =
