@@ -175,9 +175,11 @@ nlohmann::json DefaultIpoptOptions() {
       {"constr_mult_init_max", 0.0},
       {"mumps_pivot_order", 0},
       {"mumps_mem_percent", 10},
-      // Mehrotra-style probing mu: fewer iterations when inequalities bind.
+      // Adaptive mu: fewer iterations when inequalities bind. LOQO's rule
+      // takes as few iterations here as Mehrotra's probing, without its extra
+      // (predictor) solve per iteration.
       {"mu_strategy", "adaptive"},
-      {"mu_oracle", "probing"},
+      {"mu_oracle", "loqo"},
       // No forced refinement solve per step: one MUMPS call less each time;
       // Ipopt still refines whenever the residual ratio exceeds its bound.
       {"min_refinement_steps", 0},
