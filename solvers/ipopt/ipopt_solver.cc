@@ -175,6 +175,10 @@ nlohmann::json DefaultIpoptOptions() {
       {"constr_mult_init_max", 0.0},
       {"mumps_pivot_order", 0},
       {"mumps_mem_percent", 10},
+      // No MUMPS scaling: its automatic choice recomputed a scaling at every
+      // factorisation, which cost more than it bought on these small, well-
+      // scaled systems (Ipopt's residual check still triggers refinement).
+      {"mumps_scaling", 0},
       // Adaptive mu: fewer iterations when inequalities bind. LOQO's rule
       // takes as few iterations here as Mehrotra's probing, without its extra
       // (predictor) solve per iteration.
