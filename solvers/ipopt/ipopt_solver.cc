@@ -456,10 +456,26 @@ struct RunOutcome {
 
 // One IpoptApplication per DoSolve, reused by every run (constructing one
 // registers all of Ipopt's options: too slow to repeat per round).
+// Ipopt's registered options for solves, built once per thread: the
+// IpoptApplication constructor that registers them all took ~0.2 ms, 7% of
+// the tip part. Per thread, since SmartPtr reference counts are not atomic
+// (Registry() above serves option typing under its mutex).
+Ipopt::SmartPtr<Ipopt::RegisteredOptions> SolveRegistry() {
+  thread_local const Ipopt::SmartPtr<Ipopt::RegisteredOptions> registry = [] {
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
+        new Ipopt::IpoptApplication(false, false);
+    return app->RegOptions();
+  }();
+  return registry;
+}
+
 Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeApplication(
     const SolveSettings& settings) {
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
-      new Ipopt::IpoptApplication(false, false);
+  // What IpoptApplication(false, false) builds, minus the registration.
+  Ipopt::SmartPtr<Ipopt::RegisteredOptions> registry = SolveRegistry();
+  Ipopt::SmartPtr<Ipopt::Journalist> journalist = new Ipopt::Journalist();
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(
+      registry, new Ipopt::OptionsList(registry, journalist), journalist);
   // print_level applies to the journal named "console"; ours is stderr so
   // that a verbose run never corrupts the result JSON on stdout.
   app->Jnlst()->AddFileJournal("console", "stderr", Ipopt::J_ITERSUMMARY);
