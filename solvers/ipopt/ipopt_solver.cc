@@ -1,5 +1,8 @@
 #include "solvers/ipopt/ipopt_solver.h"
 
+#include <dlfcn.h>
+#include <dmumps_c.h>  // MUMPS_VERSION
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -7,6 +10,8 @@
 #include <coin/IpIpoptCalculatedQuantities.hpp>
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
+#include <coin/IpUtils.hpp>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <mutex>
@@ -19,6 +24,48 @@
 #include "solvers/ipopt/face_assignment.h"
 #include "solvers/ipopt/path_nlp.h"
 #include "solvers/registry.h"
+
+// Ipopt 3.11 times every task (each evaluation, factorisation and solve)
+// with CpuTime and SysTime, two getrusage system calls each; on this VM they
+// were ~20% of a small solve. Nothing here reads those statistics, so these
+// definitions interpose libipopt's (called through its PLT): CpuTime is the
+// monotonic clock (vDSO, no system call), which also makes Ipopt's
+// max_cpu_time the wall-clock limit that max_time_s documents, and SysTime
+// is 0. IpoptSpeed.TimingHooksInterposeIpopts checks they are the ones
+// libipopt calls.
+namespace Ipopt {
+Number CpuTime() {
+  return std::chrono::duration<double>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+Number SysTime() { return 0.0; }
+}  // namespace Ipopt
+
+// MUMPS 5.5 ends every call (each factorisation and each solve) by sizing
+// what a save to disk (JOB=7) would write: DMUMPS_COMPUTE_MEMORY_SAVE walks
+// the ~200 fields of its structure by name, with gfortran string compares,
+// ~20% of a small solve here. The sizes only fill RINFO(7:8), RINFOG(17:18)
+// and KEEP8(55:58) for the save/restore feature, which Ipopt never uses, so
+// this definition interposes libdmumps's (called through its PLT) and
+// reports 0. Built against another MUMPS it forwards to the real one.
+extern "C" void __dmumps_save_restore_MOD_dmumps_compute_memory_save(
+    void* id, std::int64_t* total_file_size, std::int64_t* total_struc_size) {
+  constexpr bool kMumps55 = MUMPS_VERSION[0] == '5' &&
+                            MUMPS_VERSION[1] == '.' &&
+                            MUMPS_VERSION[2] == '5' && MUMPS_VERSION[3] == '.';
+  if (!kMumps55) {
+    using Real = void (*)(void*, std::int64_t*, std::int64_t*);
+    static const Real real = reinterpret_cast<Real>(dlsym(
+        RTLD_NEXT, "__dmumps_save_restore_MOD_dmumps_compute_memory_save"));
+    if (real != nullptr) {
+      real(id, total_file_size, total_struc_size);
+      return;
+    }
+  }
+  *total_file_size = 0;
+  *total_struc_size = 0;
+}
 
 namespace bladepath {
 
@@ -128,9 +175,24 @@ nlohmann::json DefaultIpoptOptions() {
       {"constr_mult_init_max", 0.0},
       {"mumps_pivot_order", 0},
       {"mumps_mem_percent", 10},
-      // Mehrotra-style probing mu: fewer iterations when inequalities bind.
+      // No MUMPS scaling: its automatic choice recomputed a scaling at every
+      // factorisation, which cost more than it bought on these small, well-
+      // scaled systems (Ipopt's residual check still triggers refinement).
+      {"mumps_scaling", 0},
+      // Adaptive mu: fewer iterations when inequalities bind. LOQO's rule
+      // takes as few iterations here as Mehrotra's probing, without its extra
+      // (predictor) solve per iteration.
       {"mu_strategy", "adaptive"},
-      {"mu_oracle", "probing"},
+      {"mu_oracle", "loqo"},
+      // No forced refinement solve per step: one MUMPS call less each time;
+      // Ipopt still refines whenever the residual ratio exceeds its bound.
+      {"min_refinement_steps", 0},
+      // Inequality bound multipliers start near 0 instead of 1: most rows of
+      // a start are inactive or held by pins (equalities), and z = 1 set a
+      // large initial complementarity that mu then had to work off (the
+      // searches' re-solves took up to 14 iterations). The Newton steps
+      // find the multipliers, as with constr_mult_init_max = 0.
+      {"bound_mult_init_val", 1e-8},
   };
 }
 
@@ -394,10 +456,26 @@ struct RunOutcome {
 
 // One IpoptApplication per DoSolve, reused by every run (constructing one
 // registers all of Ipopt's options: too slow to repeat per round).
+// Ipopt's registered options for solves, built once per thread: the
+// IpoptApplication constructor that registers them all took ~0.2 ms, 7% of
+// the tip part. Per thread, since SmartPtr reference counts are not atomic
+// (Registry() above serves option typing under its mutex).
+Ipopt::SmartPtr<Ipopt::RegisteredOptions> SolveRegistry() {
+  thread_local const Ipopt::SmartPtr<Ipopt::RegisteredOptions> registry = [] {
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
+        new Ipopt::IpoptApplication(false, false);
+    return app->RegOptions();
+  }();
+  return registry;
+}
+
 Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeApplication(
     const SolveSettings& settings) {
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
-      new Ipopt::IpoptApplication(false, false);
+  // What IpoptApplication(false, false) builds, minus the registration.
+  Ipopt::SmartPtr<Ipopt::RegisteredOptions> registry = SolveRegistry();
+  Ipopt::SmartPtr<Ipopt::Journalist> journalist = new Ipopt::Journalist();
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(
+      registry, new Ipopt::OptionsList(registry, journalist), journalist);
   // print_level applies to the journal named "console"; ours is stderr so
   // that a verbose run never corrupts the result JSON on stdout.
   app->Jnlst()->AddFileJournal("console", "stderr", Ipopt::J_ITERSUMMARY);
