@@ -3,9 +3,12 @@
 
 Prints, per backend, the cases where it is more than 1e-8 relative above the
 better of the two (feasible, converged runs only). Run from the repository root
-after building.
+after building; XC_BIN (default build/apps/bladepath) is the binary that
+solves them.
 """
-import json, math, random, subprocess
+import json, math, os, random, subprocess, tempfile
+XC_BIN = os.environ.get("XC_BIN", "build/apps/bladepath")
+FILE = os.path.join(tempfile.mkdtemp(), "cone.json")
 random.seed(1)
 worse = {'ipopt':[], 'ceres':[]}
 n=0
@@ -17,10 +20,10 @@ for k in range(30):
         s = 1 - z/H; return [a*s*math.cos(phi), b*s*math.sin(phi), z]
     p = {"name":f"cone{k}","solid":{"type":"elliptic_cone","semi_axis_a":a,"semi_axis_b":b,"apex_z":H,"z_min":0.0,"z_max":3.5},
          "start":pt(f0,z0),"goal":pt(f1,z1),"waypoints":random.choice([10,20,40]),"feasibility":"outside"}
-    json.dump(p, open('/tmp/cone.json','w'))
+    json.dump(p, open(FILE,'w'))
     e={}
     for s in ('ipopt','ceres'):
-        r = json.loads(subprocess.run(['build/apps/bladepath','solve','/tmp/cone.json','--solver',s],capture_output=True,text=True).stdout)
+        r = json.loads(subprocess.run([XC_BIN,'solve',FILE,'--solver',s],capture_output=True,text=True).stdout)
         e[s] = r['energy'] if r['max_penetration'] <= 1e-9 and r['status']=='converged' else float('inf')
     best = min(e.values()); n+=1
     for s in e:
