@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "problems/metrics.h"
@@ -84,30 +85,33 @@ std::vector<Vec3> SampleBoundary(const Problem& problem, int num_waypoints,
 
 namespace {
 
-// The program over fixed candidate layers (waypoint 0 and n hold start and
-// goal) at n + 1 waypoints, resampled to the problem's N. `out.run` stays
-// false if no path is within `limit`.
-void SolveLayers(const Problem& problem,
-                 const std::vector<std::vector<Vec3>>& layer, double limit,
-                 DiscreteStart* result) {
-  DiscreteStart& out = *result;
-  const int n_points = static_cast<int>(layer.size());
-  const int n = n_points - 1;
-  const int fine = problem.num_waypoints;
-  // Viterbi over the chain. A candidate whose cost so far plus the least
-  // cost of reaching the goal from it, |G - q|^2 / (n - i), exceeds the
-  // bound is dropped before the next layer looks at it. The inner minimum
-  // is min_a (c_a + |p_a|^2 - 2 p_a . q) + |q|^2: one vectorised pass per
-  // candidate (the final energy is recomputed exactly from the path).
-  std::vector<std::vector<double>> cost(n_points);
-  std::vector<std::vector<int>> from(n_points);
-  std::vector<std::vector<int>> alive(n_points);
-  cost[0] = {0.0};
-  alive[0] = {0};
+// Viterbi from chain[0] (one point) over the layers of `chain`: cost[k][b]
+// is the least energy of a path from chain[0] to candidate b of chain[k],
+// from[k][b] its candidate in chain[k - 1]. A candidate whose cost plus the
+// least cost of reaching `far` in the n - k segments left, |far - q|^2 /
+// (n - k), exceeds `limit` is dropped before the next layer looks at it. The
+// inner minimum is min_a (c_a + |p_a|^2 - 2 p_a . q) + |q|^2: one vectorised
+// pass per candidate (the final energy is recomputed exactly from the path).
+struct Sweep {
+  std::vector<std::vector<double>> cost;
+  std::vector<std::vector<int>> from;
+  std::vector<std::vector<int>> alive;
+};
+
+Sweep SweepLayers(const std::vector<const std::vector<Vec3>*>& chain, int n,
+                  const Vec3& far, double limit) {
+  const int layers = static_cast<int>(chain.size());
+  Sweep out;
+  out.cost.resize(layers);
+  out.from.resize(layers);
+  out.alive.resize(layers);
+  out.cost[0] = {0.0};
+  out.alive[0] = {0};
   Eigen::ArrayXd xs, ys, zs, offset, scores;
-  for (int i = 1; i <= n; ++i) {
-    const std::vector<Vec3>& prev = layer[i - 1];
-    const std::vector<int>& live = alive[i - 1];
+  for (int k = 1; k < layers; ++k) {
+    const std::vector<Vec3>& prev = *chain[k - 1];
+    const std::vector<Vec3>& here = *chain[k];
+    const std::vector<int>& live = out.alive[k - 1];
     const int k_live = static_cast<int>(live.size());
     xs.resize(k_live);
     ys.resize(k_live);
@@ -119,12 +123,12 @@ void SolveLayers(const Problem& problem,
       xs[a] = -2.0 * p.x();
       ys[a] = -2.0 * p.y();
       zs[a] = -2.0 * p.z();
-      offset[a] = cost[i - 1][live[a]] + p.squaredNorm();
+      offset[a] = out.cost[k - 1][live[a]] + p.squaredNorm();
     }
-    cost[i].assign(layer[i].size(), kInf);
-    from[i].assign(layer[i].size(), -1);
-    for (size_t b = 0; b < layer[i].size(); ++b) {
-      const Vec3& q = layer[i][b];
+    out.cost[k].assign(here.size(), kInf);
+    out.from[k].assign(here.size(), -1);
+    for (size_t b = 0; b < here.size(); ++b) {
+      const Vec3& q = here[b];
       scores = offset + xs * q.x() + ys * q.y() + zs * q.z();
       // The minimum vectorises, a search with its index does not.
       const double low = scores.minCoeff();
@@ -132,23 +136,24 @@ void SolveLayers(const Problem& problem,
           std::find(scores.data(), scores.data() + k_live, low) -
           scores.data());
       const double best = low + q.squaredNorm();
-      cost[i][b] = best;
-      from[i][b] = live[arg];
-      const double to_go =
-          i < n ? (problem.goal - q).squaredNorm() / (n - i) : 0.0;
-      if (i == n || best + to_go <= limit) {
-        alive[i].push_back(static_cast<int>(b));
+      out.cost[k][b] = best;
+      out.from[k][b] = live[arg];
+      if (best + (far - q).squaredNorm() / (n - k) <= limit) {
+        out.alive[k].push_back(static_cast<int>(b));
       }
     }
-    if (alive[i].empty()) return;  // nothing within the bound
+    if (out.alive[k].empty()) break;  // nothing within the bound
   }
+  return out;
+}
+
+// The coarse path as found, and resampled to the problem's N.
+void FinishPath(const Problem& problem, Path coarse, DiscreteStart* result) {
+  DiscreteStart& out = *result;
+  const int n = static_cast<int>(coarse.rows()) - 1;
+  const int fine = problem.num_waypoints;
   out.run = true;
-  out.coarse.resize(n_points, 3);
-  int k = 0;
-  for (int i = n; i >= 0; --i) {
-    out.coarse.row(i) = layer[i][k].transpose();
-    if (i > 0) k = from[i][k];
-  }
+  out.coarse = std::move(coarse);
   out.energy = PathEnergy(out.coarse);
   // To N: linear in the index, then every point that must move onto its
   // nearest boundary point (inside ones; all of them for on_surface).
@@ -222,26 +227,64 @@ std::vector<DiscreteStart> DiscretePaths(const Problem& problem,
     out.candidates += static_cast<int>(layer[i].size());
   }
 
-  SolveLayers(problem, layer, limit, &out);
-  std::vector<DiscreteStart> paths = {out};
-  if (!out.run || n < 2) return paths;
-  // The other way round: the best path whose middle waypoint lies on the
-  // other side of the chord from the best one's.
+  // The best path through each candidate of the middle layer m: a forward
+  // sweep from the start to m and a backward one from the goal to m. That
+  // is the best path overall and the best one "the other way round" (whose
+  // middle waypoint lies on the other side of the chord) in one pass.
   const int m = n / 2;
-  const Vec3 c = problem.start + (static_cast<double>(m) / n) * chord;
-  const Vec3 side = out.coarse.row(m).transpose() - c;
-  std::vector<Vec3> other;
-  for (const Vec3& q : layer[m]) {
-    if ((q - c).dot(side) < 0.0) other.push_back(q);
+  std::vector<const std::vector<Vec3>*> forward, backward;
+  for (int i = 0; i <= m; ++i) forward.push_back(&layer[i]);
+  for (int i = n; i >= m; --i) backward.push_back(&layer[i]);
+  const Sweep f = SweepLayers(forward, n, problem.goal, limit);
+  const Sweep b = SweepLayers(backward, n, problem.start, limit);
+  std::vector<DiscreteStart> paths = {out};
+  const std::vector<int>& alive_f = f.alive.back();
+  const std::vector<int>& alive_b = b.alive.back();
+  if (alive_f.empty() || alive_b.empty()) return paths;
+  std::vector<double> total(layer[m].size(), kInf);
+  for (const int k : alive_f) total[k] = f.cost.back()[k];
+  std::vector<char> both(layer[m].size(), 0);
+  for (const int k : alive_b) both[k] = std::isfinite(total[k]);
+  for (size_t k = 0; k < total.size(); ++k) {
+    total[k] = both[k] ? total[k] + b.cost.back()[k] : kInf;
   }
-  if (other.empty()) return paths;
-  layer[m] = std::move(other);
-  DiscreteStart second;
-  second.waypoints = out.waypoints;
-  second.samples = out.samples;
-  second.candidates = out.candidates;
-  SolveLayers(problem, layer, limit, &second);
-  if (second.run) paths.push_back(std::move(second));
+  // Least total over the candidates `keep` admits; -1 if none is within.
+  const auto best_through = [&](const std::function<bool(int)>& keep) {
+    int best = -1;
+    for (size_t k = 0; k < total.size(); ++k) {
+      if (keep(static_cast<int>(k)) && total[k] <= limit &&
+          (best < 0 || total[k] < total[best])) {
+        best = static_cast<int>(k);
+      }
+    }
+    return best;
+  };
+  const auto path_through = [&](int k) {
+    Path coarse(n_points, 3);
+    int a = k;
+    for (int i = m; i >= 0; --i) {  // forward part, back from m
+      coarse.row(i) = layer[i][a].transpose();
+      if (i > 0) a = f.from[i][a];
+    }
+    a = k;
+    for (int j = n - m; j >= 0; --j) {  // backward part: layer n - j
+      coarse.row(n - j) = layer[n - j][a].transpose();
+      if (j > 0) a = b.from[j][a];
+    }
+    return coarse;
+  };
+  const int first = best_through([](int) { return true; });
+  if (first < 0) return paths;
+  FinishPath(problem, path_through(first), &paths[0]);
+  if (n < 2) return paths;
+  const Vec3 c = problem.start + (static_cast<double>(m) / n) * chord;
+  const Vec3 side = layer[m][first] - c;
+  const int second =
+      best_through([&](int k) { return (layer[m][k] - c).dot(side) < 0.0; });
+  if (second < 0) return paths;
+  DiscreteStart other = out;
+  FinishPath(problem, path_through(second), &other);
+  paths.push_back(std::move(other));
   return paths;
 }
 
