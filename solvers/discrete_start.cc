@@ -300,4 +300,14 @@ bool IsChallenger(const Problem& problem, const DiscreteStart& d,
   return apart > 0.05 * problem.Size();
 }
 
+bool IsChallenger(const Problem& problem, const DiscreteStart& d,
+                  const Eigen::Ref<const Path>& incumbent,
+                  const std::vector<Path>& solved) {
+  if (!IsChallenger(problem, d, incumbent)) return false;
+  for (const Path& p : solved) {
+    if (!IsChallenger(problem, d, p)) return false;
+  }
+  return true;
+}
+
 }  // namespace bladepath

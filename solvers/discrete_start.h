@@ -72,5 +72,11 @@ std::vector<DiscreteStart> DiscretePaths(const Problem& problem,
 // more than 5 % of the part's size away).
 bool IsChallenger(const Problem& problem, const DiscreteStart& d,
                   const Eigen::Ref<const Path>& incumbent);
+// The same, and apart from every path a re-solve has already reached
+// (`solved`, e.g. the cut search's trial optima): a re-solve from a basin
+// that was already solved to its optimum would only find that optimum again.
+bool IsChallenger(const Problem& problem, const DiscreteStart& d,
+                  const Eigen::Ref<const Path>& incumbent,
+                  const std::vector<Path>& solved);
 
 }  // namespace bladepath

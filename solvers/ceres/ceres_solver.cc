@@ -779,11 +779,15 @@ SolveResult SolveFeasibility(const Problem& problem,
       n <= CutSearchSettings{}.max_waypoints &&
       (s.cut_search || s.discrete_start)) {
     Refined trial_result;
+    std::vector<Path> solved;  // every re-solve's optimum, for the challengers
     const auto resolve = [&](Path* trial) {
       trial_result = RefineAtN(problem, s, budget, *trial, true);
       *trial = trial_result.path;
-      return settled(trial_result) ? trial_result.energy
-                                   : std::numeric_limits<double>::infinity();
+      if (!settled(trial_result)) {
+        return std::numeric_limits<double>::infinity();
+      }
+      solved.push_back(trial_result.path);
+      return trial_result.energy;
     };
     const auto exhausted = [&] { return budget->Exhausted(); };
     const auto search = [&](Refined* r) {
@@ -807,7 +811,8 @@ SolveResult SolveFeasibility(const Problem& problem,
       discrete = found.front();
       const double incumbent_energy = best.energy;
       for (const DiscreteStart& d : found) {
-        if (budget->Exhausted() || !IsChallenger(problem, d, incumbent)) {
+        if (budget->Exhausted() ||
+            !IsChallenger(problem, d, incumbent, solved)) {
           continue;
         }
         Path start = d.path;

@@ -943,6 +943,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       ipopt::PolishPath(solid, feasibility, f, &p);
       return p;
     };
+    std::vector<Path> solved;  // every re-solve's optimum, for the challengers
     const auto resolve = [&](Path* trial) {
       trial_faces = ipopt::AssignFromPath(solid, *trial, feasibility);
       trial_outcome = ipopt::SolveLevel(*app, problem, s, &total_iterations,
@@ -951,7 +952,8 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       if (!IsSuccess(trial_outcome.status) || !trial_outcome.stable) {
         return std::numeric_limits<double>::infinity();
       }
-      return PathEnergy(polished(*trial, trial_faces));
+      solved.push_back(polished(*trial, trial_faces));
+      return PathEnergy(solved.back());
     };
     // A path being improved, with the state of the solve that gave it.
     struct Branch {
@@ -984,7 +986,9 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       discrete = found.front();
       const double incumbent_energy = best.energy;
       for (const DiscreteStart& d : found) {
-        if (budget_spent() || !IsChallenger(problem, d, incumbent)) continue;
+        if (budget_spent() || !IsChallenger(problem, d, incumbent, solved)) {
+          continue;
+        }
         Branch challenger;
         challenger.path = d.path;
         challenger.energy = resolve(&challenger.path);
