@@ -30,28 +30,31 @@ void QuadraticRoots(double alpha, double beta, double gamma,
   if (q != 0.0) roots->push_back(gamma / q);
 }
 
-// Appends the points where the line o + t w enters and leaves the solid.
-// False if a face is not a quadric.
-bool LineCrossings(const Solid& solid, const Vec3& o, const Vec3& w,
+// Appends the points where the line o + t w enters and leaves the solid,
+// given per face m the coefficients of F_m(o + t w) = alpha t^2 + beta t +
+// gamma. `roots` is scratch space.
+void LineCrossings(const Solid& solid, const Vec3& o, const Vec3& w,
+                   const std::vector<double>& alpha,
+                   const std::vector<double>& beta,
+                   const std::vector<double>& gamma, std::vector<double>* roots,
                    std::vector<Vec3>* points) {
-  std::vector<double> roots;
+  roots->clear();
   for (int m = 0; m < solid.num_faces(); ++m) {
-    const QuadricCoefficients* q = solid.face(m).quadric();
-    if (q == nullptr) return false;
-    QuadraticRoots(w.dot(q->A * w), 2.0 * w.dot(q->A * o) + q->b.dot(w),
-                   solid.face(m).Value(o), &roots);
+    QuadraticRoots(alpha[m], beta[m], gamma[m], roots);
   }
-  std::sort(roots.begin(), roots.end());
+  std::sort(roots->begin(), roots->end());
   // Between consecutive roots every face keeps its sign: test midpoints.
   bool was_inside = false;
-  for (size_t k = 0; k + 1 < roots.size(); ++k) {
-    if (roots[k + 1] - roots[k] <= 0.0) continue;
-    const bool inside = solid.Inside(o + 0.5 * (roots[k] + roots[k + 1]) * w);
-    if (inside != was_inside) points->push_back(o + roots[k] * w);
+  for (size_t k = 0; k + 1 < roots->size(); ++k) {
+    if ((*roots)[k + 1] - (*roots)[k] <= 0.0) continue;
+    const bool inside =
+        solid.Inside(o + 0.5 * ((*roots)[k] + (*roots)[k + 1]) * w);
+    if (inside != was_inside) points->push_back(o + (*roots)[k] * w);
     was_inside = inside;
   }
-  if (was_inside && !roots.empty()) points->push_back(o + roots.back() * w);
-  return true;
+  if (was_inside && !roots->empty()) {
+    points->push_back(o + roots->back() * w);
+  }
 }
 
 }  // namespace
@@ -63,21 +66,49 @@ std::vector<Vec3> SampleBoundary(const Problem& problem, int num_waypoints,
   const double length = chord.norm();
   std::vector<Vec3> points;
   if (length == 0.0) return points;
+  const int faces = solid.num_faces();
+  std::vector<const QuadricCoefficients*> quadric(faces);
+  for (int m = 0; m < faces; ++m) {
+    quadric[m] = solid.face(m).quadric();
+    if (quadric[m] == nullptr) return points;
+  }
   const Vec3 e = chord / length;
   Vec3 u, v;
   PerpendicularPair(e, &u, &v);
+  // The directions and each face's w^T A w and b . w are the same in every
+  // plane; A o and F(o) are the same for every line of a plane.
+  std::vector<Vec3> direction(s.directions);
+  std::vector<std::vector<double>> alpha(s.directions,
+                                         std::vector<double>(faces));
+  std::vector<std::vector<double>> b_dot_w = alpha;
+  for (int k = 0; k < s.directions; ++k) {
+    const double angle = M_PI * k / s.directions;
+    direction[k] = std::cos(angle) * u + std::sin(angle) * v;
+    for (int m = 0; m < faces; ++m) {
+      alpha[k][m] = direction[k].dot(quadric[m]->A * direction[k]);
+      b_dot_w[k][m] = quadric[m]->b.dot(direction[k]);
+    }
+  }
   const BoundingBox& box = solid.bounding_box();
   const Vec3 centre = 0.5 * (box.min + box.max);
   const int planes = std::max(2, s.lines_per_segment * (num_waypoints - 1));
+  std::vector<Vec3> a_o(faces);
+  std::vector<double> beta(faces), gamma(faces), roots;
   for (int j = 0; j < planes; ++j) {
     const double t = (j + 0.5) / planes;
     const Vec3 c = problem.start + t * chord;
     // Lines through the point of the plane nearest the part's centre.
     const Vec3 o = centre + (c - centre).dot(e) * e;
+    for (int m = 0; m < faces; ++m) {
+      a_o[m] = quadric[m]->A * o;
+      gamma[m] = solid.face(m).Value(o);
+    }
     for (int k = 0; k < s.directions; ++k) {
-      const double angle = M_PI * k / s.directions;
-      const Vec3 w = std::cos(angle) * u + std::sin(angle) * v;
-      if (!LineCrossings(solid, o, w, &points)) return {};
+      for (int m = 0; m < faces; ++m) {
+        beta[m] = 2.0 * direction[k].dot(a_o[m]) + b_dot_w[k][m];
+      }
+      LineCrossings(solid, o, direction[k], alpha[k], beta, gamma, &roots,
+                    &points);
     }
   }
   return points;
