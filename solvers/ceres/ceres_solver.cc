@@ -31,7 +31,9 @@ constexpr double kEnergyFunctionTolerance = 1e-16;
 // The coarse multi-start only ranks basins: one stage, loose tolerances.
 constexpr double kCoarseTolFactor = 1e-4;  // violation tolerance x size
 constexpr int kCoarseStages = 1;
-constexpr int kScreenIterations = 8;  // per multi-start candidate
+// Per multi-start candidate. 4 ranked the finalists as 8 did on every
+// problem measured (docs/ceres.md), with a third fewer iterations.
+constexpr int kScreenIterations = 4;
 constexpr int kFinalists = 2;
 constexpr int kPolishIterations = 2000;
 constexpr int kPolishRounds = 3;
