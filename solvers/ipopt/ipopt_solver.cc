@@ -14,7 +14,6 @@
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
-#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -131,16 +130,17 @@ const CodeInfo* FindCode(int code) {
   return nullptr;
 }
 
-// Ipopt's registered options, built once; GetOption copies SmartPtrs whose
-// reference counts are not atomic, hence the mutex.
-std::mutex& RegistryMutex() {
-  static std::mutex mutex;
-  return mutex;
-}
+// Ipopt's registered options, built once per thread (the IpoptApplication
+// constructor that registers them all took ~0.2 ms, 7% of the tip part):
+// per thread, since SmartPtr reference counts are not atomic. They serve
+// option typing and every solve's application.
 Ipopt::SmartPtr<Ipopt::RegisteredOptions> Registry() {
-  static Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
-      new Ipopt::IpoptApplication(false, false);
-  return app->RegOptions();
+  thread_local const Ipopt::SmartPtr<Ipopt::RegisteredOptions> registry = [] {
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
+        new Ipopt::IpoptApplication(false, false);
+    return app->RegOptions();
+  }();
+  return registry;
 }
 
 // bladepath's own keys (option_specs); everything else under ipopt.* goes
@@ -226,7 +226,6 @@ std::string Unquote(const std::string& s) {
 
 nlohmann::json TypeIpoptOption(const std::string& key, const std::string& raw,
                                const std::string& field) {
-  std::lock_guard<std::mutex> lock(RegistryMutex());
   Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt =
       Registry()->GetOption(key);
   if (!Ipopt::IsValid(opt)) {
@@ -290,18 +289,13 @@ nlohmann::json TypeIpoptOption(const std::string& key, const std::string& raw,
 // Applies one typed option to Ipopt, by Ipopt's declared type.
 void SetIpoptOption(Ipopt::OptionsList& options, const std::string& key,
                     const nlohmann::json& value) {
-  Ipopt::RegisteredOptionType type;
-  {
-    std::lock_guard<std::mutex> lock(RegistryMutex());
-    Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt =
-        Registry()->GetOption(key);
-    if (!Ipopt::IsValid(opt)) {
-      throw InputError("ipopt." + key, "unknown option");
-    }
-    type = opt->Type();
+  Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt =
+      Registry()->GetOption(key);
+  if (!Ipopt::IsValid(opt)) {
+    throw InputError("ipopt." + key, "unknown option");
   }
   bool ok = false;
-  switch (type) {
+  switch (opt->Type()) {
     case Ipopt::OT_Integer:
       ok = options.SetIntegerValue(key, value.get<int>());
       break;
@@ -454,25 +448,11 @@ struct RunOutcome {
   std::vector<double> lambda;
 };
 
-// One IpoptApplication per DoSolve, reused by every run (constructing one
-// registers all of Ipopt's options: too slow to repeat per round).
-// Ipopt's registered options for solves, built once per thread: the
-// IpoptApplication constructor that registers them all took ~0.2 ms, 7% of
-// the tip part. Per thread, since SmartPtr reference counts are not atomic
-// (Registry() above serves option typing under its mutex).
-Ipopt::SmartPtr<Ipopt::RegisteredOptions> SolveRegistry() {
-  thread_local const Ipopt::SmartPtr<Ipopt::RegisteredOptions> registry = [] {
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
-        new Ipopt::IpoptApplication(false, false);
-    return app->RegOptions();
-  }();
-  return registry;
-}
-
+// One IpoptApplication per DoSolve, reused by every run.
 Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeApplication(
     const SolveSettings& settings) {
   // What IpoptApplication(false, false) builds, minus the registration.
-  Ipopt::SmartPtr<Ipopt::RegisteredOptions> registry = SolveRegistry();
+  Ipopt::SmartPtr<Ipopt::RegisteredOptions> registry = Registry();
   Ipopt::SmartPtr<Ipopt::Journalist> journalist = new Ipopt::Journalist();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(
       registry, new Ipopt::OptionsList(registry, journalist), journalist);
@@ -659,7 +639,6 @@ std::string ReturnCodeName(int code) {
 }
 
 bool IsIpoptOption(const std::string& key) {
-  std::lock_guard<std::mutex> lock(RegistryMutex());
   return Ipopt::IsValid(Registry()->GetOption(key));
 }
 
