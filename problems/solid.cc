@@ -120,15 +120,26 @@ bool Solid::OnSolid(const Vec3& x, int except) const {
 double Solid::OutsideDistance(const Vec3& p) const {
   // Lower bound: S lies in every {F_m >= 0}. If the face attaining it has its
   // nearest point on S, that bound is the distance.
+  const int n = num_faces();
+  // Each face's nearest surface point, computed at most once (0: not yet,
+  // 1: found, -1: none).
+  std::vector<int> nearest_state(n, 0);
+  std::vector<Vec3> nearest(n);
+  const auto nearest_point = [&](int m) {
+    if (nearest_state[m] == 0) {
+      nearest_state[m] =
+          faces_[m]->NearestSurfacePoint(p, &nearest[m]) ? 1 : -1;
+    }
+    return nearest_state[m] > 0;
+  };
   double lower = 0.0;
   double best = kInf;
-  for (int m = 0; m < num_faces(); ++m) {
+  for (int m = 0; m < n; ++m) {
     if (faces_[m]->Value(p) >= 0.0) continue;
-    Vec3 q;
-    if (!faces_[m]->NearestSurfacePoint(p, &q)) continue;
-    const double d = (q - p).norm();
+    if (!nearest_point(m)) continue;
+    const double d = (nearest[m] - p).norm();
     lower = std::max(lower, d);
-    if (OnSolid(q, m)) best = std::min(best, d);
+    if (OnSolid(nearest[m], m)) best = std::min(best, d);
   }
   if (best <= lower) return best;
   // Otherwise the nearest point is a stationary point on a face patch, an
@@ -137,14 +148,12 @@ double Solid::OutsideDistance(const Vec3& p) const {
   // edge or vertex whose bound cannot beat `best` is skipped; that leaves the
   // minimum unchanged. Each face's nearest point is the first of its
   // stationary points, so taking it now only tightens `best` sooner.
-  const int n = num_faces();
   std::vector<double> bound(n, 0.0);
   for (int m = 0; m < n; ++m) {
-    Vec3 q;
-    if (!faces_[m]->NearestSurfacePoint(p, &q)) continue;
-    const double d = (q - p).norm();
+    if (!nearest_point(m)) continue;
+    const double d = (nearest[m] - p).norm();
     if (std::isfinite(d)) bound[m] = d;
-    if (OnSolid(q, m)) best = std::min(best, d);
+    if (OnSolid(nearest[m], m)) best = std::min(best, d);
   }
   if (best == 0.0) return best;  // p is on the boundary: nothing is nearer
   // An edge or vertex candidate lies on its surfaces only to within
