@@ -169,7 +169,9 @@ Sweep SweepLayers(const std::vector<const std::vector<Vec3>*>& chain, int n,
       const double best = low + q.squaredNorm();
       out.cost[k][b] = best;
       out.from[k][b] = live[arg];
-      if (best + (far - q).squaredNorm() / (n - k) <= limit) {
+      // (No segment left only at n = 1, where the sweep ends on `far`.)
+      const double to_go = k < n ? (far - q).squaredNorm() / (n - k) : 0.0;
+      if (best + to_go <= limit) {
         out.alive[k].push_back(static_cast<int>(b));
       }
     }
@@ -272,12 +274,12 @@ std::vector<DiscreteStart> DiscretePaths(const Problem& problem,
   const std::vector<int>& alive_f = f.alive.back();
   const std::vector<int>& alive_b = b.alive.back();
   if (alive_f.empty() || alive_b.empty()) return paths;
+  // Least energy through each middle candidate alive in both sweeps.
+  std::vector<char> backward_alive(layer[m].size(), 0);
+  for (const int k : alive_b) backward_alive[k] = 1;
   std::vector<double> total(layer[m].size(), kInf);
-  for (const int k : alive_f) total[k] = f.cost.back()[k];
-  std::vector<char> both(layer[m].size(), 0);
-  for (const int k : alive_b) both[k] = std::isfinite(total[k]);
-  for (size_t k = 0; k < total.size(); ++k) {
-    total[k] = both[k] ? total[k] + b.cost.back()[k] : kInf;
+  for (const int k : alive_f) {
+    if (backward_alive[k]) total[k] = f.cost.back()[k] + b.cost.back()[k];
   }
   // Least total over the candidates `keep` admits; -1 if none is within.
   const auto best_through = [&](const std::function<bool(int)>& keep) {
