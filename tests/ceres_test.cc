@@ -571,6 +571,28 @@ TEST(CeresCli, SolveThenWarmStartFromResultFile) {
               1e-10 * first.at("energy").get<double>());
 }
 
+// Reusing a settled result where a search trial reaches its assignment must
+// not change what the searches find, only what they cost.
+TEST(CeresSettledReuse, SameOptimumFewerIterations) {
+  for (const char* file :
+       {"problems/middle.json", "problems/extra/middle-on_surface.json",
+        "problems/extra/middle-flatback.json"}) {
+    SCOPED_TRACE(file);
+    const Problem problem = LoadProblem(testing::SourcePath(file));
+    const SolveResult reused = SolveWithCeres(problem);
+    const SolveResult full =
+        SolveWithCeres(problem, {{"ceres.reuse_settled", "false"}});
+    ASSERT_EQ(reused.status, SolveStatus::kConverged);
+    ASSERT_EQ(full.status, SolveStatus::kConverged);
+    EXPECT_EQ(full.details.at("settled_reuses"), 0);
+    EXPECT_GT(reused.details.at("settled_reuses").get<int>(), 0);
+    EXPECT_NEAR(reused.metrics.energy, full.metrics.energy,
+                1e-10 * full.metrics.energy);
+    EXPECT_LE(reused.metrics.max_penetration, 1e-9);
+    EXPECT_LT(reused.iterations, full.iterations);
+  }
+}
+
 TEST(CeresDeterminism, SameInputSameWaypoints) {
   const Problem problem =
       LoadProblem(testing::SourcePath("problems/middle.json"));

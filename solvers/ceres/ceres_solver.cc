@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 
@@ -57,6 +58,9 @@ constexpr int kMaxShiftPasses = 50;  // face-boundary local search
 constexpr double kShiftGain = 1e-8;  // relative energy drop to keep a shift
 constexpr double kShiftFunctionTolerance = 1e-10;
 constexpr int kShiftIterations = 20;  // per boundary-shift trial
+// A run that reaches a settled result's assignment with every waypoint
+// within this x size of that result's path is in that result's basin.
+constexpr double kSameStateDistance = 1e-3;
 // Active waypoints pulled in from further outside than this x tol are
 // released (their constraint does not bind).
 constexpr double kReleaseFactor = 0.1;
@@ -74,6 +78,7 @@ struct Settings {
   double feasibility_tol = 0.0;
   bool project = true;
   bool polish = true;
+  bool reuse_settled = true;
   bool cut_search = true;
   bool discrete_start = true;
   int threads = 1;
@@ -118,6 +123,7 @@ Settings ReadSettings(const SolveRequest& request) {
   s.feasibility_tol = PositiveDouble(o, "feasibility_tol");
   s.project = o.at("project").get<bool>();
   s.polish = o.at("polish").get<bool>();
+  s.reuse_settled = o.at("reuse_settled").get<bool>();
   s.cut_search = o.at("cut_search").get<bool>();
   s.discrete_start = o.at("discrete_start").get<bool>();
   s.threads = IntAtLeast(o, "threads", 1);
@@ -432,9 +438,24 @@ double ProjectedEnergy(const Problem& problem, Path path) {
 // locally (a waypoint keeps its face unless another is clearly better).
 // Where consecutive held waypoints change face, try moving the boundary by
 // one waypoint either way; keep a move if the projected energy drops.
-int ShiftFaceBoundaries(const Problem& problem, const Settings& s,
-                        Budget* budget, Path* path, Continuation* c) {
-  if (!c->met_tolerance || budget->Exhausted()) return 0;
+struct ShiftOutcome {
+  int flips = 0;
+  // The last pass found no shift that lowers the energy of `searched`.
+  bool complete = false;
+  cb::PenaltyState searched;
+  // The shifts reached the assignment (and path) of a result already
+  // settled: `path` and `c` are then left to the caller to replace.
+  bool reached_settled = false;
+};
+
+// `settled(state, path)`: whether that assignment next to that path is a
+// settled result's (whose shifts were already searched).
+ShiftOutcome ShiftFaceBoundaries(
+    const Problem& problem, const Settings& s, Budget* budget, Path* path,
+    Continuation* c,
+    const std::function<bool(const cb::PenaltyState&, const Path&)>& settled) {
+  ShiftOutcome out;
+  if (!c->met_tolerance || budget->Exhausted()) return out;
   const int n = static_cast<int>(path->rows());
   // Trials are one loose stage each; the accepted assignment is then solved
   // to full precision. The gain threshold is far above a trial's error.
@@ -448,6 +469,7 @@ int ShiftFaceBoundaries(const Problem& problem, const Settings& s,
   int flips = 0;
   for (int pass = 0; pass < kMaxShiftPasses; ++pass) {
     bool improved = false;
+    if (budget->Exhausted()) break;
     for (int i = 1; i + 2 < n && !budget->Exhausted(); ++i) {
       if (state.face[i] == state.face[i + 1] || !state.active[i] ||
           !state.active[i + 1]) {
@@ -474,17 +496,27 @@ int ShiftFaceBoundaries(const Problem& problem, const Settings& s,
           break;
         }
       }
+      if (improved && settled(state, best_path)) {
+        out.flips = flips;
+        out.reached_settled = true;
+        return out;
+      }
     }
-    if (!improved) break;
+    if (!improved) {
+      out.complete = !budget->Exhausted();
+      break;
+    }
   }
-  if (flips == 0) return 0;
+  out.flips = flips;
+  out.searched = state;
+  if (flips == 0) return out;
   const int stages = c->stages, reassignments = c->reassignments;
   *path = best_path;
   *c = Continue(problem, path, s, s.feasibility_tol, s.max_stages, budget,
                 s.initial_weight, &state);
   c->stages += stages;
   c->reassignments += reassignments;
-  return flips;
+  return out;
 }
 
 // What the manifold polish did.
@@ -613,16 +645,75 @@ struct Refined {
   double energy = std::numeric_limits<double>::infinity();
 };
 
+bool SameAssignment(const cb::PenaltyState& a, const cb::PenaltyState& b) {
+  const size_t n = a.face.size();
+  if (n != b.face.size() || a.active.size() != n || b.active.size() != n) {
+    return false;
+  }
+  for (size_t i = 1; i + 1 < n; ++i) {
+    if (a.face[i] != b.face[i] || a.active[i] != b.active[i]) return false;
+  }
+  return true;
+}
+
+// The results one solve has settled, each with the assignment its boundary
+// shifts could not improve. The cut search's trials mostly lead back to the
+// incumbent; a run that reaches a settled assignment next to its path would
+// re-derive that result (the fixed assignment's optimum, whose shifts were
+// already tried), so it takes the result instead.
+class SettledResults {
+ public:
+  explicit SettledResults(const Problem& problem)
+      : near_(kSameStateDistance * problem.Size()) {}
+
+  const Refined* Find(const cb::PenaltyState& state, const Path& path) const {
+    for (const auto& [searched, r] : results_) {
+      if (SameAssignment(state, searched) && path.rows() == r.path.rows() &&
+          (path - r.path).rowwise().norm().maxCoeff() <= near_) {
+        return &r;
+      }
+    }
+    return nullptr;
+  }
+  void Add(const cb::PenaltyState& searched, const Refined& r) {
+    results_.emplace_back(searched, r);
+  }
+  int reuses = 0;
+
+ private:
+  double near_;
+  std::vector<std::pair<cb::PenaltyState, Refined>> results_;
+};
+
 // need_energy: compare with another start (costs a full projection).
+// `settled` (optional): results to reuse, and to add this one to.
 Refined RefineAtN(const Problem& problem, const Settings& s, Budget* budget,
-                  const Path& start, bool need_energy) {
+                  const Path& start, bool need_energy,
+                  SettledResults* settled = nullptr) {
   Refined r;
   r.path = start;
   const int used = budget->used();
   r.c = Continue(problem, &r.path, s, s.feasibility_tol, s.max_stages, budget,
                  s.initial_weight);
   const int continuation_iterations = budget->used() - used;
-  r.flips = ShiftFaceBoundaries(problem, s, budget, &r.path, &r.c);
+  const auto find = [&](const cb::PenaltyState& state, const Path& path) {
+    return settled != nullptr ? settled->Find(state, path) : nullptr;
+  };
+  const Refined* known = r.c.met_tolerance ? find(r.c.state, r.path) : nullptr;
+  ShiftOutcome shifts;
+  if (known == nullptr) {
+    shifts = ShiftFaceBoundaries(
+        problem, s, budget, &r.path, &r.c,
+        [&](const cb::PenaltyState& state, const Path& path) {
+          known = find(state, path);
+          return known != nullptr;
+        });
+  }
+  if (known != nullptr) {
+    ++settled->reuses;
+    return *known;
+  }
+  r.flips = shifts.flips;
   // Polish only where Gauss-Newton crawled: an iteration limit, or many
   // iterations for the continuation (the boundary shifts' trials do not
   // count: they are many short runs, not a crawl).
@@ -631,7 +722,15 @@ Refined RefineAtN(const Problem& problem, const Settings& s, Budget* budget,
   if (s.polish && crawled && !budget->Exhausted()) {
     r.polish = PolishOnFaces(problem, r.c.state, s, budget, &r.path);
   }
-  if (need_energy) r.energy = ProjectedEnergy(problem, r.path);
+  if (need_energy || settled != nullptr) {
+    r.energy = ProjectedEnergy(problem, r.path);
+  }
+  // Reusable only if the shifts were searched from the assignment the
+  // result ends with, and nothing after them (the polish) moved it.
+  if (settled != nullptr && shifts.complete && !r.polish.accepted &&
+      r.c.met_tolerance && SameAssignment(shifts.searched, r.c.state)) {
+    settled->Add(r.c.state, r);
+  }
   return r;
 }
 
@@ -746,12 +845,14 @@ SolveResult SolveFeasibility(const Problem& problem,
   }
   const int coarse_iterations = budget->used();
   also_refine.insert(also_refine.begin(), path);
+  SettledResults known_results(problem);
   Refined best;
   json refined = json::array();
   for (size_t k = 0; k < also_refine.size(); ++k) {
     if (k > 0 && budget->Exhausted()) break;
     Refined r =
-        RefineAtN(problem, s, budget, also_refine[k], also_refine.size() > 1);
+        RefineAtN(problem, s, budget, also_refine[k], also_refine.size() > 1,
+                  s.reuse_settled ? &known_results : nullptr);
     refined.push_back(std::isfinite(r.energy) ? json(r.energy) : json(nullptr));
     if (k == 0 || (r.c.status != SolveStatus::kNumericalError &&
                    (best.c.status == SolveStatus::kNumericalError ||
@@ -783,7 +884,8 @@ SolveResult SolveFeasibility(const Problem& problem,
     Refined trial_result;
     std::vector<Path> solved;  // every re-solve's optimum, for the challengers
     const auto resolve = [&](Path* trial) {
-      trial_result = RefineAtN(problem, s, budget, *trial, true);
+      trial_result = RefineAtN(problem, s, budget, *trial, true,
+                               s.reuse_settled ? &known_results : nullptr);
       *trial = trial_result.path;
       if (!settled(trial_result)) {
         return std::numeric_limits<double>::infinity();
@@ -880,6 +982,7 @@ SolveResult SolveFeasibility(const Problem& problem,
   details["linear_solver"] = c.linear_solver;
   details["reassignments"] = c.reassignments;
   details["boundary_shifts"] = flips;
+  details["settled_reuses"] = known_results.reuses;
   details["coarse_iterations"] = coarse_iterations;
   details["fine_iterations"] = budget->used() - coarse_iterations;
   details["violation_before_projection"] = c.violation;
@@ -1031,6 +1134,12 @@ std::vector<OptionSpec> CeresSolver::option_specs() const {
        true,
        {},
        "exact final projection onto the boundary"},
+      {"reuse_settled",
+       T::kBool,
+       true,
+       {},
+       "a run that reaches a settled result's face assignment next to its "
+       "path takes that result instead of re-deriving it (docs/ceres.md)"},
       {"threads", T::kInt, 1, {}, "Ceres threads (1: deterministic)"},
       {"temperature",
        T::kDouble,
