@@ -656,33 +656,45 @@ bool SameAssignment(const cb::PenaltyState& a, const cb::PenaltyState& b) {
   return true;
 }
 
-// The results one solve has settled, each with the assignment its boundary
-// shifts could not improve. The cut search's trials mostly lead back to the
-// incumbent; a run that reaches a settled assignment next to its path would
-// re-derive that result (the fixed assignment's optimum, whose shifts were
-// already tried), so it takes the result instead.
+// The results one solve has settled, each under the states (assignment and
+// path) it is known to follow from: the one its boundary shifts could not
+// improve, and the one its continuation ended in. The cut search's trials
+// mostly lead back to the incumbent; a run that reaches such a state would
+// re-derive that result (the rest of the run depends only on the state), so
+// it takes the result instead.
 class SettledResults {
  public:
   explicit SettledResults(const Problem& problem)
       : near_(kSameStateDistance * problem.Size()) {}
 
   const Refined* Find(const cb::PenaltyState& state, const Path& path) const {
-    for (const auto& [searched, r] : results_) {
-      if (SameAssignment(state, searched) && path.rows() == r.path.rows() &&
-          (path - r.path).rowwise().norm().maxCoeff() <= near_) {
-        return &r;
+    for (const Entry& e : entries_) {
+      if (SameAssignment(state, e.state) && path.rows() == e.path.rows() &&
+          (path - e.path).rowwise().norm().maxCoeff() <= near_) {
+        return &results_[e.result];
       }
     }
     return nullptr;
   }
-  void Add(const cb::PenaltyState& searched, const Refined& r) {
-    results_.emplace_back(searched, r);
+  // `keys`: the states `r` follows from.
+  void Add(const std::vector<std::pair<cb::PenaltyState, Path>>& keys,
+           const Refined& r) {
+    results_.push_back(r);
+    for (const auto& [state, path] : keys) {
+      entries_.push_back({state, path, results_.size() - 1});
+    }
   }
   int reuses = 0;
 
  private:
+  struct Entry {
+    cb::PenaltyState state;
+    Path path;
+    size_t result;
+  };
   double near_;
-  std::vector<std::pair<cb::PenaltyState, Refined>> results_;
+  std::vector<Refined> results_;
+  std::vector<Entry> entries_;
 };
 
 // need_energy: compare with another start (costs a full projection).
@@ -696,10 +708,19 @@ Refined RefineAtN(const Problem& problem, const Settings& s, Budget* budget,
   r.c = Continue(problem, &r.path, s, s.feasibility_tol, s.max_stages, budget,
                  s.initial_weight);
   const int continuation_iterations = budget->used() - used;
+  // Polish only where Gauss-Newton crawled: an iteration limit, or many
+  // iterations for the continuation (the boundary shifts' trials do not
+  // count: they are many short runs, not a crawl).
+  const bool crawled = r.c.status == SolveStatus::kIterationLimit ||
+                       continuation_iterations > kPolishAfterIterations;
+  // A run that would polish does not reuse (the settled results did not).
+  const bool reuse = settled != nullptr && !(s.polish && crawled);
   const auto find = [&](const cb::PenaltyState& state, const Path& path) {
-    return settled != nullptr ? settled->Find(state, path) : nullptr;
+    return reuse ? settled->Find(state, path) : nullptr;
   };
   const Refined* known = r.c.met_tolerance ? find(r.c.state, r.path) : nullptr;
+  const cb::PenaltyState continued = r.c.state;
+  const Path continued_path = r.path;
   ShiftOutcome shifts;
   if (known == nullptr) {
     shifts = ShiftFaceBoundaries(
@@ -714,11 +735,6 @@ Refined RefineAtN(const Problem& problem, const Settings& s, Budget* budget,
     return *known;
   }
   r.flips = shifts.flips;
-  // Polish only where Gauss-Newton crawled: an iteration limit, or many
-  // iterations for the continuation (the boundary shifts' trials do not
-  // count: they are many short runs, not a crawl).
-  const bool crawled = r.c.status == SolveStatus::kIterationLimit ||
-                       continuation_iterations > kPolishAfterIterations;
   if (s.polish && crawled && !budget->Exhausted()) {
     r.polish = PolishOnFaces(problem, r.c.state, s, budget, &r.path);
   }
@@ -726,10 +742,12 @@ Refined RefineAtN(const Problem& problem, const Settings& s, Budget* budget,
     r.energy = ProjectedEnergy(problem, r.path);
   }
   // Reusable only if the shifts were searched from the assignment the
-  // result ends with, and nothing after them (the polish) moved it.
-  if (settled != nullptr && shifts.complete && !r.polish.accepted &&
+  // result ends with, and nothing after them (the polish) ran.
+  if (settled != nullptr && shifts.complete && r.polish.iterations == 0 &&
       r.c.met_tolerance && SameAssignment(shifts.searched, r.c.state)) {
-    settled->Add(r.c.state, r);
+    std::vector<std::pair<cb::PenaltyState, Path>> keys = {{r.c.state, r.path}};
+    if (shifts.flips > 0) keys.emplace_back(continued, continued_path);
+    settled->Add(keys, r);
   }
   return r;
 }
