@@ -593,6 +593,28 @@ TEST(CeresSettledReuse, SameOptimumFewerIterations) {
   }
 }
 
+// problems/extra/middle-detour.json: Ceres's multi-start and the discrete
+// start both end in the basin that jumps through the part next to the goal;
+// the detours reach the one 27 % lower that crosses over the trailing edge,
+// where Ipopt's own first level ends.
+TEST(CeresDetourStart, ReachesTheBasinOverTheTrailingEdge) {
+  const Problem problem =
+      LoadProblem(testing::SourcePath("problems/extra/middle-detour.json"));
+  const SolveResult with = SolveWithCeres(problem);
+  const SolveResult without =
+      SolveWithCeres(problem, {{"ceres.detour_start", "false"}});
+  const std::unique_ptr<Solver> ipopt = MakeSolver("ipopt");
+  const SolveResult reference =
+      ipopt->Solve(problem, BuildRequest(problem, *ipopt, {}));
+  ASSERT_EQ(with.status, SolveStatus::kConverged);
+  ASSERT_EQ(reference.status, SolveStatus::kConverged);
+  EXPECT_TRUE(with.details.at("detour_start").at("won").get<bool>());
+  EXPECT_LE(with.metrics.max_surface_gap, 1e-9);
+  EXPECT_NEAR(with.metrics.energy, reference.metrics.energy,
+              1e-8 * reference.metrics.energy);
+  EXPECT_GT(without.metrics.energy, 1.3 * with.metrics.energy);
+}
+
 TEST(CeresDeterminism, SameInputSameWaypoints) {
   const Problem problem =
       LoadProblem(testing::SourcePath("problems/middle.json"));

@@ -10,6 +10,7 @@
 
 #include "problems/metrics.h"
 #include "solvers/cut_search.h"
+#include "solvers/detour_start.h"
 #include "solvers/discrete_start.h"
 #include "solvers/registry.h"
 #include "tests/test_util.h"
@@ -222,6 +223,44 @@ TEST(DiscreteStart, OffersTheOtherWayRound) {
 TEST(DiscreteStart, NotRunAboveItsWaypointCap) {
   const Problem p = Parse(testing::CylinderProblemJson(1.0, 2.0, 1.0, 500));
   EXPECT_FALSE(DiscretePath(p, DiscreteStartSettings{}, 10.0).run);
+}
+
+// ------------------------------------------------ detour starts
+
+// Near-antipodal on a cylinder the projected straight line splits across the
+// solid and the helix does not; each detour keeps the end points, stays
+// outside (or on the surface) and passes a different side of the chord.
+TEST(DetourStart, SplitOnlyWhereTheProjectionJumpsAndDetoursAreFeasible) {
+  for (const char* mode : {"outside", "on_surface"}) {
+    SCOPED_TRACE(mode);
+    const Problem p =
+        Parse(testing::CylinderProblemJson(1.0, 0.99 * kPi, 0.5, 21, mode));
+    Path projected = StraightLinePath(p);
+    ProjectOntoNearestFaces(p, &projected);
+    EXPECT_TRUE(HasSplit(*p.solid, projected));
+    const SolveResult helix = MakeSolver("ipopt")->Solve(
+        p, BuildRequest(p, *MakeSolver("ipopt"), {}));
+    ASSERT_EQ(helix.status, SolveStatus::kConverged);
+    EXPECT_FALSE(HasSplit(*p.solid, helix.waypoints));
+    const std::vector<Path> detours = DetourPaths(p, p.num_waypoints);
+    ASSERT_EQ(detours.size(), 4u);
+    const Vec3 mid = 0.5 * (p.start + p.goal);
+    std::vector<Vec3> sides;
+    for (const Path& d : detours) {
+      ASSERT_EQ(d.rows(), p.num_waypoints);
+      EXPECT_EQ(Vec3(d.row(0).transpose()), p.start);
+      EXPECT_EQ(Vec3(d.row(d.rows() - 1).transpose()), p.goal);
+      const Metrics m = ComputeMetrics(*p.solid, d);
+      EXPECT_LE(m.max_penetration, 1e-9);
+      if (std::string(mode) == "on_surface") {
+        EXPECT_LE(m.max_surface_gap, 1e-9);
+      }
+      sides.push_back(Vec3(d.row(d.rows() / 2).transpose()) - mid);
+    }
+    // +-u and +-v: opposite pairs point opposite ways.
+    EXPECT_LT(sides[0].dot(sides[1]), 0.0);
+    EXPECT_LT(sides[2].dot(sides[3]), 0.0);
+  }
 }
 
 // ------------------------------------------------ agreement of backends

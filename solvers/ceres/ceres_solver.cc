@@ -14,6 +14,7 @@
 #include "solvers/ceres/ceres_internal.h"
 #include "solvers/ceres/cost_functions.h"
 #include "solvers/cut_search.h"
+#include "solvers/detour_start.h"
 #include "solvers/discrete_start.h"
 #include "solvers/registry.h"
 
@@ -81,6 +82,7 @@ struct Settings {
   bool reuse_settled = true;
   bool cut_search = true;
   bool discrete_start = true;
+  bool detour_start = true;
   int threads = 1;
   double temperature = 0.0;
   double face_temperature = 0.0;
@@ -126,6 +128,7 @@ Settings ReadSettings(const SolveRequest& request) {
   s.reuse_settled = o.at("reuse_settled").get<bool>();
   s.cut_search = o.at("cut_search").get<bool>();
   s.discrete_start = o.at("discrete_start").get<bool>();
+  s.detour_start = o.at("detour_start").get<bool>();
   s.threads = IntAtLeast(o, "threads", 1);
   s.temperature = PositiveDouble(o, "temperature");
   s.face_temperature = PositiveDouble(o, "face_temperature");
@@ -890,6 +893,8 @@ SolveResult SolveFeasibility(const Problem& problem,
   DiscreteStart discrete;
   bool discrete_won = false;
   json resolved_energies = json::array();
+  json detour_energies = json::array();
+  bool detour_won = false;
   // Settled: the continuation met its tolerance, or the polish converged
   // on the faces where it crawled.
   const auto settled = [](const Refined& r) {
@@ -898,7 +903,7 @@ SolveResult SolveFeasibility(const Problem& problem,
   };
   if (settled(best) && !budget->Exhausted() &&
       n <= CutSearchSettings{}.max_waypoints &&
-      (s.cut_search || s.discrete_start)) {
+      (s.cut_search || s.discrete_start || s.detour_start)) {
     Refined trial_result;
     std::vector<Path> solved;  // every re-solve's optimum, for the challengers
     const auto resolve = [&](Path* trial) {
@@ -923,6 +928,8 @@ SolveResult SolveFeasibility(const Problem& problem,
       cuts.accepted += result.accepted;
     };
     best.energy = ProjectedEnergy(problem, best.path);
+    // Checked before the cut search, which may move the jump but not undo it.
+    const bool split = HasSplit(*problem.solid, best.path);
     search(&best);
     if (s.discrete_start && !budget->Exhausted()) {
       Path incumbent = best.path;
@@ -951,6 +958,26 @@ SolveResult SolveFeasibility(const Problem& problem,
         }
       }
     }
+    // The path jumps through the solid: going round on some side may be
+    // cheaper, in a basin neither the multi-start nor the sample reached
+    // (as Ipopt's first level does for its own split starts).
+    if (s.detour_start && split) {
+      const double incumbent_energy = best.energy;
+      for (Path start : DetourPaths(problem, n)) {
+        if (budget->Exhausted()) break;
+        const double e = resolve(&start);
+        detour_energies.push_back(std::isfinite(e) ? json(e) : json(nullptr));
+        if (!(e <= incumbent_energy * (1.0 + kChallengerSearchMargin))) {
+          continue;
+        }
+        Refined challenger = std::move(trial_result);
+        search(&challenger);
+        if (challenger.energy < best.energy * (1.0 - 1e-12)) {
+          best = std::move(challenger);
+          detour_won = true;
+        }
+      }
+    }
   }
   details["cut_search"] = {{"trials", cuts.trials},
                            {"accepted", cuts.accepted}};
@@ -962,6 +989,8 @@ SolveResult SolveFeasibility(const Problem& problem,
       {"energy", discrete.run ? json(discrete.energy) : json(nullptr)},
       {"resolved_energies", resolved_energies},
       {"won", discrete_won}};
+  details["detour_start"] = {{"energies", detour_energies},
+                             {"won", detour_won}};
   path = best.path;
   Continuation& c = best.c;
   const int flips = best.flips;
@@ -1158,6 +1187,12 @@ std::vector<OptionSpec> CeresSolver::option_specs() const {
        {},
        "a run that reaches a settled result's face assignment next to its "
        "path takes that result instead of re-deriving it (docs/ceres.md)"},
+      {"detour_start",
+       T::kBool,
+       true,
+       {},
+       "if the solved path jumps through the solid, re-solve from four "
+       "detours round the part (docs/cut_search.md)"},
       {"threads", T::kInt, 1, {}, "Ceres threads (1: deterministic)"},
       {"temperature",
        T::kDouble,

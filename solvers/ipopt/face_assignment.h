@@ -47,20 +47,6 @@ Assignment AssignFromPath(const Solid& solid,
 // the solid the straight line passes closest to: the shorter way around.
 Path SurfaceInitialPath(const Problem& problem, int num_waypoints);
 
-// True if a path is split across the solid (for the projected straight line:
-// start and goal nearly "antipodal", the side it went round a coin toss): a
-// segment
-// longer than `length_ratio` times the mean whose midpoint lies deeper than
-// `depth_ratio` times its length inside the solid.
-bool HasSplit(const Solid& solid, const Eigen::Ref<const Path>& path,
-              double length_ratio, double depth_ratio);
-
-// Alternative starts for that case: the polylines start -> M -> goal with M
-// the chord's midpoint moved by half the part's size along +-u and +-v (u, v
-// orthonormal, perpendicular to the chord), sampled uniformly and projected
-// like SurfaceInitialPath. Each goes round the solid on a different side.
-std::vector<Path> DetourInitialPaths(const Problem& problem, int num_waypoints);
-
 // Re-assignment after a solve at `path` with Ipopt multipliers `lambda` (one
 // per row of `rows`, Ipopt's sign convention L = E + lambda^T g). Returns the
 // number of waypoints changed (0: the assignment is stable, the path is a KKT

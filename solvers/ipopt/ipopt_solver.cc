@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "solvers/cut_search.h"
+#include "solvers/detour_start.h"
 #include "solvers/discrete_start.h"
 #include "solvers/ipopt/face_assignment.h"
 #include "solvers/ipopt/path_nlp.h"
@@ -817,9 +818,8 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
     // The projected start's solution still cuts deep through the solid: the
     // projection split it (start and goal nearly "antipodal"). Also try
     // going round each side.
-    if (k == 0 && init == "surface" && s.multi_start &&
-        ipopt::HasSplit(solid, path, 4.0, 0.25)) {
-      for (Path& p : ipopt::DetourInitialPaths(problem, levels.front())) {
+    if (k == 0 && init == "surface" && s.multi_start && HasSplit(solid, path)) {
+      for (Path& p : DetourPaths(problem, levels.front())) {
         starts.push_back(std::move(p));
       }
     }
