@@ -446,13 +446,11 @@ struct ShiftOutcome {
   // The last pass found no shift that lowers the energy of `searched`.
   bool complete = false;
   cb::PenaltyState searched;
-  // The shifts reached the assignment (and path) of a result already
-  // settled: `path` and `c` are then left to the caller to replace.
-  bool reached_settled = false;
 };
 
 // `settled(state, path)`: whether that assignment next to that path is a
-// settled result's (whose shifts were already searched).
+// settled result's (whose shifts were already searched). If it is, the
+// search stops there and leaves `path` and `c` for the caller to replace.
 ShiftOutcome ShiftFaceBoundaries(
     const Problem& problem, const Settings& s, Budget* budget, Path* path,
     Continuation* c,
@@ -501,7 +499,6 @@ ShiftOutcome ShiftFaceBoundaries(
       }
       if (improved && settled(state, best_path)) {
         out.flips = flips;
-        out.reached_settled = true;
         return out;
       }
     }
@@ -866,14 +863,18 @@ SolveResult SolveFeasibility(const Problem& problem,
   }
   const int coarse_iterations = budget->used();
   also_refine.insert(also_refine.begin(), path);
+  // Only the searches re-solve, so only where they run is there anything
+  // to reuse.
   SettledResults known_results(problem);
+  SettledResults* const reuse =
+      s.reuse_settled && n <= CutSearchSettings{}.max_waypoints ? &known_results
+                                                                : nullptr;
   Refined best;
   json refined = json::array();
   for (size_t k = 0; k < also_refine.size(); ++k) {
     if (k > 0 && budget->Exhausted()) break;
-    Refined r =
-        RefineAtN(problem, s, budget, also_refine[k], also_refine.size() > 1,
-                  s.reuse_settled ? &known_results : nullptr);
+    Refined r = RefineAtN(problem, s, budget, also_refine[k],
+                          also_refine.size() > 1, reuse);
     refined.push_back(std::isfinite(r.energy) ? json(r.energy) : json(nullptr));
     if (k == 0 || (r.c.status != SolveStatus::kNumericalError &&
                    (best.c.status == SolveStatus::kNumericalError ||
@@ -907,8 +908,7 @@ SolveResult SolveFeasibility(const Problem& problem,
     Refined trial_result;
     std::vector<Path> solved;  // every re-solve's optimum, for the challengers
     const auto resolve = [&](Path* trial) {
-      trial_result = RefineAtN(problem, s, budget, *trial, true,
-                               s.reuse_settled ? &known_results : nullptr);
+      trial_result = RefineAtN(problem, s, budget, *trial, true, reuse);
       *trial = trial_result.path;
       if (!settled(trial_result)) {
         return std::numeric_limits<double>::infinity();
@@ -928,7 +928,7 @@ SolveResult SolveFeasibility(const Problem& problem,
       cuts.accepted += result.accepted;
     };
     best.energy = ProjectedEnergy(problem, best.path);
-    // Checked before the cut search, which may move the jump but not undo it.
+    // Checked on the refined path, before the cut search moves its jump.
     const bool split = HasSplit(*problem.solid, best.path);
     search(&best);
     if (s.discrete_start && !budget->Exhausted()) {
