@@ -927,6 +927,22 @@ SolveResult SolveFeasibility(const Problem& problem,
       cuts.trials += result.trials;
       cuts.accepted += result.accepted;
     };
+    // A re-solve from another basin's start: a result within
+    // kChallengerSearchMargin of `reference` gets the cut search too, and
+    // replaces the best if lower. Returns the re-solve's energy (infinite if
+    // it did not settle).
+    const auto challenge = [&](Path start, double reference, bool* won) {
+      const double e = resolve(&start);
+      if (e <= reference * (1.0 + kChallengerSearchMargin)) {
+        Refined challenger = std::move(trial_result);
+        search(&challenger);
+        if (challenger.energy < best.energy * (1.0 - 1e-12)) {
+          best = std::move(challenger);
+          *won = true;
+        }
+      }
+      return std::isfinite(e) ? json(e) : json(nullptr);
+    };
     best.energy = ProjectedEnergy(problem, best.path);
     // Checked on the refined path, before the cut search moves its jump.
     const bool split = HasSplit(*problem.solid, best.path);
@@ -944,18 +960,8 @@ SolveResult SolveFeasibility(const Problem& problem,
             !IsChallenger(problem, d, incumbent, solved)) {
           continue;
         }
-        Path start = d.path;
-        const double e = resolve(&start);
-        resolved_energies.push_back(std::isfinite(e) ? json(e) : json(nullptr));
-        if (!(e <= incumbent_energy * (1.0 + kChallengerSearchMargin))) {
-          continue;
-        }
-        Refined challenger = std::move(trial_result);
-        search(&challenger);
-        if (challenger.energy < best.energy * (1.0 - 1e-12)) {
-          best = std::move(challenger);
-          discrete_won = true;
-        }
+        resolved_energies.push_back(
+            challenge(d.path, incumbent_energy, &discrete_won));
       }
     }
     // The path jumps through the solid: going round on some side may be
@@ -963,19 +969,10 @@ SolveResult SolveFeasibility(const Problem& problem,
     // (as Ipopt's first level does for its own split starts).
     if (s.detour_start && split) {
       const double incumbent_energy = best.energy;
-      for (Path start : DetourPaths(problem, n)) {
+      for (Path& start : DetourPaths(problem, n)) {
         if (budget->Exhausted()) break;
-        const double e = resolve(&start);
-        detour_energies.push_back(std::isfinite(e) ? json(e) : json(nullptr));
-        if (!(e <= incumbent_energy * (1.0 + kChallengerSearchMargin))) {
-          continue;
-        }
-        Refined challenger = std::move(trial_result);
-        search(&challenger);
-        if (challenger.energy < best.energy * (1.0 - 1e-12)) {
-          best = std::move(challenger);
-          detour_won = true;
-        }
+        detour_energies.push_back(
+            challenge(std::move(start), incumbent_energy, &detour_won));
       }
     }
   }
