@@ -667,6 +667,7 @@ class SettledResults {
   explicit SettledResults(const Problem& problem)
       : near_(kSameStateDistance * problem.Size()) {}
 
+  // The result reached from that state, or null; valid until the next Add.
   const Refined* Find(const cb::PenaltyState& state, const Path& path) const {
     for (const Entry& e : entries_) {
       if (SameAssignment(state, e.state) && path.rows() == e.path.rows() &&
