@@ -202,8 +202,14 @@ constexpr double kDefaultTol = 1e-10;
 constexpr int kNotRun = 1000;
 // Re-solves the search over face changes may spend.
 constexpr int kMaxCrossingTrials = 12;
-// Ipopt iterations allowed to each detour start (they only explore).
+// Ipopt iterations allowed to each exploratory re-solve (the searches'
+// trials).
 constexpr int kDetourCap = 60;
+// ... and to each first-level detour start. A detour that goes round the far
+// side can need many assignment rounds: on one random middle segment the
+// best one was still descending at 60 and 200 and settled in the basin 27 %
+// lower by 500 (docs/ipopt.md).
+constexpr int kDetourStartCap = 500;
 
 // Ipopt's tol is absolute. Below about sqrt(eps E) the energy cannot resolve
 // a Newton step's decrease and the line search stalls, so the default is
@@ -793,9 +799,9 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
     Path candidate = starts[k];
     ipopt::Assignment candidate_faces =
         ipopt::AssignFromPath(solid, candidate, feasibility);
-    const ipopt::LevelOutcome o =
-        ipopt::SolveLevel(*app, problem, s, &total_iterations, &candidate,
-                          &candidate_faces, k == 0 ? -1 : ipopt::kDetourCap);
+    const ipopt::LevelOutcome o = ipopt::SolveLevel(
+        *app, problem, s, &total_iterations, &candidate, &candidate_faces,
+        k == 0 ? -1 : ipopt::kDetourStartCap);
     total_rounds += o.rounds;
     Path polished = candidate;
     ipopt::PolishPath(solid, feasibility, candidate_faces, &polished);
