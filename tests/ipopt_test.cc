@@ -403,6 +403,25 @@ TEST(IpoptTwoFaces, CrossingSearchLowersTheMiddlePathAtN60) {
   }
 }
 
+// problems/extra/middle-detour.json in outside mode: the projected start
+// splits across the part, and the detour round the far side needs more than
+// 60 iterations to settle in the basin 27 % below the jump next to the goal
+// that the other starts reach. Ceres's detours end there too.
+TEST(IpoptTwoFaces, FarDetourSettlesInTheLowerBasin) {
+  const Problem p = LoadPart("extra/middle-detour", "outside");
+  const SolveResult r = SolveIpopt(p);
+  const SolveResult one_start = SolveIpopt(p, {{"ipopt.multi_start", "false"}});
+  const std::unique_ptr<Solver> ceres = MakeSolver("ceres");
+  const SolveResult reference = ceres->Solve(p, BuildRequest(p, *ceres, {}));
+  ASSERT_EQ(r.status, SolveStatus::kConverged);
+  ASSERT_EQ(reference.status, SolveStatus::kConverged);
+  EXPECT_EQ(r.details.at("starts").get<int>(), 5);
+  EXPECT_LE(r.metrics.max_penetration, 1e-9);
+  EXPECT_LT(r.metrics.energy, 0.8 * one_start.metrics.energy);
+  EXPECT_NEAR(r.metrics.energy, reference.metrics.energy,
+              1e-8 * reference.metrics.energy);
+}
+
 // ------------------------------------------------------------ derivatives
 
 // Every Jacobian and Hessian entry against central differences, on the
