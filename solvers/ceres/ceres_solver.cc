@@ -52,6 +52,13 @@ constexpr double kCoarseFunctionTolerance = 1e-8;
 // First trust-region radius (m) x size: a step that far along a curved face
 // is already poorly modelled by its linearisation.
 constexpr double kInitialRadiusFactor = 0.05;
+// The coarse multi-start's runs start from push-outs of the straight line,
+// whose first Gauss-Newton steps overshoot. Dogleg measures its radius in the
+// norm scaled by sqrt(diag J^T J), which max_lm_diagonal caps at 1e-3, so the
+// radius above admits far longer steps than it says; at full size the first
+// 10-11 iterations of such a run were rejected steps while it shrank
+// (docs/ceres.md). A hundredth of it at the coarse level avoids most of them.
+constexpr double kCoarseRadiusFactor = 0.01;
 constexpr double kSwitchRatio = 0.5;  // hysteresis of face re-assignment
 // Energy mode: max |grad E| / max(|grad E_l| + |grad E_c|) to be converged.
 constexpr double kEnergyStationarityTol = 1e-6;
@@ -792,6 +799,7 @@ SolveResult SolveFeasibility(const Problem& problem,
     const double tol = kCoarseTolFactor * problem.Size();
     Settings coarse = s;
     coarse.function_tolerance = kCoarseFunctionTolerance;
+    coarse.initial_radius *= kCoarseRadiusFactor;
     // Screening: a few iterations each; only the most promising finalists
     // are run to convergence (most candidates share a basin, and the ones
     // that wander over a cap or an edge are the slow ones).
