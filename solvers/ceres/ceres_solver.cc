@@ -954,7 +954,7 @@ SolveResult SolveFeasibility(const Problem& problem,
     };
     best.energy = ProjectedEnergy(problem, best.path);
     // Checked on the refined path, before the cut search moves its jump.
-    const bool split = HasSplit(*problem.solid, best.path);
+    const bool split = s.detour_start && HasSplit(*problem.solid, best.path);
     search(&best);
     if (s.discrete_start && !budget->Exhausted()) {
       Path incumbent = best.path;
@@ -976,7 +976,7 @@ SolveResult SolveFeasibility(const Problem& problem,
     // The path jumps through the solid: going round on some side may be
     // cheaper, in a basin neither the multi-start nor the sample reached
     // (as Ipopt's first level does for its own split starts).
-    if (s.detour_start && split) {
+    if (split) {
       const double incumbent_energy = best.energy;
       for (Path& start : DetourPaths(problem, n)) {
         if (budget->Exhausted()) break;

@@ -1,6 +1,5 @@
 #include "solvers/ipopt/face_assignment.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>

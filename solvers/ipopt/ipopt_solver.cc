@@ -204,7 +204,7 @@ constexpr int kNotRun = 1000;
 constexpr int kMaxCrossingTrials = 12;
 // Ipopt iterations allowed to each exploratory re-solve (the searches'
 // trials).
-constexpr int kDetourCap = 60;
+constexpr int kTrialCap = 60;
 // ... and to each first-level detour start. A detour that goes round the far
 // side can need many assignment rounds: on one random middle segment the
 // best one was still descending at 60 and 200 and settled in the basin 27 %
@@ -887,7 +887,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
           ++trials;
           const ipopt::LevelOutcome o =
               ipopt::SolveLevel(*app, problem, s, &total_iterations, &trial,
-                                &trial_faces, ipopt::kDetourCap);
+                                &trial_faces, ipopt::kTrialCap);
           total_rounds += o.rounds;
           Path trial_polished = trial;
           ipopt::PolishPath(solid, feasibility, trial_faces, &trial_polished);
@@ -932,7 +932,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
     const auto resolve = [&](Path* trial) {
       trial_faces = ipopt::AssignFromPath(solid, *trial, feasibility);
       trial_outcome = ipopt::SolveLevel(*app, problem, s, &total_iterations,
-                                        trial, &trial_faces, ipopt::kDetourCap);
+                                        trial, &trial_faces, ipopt::kTrialCap);
       total_rounds += trial_outcome.rounds;
       if (!IsSuccess(trial_outcome.status) || !trial_outcome.stable) {
         return std::numeric_limits<double>::infinity();
