@@ -6,6 +6,13 @@
 #include <functional>
 #include <limits>
 
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#define BLADEPATH_X86_DISPATCH 1
+#else
+#define BLADEPATH_X86_DISPATCH 0
+#endif
+
 #include "problems/metrics.h"
 #include "solvers/cut_search.h"
 
@@ -114,6 +121,112 @@ std::vector<Vec3> SampleBoundary(const Problem& problem, int num_waypoints,
   return points;
 }
 
+namespace internal {
+namespace {
+
+int PortableLeastScore(const double* offset, const double* x, const double* y,
+                       const double* z, int count, const Vec3& q,
+                       double* least) {
+  using Map = Eigen::Map<const Eigen::ArrayXd>;
+  thread_local Eigen::ArrayXd scores;  // reused: no allocation per call
+  scores.resize(count);
+  scores = Map(offset, count) + Map(x, count) * q.x() + Map(y, count) * q.y() +
+           Map(z, count) * q.z();
+  // The minimum vectorises, a search with its index does not.
+  *least = scores.minCoeff();
+  return static_cast<int>(
+      std::find(scores.data(), scores.data() + count, *least) - scores.data());
+}
+
+#if BLADEPATH_X86_DISPATCH
+// The same sums in the same order (no fused multiply-add), so the same
+// values to the bit. Two sets of four lanes keep the compare-and-blend
+// chains apart; each lane keeps the first index of its least value, and
+// ties between lanes go to the lower index: std::find's answer.
+__attribute__((target("avx2"))) int Avx2LeastScore(
+    const double* offset, const double* x, const double* y, const double* z,
+    int count, const Vec3& q, double* least) {
+  const __m256d qx = _mm256_set1_pd(q.x());
+  const __m256d qy = _mm256_set1_pd(q.y());
+  const __m256d qz = _mm256_set1_pd(q.z());
+  const double inf = std::numeric_limits<double>::infinity();
+  __m256d best0 = _mm256_set1_pd(inf), best1 = best0;
+  // Indices as doubles: exact far beyond any candidate count.
+  __m256d index0 = _mm256_setr_pd(0, 1, 2, 3),
+          index1 = _mm256_setr_pd(4, 5, 6, 7);
+  __m256d at0 = index0, at1 = index1;
+  const __m256d eight = _mm256_set1_pd(8.0);
+  int a = 0;
+  for (; a + 8 <= count; a += 8) {
+    __m256d s0 = _mm256_add_pd(_mm256_loadu_pd(offset + a),
+                               _mm256_mul_pd(_mm256_loadu_pd(x + a), qx));
+    __m256d s1 = _mm256_add_pd(_mm256_loadu_pd(offset + a + 4),
+                               _mm256_mul_pd(_mm256_loadu_pd(x + a + 4), qx));
+    s0 = _mm256_add_pd(s0, _mm256_mul_pd(_mm256_loadu_pd(y + a), qy));
+    s1 = _mm256_add_pd(s1, _mm256_mul_pd(_mm256_loadu_pd(y + a + 4), qy));
+    s0 = _mm256_add_pd(s0, _mm256_mul_pd(_mm256_loadu_pd(z + a), qz));
+    s1 = _mm256_add_pd(s1, _mm256_mul_pd(_mm256_loadu_pd(z + a + 4), qz));
+    const __m256d lower0 = _mm256_cmp_pd(s0, best0, _CMP_LT_OQ);
+    const __m256d lower1 = _mm256_cmp_pd(s1, best1, _CMP_LT_OQ);
+    best0 = _mm256_blendv_pd(best0, s0, lower0);
+    best1 = _mm256_blendv_pd(best1, s1, lower1);
+    at0 = _mm256_blendv_pd(at0, index0, lower0);
+    at1 = _mm256_blendv_pd(at1, index1, lower1);
+    index0 = _mm256_add_pd(index0, eight);
+    index1 = _mm256_add_pd(index1, eight);
+  }
+  alignas(32) double value[8], index[8];
+  _mm256_store_pd(value, best0);
+  _mm256_store_pd(value + 4, best1);
+  _mm256_store_pd(index, at0);
+  _mm256_store_pd(index + 4, at1);
+  double low = inf;
+  int arg = 0;
+  if (a > 0) {
+    for (int l = 0; l < 8; ++l) {
+      const int i = static_cast<int>(index[l]);
+      if (value[l] < low || (value[l] == low && i < arg)) {
+        low = value[l];
+        arg = i;
+      }
+    }
+  }
+  for (; a < count; ++a) {
+    const double s = offset[a] + x[a] * q.x() + y[a] * q.y() + z[a] * q.z();
+    if (s < low || a == 0) {
+      low = s;
+      arg = a;
+    }
+  }
+  *least = low;
+  return arg;
+}
+#endif
+
+}  // namespace
+
+bool VectorisedLeastScore() {
+#if BLADEPATH_X86_DISPATCH
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+#else
+  return false;
+#endif
+}
+
+int LeastScore(const double* offset, const double* x, const double* y,
+               const double* z, int count, const Vec3& q, double* least,
+               bool portable) {
+#if BLADEPATH_X86_DISPATCH
+  if (!portable && VectorisedLeastScore()) {
+    return Avx2LeastScore(offset, x, y, z, count, q, least);
+  }
+#endif
+  return PortableLeastScore(offset, x, y, z, count, q, least);
+}
+
+}  // namespace internal
+
 namespace {
 
 // Viterbi from chain[0] (one point) over the layers of `chain`: cost[k][b]
@@ -122,7 +235,8 @@ namespace {
 // least cost of reaching `far` in the n - k segments left, |far - q|^2 /
 // (n - k), exceeds `limit` is dropped before the next layer looks at it. The
 // inner minimum is min_a (c_a + |p_a|^2 - 2 p_a . q) + |q|^2: one vectorised
-// pass per candidate (the final energy is recomputed exactly from the path).
+// pass per candidate, internal::LeastScore (the final energy is recomputed
+// exactly from the path).
 struct Sweep {
   std::vector<std::vector<double>> cost;
   std::vector<std::vector<int>> from;
@@ -138,7 +252,7 @@ Sweep SweepLayers(const std::vector<const std::vector<Vec3>*>& chain, int n,
   out.alive.resize(layers);
   out.cost[0] = {0.0};
   out.alive[0] = {0};
-  Eigen::ArrayXd xs, ys, zs, offset, scores;
+  Eigen::ArrayXd xs, ys, zs, offset;
   for (int k = 1; k < layers; ++k) {
     const std::vector<Vec3>& prev = *chain[k - 1];
     const std::vector<Vec3>& here = *chain[k];
@@ -148,7 +262,6 @@ Sweep SweepLayers(const std::vector<const std::vector<Vec3>*>& chain, int n,
     ys.resize(k_live);
     zs.resize(k_live);
     offset.resize(k_live);
-    scores.resize(k_live);
     for (int a = 0; a < k_live; ++a) {
       const Vec3& p = prev[live[a]];
       xs[a] = -2.0 * p.x();
@@ -160,12 +273,9 @@ Sweep SweepLayers(const std::vector<const std::vector<Vec3>*>& chain, int n,
     out.from[k].assign(here.size(), -1);
     for (size_t b = 0; b < here.size(); ++b) {
       const Vec3& q = here[b];
-      scores = offset + xs * q.x() + ys * q.y() + zs * q.z();
-      // The minimum vectorises, a search with its index does not.
-      const double low = scores.minCoeff();
-      const int arg = static_cast<int>(
-          std::find(scores.data(), scores.data() + k_live, low) -
-          scores.data());
+      double low = 0.0;
+      const int arg = internal::LeastScore(offset.data(), xs.data(), ys.data(),
+                                           zs.data(), k_live, q, &low);
       const double best = low + q.squaredNorm();
       out.cost[k][b] = best;
       out.from[k][b] = live[arg];

@@ -79,4 +79,17 @@ bool IsChallenger(const Problem& problem, const DiscreteStart& d,
                   const Eigen::Ref<const Path>& incumbent,
                   const std::vector<Path>& solved);
 
+namespace internal {
+// min_a offset_a + x_a q_x + y_a q_y + z_a q_z over `count` >= 1 scores,
+// and the first a that attains it: the discrete program's inner loop. With
+// AVX2 (checked at run time) it takes four lanes at a time and returns the
+// same value and index to the bit as the plain loop, which `portable`
+// forces.
+int LeastScore(const double* offset, const double* x, const double* y,
+               const double* z, int count, const Vec3& q, double* least,
+               bool portable = false);
+// Whether LeastScore's AVX2 path runs on this CPU.
+bool VectorisedLeastScore();
+}  // namespace internal
+
 }  // namespace bladepath

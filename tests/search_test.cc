@@ -220,6 +220,50 @@ TEST(DiscreteStart, OffersTheOtherWayRound) {
   }
 }
 
+// The program's inner minimum gives the same value and index to the bit on
+// its AVX2 path as on the plain one: counts round the lane widths, ties
+// (repeated scores) and a least score in the remainder.
+TEST(DiscreteStart, VectorisedLeastScoreEqualsThePlainLoop) {
+  if (!internal::VectorisedLeastScore()) {
+    GTEST_SKIP() << "this CPU has no AVX2: only the plain loop runs";
+  }
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int ties = 0;
+  for (int count = 1; count <= 41; ++count) {
+    for (int round = 0; round < 20; ++round) {
+      std::vector<double> offset(count), x(count), y(count), z(count);
+      for (int a = 0; a < count; ++a) {
+        offset[a] = 3.0 + u(rng);
+        x[a] = u(rng);
+        y[a] = u(rng);
+        z[a] = u(rng);
+      }
+      // Copies of one candidate tie exactly; the plain loop takes the first.
+      if (count > 2 && round % 2 == 0) {
+        const int from = static_cast<int>(rng() % count);
+        const int to = static_cast<int>(rng() % count);
+        offset[to] = offset[from] - 0.5;
+        x[to] = x[from];
+        y[to] = y[from];
+        z[to] = z[from];
+        offset[from] -= 0.5;
+        ties += from != to;
+      }
+      const Vec3 q(u(rng), u(rng), u(rng));
+      double plain = 0.0, fast = 0.0;
+      const int a_plain =
+          internal::LeastScore(offset.data(), x.data(), y.data(), z.data(),
+                               count, q, &plain, /*portable=*/true);
+      const int a_fast = internal::LeastScore(offset.data(), x.data(), y.data(),
+                                              z.data(), count, q, &fast);
+      ASSERT_EQ(a_fast, a_plain) << "count " << count << " round " << round;
+      ASSERT_EQ(fast, plain) << "count " << count << " round " << round;
+    }
+  }
+  EXPECT_GT(ties, 100);
+}
+
 TEST(DiscreteStart, NotRunAboveItsWaypointCap) {
   const Problem p = Parse(testing::CylinderProblemJson(1.0, 2.0, 1.0, 500));
   EXPECT_FALSE(DiscretePath(p, DiscreteStartSettings{}, 10.0).run);
