@@ -593,6 +593,40 @@ TEST(CeresSettledReuse, SameOptimumFewerIterations) {
   }
 }
 
+// A runner-up finalist stopped on its way into the first finalist's basin
+// was in that basin: run to convergence, it ends where the first did (the
+// multi-start's same-basin test, kSameBasin = 1e-6), and stopping it changes
+// nothing but the iterations.
+TEST(CeresMergeFinalists, TheStoppedRunnerUpEndsInTheFirstsBasin) {
+  int merges = 0;
+  for (const char* file : {"problems/root.json", "problems/tip.json"}) {
+    SCOPED_TRACE(file);
+    const Problem problem = LoadProblem(testing::SourcePath(file));
+    const SolveResult merged = SolveWithCeres(problem);
+    const SolveResult full =
+        SolveWithCeres(problem, {{"ceres.merge_finalists", "false"}});
+    ASSERT_EQ(merged.status, SolveStatus::kConverged);
+    ASSERT_EQ(full.status, SolveStatus::kConverged);
+    const nlohmann::json& m = merged.details.at("multistart");
+    const nlohmann::json& f = full.details.at("multistart");
+    EXPECT_TRUE(f.at("merged_finalists").empty());
+    const int chosen = m.at("chosen").get<int>();
+    const double first =
+        f.at("finalist_energies").at(std::to_string(chosen)).get<double>();
+    for (const nlohmann::json& k : m.at("merged_finalists")) {
+      const double runner_up = f.at("finalist_energies")
+                                   .at(std::to_string(k.get<int>()))
+                                   .get<double>();
+      EXPECT_NEAR(runner_up, first, 1e-6 * first);
+      ++merges;
+    }
+    EXPECT_EQ(merged.metrics.energy, full.metrics.energy);
+    EXPECT_LE(merged.metrics.max_penetration, 1e-9);
+    EXPECT_LE(merged.iterations, full.iterations);
+  }
+  EXPECT_GT(merges, 0);
+}
+
 // problems/extra/middle-detour.json: Ceres's multi-start and the discrete
 // start both end in the basin that jumps through the part next to the goal;
 // the detours reach the one 27 % lower that crosses over the trailing edge,

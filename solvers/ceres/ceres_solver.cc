@@ -48,6 +48,11 @@ constexpr double kPolishGain = 1e-10;
 // kRefineMargin of the best, and more than kSameBasin (same basin) above it.
 constexpr double kRefineMargin = 0.25;
 constexpr double kSameBasin = 1e-6;
+// A runner-up finalist whose path comes within this x size of the first
+// finalist's coarse optimum (every waypoint) is stopped there: it is in that
+// basin. The same test as "another basin" for the shared searches
+// (IsChallenger, solvers/discrete_start.h).
+constexpr double kMergeDistance = 0.05;
 constexpr double kCoarseFunctionTolerance = 1e-8;
 // First trust-region radius (m) x size: a step that far along a curved face
 // is already poorly modelled by its linearisation.
@@ -87,6 +92,7 @@ struct Settings {
   bool project = true;
   bool polish = true;
   bool reuse_settled = true;
+  bool merge_finalists = true;
   bool cut_search = true;
   bool discrete_start = true;
   bool detour_start = true;
@@ -133,6 +139,7 @@ Settings ReadSettings(const SolveRequest& request) {
   s.project = o.at("project").get<bool>();
   s.polish = o.at("polish").get<bool>();
   s.reuse_settled = o.at("reuse_settled").get<bool>();
+  s.merge_finalists = o.at("merge_finalists").get<bool>();
   s.cut_search = o.at("cut_search").get<bool>();
   s.discrete_start = o.at("discrete_start").get<bool>();
   s.detour_start = o.at("detour_start").get<bool>();
@@ -201,6 +208,28 @@ void SetEnergyMinimizer(const std::string& name,
 }
 
 // One Ceres problem whose parameter blocks are the rows of a path.
+// Stops a Ceres run once every waypoint of `path` is within `distance` of
+// `reference` (the run then reports USER_SUCCESS).
+class NearPathStop : public ceres::IterationCallback {
+ public:
+  NearPathStop(const Path* path, const Path* reference, double distance)
+      : path_(path), reference_(reference), distance_(distance) {}
+  ceres::CallbackReturnType operator()(
+      const ceres::IterationSummary&) override {
+    const double apart = (*path_ - *reference_).rowwise().norm().maxCoeff();
+    if (apart > distance_) return ceres::SOLVER_CONTINUE;
+    reached_ = true;
+    return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+  }
+  bool reached() const { return reached_; }
+
+ private:
+  const Path* path_;
+  const Path* reference_;
+  double distance_;
+  bool reached_ = false;
+};
+
 class PathLeastSquares {
  public:
   // Feasibility modes: segments plus a penalty per free waypoint.
@@ -242,8 +271,11 @@ class PathLeastSquares {
 
   cb::PenaltyState& state() { return state_; }
 
+  // `stop` (optional) is polled after every iteration, with the path's
+  // blocks up to date.
   ceres::Solver::Summary Run(const Settings& s, int num_waypoints,
-                             Budget* budget) {
+                             Budget* budget,
+                             ceres::IterationCallback* stop = nullptr) {
     ceres::Solver::Options options;
     options.linear_solver_type = cb::ChooseLinearSolver(
         s.linear_solver, num_waypoints, s.dense_max_waypoints);
@@ -273,6 +305,10 @@ class PathLeastSquares {
     options.parameter_tolerance = 1e-12;
     options.logging_type = ceres::SILENT;
     options.minimizer_progress_to_stdout = false;
+    if (stop != nullptr) {
+      options.callbacks.push_back(stop);
+      options.update_state_every_iteration = true;
+    }
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem_, &summary);
     // summary.iterations holds iteration 0 (the start) as well.
@@ -320,17 +356,21 @@ struct Continuation {
   std::string message;
   std::string linear_solver;
   cb::PenaltyState state;  // final weight, faces and activity
+  bool merged = false;     // stopped within reach of `merge_with`
 };
 
 // Stages of increasing weight; after each, waypoints switch to a clearly
 // better face. Ends when no waypoint switched and the violation proxy is
 // <= tol. The weight grows by the factor that 1/w scaling of the violation
 // predicts (twice over), clamped to [10, 1e6].
-// `start` (optional) replaces the nearest-face assignment.
+// `start` (optional) replaces the nearest-face assignment. `merge_with`
+// (optional): stop as soon as the path is within kMergeDistance x size of
+// it (Continuation::merged).
 Continuation Continue(const Problem& problem, Path* path, const Settings& s,
                       double tol, int max_stages, Budget* budget,
                       double initial_weight,
-                      const cb::PenaltyState* start = nullptr) {
+                      const cb::PenaltyState* start = nullptr,
+                      const Path* merge_with = nullptr) {
   const int n = static_cast<int>(path->rows());
   if (budget->Exhausted()) {  // before building a problem that cannot run
     Continuation out;
@@ -351,6 +391,11 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
     state.active = start->active;
   }
   Continuation out;
+  std::unique_ptr<NearPathStop> merge;
+  if (merge_with != nullptr) {
+    merge = std::make_unique<NearPathStop>(path, merge_with,
+                                           kMergeDistance * problem.Size());
+  }
   double weight = initial_weight;
   for (int stage = 0; stage < max_stages; ++stage) {
     if (budget->Exhausted() || budget->RemainingTime() < build_cost) {
@@ -361,8 +406,13 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
     }
     state.sqrt_weight = std::sqrt(weight);
     out.weight = weight;
-    const ceres::Solver::Summary summary = ls.Run(s, n, budget);
+    const ceres::Solver::Summary summary = ls.Run(s, n, budget, merge.get());
     ++out.stages;
+    if (merge != nullptr && merge->reached()) {
+      out.merged = true;
+      out.status = SolveStatus::kConverged;
+      break;
+    }
     out.message = summary.message;
     out.linear_solver =
         ceres::LinearSolverTypeToString(summary.linear_solver_type_used);
@@ -834,10 +884,18 @@ SolveResult SolveFeasibility(const Problem& problem,
       }
       picked.push_back(k);
     }
+    // A runner-up that runs into the first finalist's basin stops there.
+    const Path* first = nullptr;
+    json merged = json::array();
     for (const int k : picked) {
       if (budget->Exhausted()) break;
-      const Continuation c = Continue(problem, &candidates[k], coarse, tol,
-                                      kCoarseStages, budget, s.initial_weight);
+      const Continuation c = Continue(
+          problem, &candidates[k], coarse, tol, kCoarseStages, budget,
+          s.initial_weight, nullptr, s.merge_finalists ? first : nullptr);
+      if (c.merged) {
+        merged.push_back(k);
+        continue;
+      }
       const double e = c.status == SolveStatus::kNumericalError
                            ? std::numeric_limits<double>::infinity()
                            : ProjectedEnergy(problem, candidates[k]);
@@ -847,17 +905,17 @@ SolveResult SolveFeasibility(const Problem& problem,
         best = e;
         chosen = k;
       }
+      if (first == nullptr && std::isfinite(e)) first = &candidates[k];
     }
     json screened_json = json::array();
     for (double e : screened) {
       screened_json.push_back(std::isfinite(e) ? json(e) : json(nullptr));
     }
     if (chosen < 0) chosen = order.empty() ? 0 : order[0];
-    details["multistart"] = {{"coarse_waypoints", nc},
-                             {"candidates", candidates.size()},
-                             {"chosen", chosen},
-                             {"screened_energies", screened_json},
-                             {"finalist_energies", energies}};
+    details["multistart"] = {
+        {"coarse_waypoints", nc},     {"candidates", candidates.size()},
+        {"chosen", chosen},           {"screened_energies", screened_json},
+        {"merged_finalists", merged}, {"finalist_energies", energies}};
     path = nc == n ? candidates[chosen] : cb::Resample(candidates[chosen], n);
     // A coarse path cuts corners (a cap's edge, a thin edge) that a fine one
     // cannot, so a second distinct finalist within kRefineMargin is refined
@@ -1193,6 +1251,12 @@ std::vector<OptionSpec> CeresSolver::option_specs() const {
        {},
        "a run that reaches a settled result's face assignment next to its "
        "path takes that result instead of re-deriving it (docs/ceres.md)"},
+      {"merge_finalists",
+       T::kBool,
+       true,
+       {},
+       "the multi-start's runner-up stops once it is within 5 % of the "
+       "part's size of the first finalist's path (docs/ceres.md)"},
       {"detour_start",
        T::kBool,
        true,
