@@ -357,6 +357,7 @@ struct Continuation {
   std::string linear_solver;
   cb::PenaltyState state;  // final weight, faces and activity
   bool merged = false;     // stopped within reach of `merge_with`
+  bool settled = false;    // stopped in a settled result's state
 };
 
 // Stages of increasing weight; after each, waypoints switch to a clearly
@@ -365,13 +366,20 @@ struct Continuation {
 // predicts (twice over), clamped to [10, 1e6].
 // `start` (optional) replaces the nearest-face assignment. `merge_with`
 // (optional): stop as soon as the path is within kMergeDistance x size of
-// it (Continuation::merged).
+// it (Continuation::merged). `settled` (optional): after each stage whose
+// run converged, within kPolishAfterIterations iterations so far, whether
+// the updated state is a settled result's; if so, stop there
+// (Continuation::settled).
+using StateProbe =
+    std::function<bool(const cb::PenaltyState&, const Path& path)>;
 Continuation Continue(const Problem& problem, Path* path, const Settings& s,
                       double tol, int max_stages, Budget* budget,
                       double initial_weight,
                       const cb::PenaltyState* start = nullptr,
-                      const Path* merge_with = nullptr) {
+                      const Path* merge_with = nullptr,
+                      const StateProbe* settled = nullptr) {
   const int n = static_cast<int>(path->rows());
+  const int used_before = budget->used();
   if (budget->Exhausted()) {  // before building a problem that cannot run
     Continuation out;
     out.status =
@@ -448,6 +456,13 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
     }
     out.violation = violation;
     out.reassignments += changes;
+    if (settled != nullptr && summary.termination_type == ceres::CONVERGENCE &&
+        budget->used() - used_before <= kPolishAfterIterations &&
+        (*settled)(state, *path)) {
+      out.settled = true;
+      out.status = SolveStatus::kConverged;
+      break;
+    }
     if (summary.termination_type == ceres::NO_CONVERGENCE) {
       out.status =
           cb::MapTermination(ceres::NO_CONVERGENCE, budget->TimeExhausted());
@@ -763,8 +778,17 @@ Refined RefineAtN(const Problem& problem, const Settings& s, Budget* budget,
   Refined r;
   r.path = start;
   const int used = budget->used();
+  // A stage that lands in a settled result's state ends the run there: the
+  // rest of the continuation would lead to that result.
+  const Refined* known = nullptr;
+  const StateProbe reached = [&](const cb::PenaltyState& state,
+                                 const Path& path) {
+    known = settled->Find(state, path);
+    return known != nullptr;
+  };
   r.c = Continue(problem, &r.path, s, s.feasibility_tol, s.max_stages, budget,
-                 s.initial_weight);
+                 s.initial_weight, nullptr, nullptr,
+                 settled != nullptr ? &reached : nullptr);
   const int continuation_iterations = budget->used() - used;
   // Polish only where Gauss-Newton crawled: an iteration limit, or many
   // iterations for the continuation (the boundary shifts' trials do not
@@ -776,7 +800,7 @@ Refined RefineAtN(const Problem& problem, const Settings& s, Budget* budget,
   const auto find = [&](const cb::PenaltyState& state, const Path& path) {
     return reuse ? settled->Find(state, path) : nullptr;
   };
-  const Refined* known = r.c.met_tolerance ? find(r.c.state, r.path) : nullptr;
+  if (!r.c.settled && r.c.met_tolerance) known = find(r.c.state, r.path);
   const cb::PenaltyState continued = r.c.state;
   const Path continued_path = r.path;
   ShiftOutcome shifts;
