@@ -422,6 +422,28 @@ TEST(IpoptTwoFaces, FarDetourSettlesInTheLowerBasin) {
               1e-8 * reference.metrics.energy);
 }
 
+// A search trial whose iterate reaches a settled result (the incumbent, or
+// an earlier trial's) on that result's face assignment takes it: the same
+// path to the bit, fewer iterations.
+TEST(IpoptSettledReuse, SamePathFewerIterations) {
+  for (const auto& [part, mode] :
+       std::vector<std::pair<std::string, std::string>>{
+           {"middle", "outside"},
+           {"middle", "on_surface"},
+           {"extra/middle-flatback", "outside"}}) {
+    SCOPED_TRACE(part + " " + mode);
+    const Problem p = LoadPart(part, mode);
+    const SolveResult reused = SolveIpopt(p);
+    const SolveResult full = SolveIpopt(p, {{"ipopt.reuse_settled", "false"}});
+    ASSERT_EQ(reused.status, SolveStatus::kConverged);
+    ASSERT_EQ(full.status, SolveStatus::kConverged);
+    EXPECT_EQ(full.details.at("settled_reuses"), 0);
+    EXPECT_GT(reused.details.at("settled_reuses").get<int>(), 0);
+    EXPECT_TRUE(reused.waypoints == full.waypoints);
+    EXPECT_LT(reused.iterations, full.iterations);
+  }
+}
+
 // ------------------------------------------------------------ derivatives
 
 // Every Jacobian and Hessian entry against central differences, on the

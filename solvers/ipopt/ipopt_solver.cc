@@ -210,6 +210,9 @@ constexpr int kTrialCap = 60;
 // best one was still descending at 60 and 200 and settled in the basin 27 %
 // lower by 500 (docs/ipopt.md).
 constexpr int kDetourStartCap = 500;
+// A run whose iterate comes within this x size of a known result's path, on
+// that result's face assignment, is converging to that KKT point.
+constexpr double kSameStateDistance = 1e-3;
 
 // Ipopt's tol is absolute. Below about sqrt(eps E) the energy cannot resolve
 // a Newton step's decrease and the line search stalls, so the default is
@@ -239,8 +242,8 @@ nlohmann::json TypeIpoptOption(const std::string& key, const std::string& raw,
     throw InputError(field,
                      "unknown option; expected one of init, coarse_waypoints, "
                      "refine_ratio, max_rounds, polish, multi_start, "
-                     "edge_search, cut_search, discrete_start or an "
-                     "Ipopt 3.11 option");
+                     "edge_search, reuse_settled, cut_search, "
+                     "discrete_start or an Ipopt 3.11 option");
   }
   const std::string value = Unquote(raw);
   switch (opt->Type()) {
@@ -321,16 +324,23 @@ void SetIpoptOption(Ipopt::OptionsList& options, const std::string& key,
 // The TNLP: PathNlp's evaluations plus the start point and the solution.
 class PathTnlp : public Ipopt::TNLP {
  public:
-  PathTnlp(const PathNlp& nlp, const double* x0, Clock::time_point deadline)
+  // `arrived` (optional) is asked after every iteration whether the iterate
+  // (the last point a gradient was taken at) is where the run would end; if
+  // so the run stops (User_Requested_Stop) and arrived() is true.
+  using Arrival = std::function<bool(const double* x)>;
+  PathTnlp(const PathNlp& nlp, const double* x0, Clock::time_point deadline,
+           const Arrival* arrival = nullptr)
       : nlp_(nlp),
         x0_(x0),
         deadline_(deadline),
+        arrival_(arrival),
         x_(x0, x0 + nlp.num_variables()),
         lambda_(nlp.num_constraints(), 0.0) {}
 
   const std::vector<double>& x() const { return x_; }
   const std::vector<double>& lambda() const { return lambda_; }
   bool finalized() const { return finalized_; }
+  bool arrived() const { return arrived_; }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
                     Ipopt::Index& nnz_h_lag,
@@ -366,6 +376,7 @@ class PathTnlp : public Ipopt::TNLP {
   bool eval_grad_f(Ipopt::Index /*n*/, const Ipopt::Number* x, bool /*new_x*/,
                    Ipopt::Number* grad_f) override {
     nlp_.Gradient(x, grad_f);
+    if (arrival_ != nullptr) iterate_.assign(x, x + nlp_.num_variables());
     return true;
   }
   bool eval_g(Ipopt::Index /*n*/, const Ipopt::Number* x, bool /*new_x*/,
@@ -416,6 +427,11 @@ class PathTnlp : public Ipopt::TNLP {
       Ipopt::Number /*alpha_pr*/, Ipopt::Index /*ls_trials*/,
       const Ipopt::IpoptData* /*ip_data*/,
       Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
+    if (arrival_ != nullptr && !iterate_.empty() &&
+        (*arrival_)(iterate_.data())) {
+      arrived_ = true;
+      return false;
+    }
     return Clock::now() < deadline_;  // false: User_Requested_Stop
   }
 
@@ -423,6 +439,9 @@ class PathTnlp : public Ipopt::TNLP {
   const PathNlp& nlp_;
   const double* x0_;
   Clock::time_point deadline_;
+  const Arrival* arrival_;
+  std::vector<double> iterate_;
+  bool arrived_ = false;
   std::vector<double> x_;
   std::vector<double> lambda_;
   bool finalized_ = false;
@@ -436,6 +455,7 @@ struct SolveSettings {
   bool polish = true;
   bool multi_start = true;
   bool edge_search = true;
+  bool reuse_settled = true;
   bool cut_search = true;
   bool discrete_start = true;
   nlohmann::json ipopt = nlohmann::json::object();  // typed Ipopt options
@@ -453,6 +473,7 @@ struct RunOutcome {
   double dual_infeasibility = std::numeric_limits<double>::quiet_NaN();
   double complementarity = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> lambda;
+  bool arrived = false;  // stopped where PathTnlp's arrival test said
 };
 
 // One IpoptApplication per DoSolve, reused by every run.
@@ -481,7 +502,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeApplication(
 // One Ipopt run of nlp from *path; writes the solution back into *path.
 RunOutcome RunIpopt(Ipopt::IpoptApplication& app, const PathNlp& nlp,
                     const SolveSettings& settings, int iteration_budget,
-                    Path* path) {
+                    Path* path, const PathTnlp::Arrival* arrival = nullptr) {
   Ipopt::OptionsList& options = *app.Options();
   // The budgets shrink from run to run; a user's ipopt.max_iter wins.
   if (iteration_budget >= 0 && !settings.ipopt.contains("max_iter")) {
@@ -495,9 +516,10 @@ RunOutcome RunIpopt(Ipopt::IpoptApplication& app, const PathNlp& nlp,
   RunOutcome out;
   Ipopt::ApplicationReturnStatus status;
   Ipopt::SmartPtr<PathTnlp> tnlp =
-      new PathTnlp(nlp, path->data() + 3, settings.deadline);
+      new PathTnlp(nlp, path->data() + 3, settings.deadline, arrival);
   status = app.OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
   out.code = status;
+  out.arrived = tnlp->arrived();
   Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app.Statistics();
   if (Ipopt::IsValid(stats)) {
     out.iterations = stats->IterationCount();
@@ -536,9 +558,66 @@ struct LevelOutcome {
   RunOutcome last;
 };
 
+// The results one solve's searches have settled, each under the face
+// assignment and path its last Ipopt run ended with. Most search trials lead
+// back to one of them; the rest of a level depends only on that state, so a
+// run on the same assignment whose iterate comes within kSameStateDistance x
+// size of the path stops there and takes the result.
+class KnownResults {
+ public:
+  struct Entry {
+    Assignment faces;
+    Path path;
+    LevelOutcome outcome;
+  };
+  explicit KnownResults(const Problem& problem)
+      : near_(kSameStateDistance * problem.Size()) {}
+
+  void Add(const Assignment& faces, const Path& path,
+           const LevelOutcome& outcome) {
+    entries_.push_back({faces, path, outcome});
+  }
+  // The entry on `faces` whose free waypoints lie within reach of the
+  // iterate x (free waypoints, row-major), or null.
+  const Entry* Near(const Assignment& faces, const double* x) const {
+    for (const Entry& e : entries_) {
+      if (!SameFaces(faces, e.faces)) continue;
+      const int free = static_cast<int>(e.path.rows()) - 2;
+      const Eigen::Map<
+          const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>
+          iterate(x, free, 3);
+      if ((iterate - e.path.middleRows(1, free)).rowwise().norm().maxCoeff() <=
+          near_) {
+        return &e;
+      }
+    }
+    return nullptr;
+  }
+  bool Any(const Assignment& faces) const {
+    for (const Entry& e : entries_) {
+      if (SameFaces(faces, e.faces)) return true;
+    }
+    return false;
+  }
+  int reuses = 0;
+
+ private:
+  static bool SameFaces(const Assignment& a, const Assignment& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 1; i + 1 < a.size(); ++i) {
+      if (a[i].face != b[i].face || a[i].pinned != b[i].pinned) return false;
+    }
+    return true;
+  }
+  double near_;
+  std::vector<Entry> entries_;
+};
+
+// `known` (optional): settled results a run may arrive at (KnownResults).
 LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
                         const SolveSettings& s, int* total_iterations,
-                        Path* path, Assignment* faces, int cap = -1) {
+                        Path* path, Assignment* faces, int cap = -1,
+                        KnownResults* known = nullptr) {
   const Solid& solid = *problem.solid;
   LevelOutcome out;
   struct KktPoint {
@@ -576,10 +655,25 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
         BuildRows(solid, *faces, problem.feasibility, *path);
     const PathNlp nlp(solid, problem.start, problem.goal,
                       static_cast<int>(path->rows()), rows);
-    out.last = RunIpopt(app, nlp, s, budget, path);
+    const KnownResults::Entry* arrived_at = nullptr;
+    const PathTnlp::Arrival arrival = [&](const double* x) {
+      arrived_at = known->Near(*faces, x);
+      return arrived_at != nullptr;
+    };
+    const bool watch = known != nullptr && known->Any(*faces);
+    out.last = RunIpopt(app, nlp, s, budget, path, watch ? &arrival : nullptr);
     ++out.rounds;
     out.iterations += out.last.iterations;
     *total_iterations += out.last.iterations;
+    if (out.last.arrived && arrived_at != nullptr) {
+      ++known->reuses;
+      *path = arrived_at->path;
+      *faces = arrived_at->faces;
+      out.last = arrived_at->outcome.last;
+      out.status = arrived_at->outcome.status;
+      out.stable = arrived_at->outcome.stable;
+      return out;
+    }
     out.status = StatusFromReturnCode(out.last.code);
     if (!IsSuccess(out.status)) {
       out.stop = true;
@@ -693,6 +787,13 @@ std::vector<OptionSpec> IpoptSolver::option_specs() const {
        {},
        "shift each change of face by one waypoint either way while that "
        "lowers the energy"},
+      {"reuse_settled",
+       T::kBool,
+       true,
+       {},
+       "a search trial whose iterate reaches a settled result's face "
+       "assignment next to its path stops there and takes that result "
+       "(docs/ipopt.md)"},
   };
   for (OptionSpec& spec : SharedSearchOptionSpecs()) {
     specs.push_back(std::move(spec));
@@ -748,6 +849,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   s.polish = options.at("polish").get<bool>();
   s.multi_start = options.at("multi_start").get<bool>();
   s.edge_search = options.at("edge_search").get<bool>();
+  s.reuse_settled = options.at("reuse_settled").get<bool>();
   s.cut_search = options.at("cut_search").get<bool>();
   s.discrete_start = options.at("discrete_start").get<bool>();
   for (auto it = options.begin(); it != options.end(); ++it) {
@@ -919,6 +1021,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   DiscreteStart discrete;
   bool discrete_won = false;
   nlohmann::json resolved_energies = nlohmann::json::array();
+  int settled_reuses = 0;
   if (!stop && IsSuccess(status) && path.rows() == n &&
       n <= CutSearchSettings{}.max_waypoints &&
       (s.cut_search || s.discrete_start)) {
@@ -929,14 +1032,25 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       return p;
     };
     std::vector<Path> solved;  // every re-solve's optimum, for the challengers
+    // The incumbent and every settled re-solve, for trials that lead back.
+    ipopt::KnownResults known(problem);
+    {
+      ipopt::LevelOutcome incumbent;
+      incumbent.status = status;
+      incumbent.last = last;
+      incumbent.stable = stable;
+      known.Add(faces, path, incumbent);
+    }
     const auto resolve = [&](Path* trial) {
       trial_faces = ipopt::AssignFromPath(solid, *trial, feasibility);
       trial_outcome = ipopt::SolveLevel(*app, problem, s, &total_iterations,
-                                        trial, &trial_faces, ipopt::kTrialCap);
+                                        trial, &trial_faces, ipopt::kTrialCap,
+                                        s.reuse_settled ? &known : nullptr);
       total_rounds += trial_outcome.rounds;
       if (!IsSuccess(trial_outcome.status) || !trial_outcome.stable) {
         return std::numeric_limits<double>::infinity();
       }
+      known.Add(trial_faces, *trial, trial_outcome);
       solved.push_back(polished(*trial, trial_faces));
       return PathEnergy(solved.back());
     };
@@ -998,6 +1112,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
     faces = std::move(best.faces);
     last = best.last;
     stable = best.stable;
+    settled_reuses = known.reuses;
   }
   // A run cut short at a coarse level still returns N waypoints.
   if (path.rows() != n) {
@@ -1035,6 +1150,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       {"starts", start_log.size()},
       {"crossing_trials", crossing_log},
       {"cut_search", {{"trials", cuts.trials}, {"accepted", cuts.accepted}}},
+      {"settled_reuses", settled_reuses},
       {"discrete_start",
        {{"run", discrete.run},
         {"waypoints", discrete.waypoints},
