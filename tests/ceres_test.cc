@@ -34,6 +34,20 @@ SolveResult SolveWithCeres(const Problem& problem, const Settings& set = {},
   return solver->Solve(problem, request);
 }
 
+// The file's problem solved with the defaults (`on`) and with the option
+// `key` false (`off`); both are expected to converge.
+struct OnAndOff {
+  SolveResult on, off;
+};
+OnAndOff SolveWithAndWithout(const char* file, const std::string& key) {
+  const Problem problem = LoadProblem(testing::SourcePath(file));
+  OnAndOff out{SolveWithCeres(problem),
+               SolveWithCeres(problem, {{key, "false"}})};
+  EXPECT_EQ(out.on.status, SolveStatus::kConverged);
+  EXPECT_EQ(out.off.status, SolveStatus::kConverged);
+  return out;
+}
+
 // Gradient of E_l = sum |P_{i+1} - P_i|^2 at waypoint i.
 Vec3 EnergyGradient(const Path& path, int i) {
   const Vec3 p = path.row(i).transpose();
@@ -578,12 +592,8 @@ TEST(CeresSettledReuse, SameOptimumFewerIterations) {
        {"problems/middle.json", "problems/extra/middle-on_surface.json",
         "problems/extra/middle-flatback.json"}) {
     SCOPED_TRACE(file);
-    const Problem problem = LoadProblem(testing::SourcePath(file));
-    const SolveResult reused = SolveWithCeres(problem);
-    const SolveResult full =
-        SolveWithCeres(problem, {{"ceres.reuse_settled", "false"}});
-    ASSERT_EQ(reused.status, SolveStatus::kConverged);
-    ASSERT_EQ(full.status, SolveStatus::kConverged);
+    const auto [reused, full] =
+        SolveWithAndWithout(file, "ceres.reuse_settled");
     EXPECT_EQ(full.details.at("settled_reuses"), 0);
     EXPECT_GT(reused.details.at("settled_reuses").get<int>(), 0);
     EXPECT_NEAR(reused.metrics.energy, full.metrics.energy,
@@ -601,12 +611,8 @@ TEST(CeresMergeFinalists, TheStoppedRunnerUpEndsInTheFirstsBasin) {
   int merges = 0;
   for (const char* file : {"problems/root.json", "problems/tip.json"}) {
     SCOPED_TRACE(file);
-    const Problem problem = LoadProblem(testing::SourcePath(file));
-    const SolveResult merged = SolveWithCeres(problem);
-    const SolveResult full =
-        SolveWithCeres(problem, {{"ceres.merge_finalists", "false"}});
-    ASSERT_EQ(merged.status, SolveStatus::kConverged);
-    ASSERT_EQ(full.status, SolveStatus::kConverged);
+    const auto [merged, full] =
+        SolveWithAndWithout(file, "ceres.merge_finalists");
     const nlohmann::json& m = merged.details.at("multistart");
     const nlohmann::json& f = full.details.at("multistart");
     EXPECT_TRUE(f.at("merged_finalists").empty());
