@@ -207,7 +207,6 @@ void SetEnergyMinimizer(const std::string& name,
   }  // "dogleg": the feasibility modes' settings
 }
 
-// One Ceres problem whose parameter blocks are the rows of a path.
 // Stops a Ceres run once every waypoint of `path` is within `distance` of
 // `reference` (the run then reports USER_SUCCESS).
 class NearPathStop : public ceres::IterationCallback {
@@ -230,6 +229,7 @@ class NearPathStop : public ceres::IterationCallback {
   bool reached_ = false;
 };
 
+// One Ceres problem whose parameter blocks are the rows of a path.
 class PathLeastSquares {
  public:
   // Feasibility modes: segments plus a penalty per free waypoint.
@@ -370,8 +370,7 @@ struct Continuation {
 // run converged, within kPolishAfterIterations iterations so far, whether
 // the updated state is a settled result's; if so, stop there
 // (Continuation::settled).
-using StateProbe =
-    std::function<bool(const cb::PenaltyState&, const Path& path)>;
+using StateProbe = std::function<bool(const cb::PenaltyState&, const Path&)>;
 Continuation Continue(const Problem& problem, Path* path, const Settings& s,
                       double tol, int max_stages, Budget* budget,
                       double initial_weight,

@@ -324,7 +324,7 @@ void SetIpoptOption(Ipopt::OptionsList& options, const std::string& key,
 // The TNLP: PathNlp's evaluations plus the start point and the solution.
 class PathTnlp : public Ipopt::TNLP {
  public:
-  // `arrived` (optional) is asked after every iteration whether the iterate
+  // `arrival` (optional) is asked after every iteration whether the iterate
   // (the last point a gradient was taken at) is where the run would end; if
   // so the run stops (User_Requested_Stop) and arrived() is true.
   using Arrival = std::function<bool(const double* x)>;
@@ -556,6 +556,7 @@ struct LevelOutcome {
   bool stop = false;   // a limit or a failure: no further levels
   int edge_moves = 0;  // rounds that ImproveAcrossEdges started
   RunOutcome last;
+  bool reused = false;  // ended on a known result (KnownResults)
 };
 
 // The results one solve's searches have settled, each under the face
@@ -672,6 +673,7 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
       out.last = arrived_at->outcome.last;
       out.status = arrived_at->outcome.status;
       out.stable = arrived_at->outcome.stable;
+      out.reused = true;
       return out;
     }
     out.status = StatusFromReturnCode(out.last.code);
@@ -1050,7 +1052,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       if (!IsSuccess(trial_outcome.status) || !trial_outcome.stable) {
         return std::numeric_limits<double>::infinity();
       }
-      known.Add(trial_faces, *trial, trial_outcome);
+      if (!trial_outcome.reused) known.Add(trial_faces, *trial, trial_outcome);
       solved.push_back(polished(*trial, trial_faces));
       return PathEnergy(solved.back());
     };
