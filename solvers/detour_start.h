@@ -34,4 +34,11 @@ void ProjectOntoNearestFaces(const Problem& problem, Path* path);
 // ProjectOntoNearestFaces. Each goes round the solid on a different side.
 std::vector<Path> DetourPaths(const Problem& problem, int num_waypoints);
 
+// The same polyline with its waypoints moved to equal arc length along it
+// (end points fixed), then projected by ProjectOntoNearestFaces. A path
+// solved with a fixed face assignment can settle with its waypoints bunched
+// on one face (a count the smooth problem cannot change); at the optimum
+// the segments are about equally long.
+Path EvenlySpaced(const Problem& problem, const Eigen::Ref<const Path>& path);
+
 }  // namespace bladepath

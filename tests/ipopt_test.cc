@@ -336,7 +336,8 @@ TEST(IpoptTwoFaces, LensPathWrapsOverTheEdgeAndIsStationary) {
     const SolveResult straight =
         SolveIpopt(p, {{"ipopt.init", "straight"},
                        {"ipopt.cut_search", "false"},
-                       {"ipopt.discrete_start", "false"}});
+                       {"ipopt.discrete_start", "false"},
+                       {"ipopt.detour_start", "false"}});
     EXPECT_GT(straight.metrics.energy, 2 * r.metrics.energy);
     // ...and the shared discrete program finds the wrap from there too (the
     // cut search then settles how many waypoints lie on each face).
@@ -410,7 +411,8 @@ TEST(IpoptTwoFaces, CrossingSearchLowersTheMiddlePathAtN60) {
 TEST(IpoptTwoFaces, FarDetourSettlesInTheLowerBasin) {
   const Problem p = LoadPart("extra/middle-detour", "outside");
   const SolveResult r = SolveIpopt(p);
-  const SolveResult one_start = SolveIpopt(p, {{"ipopt.multi_start", "false"}});
+  const SolveResult one_start = SolveIpopt(
+      p, {{"ipopt.multi_start", "false"}, {"ipopt.detour_start", "false"}});
   const std::unique_ptr<Solver> ceres = MakeSolver("ceres");
   const SolveResult reference = ceres->Solve(p, BuildRequest(p, *ceres, {}));
   ASSERT_EQ(r.status, SolveStatus::kConverged);
@@ -442,6 +444,29 @@ TEST(IpoptSettledReuse, SamePathFewerIterations) {
     EXPECT_TRUE(reused.waypoints == full.waypoints);
     EXPECT_LT(reused.iterations, full.iterations);
   }
+}
+
+// problems/extra/middle-round-edge.json: Ipopt's solved path jumps through
+// the part half-way, 7.2 % above the optimum round the trailing edge. From
+// the search phase's detours its outer loop settles with waypoints bunched
+// on the edge; evenly spaced, one of them reaches the optimum, where Ceres's
+// continuation ends from every detour.
+TEST(IpoptTwoFaces, SearchPhaseDetoursGoRoundTheTrailingEdge) {
+  const Problem p = LoadPart("extra/middle-round-edge", "outside");
+  const SolveResult r = SolveIpopt(p);
+  const SolveResult without = SolveIpopt(p, {{"ipopt.detour_start", "false"}});
+  const std::unique_ptr<Solver> ceres = MakeSolver("ceres");
+  const SolveResult reference = ceres->Solve(p, BuildRequest(p, *ceres, {}));
+  ASSERT_EQ(r.status, SolveStatus::kConverged);
+  ASSERT_EQ(reference.status, SolveStatus::kConverged);
+  EXPECT_TRUE(r.details.at("detour_start").at("won").get<bool>());
+  EXPECT_TRUE(without.details.at("detour_start").at("energies").empty());
+  EXPECT_LE(r.metrics.max_penetration, 1e-9);
+  EXPECT_GT(r.details.at("waypoints_per_face").at("trailing_edge").get<int>(),
+            0);
+  EXPECT_NEAR(r.metrics.energy, reference.metrics.energy,
+              1e-8 * reference.metrics.energy);
+  EXPECT_GT(without.metrics.energy, 1.05 * r.metrics.energy);
 }
 
 // ------------------------------------------------------------ derivatives

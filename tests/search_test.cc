@@ -356,5 +356,34 @@ TEST(BackendAgreement, RandomConesAndMiddles) {
   EXPECT_EQ(cases, 12);
 }
 
+// Evenly spaced: the waypoints move along the same polyline to equal arc
+// length and the ends stay (outside the solid nothing is projected).
+TEST(DetourStart, EvenlySpacedKeepsThePolylineAndItsEnds) {
+  Problem far = Parse(testing::CylinderProblemJson(1.0, 1.0, 1.0, 9));
+  // Far outside the cylinder: two legs, 4 and 3 long, with the waypoints
+  // bunched at the corner.
+  const Vec3 a(5, 0, 0), b(5, 4, 0), c(8, 4, 0);
+  far.start = a;
+  far.goal = c;
+  const double t[9] = {0, 0.9, 0.95, 0.97, 1.0, 1.2, 1.5, 1.8, 2.0};
+  Path bunched(9, 3);
+  for (int i = 0; i < 9; ++i) {
+    const Vec3 q =
+        t[i] <= 1 ? Vec3(a + t[i] * (b - a)) : Vec3(b + (t[i] - 1) * (c - b));
+    bunched.row(i) = q.transpose();
+  }
+  const Path spaced = EvenlySpaced(far, bunched);
+  EXPECT_TRUE(spaced.row(0) == bunched.row(0));
+  EXPECT_TRUE(spaced.row(8) == bunched.row(8));
+  for (int i = 0; i < 9; ++i) {
+    const Vec3 q = spaced.row(i).transpose();
+    // On one of the two legs, at arc length 7 i / 8 from the start.
+    const bool first_leg = std::abs(q.x() - 5) < 1e-12;
+    EXPECT_TRUE(first_leg || std::abs(q.y() - 4) < 1e-12) << i;
+    const double arc = first_leg ? q.y() : 4 + (q.x() - 5);
+    EXPECT_NEAR(arc, 7.0 * i / 8, 1e-12) << i;
+  }
+}
+
 }  // namespace
 }  // namespace bladepath

@@ -213,6 +213,9 @@ constexpr int kDetourStartCap = 500;
 // A run whose iterate comes within this x size of a known result's path, on
 // that result's face assignment, is converging to that KKT point.
 constexpr double kSameStateDistance = 1e-3;
+// An evenly spaced detour result is re-solved only if some waypoint moved
+// further than this x size (the shared searches' "another basin" test).
+constexpr double kRespaceDistance = 0.05;
 
 // Ipopt's tol is absolute. Below about sqrt(eps E) the energy cannot resolve
 // a Newton step's decrease and the line search stalls, so the default is
@@ -242,8 +245,8 @@ nlohmann::json TypeIpoptOption(const std::string& key, const std::string& raw,
     throw InputError(field,
                      "unknown option; expected one of init, coarse_waypoints, "
                      "refine_ratio, max_rounds, polish, multi_start, "
-                     "edge_search, reuse_settled, cut_search, "
-                     "discrete_start or an Ipopt 3.11 option");
+                     "edge_search, reuse_settled, detour_start, "
+                     "cut_search, discrete_start or an Ipopt 3.11 option");
   }
   const std::string value = Unquote(raw);
   switch (opt->Type()) {
@@ -456,6 +459,7 @@ struct SolveSettings {
   bool multi_start = true;
   bool edge_search = true;
   bool reuse_settled = true;
+  bool detour_start = true;
   bool cut_search = true;
   bool discrete_start = true;
   nlohmann::json ipopt = nlohmann::json::object();  // typed Ipopt options
@@ -789,6 +793,13 @@ std::vector<OptionSpec> IpoptSolver::option_specs() const {
        {},
        "shift each change of face by one waypoint either way while that "
        "lowers the energy"},
+      {"detour_start",
+       T::kBool,
+       true,
+       {},
+       "if the solved path jumps through the solid, re-solve from four "
+       "detours round the part, each also evenly spaced "
+       "(docs/cut_search.md)"},
       {"reuse_settled",
        T::kBool,
        true,
@@ -852,6 +863,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   s.multi_start = options.at("multi_start").get<bool>();
   s.edge_search = options.at("edge_search").get<bool>();
   s.reuse_settled = options.at("reuse_settled").get<bool>();
+  s.detour_start = options.at("detour_start").get<bool>();
   s.cut_search = options.at("cut_search").get<bool>();
   s.discrete_start = options.at("discrete_start").get<bool>();
   for (auto it = options.begin(); it != options.end(); ++it) {
@@ -1023,10 +1035,12 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   DiscreteStart discrete;
   bool discrete_won = false;
   nlohmann::json resolved_energies = nlohmann::json::array();
+  nlohmann::json detour_energies = nlohmann::json::array();
+  bool detour_won = false;
   int settled_reuses = 0;
   if (!stop && IsSuccess(status) && path.rows() == n &&
       n <= CutSearchSettings{}.max_waypoints &&
-      (s.cut_search || s.discrete_start)) {
+      (s.cut_search || s.discrete_start || s.detour_start)) {
     ipopt::Assignment trial_faces;
     ipopt::LevelOutcome trial_outcome;
     const auto polished = [&](Path p, const ipopt::Assignment& f) {
@@ -1043,10 +1057,12 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       incumbent.stable = stable;
       known.Add(faces, path, incumbent);
     }
-    const auto resolve = [&](Path* trial) {
+    // Re-solves in place from a trial path (at most `cap` iterations); the
+    // polished energy, or +inf if the outer loop did not settle.
+    const auto resolve_capped = [&](Path* trial, int cap) {
       trial_faces = ipopt::AssignFromPath(solid, *trial, feasibility);
       trial_outcome = ipopt::SolveLevel(*app, problem, s, &total_iterations,
-                                        trial, &trial_faces, ipopt::kTrialCap,
+                                        trial, &trial_faces, cap,
                                         s.reuse_settled ? &known : nullptr);
       total_rounds += trial_outcome.rounds;
       if (!IsSuccess(trial_outcome.status) || !trial_outcome.stable) {
@@ -1055,6 +1071,9 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       if (!trial_outcome.reused) known.Add(trial_faces, *trial, trial_outcome);
       solved.push_back(polished(*trial, trial_faces));
       return PathEnergy(solved.back());
+    };
+    const auto resolve = [&](Path* trial) {
+      return resolve_capped(trial, ipopt::kTrialCap);
     };
     // A path being improved, with the state of the solve that gave it.
     struct Branch {
@@ -1079,6 +1098,36 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       cuts.accepted += r.accepted;
     };
     Branch best{path, faces, last, stable, PathEnergy(polished(path, faces))};
+    // A re-solve from another basin's start: a result within
+    // kChallengerSearchMargin of `reference` gets the cut search too, and
+    // replaces the best if lower. Returns the re-solve's energy (+inf if it
+    // did not settle); `resolved` (optional) gets its polished path.
+    const auto challenge = [&](Path start, double reference, int cap, bool* won,
+                               Path* resolved) {
+      Branch challenger;
+      challenger.path = std::move(start);
+      challenger.energy = resolve_capped(&challenger.path, cap);
+      const double energy = challenger.energy;
+      if (resolved != nullptr && std::isfinite(energy)) {
+        *resolved = solved.back();
+      }
+      if (energy <= reference * (1.0 + kChallengerSearchMargin)) {
+        challenger.faces = trial_faces;
+        challenger.last = trial_outcome.last;
+        challenger.stable = trial_outcome.stable;
+        search(&challenger);
+        if (challenger.energy < best.energy * (1.0 - 1e-12)) {
+          best = std::move(challenger);
+          *won = true;
+        }
+      }
+      return std::isfinite(energy) ? nlohmann::json(energy)
+                                   : nlohmann::json(nullptr);
+    };
+    // Checked on the solved path, before the cut search moves its jump.
+    const bool split =
+        s.detour_start && HasSplit(solid, polished(path, faces),
+                                   kSplitLengthRatio, kCutDepthRatio);
     search(&best);
     if (s.discrete_start && !budget_spent()) {
       const Path incumbent = polished(best.path, best.faces);
@@ -1090,24 +1139,36 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
         if (budget_spent() || !IsChallenger(problem, d, incumbent, solved)) {
           continue;
         }
-        Branch challenger;
-        challenger.path = d.path;
-        challenger.energy = resolve(&challenger.path);
-        resolved_energies.push_back(std::isfinite(challenger.energy)
-                                        ? nlohmann::json(challenger.energy)
-                                        : nlohmann::json(nullptr));
-        if (!(challenger.energy <=
-              incumbent_energy * (1.0 + kChallengerSearchMargin))) {
-          continue;
-        }
-        challenger.faces = trial_faces;
-        challenger.last = trial_outcome.last;
-        challenger.stable = trial_outcome.stable;
-        search(&challenger);
-        if (challenger.energy < best.energy * (1.0 - 1e-12)) {
-          best = std::move(challenger);
-          discrete_won = true;
-        }
+        resolved_energies.push_back(challenge(d.path, incumbent_energy,
+                                              ipopt::kTrialCap, &discrete_won,
+                                              nullptr));
+      }
+    }
+    // The path jumps through the solid: going round on some side may be
+    // cheaper, in a basin the first level did not reach (its own detours
+    // run only where the projected start splits). From a detour the outer
+    // loop can settle with its waypoints bunched on one face, a count the
+    // NLP cannot change, so each detour's result is also re-solved evenly
+    // spaced (docs/cut_search.md §3).
+    // (Also checked after the searches: the cut search can move a jump to
+    // where it splits the path, e.g. next to the goal.)
+    if (split ||
+        (s.detour_start && HasSplit(solid, polished(best.path, best.faces),
+                                    kSplitLengthRatio, kCutDepthRatio))) {
+      const double incumbent_energy = best.energy;
+      for (Path& start : DetourPaths(problem, n)) {
+        if (budget_spent()) break;
+        Path resolved;
+        detour_energies.push_back(challenge(std::move(start), incumbent_energy,
+                                            ipopt::kDetourStartCap, &detour_won,
+                                            &resolved));
+        if (resolved.rows() != n || budget_spent()) continue;
+        Path spaced = EvenlySpaced(problem, resolved);
+        const double apart = (spaced - resolved).rowwise().norm().maxCoeff();
+        if (apart <= ipopt::kRespaceDistance * problem.Size()) continue;
+        detour_energies.push_back(challenge(std::move(spaced), incumbent_energy,
+                                            ipopt::kTrialCap, &detour_won,
+                                            nullptr));
       }
     }
     path = std::move(best.path);
@@ -1162,6 +1223,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
                                 : nlohmann::json(nullptr)},
         {"resolved_energies", resolved_energies},
         {"won", discrete_won}}},
+      {"detour_start", {{"energies", detour_energies}, {"won", detour_won}}},
       {"start_log", start_log},
       {"init", init},
       {"tol",
