@@ -21,6 +21,11 @@ double PathLength(const Eigen::Ref<const Path>& path) {
   return l;
 }
 
+double LargestWaypointDistance(const Eigen::Ref<const Path>& a,
+                               const Eigen::Ref<const Path>& b) {
+  return (a - b).rowwise().norm().maxCoeff();
+}
+
 Metrics ComputeMetrics(const Solid& solid, const Eigen::Ref<const Path>& path) {
   Metrics m;
   m.energy = PathEnergy(path);

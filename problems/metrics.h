@@ -16,6 +16,9 @@ struct Metrics {
 
 double PathEnergy(const Eigen::Ref<const Path>& path);
 double PathLength(const Eigen::Ref<const Path>& path);
+// max_i |a_i - b_i| over the waypoints of two paths of the same size.
+double LargestWaypointDistance(const Eigen::Ref<const Path>& a,
+                               const Eigen::Ref<const Path>& b);
 Metrics ComputeMetrics(const Solid& solid, const Eigen::Ref<const Path>& path);
 
 // E* = n (4 R^2 sin^2(|dtheta| / 2n) + (dz / n)^2), n = N - 1: the discrete

@@ -439,8 +439,8 @@ DiscreteStart DiscretePath(const Problem& problem,
 bool IsChallenger(const Problem& problem, const DiscreteStart& d,
                   const Eigen::Ref<const Path>& incumbent) {
   if (!d.run || d.path.rows() != incumbent.rows()) return false;
-  const double apart = (d.path - incumbent).rowwise().norm().maxCoeff();
-  return apart > 0.05 * problem.Size();
+  return LargestWaypointDistance(d.path, incumbent) >
+         kAnotherBasinDistance * problem.Size();
 }
 
 bool IsChallenger(const Problem& problem, const DiscreteStart& d,

@@ -20,6 +20,14 @@ namespace bladepath {
 // cut search's moves have gained a few percent at most on the test parts.
 inline constexpr double kChallengerSearchMargin = 0.03;
 
+// Two paths lie in different basins if some waypoint of one is further than
+// this x the part's size from its counterpart (IsChallenger; the backends'
+// own same-basin tests use it too).
+inline constexpr double kAnotherBasinDistance = 0.05;
+// A run within this x size of a settled result's path, on that result's face
+// assignment, is converging to that result (both backends' settled reuse).
+inline constexpr double kSameStateDistance = 1e-3;
+
 struct DiscreteStartSettings {
   // The program runs at this many waypoints (or N if fewer), where a sample
   // of a few thousand points is fine against the segment length; its path

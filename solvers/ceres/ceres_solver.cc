@@ -48,11 +48,6 @@ constexpr double kPolishGain = 1e-10;
 // kRefineMargin of the best, and more than kSameBasin (same basin) above it.
 constexpr double kRefineMargin = 0.25;
 constexpr double kSameBasin = 1e-6;
-// A runner-up finalist whose path comes within this x size of the first
-// finalist's coarse optimum (every waypoint) is stopped there: it is in that
-// basin. The same test as "another basin" for the shared searches
-// (IsChallenger, solvers/discrete_start.h).
-constexpr double kMergeDistance = 0.05;
 constexpr double kCoarseFunctionTolerance = 1e-8;
 // First trust-region radius (m) x size: a step that far along a curved face
 // is already poorly modelled by its linearisation.
@@ -71,9 +66,6 @@ constexpr int kMaxShiftPasses = 50;  // face-boundary local search
 constexpr double kShiftGain = 1e-8;  // relative energy drop to keep a shift
 constexpr double kShiftFunctionTolerance = 1e-10;
 constexpr int kShiftIterations = 20;  // per boundary-shift trial
-// A run that reaches a settled result's assignment with every waypoint
-// within this x size of that result's path is in that result's basin.
-constexpr double kSameStateDistance = 1e-3;
 // Active waypoints pulled in from further outside than this x tol are
 // released (their constraint does not bind).
 constexpr double kReleaseFactor = 0.1;
@@ -215,8 +207,9 @@ class NearPathStop : public ceres::IterationCallback {
       : path_(path), reference_(reference), distance_(distance) {}
   ceres::CallbackReturnType operator()(
       const ceres::IterationSummary&) override {
-    const double apart = (*path_ - *reference_).rowwise().norm().maxCoeff();
-    if (apart > distance_) return ceres::SOLVER_CONTINUE;
+    if (LargestWaypointDistance(*path_, *reference_) > distance_) {
+      return ceres::SOLVER_CONTINUE;
+    }
     reached_ = true;
     return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
   }
@@ -365,11 +358,11 @@ struct Continuation {
 // <= tol. The weight grows by the factor that 1/w scaling of the violation
 // predicts (twice over), clamped to [10, 1e6].
 // `start` (optional) replaces the nearest-face assignment. `merge_with`
-// (optional): stop as soon as the path is within kMergeDistance x size of
-// it (Continuation::merged). `settled` (optional): after each stage whose
-// run converged, within kPolishAfterIterations iterations so far, whether
-// the updated state is a settled result's; if so, stop there
-// (Continuation::settled).
+// (optional): stop as soon as the path is within kAnotherBasinDistance x
+// size of it, i.e. in its basin (Continuation::merged). `settled` (optional):
+// after each stage whose run converged, within kPolishAfterIterations
+// iterations so far, whether the updated state is a settled result's; if so,
+// stop there (Continuation::settled).
 using StateProbe = std::function<bool(const cb::PenaltyState&, const Path&)>;
 Continuation Continue(const Problem& problem, Path* path, const Settings& s,
                       double tol, int max_stages, Budget* budget,
@@ -400,8 +393,8 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
   Continuation out;
   std::unique_ptr<NearPathStop> merge;
   if (merge_with != nullptr) {
-    merge = std::make_unique<NearPathStop>(path, merge_with,
-                                           kMergeDistance * problem.Size());
+    merge = std::make_unique<NearPathStop>(
+        path, merge_with, kAnotherBasinDistance * problem.Size());
   }
   double weight = initial_weight;
   for (int stage = 0; stage < max_stages; ++stage) {
@@ -742,7 +735,7 @@ class SettledResults {
   const Refined* Find(const cb::PenaltyState& state, const Path& path) const {
     for (const Entry& e : entries_) {
       if (SameAssignment(state, e.state) && path.rows() == e.path.rows() &&
-          (path - e.path).rowwise().norm().maxCoeff() <= near_) {
+          LargestWaypointDistance(path, e.path) <= near_) {
         return &results_[e.result];
       }
     }

@@ -18,6 +18,7 @@
 #include <set>
 #include <sstream>
 
+#include "problems/metrics.h"
 #include "solvers/cut_search.h"
 #include "solvers/detour_start.h"
 #include "solvers/discrete_start.h"
@@ -210,12 +211,6 @@ constexpr int kTrialCap = 60;
 // best one was still descending at 60 and 200 and settled in the basin 27 %
 // lower by 500 (docs/ipopt.md).
 constexpr int kDetourStartCap = 500;
-// A run whose iterate comes within this x size of a known result's path, on
-// that result's face assignment, is converging to that KKT point.
-constexpr double kSameStateDistance = 1e-3;
-// An evenly spaced detour result is re-solved only if some waypoint moved
-// further than this x size (the shared searches' "another basin" test).
-constexpr double kRespaceDistance = 0.05;
 
 // Ipopt's tol is absolute. Below about sqrt(eps E) the energy cannot resolve
 // a Newton step's decrease and the line search stalls, so the default is
@@ -588,10 +583,8 @@ class KnownResults {
     for (const Entry& e : entries_) {
       if (!SameFaces(faces, e.faces)) continue;
       const int free = static_cast<int>(e.path.rows()) - 2;
-      const Eigen::Map<
-          const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>
-          iterate(x, free, 3);
-      if ((iterate - e.path.middleRows(1, free)).rowwise().norm().maxCoeff() <=
+      const Eigen::Map<const Path> iterate(x, free, 3);
+      if (LargestWaypointDistance(iterate, e.path.middleRows(1, free)) <=
           near_) {
         return &e;
       }
@@ -1097,7 +1090,14 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       cuts.trials += r.trials;
       cuts.accepted += r.accepted;
     };
-    Branch best{path, faces, last, stable, PathEnergy(polished(path, faces))};
+    const Path solved_path = polished(path, faces);
+    Branch best{path, faces, last, stable, PathEnergy(solved_path)};
+    // The detours' trigger: a segment over 4x the mean that cuts the solid
+    // (the cut search's depth ratio, where the shared split test asks 0.25).
+    const auto splits = [&](const Path& polished_path) {
+      return s.detour_start &&
+             HasSplit(solid, polished_path, kSplitLengthRatio, kCutDepthRatio);
+    };
     // A re-solve from another basin's start: a result within
     // kChallengerSearchMargin of `reference` gets the cut search too, and
     // replaces the best if lower. Returns the re-solve's energy (+inf if it
@@ -1125,9 +1125,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
                                    : nlohmann::json(nullptr);
     };
     // Checked on the solved path, before the cut search moves its jump.
-    const bool split =
-        s.detour_start && HasSplit(solid, polished(path, faces),
-                                   kSplitLengthRatio, kCutDepthRatio);
+    const bool split = splits(solved_path);
     search(&best);
     if (s.discrete_start && !budget_spent()) {
       const Path incumbent = polished(best.path, best.faces);
@@ -1152,9 +1150,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
     // spaced (docs/cut_search.md §3).
     // (Also checked after the searches: the cut search can move a jump to
     // where it splits the path, e.g. next to the goal.)
-    if (split ||
-        (s.detour_start && HasSplit(solid, polished(best.path, best.faces),
-                                    kSplitLengthRatio, kCutDepthRatio))) {
+    if (split || splits(polished(best.path, best.faces))) {
       const double incumbent_energy = best.energy;
       for (Path& start : DetourPaths(problem, n)) {
         if (budget_spent()) break;
@@ -1164,8 +1160,11 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
                                             &resolved));
         if (resolved.rows() != n || budget_spent()) continue;
         Path spaced = EvenlySpaced(problem, resolved);
-        const double apart = (spaced - resolved).rowwise().norm().maxCoeff();
-        if (apart <= ipopt::kRespaceDistance * problem.Size()) continue;
+        // Re-solved only if it lies in another basin than the detour's own.
+        if (LargestWaypointDistance(spaced, resolved) <=
+            kAnotherBasinDistance * problem.Size()) {
+          continue;
+        }
         detour_energies.push_back(challenge(std::move(spaced), incumbent_energy,
                                             ipopt::kTrialCap, &detour_won,
                                             nullptr));
