@@ -22,5 +22,6 @@ void AddCompareCommands(CLI::App& app, int* exit_code);
 void AddFiguresCommand(CLI::App& app, int* exit_code);
 void AddPlotCommands(CLI::App& app, int* exit_code);
 void AddNnSaCommands(CLI::App& app, int* exit_code);
+void AddExportCommand(CLI::App& app, int* exit_code);
 
 }  // namespace bladepath

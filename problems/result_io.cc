@@ -38,30 +38,31 @@ nlohmann::json ResultToJson(const Problem& problem, const std::string& solver,
   return j;
 }
 
-Path LoadInitialPath(const std::string& path, const Problem& problem) {
-  const nlohmann::json j = ReadJsonFile(path, "--init");
+Path LoadInitialPath(const std::string& path, const Problem& problem,
+                     const std::string& field) {
+  const nlohmann::json j = ReadJsonFile(path, field);
   if (!j.is_object() || !j.contains("waypoints") ||
       !j["waypoints"].is_array()) {
-    throw InputError("--init.waypoints", "missing array of waypoints");
+    throw InputError(field + ".waypoints", "missing array of waypoints");
   }
   const nlohmann::json& w = j["waypoints"];
   if (static_cast<int>(w.size()) != problem.num_waypoints) {
-    throw InputError("--init.waypoints",
+    throw InputError(field + ".waypoints",
                      "has " + std::to_string(w.size()) +
                          " waypoints, the problem has " +
                          std::to_string(problem.num_waypoints));
   }
   Path p(problem.num_waypoints, 3);
   for (int i = 0; i < problem.num_waypoints; ++i) {
-    p.row(i) =
-        ToVec3(w[i], "--init.waypoints[" + std::to_string(i) + "]").transpose();
+    p.row(i) = ToVec3(w[i], field + ".waypoints[" + std::to_string(i) + "]")
+                   .transpose();
   }
   const double tol = 1e-9 * problem.Size();
   if ((p.row(0).transpose() - problem.start).norm() > tol ||
       (p.row(problem.num_waypoints - 1).transpose() - problem.goal).norm() >
           tol) {
     throw InputError(
-        "--init.waypoints",
+        field + ".waypoints",
         "first and last waypoints must be the problem's start and goal");
   }
   // The ends are fixed: take them exactly.

@@ -127,5 +127,34 @@ TEST(Cli, SameInputGivesIdenticalResultApartFromTiming) {
   EXPECT_EQ(strip(a.out), strip(b.out));
 }
 
+TEST(Cli, ExportWritesSurfaceAndPathsForParaView) {
+  const CliRun solved = RunCli("solve " + Part("root") + " --solver straight");
+  ASSERT_FALSE(solved.out.empty()) << solved.err;  // straight: exit 0 or 3
+  const std::string result = WriteTemp("export-result.json", solved.out);
+  const std::string vtp = ::testing::TempDir() + "/export.vtp";
+  std::remove(vtp.c_str());
+  const CliRun r = RunCli("export " + Part("root") + " " + result + " --vtk " +
+                          vtp + " --cells 16");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(vtp);
+  const std::string xml(std::istreambuf_iterator<char>(in), {});
+  EXPECT_NE(xml.find("<VTKFile type=\"PolyData\""), std::string::npos);
+  EXPECT_NE(xml.find("NumberOfLines=\"1\""), std::string::npos);
+  EXPECT_NE(xml.find("</VTKFile>"), std::string::npos);
+}
+
+TEST(Cli, ExportRejectsAResultOfAnotherProblem) {
+  const CliRun solved = RunCli("solve " + Part("tip") + " --solver straight");
+  const std::string result = WriteTemp("export-tip.json", solved.out);
+  const std::string vtp = ::testing::TempDir() + "/export-never.vtp";
+  std::remove(vtp.c_str());
+  const CliRun r =
+      RunCli("export " + Part("root") + " " + result + " --vtk " + vtp);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(result + ": problem"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::ifstream(vtp).good());
+}
+
 }  // namespace
 }  // namespace bladepath
