@@ -11,14 +11,17 @@ namespace bladepath {
 // windIO's non-dimensional span s in [0, 1] along the reference axis.
 
 // A quantity sampled along the span: values[i] at grid[i], grid strictly
-// increasing (windIO's {grid, values} pairs; repeated grid points, which
-// windIO uses for steps, are kept as given and handled by the interpolant).
+// increasing from 0 to 1 (windIO's {grid, values} pairs; the reader rejects
+// repeated grid points, windIO's steps, which have no place in a smooth
+// outer shape and which no reference blade has).
 struct SpanCurve {
   std::vector<double> grid;
   std::vector<double> values;
 };
 
-// One airfoil of the file's library, in chord-normalised coordinates as given:
+// One airfoil of the file's library, in chord-normalised coordinates as given
+// (except a leading edge the reader re-fits as a resampling artefact, see
+// docs/blades.md):
 // x from the trailing edge (x = 1) over the suction side to the leading edge
 // (x = 0) and back over the pressure side, y towards the suction side (the
 // reader puts the points in this order whatever order the file uses).
@@ -30,7 +33,7 @@ struct AirfoilShape {
 };
 
 struct BladeOuterShape {
-  std::string source;  // file path, for messages
+  std::string source;    // file path, for messages
   int windio_major = 0;  // 1 or 2
 
   std::vector<AirfoilShape> airfoils;  // the airfoils the blade uses
