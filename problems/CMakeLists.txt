@@ -1,11 +1,15 @@
 add_library(bladepath_problems
-  json_fields.cc face.cc solid.cc solids.cc problem.cc metrics.cc solver.cc result_io.cc)
+  json_fields.cc face.cc solid.cc solids.cc problem.cc metrics.cc solver.cc result_io.cc
+  windio.cc windio_airfoil.cc)
 add_library(bladepath::problems ALIAS bladepath_problems)
 set_target_properties(bladepath_problems PROPERTIES EXPORT_NAME problems)
 target_include_directories(bladepath_problems PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/bladepath>)
 target_link_libraries(bladepath_problems PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+# Debian 12's yaml-cpp 0.7 exports the plain target `yaml-cpp` (0.8 adds
+# yaml-cpp::yaml-cpp); windio.h does not expose it.
+target_link_libraries(bladepath_problems PRIVATE yaml-cpp)
 install(TARGETS bladepath_problems EXPORT bladepathTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bladepath/problems

@@ -9,7 +9,8 @@ BUILD_TYPE="${BUILD_TYPE:-Release}"
 
 PACKAGES=(build-essential cmake pkg-config coinor-libipopt-dev libceres-dev
   libeigen3-dev libsuitesparse-dev nlohmann-json3-dev libcli11-dev
-  googletest libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox)
+  googletest libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
+  libyaml-cpp-dev)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

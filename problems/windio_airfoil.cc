@@ -1,0 +1,149 @@
+#include "problems/windio_airfoil.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "problems/types.h"
+
+namespace bladepath {
+namespace {
+
+// Chord fractions within which an end point counts as being at the trailing
+// edge (x = 1) or the outline as reaching the leading edge (x = 0).
+constexpr double kEdgeTolerance = 1e-3;
+// Smallest enclosed area, in chord^2, of an outline (the thinnest reference
+// airfoils enclose about 0.1).
+constexpr double kMinArea = 1e-6;
+
+struct Pt {
+  double x, y;
+  int index;  // in the file
+};
+
+double Orient(const Pt& a, const Pt& b, const Pt& c) {
+  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+// c lies on segment ab, given it is collinear with it.
+bool Within(const Pt& a, const Pt& b, const Pt& c) {
+  return std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) &&
+         std::min(a.y, b.y) <= c.y && c.y <= std::max(a.y, b.y);
+}
+
+// Closed segments ab and cd share a point.
+bool Meet(const Pt& a, const Pt& b, const Pt& c, const Pt& d) {
+  const double d1 = Orient(c, d, a), d2 = Orient(c, d, b);
+  const double d3 = Orient(a, b, c), d4 = Orient(a, b, d);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) &&
+      ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) {
+    return true;
+  }
+  return (d1 == 0 && Within(c, d, a)) || (d2 == 0 && Within(c, d, b)) ||
+         (d3 == 0 && Within(a, b, c)) || (d4 == 0 && Within(a, b, d));
+}
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::string Edge(const std::vector<Pt>& p, size_t i) {
+  return std::to_string(p[i].index) + "-" +
+         std::to_string(p[(i + 1) % p.size()].index);
+}
+
+// The outline closed by its trailing-edge segment must be a simple polygon:
+// no two edges meet except neighbours at their shared vertex, and no edge
+// doubles back on its neighbour.
+void CheckSimple(const std::vector<Pt>& p, const std::string& field) {
+  const size_t m = p.size();
+  for (size_t i = 0; i < m; ++i) {
+    const Pt& a = p[i];
+    const Pt& b = p[(i + 1) % m];
+    const Pt& c = p[(i + 2) % m];
+    const double dot = (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y);
+    if (Orient(a, b, c) == 0 && dot < 0) {
+      throw InputError(field, "the outline doubles back on itself at point " +
+                                  std::to_string(b.index));
+    }
+    for (size_t j = i + 2; j < m; ++j) {
+      if (i == 0 && j == m - 1) continue;  // neighbours through the closure
+      if (Meet(a, b, p[j], p[(j + 1) % m])) {
+        throw InputError(field, "the outline crosses itself (segment " +
+                                    Edge(p, i) + " meets segment " +
+                                    Edge(p, j) + ")");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void CheckAndOrientAirfoil(AirfoilShape& airfoil, const std::string& field) {
+  std::vector<double>& x = airfoil.x;
+  std::vector<double>& y = airfoil.y;
+  const size_t n = x.size();
+  if (y.size() != n) {
+    throw InputError(field + ".y", std::to_string(y.size()) + " values for " +
+                                       std::to_string(n) + " x values");
+  }
+  // Trailing edge, one point per side, leading edge, trailing edge.
+  if (n < 5) {
+    throw InputError(field + ".x", std::to_string(n) +
+                                       " points, an outline needs at least 5");
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (!(x[i] >= 0.0 && x[i] <= 1.0)) {
+      throw InputError(field + ".x[" + std::to_string(i) + "]",
+                       Num(x[i]) + " outside [0, 1] (chord-normalised)");
+    }
+    if (!(std::abs(y[i]) <= 1.0)) {
+      throw InputError(field + ".y[" + std::to_string(i) + "]",
+                       Num(y[i]) + " outside [-1, 1] (chord-normalised)");
+    }
+  }
+  if (x[0] < 1.0 - kEdgeTolerance || x[n - 1] < 1.0 - kEdgeTolerance) {
+    throw InputError(field + ".x",
+                     "must start and end at the trailing edge x = 1 (starts "
+                     "at " +
+                         Num(x[0]) + ", ends at " + Num(x[n - 1]) + ")");
+  }
+  if (*std::min_element(x.begin(), x.end()) > kEdgeTolerance) {
+    throw InputError(field + ".x", "does not reach the leading edge x = 0");
+  }
+
+  // Exact repeats of a point add nothing to the outline; a closed trailing
+  // edge (last point = first) is closed by the polygon itself.
+  std::vector<Pt> p;
+  for (size_t i = 0; i < n; ++i) {
+    if (!p.empty() && p.back().x == x[i] && p.back().y == y[i]) continue;
+    p.push_back({x[i], y[i], static_cast<int>(i)});
+  }
+  if (p.size() > 1 && p.front().x == p.back().x && p.front().y == p.back().y) {
+    p.pop_back();
+  }
+  if (p.size() < 3) {
+    throw InputError(field, "fewer than 3 distinct points");
+  }
+  double area = 0.0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Pt& a = p[i];
+    const Pt& b = p[(i + 1) % p.size()];
+    area += 0.5 * (a.x * b.y - b.x * a.y);
+  }
+  if (std::abs(area) < kMinArea) {
+    throw InputError(field, "the outline encloses no area");
+  }
+  CheckSimple(p, field);
+  // Trailing edge, suction side (y > 0), leading edge, pressure side is
+  // counter-clockwise in (x, y).
+  if (area < 0) {
+    std::reverse(x.begin(), x.end());
+    std::reverse(y.begin(), y.end());
+  }
+}
+
+}  // namespace bladepath
