@@ -1,6 +1,6 @@
 add_library(bladepath_problems
   json_fields.cc face.cc solid.cc solids.cc problem.cc metrics.cc solver.cc result_io.cc
-  windio.cc windio_airfoil.cc)
+  windio.cc windio_airfoil.cc airfoil_nose.cc)
 add_library(bladepath::problems ALIAS bladepath_problems)
 set_target_properties(bladepath_problems PROPERTIES EXPORT_NAME problems)
 target_include_directories(bladepath_problems PUBLIC

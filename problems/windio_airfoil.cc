@@ -5,6 +5,7 @@
 #include <sstream>
 #include <vector>
 
+#include "problems/airfoil_nose.h"
 #include "problems/types.h"
 
 namespace bladepath {
@@ -114,6 +115,8 @@ void CheckAndOrientAirfoil(AirfoilShape& airfoil, const std::string& field) {
   if (*std::min_element(x.begin(), x.end()) > kEdgeTolerance) {
     throw InputError(field + ".x", "does not reach the leading edge x = 0");
   }
+
+  (void)RefitSpikyNose(airfoil);
 
   // Exact repeats of a point add nothing to the outline; a closed trailing
   // edge (last point = first) is closed by the polygon itself.
