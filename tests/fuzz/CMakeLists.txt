@@ -1,7 +1,9 @@
 # libFuzzer targets (clang only): configure with -DBLADEPATH_FUZZ=ON.
-foreach(name problem_fuzz options_fuzz)
+foreach(name problem_fuzz options_fuzz windio_fuzz)
   add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE bladepath_solvers)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
+target_link_libraries(problem_fuzz PRIVATE bladepath_solvers)
+target_link_libraries(options_fuzz PRIVATE bladepath_solvers)
+target_link_libraries(windio_fuzz PRIVATE bladepath_problems)
