@@ -304,6 +304,27 @@ TEST(Windio, ReferenceNoses) {
   }
 }
 
+// 2.x section offsets on a grid of their own: the pitch axis comes on the
+// union of the offset and chord grids, exactly offset / chord where both
+// have a point.
+TEST(Windio, OffsetOnItsOwnGrid) {
+  const std::string text =
+      Replace(ReadText(Data("tests/data/windio_minimal2.yaml")),
+              "section_offset_y:\n        grid: [0.0, 0.25, 0.5, 0.75, 1.0]\n"
+              "        values: [1.5, 1.44, 0.9, 0.6, 0.3]",
+              "section_offset_y:\n        grid: [0.0, 0.5, 1.0]\n"
+              "        values: [1.5, 0.9, 0.3]");
+  const BladeOuterShape b = ParseWindioBlade(text, "offset grid");
+  ASSERT_EQ(b.pitch_axis.grid.size(), 5u);  // chord's grid contains it
+  EXPECT_EQ(b.pitch_axis.grid, b.chord.grid);
+  EXPECT_NEAR(b.pitch_axis.values[0], 1.5 / 3.0, 1e-15);
+  EXPECT_NEAR(b.pitch_axis.values[2], 0.9 / 3.0, 1e-15);
+  EXPECT_NEAR(b.pitch_axis.values[4], 0.3 / 1.0, 1e-15);
+  // Between offset points: PCHIP through (0, 1.5), (0.5, 0.9), (1, 0.3) is
+  // the straight line (equal slopes), 1.2 at s = 0.25, over chord 3.6.
+  EXPECT_NEAR(b.pitch_axis.values[1], 1.2 / 3.6, 1e-15);
+}
+
 struct Fault {
   const char* name;
   int version;         // which minimal file it edits
