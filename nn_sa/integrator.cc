@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace bladepath::nn_sa {
 
@@ -31,8 +32,7 @@ bool Rk4Integrator::Step(const PathRhs& f, double h, Path* x) {
   return true;
 }
 
-bool DormandPrince54Integrator::Advance(const PathRhs& f, double duration,
-                                        Path* x) {
+bool Ode45Integrator::Advance(const PathRhs& f, double duration, Path* x) {
   // Butcher tableau of Dormand & Prince (1980), 5th-order solution b = a7.
   static constexpr double a21 = 1.0 / 5;
   static constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
@@ -48,62 +48,97 @@ bool DormandPrince54Integrator::Advance(const PathRhs& f, double duration,
   static constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695,
                           e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
                           e6 = 22.0 / 525, e7 = -1.0 / 40;
+  static constexpr double kPow = 1.0 / 5;
+  static constexpr double kEps = std::numeric_limits<double>::epsilon();
   for (Path& k : k_) Size(*x, &k);
   Size(*x, &stage_);
   Size(*x, &next_);
+  if (!(duration > 0.0)) return duration == 0.0;
 
-  if (h_ <= 0.0) h_ = duration;
-  double done = 0.0;
-  // The rhs changes between loops (temperatures, rules): no FSAL across calls.
+  const double rtol = std::max(options_.rel_tol, 100.0 * kEps);
+  const double threshold = options_.abs_tol / rtol;
+  const double hmax =
+      options_.max_step > 0.0 ? options_.max_step : 0.1 * duration;
+  const Eigen::Index size = x->size();
+  // |v_i| / max(|a_i|, |b_i|, threshold), worst component.
+  const auto weighted_max = [&](const Path& v, const Path& a, const Path& b) {
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < size; ++i) {
+      const double w =
+          std::max({std::abs(a.data()[i]), std::abs(b.data()[i]), threshold});
+      worst = std::max(worst, std::abs(v.data()[i]) / w);
+    }
+    return worst;
+  };
+
+  double t = 0.0;
   f(*x, k_[0]);
   ++evaluations_;
-  for (int sub = 0; sub < options_.max_substeps; ++sub) {
-    const double remaining = duration - done;
-    if (remaining <= duration * 1e-12) return true;
-    const double h = std::min(h_, remaining);
-    stage_ = *x + h * a21 * k_[0];
-    f(stage_, k_[1]);
-    stage_ = *x + h * (a31 * k_[0] + a32 * k_[1]);
-    f(stage_, k_[2]);
-    stage_ = *x + h * (a41 * k_[0] + a42 * k_[1] + a43 * k_[2]);
-    f(stage_, k_[3]);
-    stage_ = *x + h * (a51 * k_[0] + a52 * k_[1] + a53 * k_[2] + a54 * k_[3]);
-    f(stage_, k_[4]);
-    stage_ = *x + h * (a61 * k_[0] + a62 * k_[1] + a63 * k_[2] + a64 * k_[3] +
-                       a65 * k_[4]);
-    f(stage_, k_[5]);
-    next_ = *x + h * (b1 * k_[0] + b3 * k_[2] + b4 * k_[3] + b5 * k_[4] +
-                      b6 * k_[5]);
-    f(next_, k_[6]);
-    evaluations_ += 6;
-    // Error estimate, scaled RMS norm (Hairer, Norsett & Wanner II.4).
-    stage_ = h * (e1 * k_[0] + e3 * k_[2] + e4 * k_[3] + e5 * k_[4] +
-                  e6 * k_[5] + e7 * k_[6]);
-    double sum = 0.0;
-    for (Eigen::Index i = 0; i < x->size(); ++i) {
-      const double scale =
-          options_.atol + options_.rtol * std::max(std::abs(x->data()[i]),
-                                                   std::abs(next_.data()[i]));
-      const double r = stage_.data()[i] / scale;
-      sum += r * r;
+  // Initial step from y'(0): the step whose first-order change is about
+  // 0.8 rtol^(1/5) of the weighted state.
+  double absh = std::min(hmax, duration);
+  const double rh = weighted_max(k_[0], *x, *x) / (0.8 * std::pow(rtol, kPow));
+  if (absh * rh > 1.0) absh = 1.0 / rh;
+  absh = std::max(absh, 16.0 * kEps * std::abs(t));
+
+  for (bool done = false; !done;) {
+    const double hmin = 16.0 * kEps * std::abs(t);
+    absh = std::min(hmax, std::max(hmin, absh));
+    double h = absh;
+    // Stretch the step onto the end point if it is within 10 % of it.
+    if (1.1 * absh >= std::abs(duration - t)) {
+      h = duration - t;
+      absh = std::abs(h);
+      done = true;
     }
-    const double err = std::sqrt(sum / static_cast<double>(x->size()));
-    if (!std::isfinite(err)) return false;
-    const double factor =
-        err == 0.0 ? 5.0 : std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0);
-    if (err <= 1.0) {
-      *x = next_;
-      done += h;
-      k_[0] = k_[6];  // FSAL within one Advance
-      // Keep the step a sub-step of a fresh loop, not the clipped remainder.
-      if (h == h_ || factor < 1.0) h_ = h * factor;
-    } else {
-      ++rejected_;
-      h_ = h * std::min(1.0, factor);
-      if (h_ < duration * 1e-14) return false;
+    bool nofailed = true;
+    double err = 0.0;
+    for (;;) {
+      stage_ = *x + h * a21 * k_[0];
+      f(stage_, k_[1]);
+      stage_ = *x + h * (a31 * k_[0] + a32 * k_[1]);
+      f(stage_, k_[2]);
+      stage_ = *x + h * (a41 * k_[0] + a42 * k_[1] + a43 * k_[2]);
+      f(stage_, k_[3]);
+      stage_ = *x + h * (a51 * k_[0] + a52 * k_[1] + a53 * k_[2] + a54 * k_[3]);
+      f(stage_, k_[4]);
+      stage_ = *x + h * (a61 * k_[0] + a62 * k_[1] + a63 * k_[2] + a64 * k_[3] +
+                         a65 * k_[4]);
+      f(stage_, k_[5]);
+      const double tnew = done ? duration : t + h;
+      h = tnew - t;
+      next_ = *x + h * (b1 * k_[0] + b3 * k_[2] + b4 * k_[3] + b5 * k_[4] +
+                        b6 * k_[5]);
+      f(next_, k_[6]);
+      evaluations_ += 6;
+      stage_ = e1 * k_[0] + e3 * k_[2] + e4 * k_[3] + e5 * k_[4] + e6 * k_[5] +
+               e7 * k_[6];
+      err = absh * weighted_max(stage_, *x, next_);
+      if (!std::isfinite(err)) return false;
+      if (err <= rtol) break;
+      ++failed_;
+      if (absh <= hmin) return false;  // MATLAB: IntegrationTolNotMet
+      // The first failure aims at the tolerance; later ones halve.
+      absh =
+          nofailed
+              ? std::max(hmin,
+                         absh * std::max(0.1, 0.8 * std::pow(rtol / err, kPow)))
+              : std::max(hmin, 0.5 * absh);
+      nofailed = false;
+      h = absh;
+      done = false;
+    }
+    ++steps_;
+    t = done ? duration : t + h;
+    *x = next_;
+    k_[0] = k_[6];  // FSAL
+    if (!done && nofailed) {
+      // Grow by at most 5, aiming at 0.8 of the step that meets rtol.
+      const double temp = 1.25 * std::pow(err / rtol, kPow);
+      absh = temp > 0.2 ? absh / temp : 5.0 * absh;
     }
   }
-  return false;
+  return true;
 }
 
 }  // namespace bladepath::nn_sa

@@ -44,26 +44,33 @@ class Rk4Integrator final : public Integrator {
   Path k1_, k2_, k3_, k4_, stage_;
 };
 
-// Dormand-Prince 5(4) with embedded error control and FSAL, several
-// sub-steps per Advance as the error demands.
-class DormandPrince54Integrator final : public Integrator {
+// MATLAB's ode45 (Shampine & Reichelt 1997, "The MATLAB ODE Suite"), one
+// call per Advance over [0, duration]: Dormand-Prince 5(4) with FSAL, the
+// error of a step the worst single component of |err_i| / max(|y_i|,
+// |ynew_i|, AbsTol/RelTol), accepted when it is at most RelTol; MATLAB's
+// initial step, MaxStep default (a tenth of the span), step factors and the
+// stretch of the last step onto the end point. Refine only adds interpolated
+// output rows between steps, so the end state, all a loop keeps, is the last
+// step's own solution.
+class Ode45Integrator final : public Integrator {
  public:
   struct Options {
-    double rtol = 1e-6;
-    double atol = 1e-9;
-    int max_substeps = 100000;  // per Advance
+    double rel_tol = 1e-3;  // MATLAB's RelTol default
+    double abs_tol = 1e-6;  // MATLAB's AbsTol default
+    double max_step = 0.0;  // MaxStep; 0: MATLAB's default, duration / 10
   };
-  DormandPrince54Integrator() = default;
-  explicit DormandPrince54Integrator(const Options& options)
-      : options_(options) {}
-  std::string name() const override { return "dopri5"; }
+  Ode45Integrator() = default;
+  explicit Ode45Integrator(const Options& options) : options_(options) {}
+  std::string name() const override { return "ode45"; }
   bool Advance(const PathRhs& f, double duration, Path* x) override;
-  long rejected_steps() const { return rejected_; }
+  // MATLAB's statistics: successful steps and failed attempts, summed.
+  long steps() const { return steps_; }
+  long failed_steps() const { return failed_; }
 
  private:
   Options options_;
-  double h_ = 0.0;  // last accepted sub-step, carried to the next Advance
-  long rejected_ = 0;
+  long steps_ = 0;
+  long failed_ = 0;
   Path k_[7];
   Path stage_, next_;
 };

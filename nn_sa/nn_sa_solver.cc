@@ -1,11 +1,13 @@
 // Solver `nn_sa`: the seed's NN/SA gradient flow behind the Solver interface.
 #include "nn_sa/nn_sa_solver.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
 #include "nn_sa/alpha.h"
+#include "nn_sa/readings.h"
 #include "problems/result_io.h"
 #include "solvers/registry.h"
 
@@ -15,8 +17,37 @@ namespace {
 
 using Type = OptionSpec::Type;
 
+// Old keys from before the readings: each value names the reading it is an
+// alias of ("" for the default's own value).
+struct Alias {
+  const char* key;
+  std::vector<std::pair<std::string, std::string>> values;
+};
+
+const std::vector<Alias>& Aliases() {
+  static const std::vector<Alias> aliases = {
+      {"integrator", {{"rk4", "rk4"}, {"dopri5", kDefaultReading}}},
+      {"step_control", {{"none", ""}, {"stability", "rk4-stability"}}},
+      {"flow", {{"faithful", ""}, {"covariant", "covariant"}}},
+      {"step_three",
+       {{"eq11", ""},
+        {"eq12", "step-three-eq12"},
+        {"inside_test", "step-three-inside-test"}}},
+      {"clock", {{"loop", ""}, {"time", "clock-time"}}},
+      {"face_temperature",
+       {{"gradient", ""}, {"uniform", "uniform-face-temperature"}}},
+      {"alpha_form", {{"mean", ""}, {"sum", "eq14-sum"}}},
+  };
+  return aliases;
+}
+
 std::vector<OptionSpec> Specs() {
-  return {
+  std::string readings;
+  for (const Reading& r : Readings()) {
+    readings += (readings.empty() ? "" : "; ") + r.name + ", " + r.doc;
+  }
+  std::vector<OptionSpec> specs = {
+      {"reading", Type::kString, kDefaultReading, ReadingNames(), readings},
       {"schedule", Type::kString, "weighted", ScheduleNames(),
        "temperature update: weighted (eq. 13), boltzmann, cauchy, ingber, "
        "geometric"},
@@ -24,98 +55,23 @@ std::vector<OptionSpec> Specs() {
        Type::kDouble,
        nullptr,
        {},
-       "eq. 13 weight; unset: alpha_preset, else eq. 14 from the geometry"},
-      {"alpha_form",
-       Type::kString,
-       "mean",
-       {"mean", "sum"},
-       "eq. 14's sum over faces: mean, (1/M) sum_m; sum, sum_m (flat faces "
-       "add nothing)"},
-      {"alpha_preset",
-       Type::kString,
-       "none",
-       {"none", "root", "middle", "tip"},
-       "the paper's alpha: root 0.36, middle 0.57, tip 0.59"},
+       "eq. 13 weight; unset: eq. 14 from the geometry (the default parts' "
+       "files set the paper's)"},
       {"beta0", Type::kDouble, 0.3, {}, "initial output-layer temperature"},
       {"beta_m",
        Type::kDouble,
        0.3,
        {},
-       "initial Interlayer-2 temperature (times |grad F_m|, see "
-       "face_temperature)"},
-      {"face_temperature",
-       Type::kString,
-       "gradient",
-       {"gradient", "uniform"},
-       "gradient: face m starts at beta_m |grad F_m|; uniform: at beta_m"},
+       "initial Interlayer-2 temperature (times |grad F_m|)"},
       {"eta1", Type::kDouble, 1.0, {}, "eq. 11 rate (inside)"},
       {"eta2", Type::kDouble, 0.5, {}, "eq. 12 rate (outside); < eta1"},
-      {"step", Type::kDouble, 0.05, {}, "ODE time advanced per loop"},
-      {"clock",
-       Type::kString,
-       "loop",
-       {"loop", "time"},
-       "eq. 13's t: loop, the loop number K; time, the ODE time K * step"},
+      {"step", Type::kDouble, 0.5, {}, "ODE time advanced per loop"},
       {"theta_i",
        Type::kDouble,
        nullptr,
        {},
        "output threshold; unset: -(M - 1/2)"},
-      {"integrator",
-       Type::kString,
-       "rk4",
-       {"rk4", "dopri5"},
-       "rk4: one classical step per loop; dopri5: error-controlled "
-       "sub-steps"},
-      {"substeps",
-       Type::kInt,
-       1,
-       {},
-       "rk4: equal steps per loop (1: the faithful one step per loop)"},
-      {"step_control",
-       Type::kString,
-       "none",
-       {"none", "stability"},
-       "rk4: none, substeps per loop; stability, at least enough sub-steps "
-       "for RK4's stability limit at the loop's start"},
-      {"rtol", Type::kDouble, 1e-4, {}, "dopri5 relative tolerance"},
-      {"atol", Type::kDouble, 1e-7, {}, "dopri5 absolute tolerance (m)"},
       {"quick", Type::kBool, false, {}, "Step two's start-point update"},
-      {"flow",
-       Type::kString,
-       "faithful",
-       {"faithful", "covariant"},
-       "faithful: the integrator above; covariant: one step per loop "
-       "preconditioned by the path Laplacian (CHOLMOD)"},
-      {"covariant_smoothing",
-       Type::kDouble,
-       0.5,
-       {},
-       "covariant: kappa in W = I + kappa (N-1)^2/pi^2 L"},
-      {"covariant_step",
-       Type::kDouble,
-       0.5,
-       {},
-       "covariant: a waypoint's own step per loop (replaces step)"},
-      {"covariant_implicit",
-       Type::kString,
-       "penalty",
-       {"none", "penalty", "all"},
-       "covariant: terms treated linearly implicitly; none, the constant W "
-       "(thrown off the surface at N = 10^4); penalty; all, penalty and "
-       "length"},
-      {"covariant_trust",
-       Type::kDouble,
-       1.0,
-       {},
-       "covariant: a loop moves no waypoint farther than this times the "
-       "sigmoid width beta_m factor(t) (m); 0: unbounded"},
-      {"step_three",
-       Type::kString,
-       "eq11",
-       {"eq11", "inside_test", "eq12"},
-       "Step three's rule: eq11 every waypoint (gradient flow of E); "
-       "inside_test eq. 11 inside, eq. 12 outside; eq12 the literal text"},
       {"stable_loops",
        Type::kInt,
        10,
@@ -128,18 +84,97 @@ std::vector<OptionSpec> Specs() {
        {},
        "ingber: D; unset: 3 (N - 2), the number of free coordinates"},
       {"geometric_a", Type::kDouble, 0.95, {}, "geometric: a in a^t"},
+      {"rtol",
+       Type::kDouble,
+       nullptr,
+       {},
+       "ode45 readings: RelTol; unset: 1e-3, MATLAB's default"},
+      {"atol",
+       Type::kDouble,
+       nullptr,
+       {},
+       "ode45 readings: AbsTol (m); unset: 1e-6, MATLAB's default"},
+      {"covariant_smoothing",
+       Type::kDouble,
+       nullptr,
+       {},
+       "reading=covariant: kappa in W = I + kappa (N-1)^2/pi^2 L; unset 0.5"},
+      {"covariant_step",
+       Type::kDouble,
+       nullptr,
+       {},
+       "reading=covariant: a waypoint's own step per loop; unset 0.5"},
+      {"covariant_implicit",
+       Type::kString,
+       nullptr,
+       {"none", "penalty", "all"},
+       "reading=covariant: terms treated linearly implicitly; unset penalty"},
+      {"covariant_trust",
+       Type::kDouble,
+       nullptr,
+       {},
+       "reading=covariant: largest move per loop in sigmoid widths "
+       "beta_m factor(t); 0 unbounded; unset 1"},
       {"trace",
        Type::kString,
        "",
        {},
        "write a CSV trace per loop to this file"},
+      {"substeps",
+       Type::kInt,
+       nullptr,
+       {},
+       "alias: reading=rk4 with this many equal steps per loop"},
+      {"alpha_preset",
+       Type::kString,
+       nullptr,
+       {"root", "middle", "tip"},
+       "alias: alpha = the paper's 0.36, 0.57, 0.59"},
   };
+  for (const Alias& a : Aliases()) {
+    std::vector<std::string> choices;
+    std::string doc = "alias:";
+    for (const auto& [value, reading] : a.values) {
+      choices.push_back(value);
+      doc += " " + value + " = reading=" +
+             (reading.empty() ? kDefaultReading : reading.c_str()) + ";";
+    }
+    specs.push_back({a.key, Type::kString, nullptr, choices, doc});
+  }
+  return specs;
+}
+
+// The reading a request asks for, from nn_sa.reading and the old keys.
+std::string ChosenReading(const nlohmann::json& o) {
+  std::string reading = o.at("reading").get<std::string>();
+  const auto imply = [&](const std::string& key, const std::string& implied) {
+    if (implied.empty() || implied == reading) return;
+    if (reading != kDefaultReading) {
+      throw InputError("nn_sa." + key, "is an alias of nn_sa.reading=" +
+                                           implied + ", not " + reading);
+    }
+    reading = implied;
+  };
+  for (const Alias& a : Aliases()) {
+    if (o.at(a.key).is_null()) continue;
+    const std::string value = o.at(a.key).get<std::string>();
+    for (const auto& [v, implied] : a.values) {
+      if (v == value) imply(a.key, implied);
+    }
+  }
+  if (!o.at("substeps").is_null() && reading != "rk4-stability") {
+    imply("substeps", "rk4");
+  }
+  return reading;
 }
 
 AlphaForm AlphaFormFromRequest(const SolveRequest& request) {
-  return request.options.at("alpha_form").get<std::string>() == "sum"
-             ? AlphaForm::kSum
-             : AlphaForm::kMean;
+  return ChosenReading(request.options) == "eq14-sum" ? AlphaForm::kSum
+                                                      : AlphaForm::kMean;
+}
+
+double OptionalDouble(const nlohmann::json& o, const char* key, double unset) {
+  return o.at(key).is_null() ? unset : o.at(key).get<double>();
 }
 
 double PositiveOption(const nlohmann::json& o, const char* key) {
@@ -176,6 +211,7 @@ class NnSaSolver final : public Solver {
     d["step_two_loops"] = run.step_two_loops;
     d["waypoint_updates"] = run.waypoint_updates;
     d["rhs_evaluations"] = run.rhs_evaluations;
+    d["reading"] = ChosenReading(request.options);
     d["alpha"] = alpha.value;
     d["alpha_source"] = alpha.source;
     d["alpha_eq14"] = CurvatureAlpha(problem, AlphaFormFromRequest(request));
@@ -202,15 +238,36 @@ ProcedureOptions ProcedureOptionsFromRequest(const Problem& problem,
                                              AlphaChoice* alpha) {
   const nlohmann::json& o = request.options;
   ProcedureOptions p;
+  const std::string reading = ChosenReading(o);
+  ApplyReading(reading, &p);
+  // A reading's settings belong to it alone.
+  std::vector<std::string> own;
+  for (const Reading& r : Readings()) {
+    if (r.name == reading) own = r.settings;
+  }
+  for (const Reading& r : Readings()) {
+    for (const std::string& key : r.settings) {
+      if (o.at(key).is_null() ||
+          std::find(own.begin(), own.end(), key) != own.end()) {
+        continue;
+      }
+      throw InputError("nn_sa." + key, "is a setting of nn_sa.reading=" +
+                                           r.name + ", not of " + reading);
+    }
+  }
   p.schedule.kind = ScheduleFromName(o.at("schedule").get<std::string>());
-  const std::string preset = o.at("alpha_preset").get<std::string>();
+  if (!o.at("alpha").is_null() && !o.at("alpha_preset").is_null()) {
+    throw InputError("nn_sa.alpha_preset",
+                     "is an alias of nn_sa.alpha; set only nn_sa.alpha");
+  }
   if (!o.at("alpha").is_null()) {
     alpha->value = o.at("alpha").get<double>();
     alpha->source = "override";
     if (!(alpha->value >= 0.0 && alpha->value <= 1.0)) {
       throw InputError("nn_sa.alpha", "must lie in [0, 1]");
     }
-  } else if (preset != "none") {
+  } else if (!o.at("alpha_preset").is_null()) {
+    const std::string preset = o.at("alpha_preset").get<std::string>();
     alpha->value = AlphaPreset(preset);
     alpha->source = "preset:" + preset;
   } else {
@@ -228,41 +285,46 @@ ProcedureOptions ProcedureOptionsFromRequest(const Problem& problem,
   }
   p.beta_0 = PositiveOption(o, "beta0");
   p.beta_m = PositiveOption(o, "beta_m");
-  p.face_temperature = o.at("face_temperature").get<std::string>() == "uniform"
-                           ? ProcedureOptions::FaceTemperature::kUniform
-                           : ProcedureOptions::FaceTemperature::kGradient;
   p.eta_1 = PositiveOption(o, "eta1");
   p.eta_2 = PositiveOption(o, "eta2");
   if (!(p.eta_1 > p.eta_2)) {
     throw InputError("nn_sa.eta2", "must be less than eta1 (eta1 > eta2)");
   }
   p.step = PositiveOption(o, "step");
-  p.clock = o.at("clock").get<std::string>() == "time"
-                ? ProcedureOptions::Clock::kOdeTime
-                : ProcedureOptions::Clock::kLoop;
   if (!o.at("theta_i").is_null()) p.theta_i = o.at("theta_i").get<double>();
-  p.integrator = o.at("integrator").get<std::string>() == "dopri5"
-                     ? IntegratorKind::kDormandPrince54
-                     : IntegratorKind::kRk4;
-  p.rk4_substeps = o.at("substeps").get<int>();
-  if (p.rk4_substeps < 1) {
-    throw InputError("nn_sa.substeps", "must be at least 1");
+  if (!o.at("substeps").is_null()) {
+    p.rk4_substeps = o.at("substeps").get<int>();
+    if (p.rk4_substeps < 1) {
+      throw InputError("nn_sa.substeps", "must be at least 1");
+    }
   }
-  p.step_control = o.at("step_control").get<std::string>() == "stability"
-                       ? ProcedureOptions::StepControl::kStability
-                       : ProcedureOptions::StepControl::kNone;
-  p.dopri_rtol = PositiveOption(o, "rtol");
-  p.dopri_atol = PositiveOption(o, "atol");
+  p.ode45_rel_tol = OptionalDouble(o, "rtol", p.ode45_rel_tol);
+  p.ode45_abs_tol = OptionalDouble(o, "atol", p.ode45_abs_tol);
+  if (!(p.ode45_rel_tol > 0.0)) {
+    throw InputError("nn_sa.rtol", "must be positive");
+  }
+  if (!(p.ode45_abs_tol > 0.0)) {
+    throw InputError("nn_sa.atol", "must be positive");
+  }
   p.quick = o.at("quick").get<bool>();
-  if (o.at("flow").get<std::string>() == "covariant") {
-    p.flow = ProcedureOptions::Flow::kCovariant;
-    p.covariant_smoothing = PositiveOption(o, "covariant_smoothing");
-    p.covariant_step = PositiveOption(o, "covariant_step");
-    p.covariant_trust = o.at("covariant_trust").get<double>();
+  if (p.flow == ProcedureOptions::Flow::kCovariant) {
+    p.covariant_smoothing =
+        OptionalDouble(o, "covariant_smoothing", p.covariant_smoothing);
+    if (!(p.covariant_smoothing > 0.0)) {
+      throw InputError("nn_sa.covariant_smoothing", "must be positive");
+    }
+    p.covariant_step = OptionalDouble(o, "covariant_step", p.covariant_step);
+    if (!(p.covariant_step > 0.0)) {
+      throw InputError("nn_sa.covariant_step", "must be positive");
+    }
+    p.covariant_trust = OptionalDouble(o, "covariant_trust", p.covariant_trust);
     if (!(p.covariant_trust >= 0.0)) {
       throw InputError("nn_sa.covariant_trust", "must not be negative");
     }
-    const std::string implicit = o.at("covariant_implicit").get<std::string>();
+    const std::string implicit =
+        o.at("covariant_implicit").is_null()
+            ? "penalty"
+            : o.at("covariant_implicit").get<std::string>();
     p.covariant_implicit =
         implicit == "none"  ? ProcedureOptions::CovariantImplicit::kNone
         : implicit == "all" ? ProcedureOptions::CovariantImplicit::kAll
@@ -274,10 +336,6 @@ ProcedureOptions ProcedureOptionsFromRequest(const Problem& problem,
                        "it cannot hold passed ones fixed");
     }
   }
-  const std::string s3 = o.at("step_three").get<std::string>();
-  p.step_three = s3 == "eq12"          ? StepThreeReading::kEq12Only
-                 : s3 == "inside_test" ? StepThreeReading::kInsideTest
-                                       : StepThreeReading::kEq11All;
   p.stable_loops = o.at("stable_loops").get<int>();
   if (p.stable_loops < 1) {
     throw InputError("nn_sa.stable_loops", "must be at least 1");

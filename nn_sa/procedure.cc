@@ -17,11 +17,11 @@ std::unique_ptr<Integrator> MakeIntegrator(const ProcedureOptions& o) {
     return std::make_unique<CovariantIntegrator>(o.covariant_step,
                                                  o.covariant_smoothing);
   }
-  if (o.integrator == IntegratorKind::kDormandPrince54) {
-    DormandPrince54Integrator::Options d;
-    d.rtol = o.dopri_rtol;
-    d.atol = o.dopri_atol;
-    return std::make_unique<DormandPrince54Integrator>(d);
+  if (o.integrator == IntegratorKind::kOde45) {
+    Ode45Integrator::Options d;
+    d.rel_tol = o.ode45_rel_tol;
+    d.abs_tol = o.ode45_abs_tol;
+    return std::make_unique<Ode45Integrator>(d);
   }
   return std::make_unique<Rk4Integrator>(o.rk4_substeps);
 }

@@ -11,7 +11,8 @@
 
 namespace bladepath::nn_sa {
 
-enum class IntegratorKind { kRk4, kDormandPrince54 };
+// kOde45: MATLAB's ode45 per loop (the default); kRk4: classical RK4.
+enum class IntegratorKind { kOde45, kRk4 };
 
 // How Step three's "moving all waypoints according to equation set (12)" is
 // read (docs/nn_sa.md): kInsideTest keeps Step two's inside test, so a
@@ -31,21 +32,21 @@ struct ProcedureOptions {
   FaceTemperature face_temperature = FaceTemperature::kGradient;
   double eta_1 = 1.0;  // eq. 11 rate (inside)
   double eta_2 = 0.5;  // eq. 12 rate (outside), eta_1 > eta_2
-  double step = 0.05;  // ODE time advanced per loop
+  double step = 0.5;  // ODE time advanced per loop
   // What eq. 13's t counts: kLoop, the loop number K; kOdeTime, the time of
   // eqs. 8-12 at the loop's end, K * step (docs/nn_sa.md).
   enum class Clock { kLoop, kOdeTime };
   Clock clock = Clock::kLoop;
   double theta_i = std::numeric_limits<double>::quiet_NaN();  // NaN: -(M-1/2)
-  IntegratorKind integrator = IntegratorKind::kRk4;
+  IntegratorKind integrator = IntegratorKind::kOde45;
   int rk4_substeps = 1;  // RK4 steps per loop
   // kStability: each loop takes at least ceil(step * lambda / 2.5) RK4
   // sub-steps, lambda bounding the flow's stiffest rate at the loop's start
   // (RK4 is stable for h lambda < 2.78); kNone: rk4_substeps.
   enum class StepControl { kNone, kStability };
   StepControl step_control = StepControl::kNone;
-  double dopri_rtol = 1e-4;
-  double dopri_atol = 1e-7;
+  double ode45_rel_tol = 1e-3;  // MATLAB's RelTol default
+  double ode45_abs_tol = 1e-6;  // MATLAB's AbsTol default (m)
   // kCovariant replaces the integrator by one step per loop preconditioned
   // by the path Laplacian (nn_sa/covariant.h).
   enum class Flow { kFaithful, kCovariant };

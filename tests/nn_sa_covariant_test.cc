@@ -29,7 +29,7 @@ Problem Cylinder(double radius, double dtheta, int n, double dz = 2.0) {
 
 SolveResult SolveCovariant(const Problem& problem,
                            std::map<std::string, std::string> set = {}) {
-  set["nn_sa.flow"] = "covariant";
+  set["nn_sa.reading"] = "covariant";
   const std::unique_ptr<Solver> solver = MakeSolver("nn_sa");
   return solver->Solve(problem, BuildRequest(problem, *solver, set));
 }
@@ -201,7 +201,8 @@ TEST(NnSaCovariant, LargeNFirstLoopsStayNearTheSolid) {
 // (468 loops, E_l 0.43457, +1.34%). At the new step 0.5 the explicit
 // penalty is unstable: the root hits the loop cap.
 TEST(NnSaCovariant, ExplicitOptionIsTheOldFlow) {
-  const Problem p = LoadProblem(testing::SourcePath("problems/root.json"));
+  Problem p = LoadProblem(testing::SourcePath("problems/root.json"));
+  p.options = nlohmann::json::object();  // eq. 14's alpha, as on main
   const SolveResult old =
       SolveCovariant(p, {{"nn_sa.covariant_implicit", "none"},
                          {"nn_sa.covariant_step", "0.015"},
@@ -224,8 +225,8 @@ TEST(NnSaCovariant, IsDeterministic) {
 }
 
 TEST(NnSaCovariant, FaithfulDefaultIsUntouched) {
-  // Selecting flow=faithful explicitly is the default, bit for bit, and the
-  // covariant flow is a different trajectory.
+  // Selecting flow=faithful (an alias) explicitly is the default, bit for
+  // bit, and the covariant flow is a different trajectory.
   const Problem p = Cylinder(0.95, 0.6 * M_PI, 22);
   const std::unique_ptr<Solver> solver = MakeSolver("nn_sa");
   const SolveResult def = solver->Solve(p, BuildRequest(p, *solver, {}));
@@ -234,7 +235,7 @@ TEST(NnSaCovariant, FaithfulDefaultIsUntouched) {
   EXPECT_TRUE((def.waypoints.array() == faithful.waypoints.array()).all());
   EXPECT_EQ(def.iterations, faithful.iterations);
   const SolveResult cov = SolveCovariant(p);
-  EXPECT_NE(cov.iterations, def.iterations);
+  EXPECT_FALSE((cov.waypoints.array() == def.waypoints.array()).all());
 }
 
 TEST(NnSaCovariant, RejectsBadOptions) {

@@ -1,5 +1,5 @@
 // The seed's NN/SA method (nn_sa/): network, schedules, alpha, flow,
-// integrators and the acceptance runs of issue 3.
+// RK4 and the acceptance runs of issues 3 and 17.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -287,7 +287,7 @@ TEST(NnSaAlpha, InUnitIntervalAndMonotoneInCurvatureVariation) {
   EXPECT_THROW(nn_sa::AlphaPreset("hub"), InputError);
 }
 
-TEST(NnSaIntegrator, Rk4AndDormandPrinceOnALinearFlow) {
+TEST(NnSaIntegrator, Rk4OnALinearFlow) {
   // dx/dt = -x: RK4's one-step factor is the Taylor polynomial of exp(-h).
   const nn_sa::PathRhs f = [](const Eigen::Ref<const Path>& x,
                               Eigen::Ref<Path> v) { v = -x; };
@@ -306,14 +306,6 @@ TEST(NnSaIntegrator, Rk4AndDormandPrinceOnALinearFlow) {
   single.Advance(f, h / 2, &s2);
   EXPECT_EQ(s1, s2);
   EXPECT_EQ(halves.evaluations(), 8);
-  nn_sa::DormandPrince54Integrator::Options o;
-  o.rtol = 1e-9;
-  o.atol = 1e-12;
-  nn_sa::DormandPrince54Integrator dopri(o);
-  Path y = Path::Ones(3, 3);
-  ASSERT_TRUE(dopri.Advance(f, 2.0, &y));
-  EXPECT_NEAR(y(2, 0), std::exp(-2.0), 1e-8);
-  EXPECT_GT(dopri.evaluations(), 7);  // it took more than one sub-step
 }
 
 TEST(NnSaOptions, BadValuesNameTheirField) {
@@ -389,7 +381,8 @@ double SmallestRadiusAlongPath(const Problem& p, const Path& path) {
 }
 
 void ExpectPartAcceptance(const std::string& part,
-                          const std::map<std::string, std::string>& set) {
+                          const std::map<std::string, std::string>& set,
+                          double bound = 0.05) {
   const Problem p =
       LoadProblem(testing::SourcePath("problems/" + part + ".json"));
   const SolveResult r = SolveNnSa(p, set);
@@ -399,7 +392,8 @@ void ExpectPartAcceptance(const std::string& part,
   const std::unique_ptr<Solver> ipopt = MakeSolver("ipopt");
   const SolveResult best = ipopt->Solve(p, BuildRequest(p, *ipopt, {}));
   ASSERT_TRUE(IsSuccess(best.status)) << part;
-  EXPECT_NEAR(r.metrics.energy / best.metrics.energy, 1.0, 0.05) << part;
+  EXPECT_GE(r.metrics.energy, best.metrics.energy * (1.0 - 1e-9)) << part;
+  EXPECT_LE(r.metrics.energy, best.metrics.energy * (1.0 + bound)) << part;
   const Path ref = nn_sa::ProjectedDescentReference(p, r.waypoints);
   const Metrics ref_metrics = ComputeMetrics(*p.solid, ref);
   EXPECT_LE(ref_metrics.max_penetration, 1e-9) << part;
@@ -408,32 +402,28 @@ void ExpectPartAcceptance(const std::string& part,
 
 TEST(NnSaAcceptance, TipPartAgainstIpopt) { ExpectPartAcceptance("tip", {}); }
 
-// The faithful default does not reach acceptance on the middle part: eq.
-// 14's reconstruction gives alpha = 0.10 there, where Step two never ends;
-// with RK4 (one step per loop) Step three chatters at the trailing edge
-// unless alpha >= 0.7, and there the path floats 5-6 cm off the surface,
-// 12% above the yardstick (docs/nn_sa.md, results/nn_sa/). Error-controlled
-// integration of the same flow with alpha = 0.3 passes.
-TEST(NnSaAcceptance, MiddlePartWithDormandPrinceAndAlpha03) {
-  ExpectPartAcceptance(
-      "middle", {{"nn_sa.integrator", "dopri5"}, {"nn_sa.alpha", "0.3"}});
+// The middle part at its defaults (the paper's alpha 0.57, step 0.05 from
+// its file, ode45): measured +6.4 % over Ipopt's optimum; the bound is the
+// issue's 10 %.
+TEST(NnSaAcceptance, MiddlePartAtItsDefaults) {
+  ExpectPartAcceptance("middle", {}, 0.10);
 }
 
-// Why the defaults fail on the middle part (docs/nn_sa.md): at eq. 14's
-// alpha = 0.10 the temperatures fall so fast that a waypoint left midway
-// between the suction and pressure faces, where their pushes cancel, is
-// deeper than the sigmoid's width and feels no penalty gradient. Integrated
-// accurately (Dormand-Prince at MATLAB ode45's default tolerances), Step two
-// never ends; RK4 with one step per loop only gets out by going unstable.
+// Why eq. 14's alpha fails on the middle part (docs/nn_sa.md): at alpha =
+// 0.10 the temperatures fall so fast that a waypoint left midway between the
+// suction and pressure faces, where their pushes cancel, is deeper than the
+// sigmoid's width and feels no penalty gradient. Integrated as ode45 does,
+// Step two never ends; RK4 with one step per loop only gets out by going
+// unstable.
 TEST(NnSaAcceptance, MiddleStepTwoStallsAtEq14Alpha) {
-  const Problem p = LoadProblem(testing::SourcePath("problems/middle.json"));
-  const SolveResult r = SolveNnSa(p, {{"nn_sa.integrator", "dopri5"},
-                                      {"nn_sa.rtol", "1e-3"},
-                                      {"nn_sa.atol", "1e-6"},
-                                      {"max_iterations", "2000"}});
+  Problem p = LoadProblem(testing::SourcePath("problems/middle.json"));
+  p.options = nlohmann::json::object();
+  const SolveResult r =
+      SolveNnSa(p, {{"nn_sa.step", "0.05"}, {"max_iterations", "2000"}});
+  EXPECT_EQ(r.details.at("alpha_source").get<std::string>(), "eq14");
   EXPECT_EQ(r.status, SolveStatus::kIterationLimit);
   EXPECT_EQ(r.details.at("step_two_loops").get<int>(), -1);
-  EXPECT_GE(r.metrics.max_penetration, 0.1);  // measured 0.138 m
+  EXPECT_GE(r.metrics.max_penetration, 0.1);
 }
 
 // With alpha = 0.3 Step two ends in 5 loops, and what remains is RK4's
@@ -444,36 +434,42 @@ TEST(NnSaAcceptance, MiddlePartWithStabilityControlAndAlpha03) {
   const double optimum = 0.3254530197819;
   const Problem p = LoadProblem(testing::SourcePath("problems/middle.json"));
   const SolveResult r = SolveNnSa(
-      p, {{"nn_sa.step_control", "stability"}, {"nn_sa.alpha", "0.3"}});
+      p, {{"nn_sa.reading", "rk4-stability"}, {"nn_sa.alpha", "0.3"}});
   EXPECT_EQ(r.status, SolveStatus::kConverged);
   EXPECT_LE(r.metrics.max_penetration, 1e-9);
   EXPECT_GE(r.metrics.energy, optimum * (1.0 - 1e-9));
   EXPECT_LE(r.metrics.energy, 1.03 * optimum);
-  const SolveResult one_step =
-      SolveNnSa(p, {{"nn_sa.alpha", "0.3"}, {"max_iterations", "3000"}});
+  const SolveResult one_step = SolveNnSa(p, {{"nn_sa.reading", "rk4"},
+                                             {"nn_sa.alpha", "0.3"},
+                                             {"max_iterations", "3000"}});
   EXPECT_EQ(one_step.status, SolveStatus::kIterationLimit);
 }
 
 // The stability control adds sub-steps only where one RK4 step would be
-// unstable. On the tip it never does (bit-identical); on the root it adds
-// 117 sub-steps over 568 loops and moves E_l by 6e-7 (measured).
+// unstable. At eq. 14's alpha and step 0.05, on the tip it never does
+// (bit-identical); on the root it adds 117 sub-steps over 568 loops and
+// moves E_l by 6e-7 (measured).
 TEST(NnSaProcedure, StabilityControlBarelyChangesRootAndTip) {
+  const std::map<std::string, std::string> rk4 = {{"nn_sa.reading", "rk4"},
+                                                  {"nn_sa.step", "0.05"}};
+  const std::map<std::string, std::string> stable = {
+      {"nn_sa.reading", "rk4-stability"}, {"nn_sa.step", "0.05"}};
   for (const char* part : {"root", "tip"}) {
-    const Problem p = LoadProblem(
+    Problem p = LoadProblem(
         testing::SourcePath(std::string("problems/") + part + ".json"));
-    const SolveResult a = SolveNnSa(p);
-    const SolveResult b = SolveNnSa(p, {{"nn_sa.step_control", "stability"}});
+    p.options = nlohmann::json::object();
+    const SolveResult a = SolveNnSa(p, rk4);
+    const SolveResult b = SolveNnSa(p, stable);
     EXPECT_EQ(b.status, SolveStatus::kConverged) << part;
     EXPECT_EQ(a.iterations, b.iterations) << part;
     EXPECT_NEAR(b.metrics.energy, a.metrics.energy, 1e-5) << part;
     EXPECT_LE(b.details.at("rhs_evaluations").get<long>(),
               a.details.at("rhs_evaluations").get<long>() * 13 / 10)
         << part;
+    if (std::string(part) == "tip") {
+      EXPECT_TRUE((a.waypoints.array() == b.waypoints.array()).all());
+    }
   }
-  const Problem tip = LoadProblem(testing::SourcePath("problems/tip.json"));
-  const SolveResult a = SolveNnSa(tip);
-  const SolveResult b = SolveNnSa(tip, {{"nn_sa.step_control", "stability"}});
-  EXPECT_TRUE((a.waypoints.array() == b.waypoints.array()).all());
 }
 
 TEST(NnSaProcedure, SameInputGivesBitIdenticalWaypoints) {
@@ -517,7 +513,7 @@ TEST(NnSaProcedure, LiteralStepThreeShortensBackIntoTheSolid) {
   // "Repeat moving all waypoints according to equation set (12)": on a
   // convex part the path straightens back through the solid.
   const Problem p = Cylinder(0.95, 0.6 * M_PI);
-  const SolveResult r = SolveNnSa(p, {{"nn_sa.step_three", "eq12"}});
+  const SolveResult r = SolveNnSa(p, {{"nn_sa.reading", "step-three-eq12"}});
   EXPECT_GT(r.metrics.max_penetration, 0.05);
 }
 

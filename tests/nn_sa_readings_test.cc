@@ -1,0 +1,138 @@
+// nn_sa's readings (nn_sa/readings.h): each name runs, each old key is an
+// alias of one reading bit for bit or fails naming the new key, and a
+// reading's settings are refused under another reading.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "nn_sa/alpha.h"
+#include "nn_sa/readings.h"
+#include "solvers/registry.h"
+#include "test_util.h"
+
+namespace bladepath {
+namespace {
+
+using Settings = std::map<std::string, std::string>;
+
+Problem SmallCylinder() {
+  return ParseProblem(testing::CylinderProblemJson(0.95, 0.6 * M_PI, 2.0, 12));
+}
+
+SolveResult SolveShort(const Problem& p, Settings set) {
+  set.emplace("max_iterations", "40");
+  const std::unique_ptr<Solver> solver = MakeSolver("nn_sa");
+  return solver->Solve(p, BuildRequest(p, *solver, set));
+}
+
+// The field and message of the InputError `set` raises ("" if none).
+std::pair<std::string, std::string> ErrorOf(const Settings& set) {
+  const Problem p = SmallCylinder();
+  try {
+    SolveShort(p, set);
+  } catch (const InputError& e) {
+    return {e.field(), e.what()};
+  }
+  return {"", ""};
+}
+
+void ExpectSameRun(const Settings& a, const Settings& b) {
+  const Problem p = SmallCylinder();
+  const SolveResult ra = SolveShort(p, a), rb = SolveShort(p, b);
+  EXPECT_EQ(ra.iterations, rb.iterations);
+  EXPECT_TRUE((ra.waypoints.array() == rb.waypoints.array()).all());
+  EXPECT_EQ(ra.details.at("reading"), rb.details.at("reading"));
+}
+
+TEST(NnSaReadings, EveryReadingRunsAndIsReported) {
+  const Problem p = SmallCylinder();
+  const SolveResult base = SolveShort(p, {});
+  EXPECT_EQ(base.details.at("reading").get<std::string>(),
+            nn_sa::kDefaultReading);
+  for (const std::string& name : nn_sa::ReadingNames()) {
+    const SolveResult r = SolveShort(p, {{"nn_sa.reading", name}});
+    EXPECT_EQ(r.details.at("reading").get<std::string>(), name);
+    EXPECT_TRUE(r.waypoints.allFinite()) << name;
+    // Each reading other than the default changes something: the path,
+    // or (eq14-sum) the alpha it anneals with.
+    if (name == nn_sa::kDefaultReading) continue;
+    const bool same_path =
+        r.iterations == base.iterations &&
+        (r.waypoints.array() == base.waypoints.array()).all();
+    EXPECT_FALSE(same_path && r.details.at("alpha") == base.details.at("alpha"))
+        << name;
+  }
+}
+
+TEST(NnSaReadings, OldKeysAreAliases) {
+  ExpectSameRun({{"nn_sa.integrator", "rk4"}}, {{"nn_sa.reading", "rk4"}});
+  ExpectSameRun({{"nn_sa.integrator", "dopri5"}}, {});
+  ExpectSameRun({{"nn_sa.step_control", "stability"}},
+                {{"nn_sa.reading", "rk4-stability"}});
+  ExpectSameRun({{"nn_sa.flow", "covariant"}},
+                {{"nn_sa.reading", "covariant"}});
+  ExpectSameRun({{"nn_sa.flow", "faithful"}}, {});
+  ExpectSameRun({{"nn_sa.step_three", "eq12"}},
+                {{"nn_sa.reading", "step-three-eq12"}});
+  ExpectSameRun({{"nn_sa.step_three", "inside_test"}},
+                {{"nn_sa.reading", "step-three-inside-test"}});
+  ExpectSameRun({{"nn_sa.clock", "time"}}, {{"nn_sa.reading", "clock-time"}});
+  ExpectSameRun({{"nn_sa.face_temperature", "uniform"}},
+                {{"nn_sa.reading", "uniform-face-temperature"}});
+  ExpectSameRun({{"nn_sa.alpha_form", "sum"}}, {{"nn_sa.reading", "eq14-sum"}});
+  ExpectSameRun({{"nn_sa.alpha_preset", "middle"}}, {{"nn_sa.alpha", "0.57"}});
+  // substeps keeps RK4's equal sub-steps: 3 steps of step/3 per loop.
+  ExpectSameRun({{"nn_sa.substeps", "3"}},
+                {{"nn_sa.substeps", "3"}, {"nn_sa.reading", "rk4"}});
+  const Problem p = SmallCylinder();
+  const SolveResult sum = SolveShort(p, {{"nn_sa.reading", "eq14-sum"}});
+  EXPECT_NEAR(sum.details.at("alpha").get<double>(),
+              nn_sa::CurvatureAlpha(p, nn_sa::AlphaForm::kSum), 1e-15);
+}
+
+TEST(NnSaReadings, ConflictingOldKeysNameTheNewKey) {
+  const auto [field, message] =
+      ErrorOf({{"nn_sa.reading", "covariant"}, {"nn_sa.integrator", "rk4"}});
+  EXPECT_EQ(field, "nn_sa.integrator");
+  EXPECT_NE(message.find("nn_sa.reading=rk4"), std::string::npos) << message;
+  const auto [f2, m2] =
+      ErrorOf({{"nn_sa.alpha", "0.4"}, {"nn_sa.alpha_preset", "root"}});
+  EXPECT_EQ(f2, "nn_sa.alpha_preset");
+  EXPECT_NE(m2.find("nn_sa.alpha"), std::string::npos) << m2;
+  EXPECT_EQ(
+      ErrorOf({{"nn_sa.step_three", "eq12"}, {"nn_sa.clock", "time"}}).first,
+      "nn_sa.clock");
+}
+
+TEST(NnSaReadings, SettingsBelongToTheirReading) {
+  const auto [field, message] =
+      ErrorOf({{"nn_sa.reading", "rk4"}, {"nn_sa.rtol", "1e-4"}});
+  EXPECT_EQ(field, "nn_sa.rtol");
+  EXPECT_NE(message.find("nn_sa.reading=ode45"), std::string::npos) << message;
+  EXPECT_EQ(ErrorOf({{"nn_sa.covariant_step", "0.1"}}).first,
+            "nn_sa.covariant_step");
+  EXPECT_EQ(
+      ErrorOf({{"nn_sa.reading", "covariant"}, {"nn_sa.covariant_step", "0.1"}})
+          .first,
+      "");
+  EXPECT_EQ(ErrorOf({{"nn_sa.reading", "sideways"}}).first, "nn_sa.reading");
+  EXPECT_EQ(ErrorOf({{"nn_sa.rtol", "0"}}).first, "nn_sa.rtol");
+  EXPECT_EQ(
+      ErrorOf({{"nn_sa.reading", "rk4-stability"}, {"nn_sa.rtol", "1e-3"}})
+          .first,
+      "nn_sa.rtol");
+}
+
+TEST(NnSaReadings, RtolTightensTheDefaultIntegration) {
+  const Problem p = SmallCylinder();
+  const SolveResult loose = SolveShort(p, {});
+  const SolveResult tight = SolveShort(p, {{"nn_sa.rtol", "1e-6"}});
+  EXPECT_GT(tight.details.at("rhs_evaluations").get<long>(),
+            loose.details.at("rhs_evaluations").get<long>());
+}
+
+}  // namespace
+}  // namespace bladepath
