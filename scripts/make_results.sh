@@ -14,33 +14,29 @@ for suite in results-parts results-scaling; do
   "$BIN" figures "results/${suite#results-}"
 done
 
-# The paper's experiments (issue 3): alpha sweep and start-point update.
+# The paper's experiments (issues 3, 17), under nn_sa's defaults: alpha
+# sweep (Figure 9), start-point update (Section 3.2), the middle part's flow
+# (Figure 7).
 P="problems/root.json problems/middle.json problems/tip.json"
+rm -rf results/nn_sa/default results/nn_sa/dopri5
 "$BIN" nn-sa-alpha-sweep $P --out results/nn_sa/default
-"$BIN" nn-sa-alpha-sweep problems/middle.json --out results/nn_sa/dopri5 --set nn_sa.integrator=dopri5
 "$BIN" nn-sa-start-update $P --out results/nn_sa/default --repeat 9
-"$BIN" nn-sa-start-update problems/middle.json --out results/nn_sa/dopri5 --repeat 5 \
-  --set nn_sa.integrator=dopri5 --set nn_sa.alpha=0.3
 
 mkdir -p results/figures
 for part in root:0.36 middle:0.57 tip:0.59; do
   name="${part%%:*}"; alpha="${part##*:}"
   "$BIN" plot-alpha-sweep "results/nn_sa/default/alpha_sweep_$name.csv" --paper-alpha "$alpha" \
-    --title "Figure 9 analogue, $name part: nn_sa defaults (RK4)" \
+    --title "Figure 9 analogue, $name part: nn_sa defaults (ode45)" \
     --out "results/figures/alpha_sweep_$name.png"
 done
-"$BIN" plot-alpha-sweep results/nn_sa/dopri5/alpha_sweep_middle.csv --paper-alpha 0.57 \
-  --title "Figure 9 analogue, middle part: nn_sa with Dormand-Prince" \
-  --out results/figures/alpha_sweep_middle_dopri5.png
 # Figure 7: the middle part's flow at chosen loops (K = 1, 5, 6, 35, 40, 71,
 # 200 and the last).
 trace="$(mktemp)"
-"$BIN" solve problems/middle.json --solver nn_sa --set nn_sa.integrator=dopri5 \
-  --set nn_sa.alpha=0.3 --set nn_sa.trace="$trace" >/dev/null
+"$BIN" solve problems/middle.json --solver nn_sa --set nn_sa.trace="$trace" >/dev/null
 awk -F, 'NR == 1 || $1 == 1 || $1 == 5 || $1 == 6 || $1 == 35 || $1 == 40 || $1 == 71 ||
          $1 == 200 { print; next } { last = $0 } END { print last }' "$trace" \
-  > results/nn_sa/dopri5/trace_middle_snapshots.csv
+  > results/nn_sa/default/trace_middle_snapshots.csv
 rm -f "$trace"
-"$BIN" plot-trace problems/middle.json results/nn_sa/dopri5/trace_middle_snapshots.csv \
+"$BIN" plot-trace problems/middle.json results/nn_sa/default/trace_middle_snapshots.csv \
   --out results/figures/flow_middle.png
 echo "results regenerated" >&2
