@@ -82,6 +82,10 @@ bool Ode45Integrator::Advance(const PathRhs& f, double duration, Path* x) {
   absh = std::max(absh, 16.0 * kEps * std::abs(t));
 
   for (bool done = false; !done;) {
+    if (stop_ && stop_()) {
+      stopped_ = true;
+      return true;
+    }
     const double hmin = 16.0 * kEps * std::abs(t);
     absh = std::min(hmax, std::max(hmin, absh));
     double h = absh;

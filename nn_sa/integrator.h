@@ -3,6 +3,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "problems/types.h"
 
@@ -23,9 +24,16 @@ class Integrator {
   virtual bool Advance(const PathRhs& f, double duration, Path* x) = 0;
   // Right-hand-side evaluations so far.
   long evaluations() const { return evaluations_; }
+  // Asked before every step of a multi-step Advance (a time limit must not
+  // wait for a whole loop at large N): when it returns true, Advance ends
+  // early with the flow's state at that time, and stopped() is set.
+  void set_stop(std::function<bool()> stop) { stop_ = std::move(stop); }
+  bool stopped() const { return stopped_; }
 
  protected:
   long evaluations_ = 0;
+  std::function<bool()> stop_;
+  bool stopped_ = false;
 };
 
 // Classical fixed-step fourth-order Runge-Kutta: `substeps` equal steps per

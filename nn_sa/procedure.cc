@@ -128,6 +128,13 @@ ProcedureResult RunProcedure(const Problem& problem,
                 : 0.0);
   }
 
+  if (std::isfinite(options.max_time_s)) {
+    integrator->set_stop([&] {
+      return std::chrono::duration<double>(Clock::now() - began).count() >
+             options.max_time_s;
+    });
+  }
+
   int step = 2;
   int start = 0;  // the quick variant's current start point (Step two only)
   int stable = 0;
@@ -189,6 +196,11 @@ ProcedureResult RunProcedure(const Problem& problem,
     }
     if (!integrator->Advance(rhs, options.step, &path) || !path.allFinite()) {
       result.status = SolveStatus::kNumericalError;
+      break;
+    }
+    if (integrator->stopped()) {
+      result.status = SolveStatus::kTimeLimit;
+      result.energy = dynamics.Energy(path, temperatures);
       break;
     }
     result.waypoint_updates += moving;

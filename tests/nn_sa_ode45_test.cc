@@ -23,9 +23,9 @@ struct Trace {
 // The textbook loop for a scalar y' = f(y) over [0, tf], written
 // independently of the library's: Dormand-Prince weights, error
 // |h sum e_j k_j| / max(|y|, |ynew|, AbsTol/RelTol) <= RelTol, initial step
-// min(MaxStep, tf, 1 / rh), every step at most MaxStep = tf / 10, growth 1 / (1.25 (err/rtol)^.2)
-// at most 5 after a clean step, first failure max(0.1, 0.8 (rtol/err)^.2),
-// later ones 1/2, the last step stretched onto tf within 10 %.
+// min(MaxStep, tf, 1 / rh), every step at most MaxStep = tf / 10, growth 1 /
+// (1.25 (err/rtol)^.2) at most 5 after a clean step, first failure max(0.1, 0.8
+// (rtol/err)^.2), later ones 1/2, the last step stretched onto tf within 10 %.
 Trace Textbook(const std::function<double(double)>& f, double y, double tf,
                double rtol = 1e-3, double atol = 1e-6) {
   const double c[7][6] = {
@@ -174,6 +174,22 @@ TEST(NnSaOde45, OscillatorOverOnePeriod) {
   EXPECT_NEAR(x(0, 0), 1.0, 5e-3);
   EXPECT_NEAR(x(0, 1), 0.0, 5e-3);
   EXPECT_GE(ode45.steps(), 10);
+}
+
+TEST(NnSaOde45, StopHookEndsTheCallBetweenSteps) {
+  // y' = -y over [0, 10]: stopped before its fourth step, the call has
+  // taken three steps, and the state is between y(0) and y(10).
+  const nn_sa::PathRhs f = [](const Eigen::Ref<const Path>& x,
+                              Eigen::Ref<Path> v) { v = -x; };
+  nn_sa::Ode45Integrator ode45;
+  int asked = 0;
+  ode45.set_stop([&] { return ++asked > 3; });
+  Path x = Path::Ones(2, 3);
+  ASSERT_TRUE(ode45.Advance(f, 10.0, &x));
+  EXPECT_TRUE(ode45.stopped());
+  EXPECT_EQ(ode45.steps(), 3);
+  EXPECT_LT(x(0, 0), 1.0);
+  EXPECT_GT(x(0, 0), std::exp(-10.0));
 }
 
 }  // namespace
