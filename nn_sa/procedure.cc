@@ -17,11 +17,11 @@ std::unique_ptr<Integrator> MakeIntegrator(const ProcedureOptions& o) {
     return std::make_unique<CovariantIntegrator>(o.covariant_step,
                                                  o.covariant_smoothing);
   }
-  if (o.integrator == IntegratorKind::kDormandPrince54) {
-    DormandPrince54Integrator::Options d;
-    d.rtol = o.dopri_rtol;
-    d.atol = o.dopri_atol;
-    return std::make_unique<DormandPrince54Integrator>(d);
+  if (o.integrator == IntegratorKind::kOde45) {
+    Ode45Integrator::Options d;
+    d.rel_tol = o.ode45_rel_tol;
+    d.abs_tol = o.ode45_abs_tol;
+    return std::make_unique<Ode45Integrator>(d);
   }
   return std::make_unique<Rk4Integrator>(o.rk4_substeps);
 }
@@ -128,6 +128,13 @@ ProcedureResult RunProcedure(const Problem& problem,
                 : 0.0);
   }
 
+  if (std::isfinite(options.max_time_s)) {
+    integrator->set_stop([&] {
+      return std::chrono::duration<double>(Clock::now() - began).count() >
+             options.max_time_s;
+    });
+  }
+
   int step = 2;
   int start = 0;  // the quick variant's current start point (Step two only)
   int stable = 0;
@@ -189,6 +196,11 @@ ProcedureResult RunProcedure(const Problem& problem,
     }
     if (!integrator->Advance(rhs, options.step, &path) || !path.allFinite()) {
       result.status = SolveStatus::kNumericalError;
+      break;
+    }
+    if (integrator->stopped()) {
+      result.status = SolveStatus::kTimeLimit;
+      result.energy = dynamics.Energy(path, temperatures);
       break;
     }
     result.waypoint_updates += moving;
