@@ -9,7 +9,9 @@ repository root after building: scripts/cross_check.py [COUNT] [SEED] [off],
 where "off" turns the shared cut search and discrete start off; XC_SET
 (space-separated KEY=VALUE) adds --set options to the solvers they name;
 XC_DIR (default /tmp/xc) is where the problem files are written; XC_BIN
-(default build/apps/bladepath) is the binary that solves them.
+(default build/apps/bladepath) is the binary that solves them; XC_OUT (optional)
+names a JSON file that gets every run's energy, status and iterations, keyed by
+problem and backend, for comparing two builds (scripts/compare_cross_check.py).
 """
 import json, math, os, random, subprocess, sys
 
@@ -51,6 +53,7 @@ def middle():
 
 
 worse = {s: [] for s in SOLVERS}
+runs = {}
 cases = 0
 for family in (cone, middle):
     for k in range(COUNT):
@@ -73,6 +76,9 @@ for family in (cone, middle):
                                      capture_output=True, text=True)
                 try:
                     r = json.loads(out.stdout)
+                    runs[f"s{SEED}-{name}/{s}"] = {
+                        "energy": r["energy"], "status": r["status"],
+                        "iterations": r["iterations"]}
                     ok = r["max_penetration"] <= 1e-9 and r["status"] == "converged"
                     if mode == "on_surface":
                         ok = ok and r.get("max_surface_gap", 0.0) <= 1e-9
@@ -83,6 +89,9 @@ for family in (cone, middle):
             for s in SOLVERS:
                 if e[s] > best * (1 + 1e-8):
                     worse[s].append((name, "failed" if math.isinf(e[s]) else (e[s] - best) / best))
+if os.environ.get("XC_OUT"):
+    with open(os.environ["XC_OUT"], "w") as f:
+        json.dump(runs, f, indent=1, sort_keys=True)
 print(cases, "cases;", {s: len(v) for s, v in worse.items()})
 for s, v in worse.items():
     for item in v:

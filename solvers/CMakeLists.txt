@@ -1,6 +1,7 @@
-# Backends: every .cc here and in ipopt/ and ceres/, plus the registry.
+# Backends: every .cc here and in search/, ipopt/ and ceres/, plus the registry.
 file(GLOB BLADEPATH_SOLVER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/search/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/ipopt/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/ceres/*.cc)
 add_library(bladepath_solvers ${BLADEPATH_SOLVER_SOURCES})

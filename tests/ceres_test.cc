@@ -76,8 +76,7 @@ TEST(CeresJacobians, MatchCentralDifferences) {
     t.faces = Eigen::VectorXd::Constant(solid.num_faces(), 0.2);
     ceres_backend::PenaltyState state;
     state.sqrt_weight = 7.0;
-    state.face.assign(1, 0);
-    state.active.assign(1, 0);
+    state.faces.assign(1, {0, false});
     std::vector<std::unique_ptr<ceres::CostFunction>> costs;
     costs.push_back(
         std::make_unique<ceres_backend::OutsideCost>(&solid, &state, 0));
@@ -89,8 +88,8 @@ TEST(CeresJacobians, MatchCentralDifferences) {
       const Vec3 p =
           box.min - 0.2 * (box.max - box.min) +
           1.4 * Vec3(u(rng), u(rng), u(rng)).cwiseProduct(box.max - box.min);
-      state.face[0] = trial % solid.num_faces();
-      state.active[0] = trial % 2;
+      state.faces[0].face = trial % solid.num_faces();
+      state.faces[0].held = trial % 2 == 1;
       for (const auto& cost : costs) {
         const int m = cost->num_residuals();
         std::vector<double> r(m), jac(3 * m), rp(m), rm(m);

@@ -176,7 +176,7 @@ TEST(IpoptCylinder, DefaultRootPartReachesClosedForm) {
 }
 
 // The plain straight-line start (no projection, no coarse-to-fine) also ends
-// at the optimum here because inside waypoints start pinned to their nearest
+// at the optimum here because inside waypoints start held on their nearest
 // face; it is the slower path, kept as an option.
 TEST(IpoptCylinder, StraightInitReachesOptimumToo) {
   const Problem p = Cylinder(0.95, 0.95 * kPi, 2.0, 300, "outside");

@@ -17,6 +17,8 @@
 #include "solvers/detour_start.h"
 #include "solvers/discrete_start.h"
 #include "solvers/registry.h"
+#include "solvers/search/budget.h"
+#include "solvers/search/settled_cache.h"
 
 namespace bladepath {
 namespace {
@@ -147,39 +149,7 @@ Settings ReadSettings(const SolveRequest& request) {
   return s;
 }
 
-// The common iteration and time budget, shared by every Ceres run.
-class Budget {
- public:
-  explicit Budget(const CommonOptions& common)
-      : max_iterations_(common.max_iterations),
-        max_time_s_(common.max_time_s),
-        start_(Clock::now()) {}
-
-  double Elapsed() const {
-    return std::chrono::duration<double>(Clock::now() - start_).count();
-  }
-  bool TimeExhausted() const { return Elapsed() >= max_time_s_; }
-  bool IterationsExhausted() const {
-    return max_iterations_ >= 0 && used_ >= max_iterations_;
-  }
-  bool Exhausted() const { return TimeExhausted() || IterationsExhausted(); }
-  int RunCap() const {
-    return max_iterations_ < 0 ? std::numeric_limits<int>::max()
-                               : max_iterations_ - used_;
-  }
-  double RemainingTime() const {
-    return std::isfinite(max_time_s_) ? std::max(0.0, max_time_s_ - Elapsed())
-                                      : 1e9;
-  }
-  void Add(int iterations) { used_ += iterations; }
-  int used() const { return used_; }
-
- private:
-  int max_iterations_;
-  double max_time_s_;
-  Clock::time_point start_;
-  int used_ = 0;
-};
+using search::Budget;
 
 // Energy mode: E_c's sigmoids make Gauss-Newton a poor model (measured on
 // the tip at T = 0.1..1: dogleg 600-1200 iterations, LM 240-390, L-BFGS on
@@ -233,11 +203,11 @@ class PathLeastSquares {
     // Every waypoint starts active on its nearest face: the inactive hinge
     // gives Gauss-Newton no curvature, and waypoints of a fresh path that
     // are not held get released after the first stage.
-    state_.face.assign(n, 0);
-    state_.active.assign(n, 1);
+    state_.faces.assign(n, {0, true});
     for (int i = 1; i + 1 < n; ++i) {
       const Vec3 p = path->row(i).transpose();
-      state_.face[i] = cb::AssignFace(*problem.solid, p, problem.feasibility);
+      state_.faces[i].face =
+          cb::AssignFace(*problem.solid, p, problem.feasibility);
       if (problem.feasibility == Feasibility::kOutside) {
         costs_.push_back(
             std::make_unique<cb::OutsideCost>(problem.solid.get(), &state_, i));
@@ -387,8 +357,7 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
   const double build_cost = budget->Elapsed() - build_start;
   cb::PenaltyState& state = ls.state();
   if (start != nullptr) {
-    state.face = start->face;
-    state.active = start->active;
+    state.faces = start->faces;
   }
   Continuation out;
   std::unique_ptr<NearPathStop> merge;
@@ -429,18 +398,19 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
           cb::FaceViolations(*problem.solid, p, problem.feasibility);
       const int best =
           static_cast<int>(std::min_element(v.begin(), v.end()) - v.begin());
-      if (best != state.face[i] && v[best] < kSwitchRatio * v[state.face[i]]) {
-        state.face[i] = best;
+      if (best != state.faces[i].face &&
+          v[best] < kSwitchRatio * v[state.faces[i].face]) {
+        state.faces[i].face = best;
         ++changes;
       }
       if (problem.feasibility == Feasibility::kOutside) {
         const double phi =
-            cb::Normalised(problem.solid->face(state.face[i]), p).phi;
-        if (state.active[i] && phi < -kReleaseFactor * tol) {
-          state.active[i] = 0;
+            cb::Normalised(problem.solid->face(state.faces[i].face), p).phi;
+        if (state.faces[i].held && phi < -kReleaseFactor * tol) {
+          state.faces[i].held = false;
           ++changes;
-        } else if (!state.active[i] && phi > 0.0) {
-          state.active[i] = 1;
+        } else if (!state.faces[i].held && phi > 0.0) {
+          state.faces[i].held = true;
           ++changes;
         }
       }
@@ -536,16 +506,16 @@ ShiftOutcome ShiftFaceBoundaries(
     bool improved = false;
     if (budget->Exhausted()) break;
     for (int i = 1; i + 2 < n && !budget->Exhausted(); ++i) {
-      if (state.face[i] == state.face[i + 1] || !state.active[i] ||
-          !state.active[i + 1]) {
+      if (state.faces[i].face == state.faces[i + 1].face ||
+          !state.faces[i].held || !state.faces[i + 1].held) {
         continue;
       }
       for (int side = 0; side < 2; ++side) {
         cb::PenaltyState trial = state;
         if (side == 0) {
-          trial.face[i] = trial.face[i + 1];
+          trial.faces[i].face = trial.faces[i + 1].face;
         } else {
-          trial.face[i + 1] = trial.face[i];
+          trial.faces[i + 1].face = trial.faces[i].face;
         }
         Path candidate = best_path;
         const Continuation t = Continue(problem, &candidate, loose, loose_tol,
@@ -624,11 +594,11 @@ Polish PolishOnce(const Problem& problem, const cb::PenaltyState& state,
   }
   for (int i = 1; i + 1 < n; ++i) {
     const bool held =
-        problem.feasibility == Feasibility::kOnSurface || state.active[i];
+        problem.feasibility == Feasibility::kOnSurface || state.faces[i].held;
     if (!held) continue;
-    const cb::FaceManifold& mf = *manifolds[state.face[i]];
+    const cb::FaceManifold& mf = *manifolds[state.faces[i].face];
     trial.row(i) = mf.ToSurface(trial.row(i).transpose()).transpose();
-    ls.SetManifold(trial.data() + 3 * i, manifolds[state.face[i]].get());
+    ls.SetManifold(trial.data() + 3 * i, manifolds[state.faces[i].face].get());
   }
   out.energy_before = PathEnergy(trial);
   ceres::Solver::Options options;
@@ -693,8 +663,9 @@ Polish PolishOnFaces(const Problem& problem, cb::PenaltyState state,
     if (p.accepted || violators.empty()) break;
     for (const int i : violators) {
       const Vec3 q = path->row(i).transpose();
-      state.face[i] = cb::AssignFace(*problem.solid, q, problem.feasibility);
-      state.active[i] = 1;
+      state.faces[i].face =
+          cb::AssignFace(*problem.solid, q, problem.feasibility);
+      state.faces[i].held = true;
     }
   }
   return total;
@@ -710,57 +681,20 @@ struct Refined {
 };
 
 bool SameAssignment(const cb::PenaltyState& a, const cb::PenaltyState& b) {
-  const size_t n = a.face.size();
-  if (n != b.face.size() || a.active.size() != n || b.active.size() != n) {
-    return false;
-  }
-  for (size_t i = 1; i + 1 < n; ++i) {
-    if (a.face[i] != b.face[i] || a.active[i] != b.active[i]) return false;
-  }
-  return true;
+  return search::SameAssignment(a.faces, b.faces);
 }
 
 // The results one solve has settled, each under the states (assignment and
 // path) it is known to follow from: the one its boundary shifts could not
 // improve, and the one its continuation ended in. The cut search's trials
-// mostly lead back to the incumbent; a run that reaches such a state would
-// re-derive that result (the rest of the run depends only on the state), so
-// it takes the result instead.
-class SettledResults {
- public:
-  explicit SettledResults(const Problem& problem)
-      : near_(kSameStateDistance * problem.Size()) {}
+// mostly lead back to the incumbent.
+using SettledResults = search::SettledCache<Refined>;
 
-  // The result reached from that state, or null; valid until the next Add.
-  const Refined* Find(const cb::PenaltyState& state, const Path& path) const {
-    for (const Entry& e : entries_) {
-      if (SameAssignment(state, e.state) && path.rows() == e.path.rows() &&
-          LargestWaypointDistance(path, e.path) <= near_) {
-        return &results_[e.result];
-      }
-    }
-    return nullptr;
-  }
-  // `keys`: the states `r` follows from.
-  void Add(const std::vector<std::pair<cb::PenaltyState, Path>>& keys,
-           const Refined& r) {
-    results_.push_back(r);
-    for (const auto& [state, path] : keys) {
-      entries_.push_back({state, path, results_.size() - 1});
-    }
-  }
-  int reuses = 0;
-
- private:
-  struct Entry {
-    cb::PenaltyState state;
-    Path path;
-    size_t result;
-  };
-  double near_;
-  std::vector<Refined> results_;
-  std::vector<Entry> entries_;
-};
+// The settled result reached from `state` next to `path`, or null.
+const Refined* FindSettled(const SettledResults& settled,
+                           const cb::PenaltyState& state, const Path& path) {
+  return settled.Find(state.faces, path.middleRows(1, path.rows() - 2));
+}
 
 // need_energy: compare with another start (costs a full projection).
 // `settled` (optional): results to reuse, and to add this one to.
@@ -775,7 +709,7 @@ Refined RefineAtN(const Problem& problem, const Settings& s, Budget* budget,
   const Refined* known = nullptr;
   const StateProbe reached = [&](const cb::PenaltyState& state,
                                  const Path& path) {
-    known = settled->Find(state, path);
+    known = FindSettled(*settled, state, path);
     return known != nullptr;
   };
   r.c = Continue(problem, &r.path, s, s.feasibility_tol, s.max_stages, budget,
@@ -790,7 +724,7 @@ Refined RefineAtN(const Problem& problem, const Settings& s, Budget* budget,
   // A run that would polish does not reuse (the settled results did not).
   const bool reuse = settled != nullptr && !(s.polish && crawled);
   const auto find = [&](const cb::PenaltyState& state, const Path& path) {
-    return reuse ? settled->Find(state, path) : nullptr;
+    return reuse ? FindSettled(*settled, state, path) : nullptr;
   };
   if (!r.c.settled && r.c.met_tolerance) known = find(r.c.state, r.path);
   const cb::PenaltyState continued = r.c.state;
@@ -819,8 +753,9 @@ Refined RefineAtN(const Problem& problem, const Settings& s, Budget* budget,
   // result ends with, and nothing after them (the polish) ran.
   if (settled != nullptr && shifts.complete && r.polish.iterations == 0 &&
       r.c.met_tolerance && SameAssignment(shifts.searched, r.c.state)) {
-    std::vector<std::pair<cb::PenaltyState, Path>> keys = {{r.c.state, r.path}};
-    if (shifts.flips > 0) keys.emplace_back(continued, continued_path);
+    std::vector<std::pair<search::FaceAssignment, Path>> keys = {
+        {r.c.state.faces, r.path}};
+    if (shifts.flips > 0) keys.emplace_back(continued.faces, continued_path);
     settled->Add(keys, r);
   }
   return r;

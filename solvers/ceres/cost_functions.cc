@@ -27,10 +27,10 @@ bool SegmentCost::Evaluate(double const* const* parameters, double* residuals,
 bool OutsideCost::Evaluate(double const* const* parameters, double* residuals,
                            double** jacobians) const {
   const Vec3 p(parameters[0][0], parameters[0][1], parameters[0][2]);
-  const Face& face = solid_->face(state_->face[waypoint_]);
+  const Face& face = solid_->face(state_->faces[waypoint_].face);
   const NormalisedValue v = Normalised(face, p);
   const double s = state_->sqrt_weight;
-  const bool active = state_->active[waypoint_] != 0 || v.phi > 0.0;
+  const bool active = state_->faces[waypoint_].held || v.phi > 0.0;
   residuals[0] = active ? s * v.phi : 0.0;
   if (jacobians != nullptr && jacobians[0] != nullptr) {
     for (int k = 0; k < 3; ++k) jacobians[0][k] = active ? s * v.grad[k] : 0.0;
@@ -48,7 +48,7 @@ OnSurfaceCost::OnSurfaceCost(const Solid* solid, const PenaltyState* state,
 bool OnSurfaceCost::Evaluate(double const* const* parameters, double* residuals,
                              double** jacobians) const {
   const Vec3 p(parameters[0][0], parameters[0][1], parameters[0][2]);
-  const int assigned = state_->face[waypoint_];
+  const int assigned = state_->faces[waypoint_].face;
   const double s = state_->sqrt_weight;
   double* jac = jacobians != nullptr ? jacobians[0] : nullptr;
   bool finite = true;

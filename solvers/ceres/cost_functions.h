@@ -10,6 +10,7 @@
 
 #include "nn_sa/penalty_network.h"
 #include "problems/problem.h"
+#include "solvers/search/face_assignment.h"
 
 namespace bladepath::ceres_backend {
 
@@ -23,10 +24,10 @@ class SegmentCost final : public ceres::SizedCostFunction<3, 3, 3> {
 
 // Mutable state shared by the feasibility residuals; the solver changes it
 // between Ceres runs (continuation stages, face re-assignment).
+// faces[i].held: outside mode, an active waypoint (see below).
 struct PenaltyState {
   double sqrt_weight = 1.0;
-  std::vector<int> face;     // assigned face per waypoint
-  std::vector<char> active;  // outside mode: held on its face (see below)
+  search::FaceAssignment faces;
 };
 
 // Outside mode, on the assigned face a: an inactive waypoint has the hinge

@@ -89,7 +89,7 @@ double ApproxSignedDistance(const Face& face, const Vec3& p) {
 }
 
 std::vector<ConstraintRow> BuildRows(const Solid& solid,
-                                     const Assignment& assignment,
+                                     const FaceAssignment& assignment,
                                      Feasibility feasibility,
                                      const Eigen::Ref<const Path>& path) {
   std::vector<ConstraintRow> rows;
@@ -102,8 +102,8 @@ std::vector<ConstraintRow> BuildRows(const Solid& solid,
     ConstraintRow row;
     row.waypoint = i;
     row.face = a.face;
-    row.kind = (on_surface || a.pinned) ? ConstraintRow::Kind::kEqual
-                                        : ConstraintRow::Kind::kAtMost;
+    row.kind = (on_surface || a.held) ? ConstraintRow::Kind::kEqual
+                                      : ConstraintRow::Kind::kAtMost;
     rows.push_back(row);
     if (!on_surface) continue;
     const Vec3 p = path.row(i).transpose();
@@ -118,12 +118,12 @@ std::vector<ConstraintRow> BuildRows(const Solid& solid,
   return rows;
 }
 
-Assignment AssignFromPath(const Solid& solid,
-                          const Eigen::Ref<const Path>& path,
-                          Feasibility feasibility) {
+FaceAssignment AssignFromPath(const Solid& solid,
+                              const Eigen::Ref<const Path>& path,
+                              Feasibility feasibility) {
   const int n = static_cast<int>(path.rows());
   const double eps = kOnSurface * solid.bounding_box().Diagonal();
-  Assignment assignment(n);
+  FaceAssignment assignment(n);
   for (int i = 1; i + 1 < n; ++i) {
     const Vec3 p = path.row(i).transpose();
     double s = 0.0;
@@ -131,16 +131,15 @@ Assignment AssignFromPath(const Solid& solid,
     WaypointFace& a = assignment[i];
     if (feasibility == Feasibility::kOnSurface || s > eps) {
       a.face = solid.NearestFace(p);
-      a.pinned = true;
+      a.held = true;
     } else if (s >= -eps) {
-      // On face m: pinned only if the energy pulls it into the solid, else
+      // On face m: held only if the energy pulls it into the solid, else
       // it starts free to leave (saves a round of re-assignment).
       a.face = most_outside;
-      a.pinned =
-          EnergyGradient(path, i).dot(solid.face(a.face).Gradient(p)) < 0;
+      a.held = EnergyGradient(path, i).dot(solid.face(a.face).Gradient(p)) < 0;
     } else {
       a.face = most_outside;
-      a.pinned = false;
+      a.held = false;
     }
   }
   return assignment;
@@ -158,7 +157,7 @@ int UpdateAssignment(const Solid& solid, Feasibility feasibility,
                      const Eigen::Ref<const Path>& path,
                      const std::vector<ConstraintRow>& rows,
                      const std::vector<double>& lambda,
-                     Assignment* assignment) {
+                     FaceAssignment* assignment) {
   const double eps = kOnSurface * solid.bounding_box().Diagonal();
   const double force_zero = kForceZero * MaxEnergyGradient(path);
   int changes = 0;
@@ -173,8 +172,8 @@ int UpdateAssignment(const Solid& solid, Feasibility feasibility,
     while (end < rows.size() && rows[end].waypoint == i) ++end;
     if (feasibility == Feasibility::kOutside) {
       // F_m <= 0 holds the waypoint with force lambda |grad F| >= 0.
-      if (a.pinned && own_force < -force_zero) {
-        a.pinned = false;  // it wants to leave the surface outwards
+      if (a.held && own_force < -force_zero) {
+        a.held = false;  // it wants to leave the surface outwards
         ++changes;
       } else if (own_force > force_zero &&
                  std::abs(ApproxSignedDistance(solid.face(a.face), p)) <= eps) {
@@ -182,7 +181,7 @@ int UpdateAssignment(const Solid& solid, Feasibility feasibility,
             SwitchTarget(solid, a.face, p, -EnergyGradient(path, i), eps);
         if (k >= 0) {
           a.face = k;
-          a.pinned = false;
+          a.held = false;
           ++changes;
         }
       }
@@ -220,10 +219,10 @@ int UpdateAssignment(const Solid& solid, Feasibility feasibility,
 }
 
 int ImproveAcrossEdges(const Solid& solid, Feasibility feasibility, Path* path,
-                       Assignment* assignment) {
+                       FaceAssignment* assignment) {
   const int n = static_cast<int>(path->rows());
   const double eps = kOnSurface * solid.bounding_box().Diagonal();
-  Assignment& faces = *assignment;
+  FaceAssignment& faces = *assignment;
   int moves = 0;
   for (int i = 1; i + 1 < n; ++i) {
     const bool edge_before = i > 1 && faces[i - 1].face != faces[i].face;
@@ -255,7 +254,7 @@ int ImproveAcrossEdges(const Solid& solid, Feasibility feasibility, Path* path,
     if (projected && solid.BoundaryDistance(q) > eps) continue;
     path->row(i) = q.transpose();
     faces[i].face = face;
-    faces[i].pinned =
+    faces[i].held =
         feasibility == Feasibility::kOutside && on_face &&
         EnergyGradient(*path, i).dot(solid.face(face).Gradient(q)) < 0;
     ++moves;
@@ -264,7 +263,7 @@ int ImproveAcrossEdges(const Solid& solid, Feasibility feasibility, Path* path,
 }
 
 bool MoveToFace(const Solid& solid, Feasibility feasibility, int i, int face,
-                Path* path, Assignment* assignment) {
+                Path* path, FaceAssignment* assignment) {
   const Vec3 p = path->row(i).transpose();
   Vec3 q;
   if (!solid.face(face).NearestSurfacePoint(p, &q)) return false;
@@ -274,17 +273,17 @@ bool MoveToFace(const Solid& solid, Feasibility feasibility, int i, int face,
   }
   path->row(i) = q.transpose();
   (*assignment)[i].face = face;
-  (*assignment)[i].pinned = feasibility == Feasibility::kOutside;
+  (*assignment)[i].held = feasibility == Feasibility::kOutside;
   return true;
 }
 
 Path RefinePath(const Solid& solid, Feasibility feasibility,
                 const Eigen::Ref<const Path>& coarse,
-                const Assignment& coarse_faces, int n_fine,
-                Assignment* fine_faces) {
+                const FaceAssignment& coarse_faces, int n_fine,
+                FaceAssignment* fine_faces) {
   const int n_coarse = static_cast<int>(coarse.rows());
   Path fine(n_fine, 3);
-  Assignment faces(n_fine);
+  FaceAssignment faces(n_fine);
   fine.row(0) = coarse.row(0);
   fine.row(n_fine - 1) = coarse.row(n_coarse - 1);
   const bool on_surface = feasibility == Feasibility::kOnSurface;
@@ -302,21 +301,21 @@ Path RefinePath(const Solid& solid, Feasibility feasibility,
     WaypointFace& out = faces[j];
     if (a.face == b.face) {
       out.face = a.face;
-      out.pinned = a.pinned && b.pinned;
+      out.held = a.held && b.held;
       const Face& face = solid.face(out.face);
-      if (on_surface || out.pinned || face.Value(p) > 0.0) {
+      if (on_surface || out.held || face.Value(p) > 0.0) {
         p = ProjectAlongGradient(face, p);
       }
     } else if (on_surface || solid.Inside(p)) {
       // A segment across an edge: start on the nearest face.
       out.face = solid.NearestFace(p);
-      out.pinned = !on_surface;
+      out.held = !on_surface;
       Vec3 q;
       if (solid.face(out.face).NearestSurfacePoint(p, &q)) p = q;
     } else {
       double s = 0.0;
       out.face = MostOutsideFace(solid, p, &s);
-      out.pinned = false;
+      out.held = false;
     }
     fine.row(j) = p.transpose();
   }
@@ -325,7 +324,7 @@ Path RefinePath(const Solid& solid, Feasibility feasibility,
 }
 
 double PolishPath(const Solid& solid, Feasibility feasibility,
-                  const Assignment& assignment, Path* path) {
+                  const FaceAssignment& assignment, Path* path) {
   double max_move = 0.0;
   for (int i = 1; i + 1 < path->rows(); ++i) {
     const Vec3 p = path->row(i).transpose();

@@ -4,6 +4,7 @@
 
 #include "problems/problem.h"
 #include "solvers/ipopt/path_nlp.h"
+#include "solvers/search/face_assignment.h"
 
 namespace bladepath::ipopt {
 
@@ -11,34 +12,30 @@ namespace bladepath::ipopt {
 // assignment makes it smooth: each free waypoint gets one face m(i) and the
 // NLP bounds only F_{m(i)}(P_i). An outer loop re-assigns faces from the
 // solution's multipliers until nothing changes (docs/ipopt.md).
-struct WaypointFace {
-  int face = 0;
-  // "outside" only: F_m = 0 is imposed as an equality (the waypoint starts
-  // on face m and, until its multiplier says otherwise, stays there). This
-  // keeps interior-point warm starts from being pushed off the surface.
-  bool pinned = false;
-};
-// Entry i belongs to waypoint i; entries 0 and N-1 (the fixed ends) unused.
-using Assignment = std::vector<WaypointFace>;
+// "outside": a held waypoint has F_m = 0 imposed as an equality (it starts
+// on face m and, until its multiplier says otherwise, stays there). This
+// keeps interior-point warm starts from being pushed off the surface.
+using search::FaceAssignment;
+using search::WaypointFace;
 
 // F / |grad F|: a first-order signed distance to face m (negative outside).
 double ApproxSignedDistance(const Face& face, const Vec3& p);
 
 // The constraint rows of an assignment. "outside": one row per waypoint,
-// F_m <= 0 (or = 0 if pinned). "on_surface": F_m = 0 and F_k >= 0 for every
+// F_m <= 0 (or = 0 if held). "on_surface": F_m = 0 and F_k >= 0 for every
 // other face k near the waypoint of `path`, so that it lies on the boundary.
 std::vector<ConstraintRow> BuildRows(const Solid& solid,
-                                     const Assignment& assignment,
+                                     const FaceAssignment& assignment,
                                      Feasibility feasibility,
                                      const Eigen::Ref<const Path>& path);
 
 // An assignment for an arbitrary path (straight line, warm start): a waypoint
-// inside the solid goes to Solid::NearestFace and is pinned; one outside goes
-// ("outside") to the face it is most outside of, pinned if on its surface,
+// inside the solid goes to Solid::NearestFace and is held; one outside goes
+// ("outside") to the face it is most outside of, held if on its surface,
 // or ("on_surface") to Solid::NearestFace.
-Assignment AssignFromPath(const Solid& solid,
-                          const Eigen::Ref<const Path>& path,
-                          Feasibility feasibility);
+FaceAssignment AssignFromPath(const Solid& solid,
+                              const Eigen::Ref<const Path>& path,
+                              Feasibility feasibility);
 
 // The surface-aware initial path: the straight line (eq. 15) with every
 // waypoint that must move (inside the solid; every waypoint for "on_surface")
@@ -54,7 +51,8 @@ Path SurfaceInitialPath(const Problem& problem, int num_waypoints);
 int UpdateAssignment(const Solid& solid, Feasibility feasibility,
                      const Eigen::Ref<const Path>& path,
                      const std::vector<ConstraintRow>& rows,
-                     const std::vector<double>& lambda, Assignment* assignment);
+                     const std::vector<double>& lambda,
+                     FaceAssignment* assignment);
 
 // A combinatorial improvement step for a stable assignment. Given its two
 // neighbours, waypoint i's own energy is 2 |P_i - mid_i|^2 + const with mid_i
@@ -65,26 +63,26 @@ int UpdateAssignment(const Solid& solid, Feasibility feasibility,
 // lowers E). This lets waypoints cross edges, which the multiplier tests
 // cannot do when no waypoint sits on the edge. Returns the number of moves.
 int ImproveAcrossEdges(const Solid& solid, Feasibility feasibility, Path* path,
-                       Assignment* assignment);
+                       FaceAssignment* assignment);
 
 // Reassigns waypoint i to `face` and moves it to the nearest point of that
-// face's surface (pinned there in "outside" mode). False if the face has no
+// face's surface (held there in "outside" mode). False if the face has no
 // nearest point or it does not bound the solid.
 bool MoveToFace(const Solid& solid, Feasibility feasibility, int i, int face,
-                Path* path, Assignment* assignment);
+                Path* path, FaceAssignment* assignment);
 
 // Coarse-to-fine: the coarse path resampled to n_fine waypoints (uniform in
 // index), each new waypoint projected onto the face its coarse neighbours
 // share; fills the fine assignment.
 Path RefinePath(const Solid& solid, Feasibility feasibility,
                 const Eigen::Ref<const Path>& coarse,
-                const Assignment& coarse_faces, int n_fine,
-                Assignment* fine_faces);
+                const FaceAssignment& coarse_faces, int n_fine,
+                FaceAssignment* fine_faces);
 
 // Final clean-up of Ipopt's constraint tolerance: "outside" waypoints inside
 // the solid and every "on_surface" waypoint are projected onto their face.
 // Returns the largest move.
 double PolishPath(const Solid& solid, Feasibility feasibility,
-                  const Assignment& assignment, Path* path);
+                  const FaceAssignment& assignment, Path* path);
 
 }  // namespace bladepath::ipopt

@@ -25,6 +25,8 @@
 #include "solvers/ipopt/face_assignment.h"
 #include "solvers/ipopt/path_nlp.h"
 #include "solvers/registry.h"
+#include "solvers/search/budget.h"
+#include "solvers/search/settled_cache.h"
 
 // Ipopt 3.11 times every task (each evaluation, factorisation and solve)
 // with CpuTime and SysTime, two getrusage system calls each; on this VM they
@@ -459,9 +461,6 @@ struct SolveSettings {
   bool discrete_start = true;
   nlohmann::json ipopt = nlohmann::json::object();  // typed Ipopt options
   double tol = kDefaultTol;
-  int max_iterations = -1;  // total over all Ipopt runs; -1: Ipopt's own
-  Clock::time_point deadline = Clock::time_point::max();
-  bool timed = false;
 };
 
 struct RunOutcome {
@@ -500,22 +499,22 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeApplication(
 
 // One Ipopt run of nlp from *path; writes the solution back into *path.
 RunOutcome RunIpopt(Ipopt::IpoptApplication& app, const PathNlp& nlp,
-                    const SolveSettings& settings, int iteration_budget,
-                    Path* path, const PathTnlp::Arrival* arrival = nullptr) {
+                    const SolveSettings& settings, const search::Budget& budget,
+                    int iteration_budget, Path* path,
+                    const PathTnlp::Arrival* arrival = nullptr) {
   Ipopt::OptionsList& options = *app.Options();
   // The budgets shrink from run to run; a user's ipopt.max_iter wins.
   if (iteration_budget >= 0 && !settings.ipopt.contains("max_iter")) {
     options.SetIntegerValue("max_iter", iteration_budget);
   }
-  if (settings.timed && !settings.ipopt.contains("max_cpu_time")) {
-    const double remaining =
-        std::chrono::duration<double>(settings.deadline - Clock::now()).count();
-    options.SetNumericValue("max_cpu_time", std::max(remaining, 1e-6));
+  if (budget.timed() && !settings.ipopt.contains("max_cpu_time")) {
+    options.SetNumericValue("max_cpu_time",
+                            std::max(budget.RemainingTime(), 1e-6));
   }
   RunOutcome out;
   Ipopt::ApplicationReturnStatus status;
   Ipopt::SmartPtr<PathTnlp> tnlp =
-      new PathTnlp(nlp, path->data() + 3, settings.deadline, arrival);
+      new PathTnlp(nlp, path->data() + 3, budget.deadline(), arrival);
   status = app.OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
   out.code = status;
   out.arrived = tnlp->arrived();
@@ -558,77 +557,33 @@ struct LevelOutcome {
   bool reused = false;  // ended on a known result (KnownResults)
 };
 
-// The results one solve's searches have settled, each under the face
-// assignment and path its last Ipopt run ended with. Most search trials lead
-// back to one of them; the rest of a level depends only on that state, so a
-// run on the same assignment whose iterate comes within kSameStateDistance x
-// size of the path stops there and takes the result.
-class KnownResults {
- public:
-  struct Entry {
-    Assignment faces;
-    Path path;
-    LevelOutcome outcome;
-  };
-  explicit KnownResults(const Problem& problem)
-      : near_(kSameStateDistance * problem.Size()) {}
-
-  void Add(const Assignment& faces, const Path& path,
-           const LevelOutcome& outcome) {
-    entries_.push_back({faces, path, outcome});
-  }
-  // The entry on `faces` whose free waypoints lie within reach of the
-  // iterate x (free waypoints, row-major), or null.
-  const Entry* Near(const Assignment& faces, const double* x) const {
-    for (const Entry& e : entries_) {
-      if (!SameFaces(faces, e.faces)) continue;
-      const int free = static_cast<int>(e.path.rows()) - 2;
-      const Eigen::Map<const Path> iterate(x, free, 3);
-      if (LargestWaypointDistance(iterate, e.path.middleRows(1, free)) <=
-          near_) {
-        return &e;
-      }
-    }
-    return nullptr;
-  }
-  bool Any(const Assignment& faces) const {
-    for (const Entry& e : entries_) {
-      if (SameFaces(faces, e.faces)) return true;
-    }
-    return false;
-  }
-  int reuses = 0;
-
- private:
-  static bool SameFaces(const Assignment& a, const Assignment& b) {
-    if (a.size() != b.size()) return false;
-    for (size_t i = 1; i + 1 < a.size(); ++i) {
-      if (a[i].face != b[i].face || a[i].pinned != b[i].pinned) return false;
-    }
-    return true;
-  }
-  double near_;
-  std::vector<Entry> entries_;
+// A settled result as a search trial takes it: the assignment and path its
+// last Ipopt run ended with, and how the level ended.
+struct SettledLevel {
+  FaceAssignment faces;
+  Path path;
+  LevelOutcome outcome;
 };
+using KnownResults = search::SettledCache<SettledLevel>;
 
 // `known` (optional): settled results a run may arrive at (KnownResults).
 LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
-                        const SolveSettings& s, int* total_iterations,
-                        Path* path, Assignment* faces, int cap = -1,
+                        const SolveSettings& s, search::Budget* total,
+                        Path* path, FaceAssignment* faces, int cap = -1,
                         KnownResults* known = nullptr) {
   const Solid& solid = *problem.solid;
   LevelOutcome out;
   struct KktPoint {
     Path path;
-    Assignment faces;
+    FaceAssignment faces;
     RunOutcome last;
     double energy = 0.0;
   };
   std::optional<KktPoint> kkt;  // the last KKT point of the disjunction
   while (out.rounds < s.max_rounds) {
     int budget = -1;
-    if (s.max_iterations >= 0) {
-      budget = s.max_iterations - *total_iterations;
+    if (total->max_iterations() >= 0) {
+      budget = total->RunCap();
       if (budget <= 0) {
         out.status = SolveStatus::kIterationLimit;
         out.stop = true;
@@ -644,7 +599,7 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
       }
       budget = budget < 0 ? left : std::min(budget, left);
     }
-    if (s.timed && Clock::now() >= s.deadline) {
+    if (total->TimeExhausted()) {
       out.status = SolveStatus::kTimeLimit;
       out.stop = true;
       return out;
@@ -653,16 +608,18 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
         BuildRows(solid, *faces, problem.feasibility, *path);
     const PathNlp nlp(solid, problem.start, problem.goal,
                       static_cast<int>(path->rows()), rows);
-    const KnownResults::Entry* arrived_at = nullptr;
+    const SettledLevel* arrived_at = nullptr;
     const PathTnlp::Arrival arrival = [&](const double* x) {
-      arrived_at = known->Near(*faces, x);
+      const Eigen::Map<const Path> iterate(x, path->rows() - 2, 3);
+      arrived_at = known->Find(*faces, iterate);
       return arrived_at != nullptr;
     };
     const bool watch = known != nullptr && known->Any(*faces);
-    out.last = RunIpopt(app, nlp, s, budget, path, watch ? &arrival : nullptr);
+    out.last =
+        RunIpopt(app, nlp, s, *total, budget, path, watch ? &arrival : nullptr);
     ++out.rounds;
     out.iterations += out.last.iterations;
-    *total_iterations += out.last.iterations;
+    total->Add(out.last.iterations);
     if (out.last.arrived && arrived_at != nullptr) {
       ++known->reuses;
       *path = arrived_at->path;
@@ -864,13 +821,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   }
   s.tol = request.common.tolerance > 0 ? request.common.tolerance
                                        : ipopt::DefaultTol(problem);
-  s.max_iterations = request.common.max_iterations;
-  if (std::isfinite(request.common.max_time_s)) {
-    s.timed = true;
-    s.deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                          std::chrono::duration<double>(
-                              std::max(0.0, request.common.max_time_s)));
-  }
+  search::Budget budget(request.common, t0);
 
   // Initial path(s) and the waypoint counts to solve at.
   const int n = problem.num_waypoints;
@@ -891,25 +842,21 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = ipopt::MakeApplication(s);
 
   // First level: every start; the lowest polished energy wins.
-  int total_iterations = 0;
   int total_rounds = 0;
   // The user's iteration or time budget is spent (checked between solves).
-  const auto budget_spent = [&] {
-    return (s.max_iterations >= 0 && total_iterations >= s.max_iterations) ||
-           (s.timed && ipopt::Clock::now() >= s.deadline);
-  };
+  const auto budget_spent = [&] { return budget.Exhausted(); };
   nlohmann::json level_log = nlohmann::json::array();
   nlohmann::json start_log = nlohmann::json::array();
   Path path;
-  ipopt::Assignment faces;
+  ipopt::FaceAssignment faces;
   ipopt::LevelOutcome outcome;
   double best_energy = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < starts.size(); ++k) {
     Path candidate = starts[k];
-    ipopt::Assignment candidate_faces =
+    ipopt::FaceAssignment candidate_faces =
         ipopt::AssignFromPath(solid, candidate, feasibility);
     const ipopt::LevelOutcome o = ipopt::SolveLevel(
-        *app, problem, s, &total_iterations, &candidate, &candidate_faces,
+        *app, problem, s, &budget, &candidate, &candidate_faces,
         k == 0 ? -1 : ipopt::kDetourStartCap);
     total_rounds += o.rounds;
     Path polished = candidate;
@@ -945,12 +892,11 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   ipopt::RunOutcome last = outcome.last;
   bool stable = outcome.stable;
   for (size_t level = 1; level < levels.size() && !stop; ++level) {
-    ipopt::Assignment fine;
+    ipopt::FaceAssignment fine;
     path = ipopt::RefinePath(solid, feasibility, path, faces, levels[level],
                              &fine);
     faces = std::move(fine);
-    outcome =
-        ipopt::SolveLevel(*app, problem, s, &total_iterations, &path, &faces);
+    outcome = ipopt::SolveLevel(*app, problem, s, &budget, &path, &faces);
     total_rounds += outcome.rounds;
     level_log.push_back(ipopt::LevelLog(levels[level], outcome));
     status = outcome.status;
@@ -988,15 +934,15 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
               std::pair<int, int>{i + 1, faces[i].face}}) {
           if (trials >= ipopt::kMaxCrossingTrials) break;
           Path trial = path;
-          ipopt::Assignment trial_faces = faces;
+          ipopt::FaceAssignment trial_faces = faces;
           if (!ipopt::MoveToFace(solid, feasibility, w, face, &trial,
                                  &trial_faces)) {
             continue;
           }
           ++trials;
           const ipopt::LevelOutcome o =
-              ipopt::SolveLevel(*app, problem, s, &total_iterations, &trial,
-                                &trial_faces, ipopt::kTrialCap);
+              ipopt::SolveLevel(*app, problem, s, &budget, &trial, &trial_faces,
+                                ipopt::kTrialCap);
           total_rounds += o.rounds;
           Path trial_polished = trial;
           ipopt::PolishPath(solid, feasibility, trial_faces, &trial_polished);
@@ -1034,9 +980,9 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   if (!stop && IsSuccess(status) && path.rows() == n &&
       n <= CutSearchSettings{}.max_waypoints &&
       (s.cut_search || s.discrete_start || s.detour_start)) {
-    ipopt::Assignment trial_faces;
+    ipopt::FaceAssignment trial_faces;
     ipopt::LevelOutcome trial_outcome;
-    const auto polished = [&](Path p, const ipopt::Assignment& f) {
+    const auto polished = [&](Path p, const ipopt::FaceAssignment& f) {
       ipopt::PolishPath(solid, feasibility, f, &p);
       return p;
     };
@@ -1048,20 +994,22 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       incumbent.status = status;
       incumbent.last = last;
       incumbent.stable = stable;
-      known.Add(faces, path, incumbent);
+      known.Add(faces, path, {faces, path, incumbent});
     }
     // Re-solves in place from a trial path (at most `cap` iterations); the
     // polished energy, or +inf if the outer loop did not settle.
     const auto resolve_capped = [&](Path* trial, int cap) {
       trial_faces = ipopt::AssignFromPath(solid, *trial, feasibility);
-      trial_outcome = ipopt::SolveLevel(*app, problem, s, &total_iterations,
-                                        trial, &trial_faces, cap,
-                                        s.reuse_settled ? &known : nullptr);
+      trial_outcome =
+          ipopt::SolveLevel(*app, problem, s, &budget, trial, &trial_faces, cap,
+                            s.reuse_settled ? &known : nullptr);
       total_rounds += trial_outcome.rounds;
       if (!IsSuccess(trial_outcome.status) || !trial_outcome.stable) {
         return std::numeric_limits<double>::infinity();
       }
-      if (!trial_outcome.reused) known.Add(trial_faces, *trial, trial_outcome);
+      if (!trial_outcome.reused) {
+        known.Add(trial_faces, *trial, {trial_faces, *trial, trial_outcome});
+      }
       solved.push_back(polished(*trial, trial_faces));
       return PathEnergy(solved.back());
     };
@@ -1071,7 +1019,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
     // A path being improved, with the state of the solve that gave it.
     struct Branch {
       Path path;
-      ipopt::Assignment faces;
+      ipopt::FaceAssignment faces;
       ipopt::RunOutcome last;
       bool stable = false;
       double energy = 0.0;
@@ -1178,7 +1126,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   }
   // A run cut short at a coarse level still returns N waypoints.
   if (path.rows() != n) {
-    ipopt::Assignment fine;
+    ipopt::FaceAssignment fine;
     path = ipopt::RefinePath(solid, feasibility, path, faces, n, &fine);
     faces = std::move(fine);
   }
@@ -1197,11 +1145,11 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   SolveResult result;
   result.status = status;
   result.waypoints = std::move(path);
-  result.iterations = total_iterations;
+  result.iterations = budget.used();
   result.details = {
       {"ipopt_status", ipopt::ReturnCodeName(last.code)},
 
-      {"iterations", total_iterations},
+      {"iterations", budget.used()},
       {"kkt_error", last.kkt_error},
       {"constraint_violation", last.constraint_violation},
       {"dual_infeasibility", last.dual_infeasibility},
