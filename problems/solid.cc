@@ -15,13 +15,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // each active surface.
 constexpr double kOnIntersectionTol = 1e-11;
 
-// Signed distance estimate F / |grad F|, used only to accept candidates that
-// lie on the solid up to round-off.
-double ScaledValue(const Face& f, const Vec3& x) {
-  const double g = f.Gradient(x).norm();
-  return g > 0 ? f.Value(x) / g : f.Value(x);
-}
-
 // At most three active faces, so the KKT system is at most 6 x 6. Fixed
 // maximum sizes keep Eigen off the heap yet run the same dynamic-size kernels
 // as MatrixXd, hence the same results bit for bit.
@@ -71,7 +64,7 @@ bool ProjectOnIntersection(const Solid& solid, const std::array<int, 3>& active,
     if (step.head<3>().norm() <= 1e-15 * (1.0 + x.norm())) break;
   }
   for (int a = 0; a < m; ++a) {
-    if (std::abs(ScaledValue(solid.face(active[a]), x)) >
+    if (std::abs(SignedDistanceEstimate(solid.face(active[a]), x)) >
         kOnIntersectionTol * (1.0 + x.norm())) {
       return false;
     }
@@ -112,7 +105,9 @@ double Solid::Penetration(const Vec3& p) const {
 bool Solid::OnSolid(const Vec3& x, int except) const {
   const double tol = 1e-10 * (1.0 + box_.Diagonal());
   for (int k = 0; k < num_faces(); ++k) {
-    if (k != except && ScaledValue(*faces_[k], x) < -tol) return false;
+    if (k != except && SignedDistanceEstimate(*faces_[k], x) < -tol) {
+      return false;
+    }
   }
   return true;
 }

@@ -21,6 +21,14 @@ struct CurvatureRange {
   int samples = 0;  // boundary points the range was taken over
 };
 
+// Below this |grad F| a point counts as singular (a cylinder's axis, a
+// cone's apex): the estimate below divides by it instead.
+inline constexpr double kMinFaceGradient = 1e-12;
+
+// F / |grad F|: a face's signed distance to first order (exact for planes),
+// positive on the solid's side. Any face type, through Value and Gradient.
+double SignedDistanceEstimate(const Face& face, const Vec3& p);
+
 // A solid S = { p : F_m(p) > 0 for every face m } (the seed's convention).
 class Solid {
  public:
@@ -43,6 +51,21 @@ class Solid {
   // Index of the face whose surface is nearest to p among faces that bound S
   // near p (for face assignment in solvers).
   int NearestFace(const Vec3& p) const;
+
+  // Boundary primitives for solvers and their searches (solid_boundary.cc),
+  // for any face type. The nearest point to p on the part of some face's
+  // surface that bounds S; false if no face has one.
+  bool NearestBoundaryPoint(const Vec3& p, Vec3* nearest) const;
+  // Distance t >= 0 along unit direction u from p to the first point that is
+  // not inside S (0 if p is not inside; +inf if the ray never leaves it).
+  // Exact roots for quadric faces, march and bisection otherwise.
+  double ExitDistance(const Vec3& p, const Vec3& u) const;
+  // An inside point onto its nearest boundary point, just outside S;
+  // points not inside are returned unchanged.
+  Vec3 ProjectOutside(const Vec3& p) const;
+  // Any point onto the nearest point of the boundary of S (alternating
+  // projections where that point is on an edge).
+  Vec3 ProjectOntoBoundary(const Vec3& p) const;
 
   // k_min, k_max of face m over the part of it that bounds S; sampled on a
   // deterministic grid and cached.

@@ -5,30 +5,6 @@
 #include <limits>
 
 namespace bladepath {
-namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-}  // namespace
-
-bool NearestBoundaryPoint(const Solid& solid, const Vec3& p, Vec3* nearest) {
-  double best = kInf;
-  for (int m = 0; m < solid.num_faces(); ++m) {
-    Vec3 q;
-    if (!solid.face(m).NearestSurfacePoint(p, &q)) continue;
-    bool bounds = true;
-    for (int b = 0; b < solid.num_faces() && bounds; ++b) {
-      if (b == m) continue;
-      const Face& f = solid.face(b);
-      const double slack = 1e-9 * (1.0 + f.Gradient(q).norm());
-      bounds = f.Value(q) >= -slack;
-    }
-    const double d = (q - p).norm();
-    if (bounds && d < best) {
-      best = d;
-      *nearest = q;
-    }
-  }
-  return best < kInf;
-}
 
 std::vector<int> CutSegments(const Problem& problem,
                              const Eigen::Ref<const Path>& path) {
@@ -88,8 +64,8 @@ std::vector<CutMove> CutMoves(const Problem& problem,
     if (j + 1 < last) here.push_back({j, "advance", {{j + 1, row(j)}}});
     Vec3 bridge;
     const bool is_cut = std::binary_search(cuts.begin(), cuts.end(), j);
-    if (is_cut && NearestBoundaryPoint(*problem.solid,
-                                       0.5 * (row(j) + row(j + 1)), &bridge)) {
+    if (is_cut && problem.solid->NearestBoundaryPoint(
+                      0.5 * (row(j) + row(j + 1)), &bridge)) {
       if (j > 0) here.push_back({j, "bridge", {{j, bridge}}});
       if (j + 1 < last) here.push_back({j, "bridge", {{j + 1, bridge}}});
     }

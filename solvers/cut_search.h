@@ -25,10 +25,6 @@ namespace bladepath {
 // than about 45 degrees per segment.
 inline constexpr double kCutDepthRatio = 0.1;
 
-// The nearest point to p on the part of some face's surface that bounds the
-// solid. False if no face has one.
-bool NearestBoundaryPoint(const Solid& solid, const Vec3& p, Vec3* nearest);
-
 // Indices j of the segments P_j -> P_{j+1} that cut the solid.
 std::vector<int> CutSegments(const Problem& problem,
                              const Eigen::Ref<const Path>& path);

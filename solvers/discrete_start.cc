@@ -312,7 +312,7 @@ void FinishPath(const Problem& problem, Path coarse, DiscreteStart* result) {
                           : problem.solid->Inside(p);
     Vec3 q;
     if (i > 0 && i + 1 < fine && move &&
-        NearestBoundaryPoint(*problem.solid, p, &q)) {
+        problem.solid->NearestBoundaryPoint(p, &q)) {
       out.path.row(i) = q.transpose();
     }
   }

@@ -234,15 +234,12 @@ TEST(Distance, QuadricsBoxIsConservative) {
 // dynamic-size Eigen): the brute-force reference for BoundaryDistance.
 namespace reference {
 
-double ScaledValue(const Face& f, const Vec3& x) {
-  const double g = f.Gradient(x).norm();
-  return g > 0 ? f.Value(x) / g : f.Value(x);
-}
-
 bool OnSolid(const Solid& s, const Vec3& x, int except) {
   const double tol = 1e-10 * (1.0 + s.bounding_box().Diagonal());
   for (int k = 0; k < s.num_faces(); ++k) {
-    if (k != except && ScaledValue(s.face(k), x) < -tol) return false;
+    if (k != except && SignedDistanceEstimate(s.face(k), x) < -tol) {
+      return false;
+    }
   }
   return true;
 }
@@ -284,7 +281,8 @@ bool ProjectOnIntersection(const Solid& solid, const std::vector<int>& active,
     if (step.head<3>().norm() <= 1e-15 * (1.0 + x.norm())) break;
   }
   for (int k : active) {
-    if (std::abs(ScaledValue(solid.face(k), x)) > 1e-11 * (1.0 + x.norm())) {
+    if (std::abs(SignedDistanceEstimate(solid.face(k), x)) >
+        1e-11 * (1.0 + x.norm())) {
       return false;
     }
   }

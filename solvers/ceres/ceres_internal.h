@@ -13,8 +13,8 @@
 
 namespace bladepath::ceres_backend {
 
-// phi = F / |grad F|: the face's signed distance to first order (exact for
-// planes), positive on the solid's side. grad is d(phi)/dp.
+// phi = SignedDistanceEstimate (problems/solid.h) and grad = d(phi)/dp, for
+// the penalty residuals' Jacobians.
 struct NormalisedValue {
   double phi = 0.0;
   Vec3 grad = Vec3::Zero();
@@ -38,25 +38,12 @@ int AssignFace(const Solid& solid, const Vec3& p, Feasibility feasibility);
 double ViolationProxy(const Solid& solid, const Vec3& p,
                       Feasibility feasibility);
 
-// Exact last steps: the nearest boundary point of the solid for a waypoint
-// inside it (outside mode), or for any waypoint (on_surface mode). Points
-// already feasible are returned unchanged.
-Vec3 ProjectOutside(const Solid& solid, const Vec3& p);
-Vec3 ProjectOntoBoundary(const Solid& solid, const Vec3& p);
-
-// Distance t >= 0 along unit direction u from p to the first point that is
-// not inside the solid (0 if p is not inside). Exact roots for quadric faces.
-double ExitDistance(const Solid& solid, const Vec3& p, const Vec3& u);
-
 // Multi-start initial paths: the straight line; the straight line with every
 // inside waypoint moved to its nearest boundary point; and, for each of
 // `directions` evenly spaced directions perpendicular to the chord, the
 // straight line with every inside waypoint pushed out along it.
 std::vector<Path> MultiStartPaths(const Problem& problem, int num_waypoints,
                                   int directions);
-
-// Piecewise-linear resampling of a path to n waypoints (same end points).
-Path Resample(const Eigen::Ref<const Path>& path, int n);
 
 // "auto" picks dense normal Cholesky up to dense_max_waypoints, SuiteSparse
 // normal Cholesky above; otherwise the named solver. Throws InputError on an

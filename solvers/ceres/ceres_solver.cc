@@ -18,6 +18,7 @@
 #include "solvers/discrete_start.h"
 #include "solvers/registry.h"
 #include "solvers/search/budget.h"
+#include "solvers/search/resample.h"
 #include "solvers/search/settled_cache.h"
 
 namespace bladepath {
@@ -453,8 +454,8 @@ double ProjectPath(const Problem& problem, Path* path, int* moved) {
   for (int i = 1; i + 1 < path->rows(); ++i) {
     const Vec3 p = path->row(i).transpose();
     const Vec3 q = problem.feasibility == Feasibility::kOutside
-                       ? cb::ProjectOutside(*problem.solid, p)
-                       : cb::ProjectOntoBoundary(*problem.solid, p);
+                       ? problem.solid->ProjectOutside(p)
+                       : problem.solid->ProjectOntoBoundary(p);
     const double d = (q - p).norm();
     if (d > 0.0) {
       ++*moved;
@@ -867,15 +868,17 @@ SolveResult SolveFeasibility(const Problem& problem,
         {"coarse_waypoints", nc},     {"candidates", candidates.size()},
         {"chosen", chosen},           {"screened_energies", screened_json},
         {"merged_finalists", merged}, {"finalist_energies", energies}};
-    path = nc == n ? candidates[chosen] : cb::Resample(candidates[chosen], n);
+    path = nc == n ? candidates[chosen]
+                   : search::ResampleByIndex(candidates[chosen], n);
     // A coarse path cuts corners (a cap's edge, a thin edge) that a fine one
     // cannot, so a second distinct finalist within kRefineMargin is refined
     // at N as well and the two are compared there.
     for (const auto& [e, k] : finalists) {
       if (k != chosen && e > best * (1.0 + kSameBasin) &&
           e <= best * (1.0 + kRefineMargin)) {
-        also_refine.push_back(nc == n ? candidates[k]
-                                      : cb::Resample(candidates[k], n));
+        also_refine.push_back(nc == n
+                                  ? candidates[k]
+                                  : search::ResampleByIndex(candidates[k], n));
       }
     }
   }

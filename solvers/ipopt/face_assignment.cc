@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "solvers/detour_start.h"
+#include "solvers/search/resample.h"
 
 namespace bladepath::ipopt {
 
@@ -39,7 +40,7 @@ int MostOutsideFace(const Solid& solid, const Vec3& p, double* distance) {
   int best = 0;
   double best_s = std::numeric_limits<double>::infinity();
   for (int k = 0; k < solid.num_faces(); ++k) {
-    const double s = ApproxSignedDistance(solid.face(k), p);
+    const double s = SignedDistanceEstimate(solid.face(k), p);
     if (s < best_s) {
       best_s = s;
       best = k;
@@ -61,7 +62,7 @@ int SwitchTarget(const Solid& solid, int m, const Vec3& p, const Vec3& descent,
   for (int k = 0; k < solid.num_faces(); ++k) {
     if (k == m) continue;
     const Face& face = solid.face(k);
-    const double s = ApproxSignedDistance(face, p);
+    const double s = SignedDistanceEstimate(face, p);
     if (s < outside_s) {
       outside_s = s;
       outside = k;
@@ -78,15 +79,6 @@ int SwitchTarget(const Solid& solid, int m, const Vec3& p, const Vec3& descent,
 }
 
 }  // namespace
-
-double ApproxSignedDistance(const Face& face, const Vec3& p) {
-  const double gn = face.Gradient(p).norm();
-  const double f = face.Value(p);
-  if (gn == 0.0)
-    return f > 0 ? std::numeric_limits<double>::infinity()
-                 : -std::numeric_limits<double>::infinity();
-  return f / gn;
-}
 
 std::vector<ConstraintRow> BuildRows(const Solid& solid,
                                      const FaceAssignment& assignment,
@@ -109,7 +101,7 @@ std::vector<ConstraintRow> BuildRows(const Solid& solid,
     const Vec3 p = path.row(i).transpose();
     for (int k = 0; k < solid.num_faces(); ++k) {
       if (k == a.face ||
-          ApproxSignedDistance(solid.face(k), p) > guard_margin) {
+          SignedDistanceEstimate(solid.face(k), p) > guard_margin) {
         continue;
       }
       rows.push_back({i, k, ConstraintRow::Kind::kAtLeast});
@@ -146,9 +138,7 @@ FaceAssignment AssignFromPath(const Solid& solid,
 }
 
 Path SurfaceInitialPath(const Problem& problem, int num_waypoints) {
-  Problem resized = problem;
-  resized.num_waypoints = num_waypoints;
-  Path path = StraightLinePath(resized);
+  Path path = search::StraightLineAt(problem, num_waypoints);
   ProjectOntoNearestFaces(problem, &path);
   return path;
 }
@@ -175,8 +165,8 @@ int UpdateAssignment(const Solid& solid, Feasibility feasibility,
       if (a.held && own_force < -force_zero) {
         a.held = false;  // it wants to leave the surface outwards
         ++changes;
-      } else if (own_force > force_zero &&
-                 std::abs(ApproxSignedDistance(solid.face(a.face), p)) <= eps) {
+      } else if (own_force > force_zero && std::abs(SignedDistanceEstimate(
+                                               solid.face(a.face), p)) <= eps) {
         const int k =
             SwitchTarget(solid, a.face, p, -EnergyGradient(path, i), eps);
         if (k >= 0) {
@@ -193,7 +183,7 @@ int UpdateAssignment(const Solid& solid, Feasibility feasibility,
       double best_force = force_zero;
       for (size_t g = r + 1; g < end; ++g) {
         // Only a guard that is active (an edge) can hold the waypoint.
-        if (ApproxSignedDistance(solid.face(rows[g].face), p) > eps) continue;
+        if (SignedDistanceEstimate(solid.face(rows[g].face), p) > eps) continue;
         const double force =
             -lambda[g] * solid.face(rows[g].face).Gradient(p).norm();
         if (force > best_force) {
@@ -206,7 +196,7 @@ int UpdateAssignment(const Solid& solid, Feasibility feasibility,
         ++changes;
       } else {
         for (int k = 0; k < solid.num_faces(); ++k) {
-          if (ApproxSignedDistance(solid.face(k), p) < -eps) {
+          if (SignedDistanceEstimate(solid.face(k), p) < -eps) {
             ++changes;  // off the solid: the next round guards face k
             break;
           }
@@ -282,17 +272,13 @@ Path RefinePath(const Solid& solid, Feasibility feasibility,
                 const FaceAssignment& coarse_faces, int n_fine,
                 FaceAssignment* fine_faces) {
   const int n_coarse = static_cast<int>(coarse.rows());
-  Path fine(n_fine, 3);
+  Path fine = search::ResampleByIndex(coarse, n_fine);
   FaceAssignment faces(n_fine);
-  fine.row(0) = coarse.row(0);
-  fine.row(n_fine - 1) = coarse.row(n_coarse - 1);
   const bool on_surface = feasibility == Feasibility::kOnSurface;
   for (int j = 1; j + 1 < n_fine; ++j) {
     const double t = static_cast<double>(j) * (n_coarse - 1) / (n_fine - 1);
     const int seg = std::min(static_cast<int>(t), n_coarse - 2);
-    const double f = t - seg;
-    Vec3 p =
-        ((1.0 - f) * coarse.row(seg) + f * coarse.row(seg + 1)).transpose();
+    Vec3 p = fine.row(j).transpose();
     // The fixed ends carry no face: they defer to their neighbour.
     const bool has_a = seg >= 1;
     const bool has_b = seg + 1 <= n_coarse - 2;

@@ -18,9 +18,6 @@ namespace bladepath::ipopt {
 using search::FaceAssignment;
 using search::WaypointFace;
 
-// F / |grad F|: a first-order signed distance to face m (negative outside).
-double ApproxSignedDistance(const Face& face, const Vec3& p);
-
 // The constraint rows of an assignment. "outside": one row per waypoint,
 // F_m <= 0 (or = 0 if held). "on_surface": F_m = 0 and F_k >= 0 for every
 // other face k near the waypoint of `path`, so that it lies on the boundary.
