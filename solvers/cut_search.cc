@@ -142,6 +142,13 @@ CutSearchResult SearchCuts(const Problem& problem, const CutSearchSettings& s,
 std::vector<OptionSpec> SharedSearchOptionSpecs() {
   using T = OptionSpec::Type;
   return {
+      {"search.strategy",
+       T::kString,
+       "default",
+       {"default", "none"},
+       "default: the backend's starts and the shared searches; none: the "
+       "local solver alone from the straight line of eq. 15 (or --init), "
+       "with no multi-start, searches or detours"},
       {"cut_search",
        T::kBool,
        true,

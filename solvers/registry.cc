@@ -16,9 +16,8 @@ struct Entry {
 
 // One line per backend.
 const Entry kSolvers[] = {
-    {"ceres", MakeCeresSolver},
-    {"ipopt", MakeIpoptSolver},
-    {"nn_sa", MakeNnSaSolver},
+    {"ceres", MakeCeresSolver},       {"ceres_energy", MakeCeresEnergySolver},
+    {"ipopt", MakeIpoptSolver},       {"nn_sa", MakeNnSaSolver},
     {"straight", MakeStraightSolver},
 };
 
@@ -82,6 +81,20 @@ SolveRequest BuildRequest(const Problem& problem, const Solver& solver,
       if (!(v > 0)) throw InputError(key, "must be positive");
       (key == "tolerance" ? request.common.tolerance
                           : request.common.max_time_s) = v;
+    } else if (key.rfind("search.", 0) == 0) {
+      // The shared strategy's options mean the same for every backend that
+      // runs it; a solver without it is its local method alone already.
+      const std::vector<OptionSpec> specs = solver.option_specs();
+      const bool declared =
+          std::any_of(specs.begin(), specs.end(),
+                      [&](const OptionSpec& spec) { return spec.key == key; });
+      if (declared) {
+        raw[solver.name()][key] = value;
+      } else if (!(key == "search.strategy" && value == "none")) {
+        throw InputError(key, "solver '" + solver.name() +
+                                  "' runs no shared search (only "
+                                  "search.strategy=none applies to it)");
+      }
     } else {
       const size_t dot = key.find('.');
       const std::vector<std::string> names = SolverNames();
@@ -90,7 +103,8 @@ SolveRequest BuildRequest(const Problem& problem, const Solver& solver,
               names.end()) {
         throw InputError(key,
                          "unknown option (expected max_iterations, "
-                         "max_time_s, tolerance or <solver>.<key>)");
+                         "max_time_s, tolerance, search.<key> or "
+                         "<solver>.<key>)");
       }
       raw[key.substr(0, dot)][key.substr(dot + 1)] = value;
     }

@@ -29,5 +29,6 @@ std::unique_ptr<Solver> MakeStraightSolver();
 std::unique_ptr<Solver> MakeNnSaSolver();
 std::unique_ptr<Solver> MakeIpoptSolver();
 std::unique_ptr<Solver> MakeCeresSolver();
+std::unique_ptr<Solver> MakeCeresEnergySolver();
 
 }  // namespace bladepath

@@ -27,8 +27,9 @@ namespace {
 using Settings = std::map<std::string, std::string>;
 
 SolveResult SolveWithCeres(const Problem& problem, const Settings& set = {},
-                           const std::optional<Path>& init = std::nullopt) {
-  const std::unique_ptr<Solver> solver = MakeSolver("ceres");
+                           const std::optional<Path>& init = std::nullopt,
+                           const std::string& name = "ceres") {
+  const std::unique_ptr<Solver> solver = MakeSolver(name);
   SolveRequest request = BuildRequest(problem, *solver, set);
   request.initial_path = init;
   return solver->Solve(problem, request);
@@ -398,10 +399,11 @@ TEST_P(CeresEnergyMode, StationaryPointOfSeedEnergy) {
   const Problem problem = LoadProblem(testing::SourcePath("problems/tip.json"));
   const double t0 = 0.1, tm = 0.1;
   const SolveResult r =
-      SolveWithCeres(problem, {{"ceres.mode", "energy"},
-                               {"ceres.energy_minimizer", GetParam()},
-                               {"ceres.temperature", std::to_string(t0)},
-                               {"ceres.face_temperature", std::to_string(tm)}});
+      SolveWithCeres(problem,
+                     {{"ceres_energy.energy_minimizer", GetParam()},
+                      {"ceres_energy.temperature", std::to_string(t0)},
+                      {"ceres_energy.face_temperature", std::to_string(tm)}},
+                     std::nullopt, "ceres_energy");
   ASSERT_EQ(r.status, SolveStatus::kConverged) << r.details.dump();
   const nn_sa::PenaltyNetwork network(*problem.solid);
   nn_sa::Temperatures t;
@@ -437,10 +439,11 @@ TEST(CeresEnergyModeAgreement, MinimizersReachTheSameEnergy) {
   std::vector<double> energies;
   for (const char* m : {"lbfgs", "levenberg_marquardt", "dogleg"}) {
     const SolveResult r =
-        SolveWithCeres(problem, {{"ceres.mode", "energy"},
-                                 {"ceres.energy_minimizer", m},
-                                 {"ceres.temperature", "1"},
-                                 {"ceres.face_temperature", "1"}});
+        SolveWithCeres(problem,
+                       {{"ceres_energy.energy_minimizer", m},
+                        {"ceres_energy.temperature", "1"},
+                        {"ceres_energy.face_temperature", "1"}},
+                       std::nullopt, "ceres_energy");
     EXPECT_EQ(r.status, SolveStatus::kConverged) << m;
     energies.push_back(r.details.at("seed_energy").get<double>());
   }

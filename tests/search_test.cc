@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 
 #include "problems/metrics.h"
@@ -383,6 +385,83 @@ TEST(DetourStart, EvenlySpacedKeepsThePolylineAndItsEnds) {
     const double arc = first_leg ? q.y() : 4 + (q.x() - 5);
     EXPECT_NEAR(arc, 7.0 * i / 8, 1e-12) << i;
   }
+}
+
+// ---- search.strategy=none: the local solver alone -------------------------
+
+SolveResult SolveWith(const Problem& problem, const std::string& name,
+                      const std::map<std::string, std::string>& set) {
+  const std::unique_ptr<Solver> solver = MakeSolver(name);
+  return solver->Solve(problem, BuildRequest(problem, *solver, set));
+}
+
+// The local solver alone starts from the straight line and runs none of the
+// shared searches; what it reaches on the root cylinder is still feasible
+// and no lower than the closed-form optimum the default strategy reaches.
+TEST(SearchStrategyNone, LocalSolverAloneFromTheStraightLine) {
+  const Problem problem =
+      LoadProblem(testing::SourcePath("problems/root.json"));
+  double optimum = 0.0;
+  ASSERT_TRUE(ClosedFormOptimalEnergy(problem, &optimum));
+  for (const std::string name : {"ipopt", "ceres"}) {
+    const SolveResult alone =
+        SolveWith(problem, name, {{"search.strategy", "none"}});
+    ASSERT_TRUE(IsSuccess(alone.status)) << name << alone.details.dump();
+    EXPECT_LE(alone.metrics.max_penetration, 1e-9) << name;
+    EXPECT_GE(alone.metrics.energy, optimum * (1.0 - 1e-9)) << name;
+    EXPECT_EQ(alone.details.at("init"), "straight") << name;
+    EXPECT_EQ(alone.details.at("cut_search").at("trials"), 0) << name;
+    EXPECT_FALSE(alone.details.at("discrete_start").at("run").get<bool>())
+        << name;
+    EXPECT_TRUE(alone.details.at("detour_start").at("energies").empty())
+        << name;
+    const SolveResult with = SolveWith(problem, name, {});
+    EXPECT_NEAR(with.metrics.energy, optimum, 1e-8 * optimum) << name;
+  }
+  const SolveResult ceres =
+      SolveWith(problem, "ceres", {{"search.strategy", "none"}});
+  EXPECT_EQ(ceres.details.at("boundary_shifts"), 0);
+  EXPECT_FALSE(ceres.details.contains("multistart"));
+  const SolveResult ipopt =
+      SolveWith(problem, "ipopt", {{"search.strategy", "none"}});
+  EXPECT_EQ(ipopt.details.at("starts"), 1);
+  EXPECT_TRUE(ipopt.details.at("crossing_trials").empty());
+}
+
+TEST(SearchStrategyNone, OptionIsCheckedForEverySolver) {
+  const Problem problem =
+      LoadProblem(testing::SourcePath("problems/root.json"));
+  // A solver without the shared search is its local method alone already.
+  for (const std::string name : {"nn_sa", "straight", "ceres_energy"}) {
+    const std::unique_ptr<Solver> solver = MakeSolver(name);
+    EXPECT_NO_THROW(
+        BuildRequest(problem, *solver, {{"search.strategy", "none"}}))
+        << name;
+    try {
+      BuildRequest(problem, *solver, {{"search.cut_search", "false"}});
+      ADD_FAILURE() << name << " accepted search.cut_search";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "search.cut_search") << name;
+    }
+  }
+  const std::unique_ptr<Solver> ipopt = MakeSolver("ipopt");
+  EXPECT_THROW(BuildRequest(problem, *ipopt, {{"search.strategy", "some"}}),
+               InputError);
+  EXPECT_THROW(BuildRequest(problem, *ipopt, {{"search.unknown", "1"}}),
+               InputError);
+}
+
+// Ceres's energy mode is a solver of its own; ceres no longer has a mode.
+TEST(CeresEnergySolver, RegisteredApart) {
+  const std::vector<std::string> names = SolverNames();
+  EXPECT_NE(std::find(names.begin(), names.end(), "ceres_energy"), names.end());
+  const Problem problem = LoadProblem(testing::SourcePath("problems/tip.json"));
+  const std::unique_ptr<Solver> ceres = MakeSolver("ceres");
+  EXPECT_THROW(BuildRequest(problem, *ceres, {{"ceres.mode", "energy"}}),
+               InputError);
+  const SolveResult r = SolveWith(problem, "ceres_energy", {});
+  EXPECT_EQ(r.details.at("mode"), "energy");
+  EXPECT_EQ(r.details.at("init"), "straight");
 }
 
 }  // namespace

@@ -243,7 +243,8 @@ nlohmann::json TypeIpoptOption(const std::string& key, const std::string& raw,
                      "unknown option; expected one of init, coarse_waypoints, "
                      "refine_ratio, max_rounds, polish, multi_start, "
                      "edge_search, reuse_settled, detour_start, "
-                     "cut_search, discrete_start or an Ipopt 3.11 option");
+                     "search.strategy, cut_search, discrete_start or an Ipopt "
+                     "3.11 option");
   }
   const std::string value = Unquote(raw);
   switch (opt->Type()) {
@@ -816,6 +817,17 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   s.detour_start = options.at("detour_start").get<bool>();
   s.cut_search = options.at("cut_search").get<bool>();
   s.discrete_start = options.at("discrete_start").get<bool>();
+  if (options.at("search.strategy").get<std::string>() == "none") {
+    // The local solver alone: the straight start at N (no coarse levels),
+    // no multi-start, crossing trials, searches or detours.
+    s.init = "straight";
+    s.multi_start = false;
+    s.edge_search = false;
+    s.reuse_settled = false;
+    s.detour_start = false;
+    s.cut_search = false;
+    s.discrete_start = false;
+  }
   for (auto it = options.begin(); it != options.end(); ++it) {
     if (!ipopt::IsOwnKey(it.key())) s.ipopt[it.key()] = it.value();
   }

@@ -1,0 +1,93 @@
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "solvers/ceres/local_solve.h"
+
+namespace bladepath::ceres_backend {
+namespace {
+
+using nlohmann::json;
+
+double PositiveDouble(const json& o, const std::string& prefix,
+                      const std::string& key) {
+  const double v = o.at(key).get<double>();
+  if (!(v > 0.0) || !std::isfinite(v)) {
+    throw InputError(prefix + key, "must be positive and finite");
+  }
+  return v;
+}
+
+int IntAtLeast(const json& o, const std::string& prefix, const std::string& key,
+               int min) {
+  const int v = o.at(key).get<int>();
+  if (v < min) {
+    throw InputError(prefix + key, "must be at least " + std::to_string(min));
+  }
+  return v;
+}
+
+}  // namespace
+
+Settings ReadSettings(const SolveRequest& request, bool energy_mode) {
+  const json& o = request.options;
+  const std::string prefix = energy_mode ? "ceres_energy." : "ceres.";
+  Settings s;
+  s.energy_mode = energy_mode;
+  s.linear_solver = o.at("linear_solver").get<std::string>();
+  ChooseLinearSolver(s.linear_solver, 3, 0);  // validates the name
+  s.dense_max_waypoints = IntAtLeast(o, prefix, "dense_max_waypoints", 0);
+  s.init = o.at("init").get<std::string>();
+  s.directions = IntAtLeast(o, prefix, "multistart_directions", 0);
+  s.threads = IntAtLeast(o, prefix, "threads", 1);
+  if (energy_mode) {
+    s.temperature = PositiveDouble(o, prefix, "temperature");
+    s.face_temperature = PositiveDouble(o, prefix, "face_temperature");
+    if (!o.at("theta_i").is_null()) s.theta_i = o.at("theta_i").get<double>();
+    s.energy_minimizer = o.at("energy_minimizer").get<std::string>();
+    s.run_iteration_cap = kEnergyRunIterationCap;
+  } else {
+    s.coarse_waypoints = IntAtLeast(o, prefix, "coarse_waypoints", 3);
+    s.initial_weight = PositiveDouble(o, prefix, "initial_weight");
+    s.max_weight = PositiveDouble(o, prefix, "max_weight");
+    s.max_stages = IntAtLeast(o, prefix, "max_stages", 1);
+    s.feasibility_tol = PositiveDouble(o, prefix, "feasibility_tol");
+    s.project = o.at("project").get<bool>();
+    s.polish = o.at("polish").get<bool>();
+    s.reuse_settled = o.at("reuse_settled").get<bool>();
+    s.merge_finalists = o.at("merge_finalists").get<bool>();
+    s.cut_search = o.at("cut_search").get<bool>();
+    s.discrete_start = o.at("discrete_start").get<bool>();
+    s.detour_start = o.at("detour_start").get<bool>();
+    if (o.at("search.strategy").get<std::string>() == "none") {
+      // The local solver alone: the straight start, no search of any kind.
+      s.init = "straight";
+      s.reuse_settled = false;
+      s.merge_finalists = false;
+      s.cut_search = false;
+      s.discrete_start = false;
+      s.detour_start = false;
+      s.shift_boundaries = false;
+    }
+  }
+  const double tol = request.common.tolerance;
+  s.function_tolerance =
+      tol > 0.0 ? tol : (energy_mode ? kEnergyFunctionTolerance : 1e-12);
+  return s;
+}
+
+void SetEnergyMinimizer(const std::string& name,
+                        ceres::Solver::Options* options) {
+  if (name == "lbfgs") {
+    options->minimizer_type = ceres::LINE_SEARCH;
+    options->line_search_direction_type = ceres::LBFGS;
+  } else if (name == "levenberg_marquardt") {
+    // Ceres's own LM defaults: Jacobi scaling and diag(J^T J) damping.
+    options->trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    options->jacobi_scaling = true;
+    options->min_lm_diagonal = 1e-6;
+    options->max_lm_diagonal = 1e32;
+    options->initial_trust_region_radius = 1e4;
+  }  // "dogleg": the feasibility modes' settings
+}
+
+}  // namespace bladepath::ceres_backend
