@@ -115,14 +115,8 @@ SolveResult SolveEnergy(const Problem& problem, const SolveRequest& request,
 
 std::vector<OptionSpec> CeresEnergySolver::option_specs() const {
   using T = OptionSpec::Type;
-  return {
-      {"linear_solver",
-       T::kString,
-       "auto",
-       {"auto", "dense_qr", "dense_normal_cholesky", "sparse_normal_cholesky"},
-       "auto: dense_normal_cholesky up to dense_max_waypoints, SuiteSparse "
-       "sparse_normal_cholesky above"},
-      {"dense_max_waypoints", T::kInt, 12, {}, "auto switches to sparse above"},
+  std::vector<OptionSpec> specs = cb::LinearSolverOptionSpecs();
+  const std::vector<OptionSpec> own = {
       {"init",
        T::kString,
        "auto",
@@ -152,6 +146,8 @@ std::vector<OptionSpec> CeresEnergySolver::option_specs() const {
        {"lbfgs", "levenberg_marquardt", "dogleg"},
        "Ceres line-search L-BFGS or a trust region"},
   };
+  specs.insert(specs.end(), own.begin(), own.end());
+  return specs;
 }
 
 SolveResult CeresEnergySolver::DoSolve(const Problem& problem,

@@ -306,14 +306,8 @@ SolveResult SolveFeasibility(const Problem& problem,
 
 std::vector<OptionSpec> CeresSolver::option_specs() const {
   using T = OptionSpec::Type;
-  std::vector<OptionSpec> specs = {
-      {"linear_solver",
-       T::kString,
-       "auto",
-       {"auto", "dense_qr", "dense_normal_cholesky", "sparse_normal_cholesky"},
-       "auto: dense_normal_cholesky up to dense_max_waypoints, SuiteSparse "
-       "sparse_normal_cholesky above"},
-      {"dense_max_waypoints", T::kInt, 12, {}, "auto switches to sparse above"},
+  std::vector<OptionSpec> specs = ceres_backend::LinearSolverOptionSpecs();
+  const std::vector<OptionSpec> own = {
       {"init",
        T::kString,
        "auto",
@@ -367,6 +361,7 @@ std::vector<OptionSpec> CeresSolver::option_specs() const {
        "detours round the part (docs/cut_search.md)"},
       {"threads", T::kInt, 1, {}, "Ceres threads (1: deterministic)"},
   };
+  specs.insert(specs.end(), own.begin(), own.end());
   for (OptionSpec& spec : SharedSearchOptionSpecs()) {
     specs.push_back(std::move(spec));
   }

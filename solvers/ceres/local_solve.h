@@ -36,8 +36,7 @@ inline constexpr double kEnergyFunctionTolerance = 1e-16;
 // The coarse multi-start only ranks basins: one stage, loose tolerances.
 inline constexpr double kCoarseTolFactor = 1e-4;  // violation tolerance x size
 inline constexpr int kCoarseStages = 1;
-// Per multi-start candidate. 4 ranked the finalists as 8 did on every
-// problem measured (docs/ceres.md), with a third fewer iterations.
+// Per multi-start candidate: enough to rank the finalists (docs/ceres.md).
 inline constexpr int kScreenIterations = 4;
 inline constexpr int kFinalists = 2;
 inline constexpr int kPolishIterations = 2000;
@@ -59,9 +58,9 @@ inline constexpr double kInitialRadiusFactor = 0.05;
 // The coarse multi-start's runs start from push-outs of the straight line,
 // whose first Gauss-Newton steps overshoot. Dogleg measures its radius in the
 // norm scaled by sqrt(diag J^T J), which max_lm_diagonal caps at 1e-3, so the
-// radius above admits far longer steps than it says; at full size the first
-// 10-11 iterations of such a run were rejected steps while it shrank
-// (docs/ceres.md). A hundredth of it at the coarse level avoids most of them.
+// radius above admits far longer steps than it says; at full size a run's
+// first iterations were rejected steps while it shrank (docs/ceres.md). A
+// hundredth of it at the coarse level avoids most of them.
 inline constexpr double kCoarseRadiusFactor = 0.01;
 inline constexpr double kSwitchRatio = 0.5;  // hysteresis of face re-assignment
 inline constexpr int kMaxShiftPasses = 50;   // face-boundary local search
@@ -107,10 +106,11 @@ struct Settings {
 // The options of a ceres or ceres_energy run; throws InputError naming the
 // field.
 Settings ReadSettings(const SolveRequest& request, bool energy_mode);
+// linear_solver and dense_max_waypoints, as both Ceres solvers declare them.
+std::vector<OptionSpec> LinearSolverOptionSpecs();
 
-// Energy mode: E_c's sigmoids make Gauss-Newton a poor model (measured on
-// the tip at T = 0.1..1: dogleg 600-1200 iterations, LM 240-390, L-BFGS on
-// the same residuals 80-110 to the same stationary points).
+// ceres_energy: E_c's sigmoids make Gauss-Newton a poor model, so
+// line-search L-BFGS is the default (docs/ceres.md has the iterations).
 void SetEnergyMinimizer(const std::string& name,
                         ceres::Solver::Options* options);
 
@@ -188,7 +188,7 @@ class PathLeastSquares {
         s.linear_solver, num_waypoints, s.dense_max_waypoints);
     options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
     // Eigen for dense: small systems, no BLAS thread pool (LAPACK through
-    // OpenBLAS cost ~10 ms on its first call here).
+    // OpenBLAS has a large first-call cost, docs/ceres.md).
     options.dense_linear_algebra_library_type = ceres::EIGEN;
     options.num_threads = s.threads;
     options.max_num_iterations =

@@ -75,6 +75,19 @@ Settings ReadSettings(const SolveRequest& request, bool energy_mode) {
   return s;
 }
 
+std::vector<OptionSpec> LinearSolverOptionSpecs() {
+  using T = OptionSpec::Type;
+  return {
+      {"linear_solver",
+       T::kString,
+       "auto",
+       {"auto", "dense_qr", "dense_normal_cholesky", "sparse_normal_cholesky"},
+       "auto: dense_normal_cholesky up to dense_max_waypoints, SuiteSparse "
+       "sparse_normal_cholesky above"},
+      {"dense_max_waypoints", T::kInt, 12, {}, "auto switches to sparse above"},
+  };
+}
+
 void SetEnergyMinimizer(const std::string& name,
                         ceres::Solver::Options* options) {
   if (name == "lbfgs") {
