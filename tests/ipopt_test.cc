@@ -789,7 +789,7 @@ TEST(IpoptContract, DeterministicAndDetailed) {
   EXPECT_GE(a.details.at("assignment_rounds").get<int>(), 1);
 }
 
-// ipopt_solver.cc replaces libipopt's getrusage-based task clocks. libipopt
+// ipopt_options.cc replaces libipopt's getrusage-based task clocks. libipopt
 // calls them through its PLT, which binds to the first definition in the
 // global lookup scope: that must be ours, not libipopt's.
 TEST(IpoptSpeed, TimingHooksInterposeIpopts) {
@@ -808,7 +808,7 @@ TEST(IpoptSpeed, TimingHooksInterposeIpopts) {
   EXPECT_GE(Ipopt::CpuTime(), t0);  // monotonic
 }
 
-// ... and MUMPS's per-call sizing of a save to disk (ipopt_solver.cc).
+// ... and MUMPS's per-call sizing of a save to disk (ipopt_options.cc).
 TEST(IpoptSpeed, MumpsSaveSizingIsInterposed) {
   const char* name = "__dmumps_save_restore_MOD_dmumps_compute_memory_save";
   void* bound = dlsym(RTLD_DEFAULT, name);

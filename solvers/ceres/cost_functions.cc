@@ -40,7 +40,7 @@ bool OutsideCost::Evaluate(double const* const* parameters, double* residuals,
 
 OnSurfaceCost::OnSurfaceCost(const Solid* solid, const PenaltyState* state,
                              int waypoint)
-    : solid_(solid), state_(state), waypoint_(waypoint) {
+    : WaypointPenaltyCost(solid, state, waypoint) {
   set_num_residuals(solid->num_faces());
   mutable_parameter_block_sizes()->push_back(3);
 }

@@ -30,6 +30,21 @@ struct PenaltyState {
   search::FaceAssignment faces;
 };
 
+// What a feasibility residual reads: the solid, the state the solver
+// changes between runs, and the waypoint it belongs to.
+template <typename Base>
+class WaypointPenaltyCost : public Base {
+ public:
+  WaypointPenaltyCost(const Solid* solid, const PenaltyState* state,
+                      int waypoint)
+      : solid_(solid), state_(state), waypoint_(waypoint) {}
+
+ protected:
+  const Solid* solid_;
+  const PenaltyState* state_;
+  int waypoint_;
+};
+
 // Outside mode, on the assigned face a: an inactive waypoint has the hinge
 // r = sqrt(w) max(0, phi_a(P)); an active one (its constraint binds) has
 // r = sqrt(w) phi_a(P), which pulls it onto the face from either side. Where
@@ -37,32 +52,22 @@ struct PenaltyState {
 // curvature the hinge lacks on its flat side (a pure hinge makes LM
 // alternate between stepping deep inside and rejecting the step); the solver
 // releases active waypoints that the penalty pulls in from outside.
-class OutsideCost final : public ceres::SizedCostFunction<1, 3> {
+class OutsideCost final
+    : public WaypointPenaltyCost<ceres::SizedCostFunction<1, 3>> {
  public:
-  OutsideCost(const Solid* solid, const PenaltyState* state, int waypoint)
-      : solid_(solid), state_(state), waypoint_(waypoint) {}
+  using WaypointPenaltyCost::WaypointPenaltyCost;
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
-
- private:
-  const Solid* solid_;
-  const PenaltyState* state_;
-  int waypoint_;
 };
 
 // On-surface mode, M residuals: sqrt(w) phi_a(P) on the assigned face (an
 // equality) and sqrt(w) min(0, phi_b(P)) on every other face (stay on the
 // part of face a that bounds the solid).
-class OnSurfaceCost final : public ceres::CostFunction {
+class OnSurfaceCost final : public WaypointPenaltyCost<ceres::CostFunction> {
  public:
   OnSurfaceCost(const Solid* solid, const PenaltyState* state, int waypoint);
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
-
- private:
-  const Solid* solid_;
-  const PenaltyState* state_;
-  int waypoint_;
 };
 
 // Energy mode: r = sqrt(C(P)) with C the seed's penalty network output, so
