@@ -25,10 +25,6 @@ namespace bladepath {
 // than about 45 degrees per segment.
 inline constexpr double kCutDepthRatio = 0.1;
 
-// The nearest point to p on the part of some face's surface that bounds the
-// solid. False if no face has one.
-bool NearestBoundaryPoint(const Solid& solid, const Vec3& p, Vec3* nearest);
-
 // Indices j of the segments P_j -> P_{j+1} that cut the solid.
 std::vector<int> CutSegments(const Problem& problem,
                              const Eigen::Ref<const Path>& path);
@@ -87,7 +83,8 @@ CutSearchResult SearchCuts(const Problem& problem, const CutSearchSettings& s,
                            const std::function<void()>& accept,
                            const std::function<bool()>& stop);
 
-// The options `cut_search` and `discrete_start` (both default true), as every
+// The options `search.strategy` ("default" or "none": the local solver
+// alone), `cut_search` and `discrete_start` (both default true), as every
 // backend that runs the shared searches declares them.
 std::vector<OptionSpec> SharedSearchOptionSpecs();
 

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "solvers/detour_start.h"
+#include "solvers/search/resample.h"
 
 namespace bladepath::ipopt {
 
@@ -39,7 +40,7 @@ int MostOutsideFace(const Solid& solid, const Vec3& p, double* distance) {
   int best = 0;
   double best_s = std::numeric_limits<double>::infinity();
   for (int k = 0; k < solid.num_faces(); ++k) {
-    const double s = ApproxSignedDistance(solid.face(k), p);
+    const double s = SignedDistanceEstimate(solid.face(k), p);
     if (s < best_s) {
       best_s = s;
       best = k;
@@ -61,7 +62,7 @@ int SwitchTarget(const Solid& solid, int m, const Vec3& p, const Vec3& descent,
   for (int k = 0; k < solid.num_faces(); ++k) {
     if (k == m) continue;
     const Face& face = solid.face(k);
-    const double s = ApproxSignedDistance(face, p);
+    const double s = SignedDistanceEstimate(face, p);
     if (s < outside_s) {
       outside_s = s;
       outside = k;
@@ -79,17 +80,8 @@ int SwitchTarget(const Solid& solid, int m, const Vec3& p, const Vec3& descent,
 
 }  // namespace
 
-double ApproxSignedDistance(const Face& face, const Vec3& p) {
-  const double gn = face.Gradient(p).norm();
-  const double f = face.Value(p);
-  if (gn == 0.0)
-    return f > 0 ? std::numeric_limits<double>::infinity()
-                 : -std::numeric_limits<double>::infinity();
-  return f / gn;
-}
-
 std::vector<ConstraintRow> BuildRows(const Solid& solid,
-                                     const Assignment& assignment,
+                                     const FaceAssignment& assignment,
                                      Feasibility feasibility,
                                      const Eigen::Ref<const Path>& path) {
   std::vector<ConstraintRow> rows;
@@ -102,14 +94,14 @@ std::vector<ConstraintRow> BuildRows(const Solid& solid,
     ConstraintRow row;
     row.waypoint = i;
     row.face = a.face;
-    row.kind = (on_surface || a.pinned) ? ConstraintRow::Kind::kEqual
-                                        : ConstraintRow::Kind::kAtMost;
+    row.kind = (on_surface || a.held) ? ConstraintRow::Kind::kEqual
+                                      : ConstraintRow::Kind::kAtMost;
     rows.push_back(row);
     if (!on_surface) continue;
     const Vec3 p = path.row(i).transpose();
     for (int k = 0; k < solid.num_faces(); ++k) {
       if (k == a.face ||
-          ApproxSignedDistance(solid.face(k), p) > guard_margin) {
+          SignedDistanceEstimate(solid.face(k), p) > guard_margin) {
         continue;
       }
       rows.push_back({i, k, ConstraintRow::Kind::kAtLeast});
@@ -118,12 +110,12 @@ std::vector<ConstraintRow> BuildRows(const Solid& solid,
   return rows;
 }
 
-Assignment AssignFromPath(const Solid& solid,
-                          const Eigen::Ref<const Path>& path,
-                          Feasibility feasibility) {
+FaceAssignment AssignFromPath(const Solid& solid,
+                              const Eigen::Ref<const Path>& path,
+                              Feasibility feasibility) {
   const int n = static_cast<int>(path.rows());
   const double eps = kOnSurface * solid.bounding_box().Diagonal();
-  Assignment assignment(n);
+  FaceAssignment assignment(n);
   for (int i = 1; i + 1 < n; ++i) {
     const Vec3 p = path.row(i).transpose();
     double s = 0.0;
@@ -131,25 +123,22 @@ Assignment AssignFromPath(const Solid& solid,
     WaypointFace& a = assignment[i];
     if (feasibility == Feasibility::kOnSurface || s > eps) {
       a.face = solid.NearestFace(p);
-      a.pinned = true;
+      a.held = true;
     } else if (s >= -eps) {
-      // On face m: pinned only if the energy pulls it into the solid, else
+      // On face m: held only if the energy pulls it into the solid, else
       // it starts free to leave (saves a round of re-assignment).
       a.face = most_outside;
-      a.pinned =
-          EnergyGradient(path, i).dot(solid.face(a.face).Gradient(p)) < 0;
+      a.held = EnergyGradient(path, i).dot(solid.face(a.face).Gradient(p)) < 0;
     } else {
       a.face = most_outside;
-      a.pinned = false;
+      a.held = false;
     }
   }
   return assignment;
 }
 
 Path SurfaceInitialPath(const Problem& problem, int num_waypoints) {
-  Problem resized = problem;
-  resized.num_waypoints = num_waypoints;
-  Path path = StraightLinePath(resized);
+  Path path = search::StraightLineAt(problem, num_waypoints);
   ProjectOntoNearestFaces(problem, &path);
   return path;
 }
@@ -158,7 +147,7 @@ int UpdateAssignment(const Solid& solid, Feasibility feasibility,
                      const Eigen::Ref<const Path>& path,
                      const std::vector<ConstraintRow>& rows,
                      const std::vector<double>& lambda,
-                     Assignment* assignment) {
+                     FaceAssignment* assignment) {
   const double eps = kOnSurface * solid.bounding_box().Diagonal();
   const double force_zero = kForceZero * MaxEnergyGradient(path);
   int changes = 0;
@@ -173,16 +162,16 @@ int UpdateAssignment(const Solid& solid, Feasibility feasibility,
     while (end < rows.size() && rows[end].waypoint == i) ++end;
     if (feasibility == Feasibility::kOutside) {
       // F_m <= 0 holds the waypoint with force lambda |grad F| >= 0.
-      if (a.pinned && own_force < -force_zero) {
-        a.pinned = false;  // it wants to leave the surface outwards
+      if (a.held && own_force < -force_zero) {
+        a.held = false;  // it wants to leave the surface outwards
         ++changes;
-      } else if (own_force > force_zero &&
-                 std::abs(ApproxSignedDistance(solid.face(a.face), p)) <= eps) {
+      } else if (own_force > force_zero && std::abs(SignedDistanceEstimate(
+                                               solid.face(a.face), p)) <= eps) {
         const int k =
             SwitchTarget(solid, a.face, p, -EnergyGradient(path, i), eps);
         if (k >= 0) {
           a.face = k;
-          a.pinned = false;
+          a.held = false;
           ++changes;
         }
       }
@@ -194,7 +183,7 @@ int UpdateAssignment(const Solid& solid, Feasibility feasibility,
       double best_force = force_zero;
       for (size_t g = r + 1; g < end; ++g) {
         // Only a guard that is active (an edge) can hold the waypoint.
-        if (ApproxSignedDistance(solid.face(rows[g].face), p) > eps) continue;
+        if (SignedDistanceEstimate(solid.face(rows[g].face), p) > eps) continue;
         const double force =
             -lambda[g] * solid.face(rows[g].face).Gradient(p).norm();
         if (force > best_force) {
@@ -207,7 +196,7 @@ int UpdateAssignment(const Solid& solid, Feasibility feasibility,
         ++changes;
       } else {
         for (int k = 0; k < solid.num_faces(); ++k) {
-          if (ApproxSignedDistance(solid.face(k), p) < -eps) {
+          if (SignedDistanceEstimate(solid.face(k), p) < -eps) {
             ++changes;  // off the solid: the next round guards face k
             break;
           }
@@ -220,10 +209,10 @@ int UpdateAssignment(const Solid& solid, Feasibility feasibility,
 }
 
 int ImproveAcrossEdges(const Solid& solid, Feasibility feasibility, Path* path,
-                       Assignment* assignment) {
+                       FaceAssignment* assignment) {
   const int n = static_cast<int>(path->rows());
   const double eps = kOnSurface * solid.bounding_box().Diagonal();
-  Assignment& faces = *assignment;
+  FaceAssignment& faces = *assignment;
   int moves = 0;
   for (int i = 1; i + 1 < n; ++i) {
     const bool edge_before = i > 1 && faces[i - 1].face != faces[i].face;
@@ -255,7 +244,7 @@ int ImproveAcrossEdges(const Solid& solid, Feasibility feasibility, Path* path,
     if (projected && solid.BoundaryDistance(q) > eps) continue;
     path->row(i) = q.transpose();
     faces[i].face = face;
-    faces[i].pinned =
+    faces[i].held =
         feasibility == Feasibility::kOutside && on_face &&
         EnergyGradient(*path, i).dot(solid.face(face).Gradient(q)) < 0;
     ++moves;
@@ -264,7 +253,7 @@ int ImproveAcrossEdges(const Solid& solid, Feasibility feasibility, Path* path,
 }
 
 bool MoveToFace(const Solid& solid, Feasibility feasibility, int i, int face,
-                Path* path, Assignment* assignment) {
+                Path* path, FaceAssignment* assignment) {
   const Vec3 p = path->row(i).transpose();
   Vec3 q;
   if (!solid.face(face).NearestSurfacePoint(p, &q)) return false;
@@ -274,26 +263,22 @@ bool MoveToFace(const Solid& solid, Feasibility feasibility, int i, int face,
   }
   path->row(i) = q.transpose();
   (*assignment)[i].face = face;
-  (*assignment)[i].pinned = feasibility == Feasibility::kOutside;
+  (*assignment)[i].held = feasibility == Feasibility::kOutside;
   return true;
 }
 
 Path RefinePath(const Solid& solid, Feasibility feasibility,
                 const Eigen::Ref<const Path>& coarse,
-                const Assignment& coarse_faces, int n_fine,
-                Assignment* fine_faces) {
+                const FaceAssignment& coarse_faces, int n_fine,
+                FaceAssignment* fine_faces) {
   const int n_coarse = static_cast<int>(coarse.rows());
-  Path fine(n_fine, 3);
-  Assignment faces(n_fine);
-  fine.row(0) = coarse.row(0);
-  fine.row(n_fine - 1) = coarse.row(n_coarse - 1);
+  Path fine = search::ResampleByIndex(coarse, n_fine);
+  FaceAssignment faces(n_fine);
   const bool on_surface = feasibility == Feasibility::kOnSurface;
   for (int j = 1; j + 1 < n_fine; ++j) {
     const double t = static_cast<double>(j) * (n_coarse - 1) / (n_fine - 1);
     const int seg = std::min(static_cast<int>(t), n_coarse - 2);
-    const double f = t - seg;
-    Vec3 p =
-        ((1.0 - f) * coarse.row(seg) + f * coarse.row(seg + 1)).transpose();
+    Vec3 p = fine.row(j).transpose();
     // The fixed ends carry no face: they defer to their neighbour.
     const bool has_a = seg >= 1;
     const bool has_b = seg + 1 <= n_coarse - 2;
@@ -302,21 +287,21 @@ Path RefinePath(const Solid& solid, Feasibility feasibility,
     WaypointFace& out = faces[j];
     if (a.face == b.face) {
       out.face = a.face;
-      out.pinned = a.pinned && b.pinned;
+      out.held = a.held && b.held;
       const Face& face = solid.face(out.face);
-      if (on_surface || out.pinned || face.Value(p) > 0.0) {
+      if (on_surface || out.held || face.Value(p) > 0.0) {
         p = ProjectAlongGradient(face, p);
       }
     } else if (on_surface || solid.Inside(p)) {
       // A segment across an edge: start on the nearest face.
       out.face = solid.NearestFace(p);
-      out.pinned = !on_surface;
+      out.held = !on_surface;
       Vec3 q;
       if (solid.face(out.face).NearestSurfacePoint(p, &q)) p = q;
     } else {
       double s = 0.0;
       out.face = MostOutsideFace(solid, p, &s);
-      out.pinned = false;
+      out.held = false;
     }
     fine.row(j) = p.transpose();
   }
@@ -325,7 +310,7 @@ Path RefinePath(const Solid& solid, Feasibility feasibility,
 }
 
 double PolishPath(const Solid& solid, Feasibility feasibility,
-                  const Assignment& assignment, Path* path) {
+                  const FaceAssignment& assignment, Path* path) {
   double max_move = 0.0;
   for (int i = 1; i + 1 < path->rows(); ++i) {
     const Vec3 p = path->row(i).transpose();

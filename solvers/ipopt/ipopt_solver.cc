@@ -1,838 +1,21 @@
-#include "solvers/ipopt/ipopt_solver.h"
+// The ipopt backend's solve: starts, coarse-to-fine levels, the crossing
+// trials and the shared searches over its local solve (docs/ipopt.md).
 
-#include <dlfcn.h>
-#include <dmumps_c.h>  // MUMPS_VERSION
+#include "solvers/ipopt/ipopt_solver.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <coin/IpIpoptApplication.hpp>
-#include <coin/IpIpoptCalculatedQuantities.hpp>
-#include <coin/IpSolveStatistics.hpp>
-#include <coin/IpTNLP.hpp>
-#include <coin/IpUtils.hpp>
-#include <cstdint>
-#include <cstdlib>
 #include <limits>
-#include <optional>
-#include <set>
-#include <sstream>
 
 #include "problems/metrics.h"
 #include "solvers/cut_search.h"
 #include "solvers/detour_start.h"
 #include "solvers/discrete_start.h"
-#include "solvers/ipopt/face_assignment.h"
-#include "solvers/ipopt/path_nlp.h"
+#include "solvers/ipopt/ipopt_local.h"
 #include "solvers/registry.h"
 
-// Ipopt 3.11 times every task (each evaluation, factorisation and solve)
-// with CpuTime and SysTime, two getrusage system calls each; on this VM they
-// were ~20% of a small solve. Nothing here reads those statistics, so these
-// definitions interpose libipopt's (called through its PLT): CpuTime is the
-// monotonic clock (vDSO, no system call), which also makes Ipopt's
-// max_cpu_time the wall-clock limit that max_time_s documents, and SysTime
-// is 0. IpoptSpeed.TimingHooksInterposeIpopts checks they are the ones
-// libipopt calls.
-namespace Ipopt {
-Number CpuTime() {
-  return std::chrono::duration<double>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-Number SysTime() { return 0.0; }
-}  // namespace Ipopt
-
-// MUMPS 5.5 ends every call (each factorisation and each solve) by sizing
-// what a save to disk (JOB=7) would write: DMUMPS_COMPUTE_MEMORY_SAVE walks
-// the ~200 fields of its structure by name, with gfortran string compares,
-// ~20% of a small solve here. The sizes only fill RINFO(7:8), RINFOG(17:18)
-// and KEEP8(55:58) for the save/restore feature, which Ipopt never uses, so
-// this definition interposes libdmumps's (called through its PLT) and
-// reports 0. Built against another MUMPS it forwards to the real one.
-extern "C" void __dmumps_save_restore_MOD_dmumps_compute_memory_save(
-    void* id, std::int64_t* total_file_size, std::int64_t* total_struc_size) {
-  constexpr bool kMumps55 = MUMPS_VERSION[0] == '5' &&
-                            MUMPS_VERSION[1] == '.' &&
-                            MUMPS_VERSION[2] == '5' && MUMPS_VERSION[3] == '.';
-  if (!kMumps55) {
-    using Real = void (*)(void*, std::int64_t*, std::int64_t*);
-    static const Real real = reinterpret_cast<Real>(dlsym(
-        RTLD_NEXT, "__dmumps_save_restore_MOD_dmumps_compute_memory_save"));
-    if (real != nullptr) {
-      real(id, total_file_size, total_struc_size);
-      return;
-    }
-  }
-  *total_file_size = 0;
-  *total_struc_size = 0;
-}
-
 namespace bladepath {
-
-namespace ipopt {
-
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-struct CodeInfo {
-  Ipopt::ApplicationReturnStatus code;
-  const char* name;
-  SolveStatus status;
-};
-
-// Every ApplicationReturnStatus of Ipopt 3.11 and what it means for a path.
-const CodeInfo kCodes[] = {
-    {Ipopt::Solve_Succeeded, "Solve_Succeeded", SolveStatus::kConverged},
-    {Ipopt::Solved_To_Acceptable_Level, "Solved_To_Acceptable_Level",
-     SolveStatus::kAcceptable},
-    {Ipopt::Infeasible_Problem_Detected, "Infeasible_Problem_Detected",
-     SolveStatus::kInfeasible},
-    {Ipopt::Search_Direction_Becomes_Too_Small,
-     "Search_Direction_Becomes_Too_Small", SolveStatus::kNumericalError},
-    {Ipopt::Diverging_Iterates, "Diverging_Iterates",
-     SolveStatus::kNumericalError},
-    // Only our intermediate callback stops Ipopt, and only on the wall clock.
-    {Ipopt::User_Requested_Stop, "User_Requested_Stop",
-     SolveStatus::kTimeLimit},
-    // A feasible point but no optimality claim (square problems, restoration).
-    {Ipopt::Feasible_Point_Found, "Feasible_Point_Found",
-     SolveStatus::kAcceptable},
-    {Ipopt::Maximum_Iterations_Exceeded, "Maximum_Iterations_Exceeded",
-     SolveStatus::kIterationLimit},
-    // Restoration failing is a convergence failure, not proof of
-    // infeasibility (every assignment's constraint set is non-empty).
-    {Ipopt::Restoration_Failed, "Restoration_Failed",
-     SolveStatus::kNumericalError},
-    {Ipopt::Error_In_Step_Computation, "Error_In_Step_Computation",
-     SolveStatus::kNumericalError},
-    {Ipopt::Maximum_CpuTime_Exceeded, "Maximum_CpuTime_Exceeded",
-     SolveStatus::kTimeLimit},
-    {Ipopt::Not_Enough_Degrees_Of_Freedom, "Not_Enough_Degrees_Of_Freedom",
-     SolveStatus::kNumericalError},
-    {Ipopt::Invalid_Problem_Definition, "Invalid_Problem_Definition",
-     SolveStatus::kNumericalError},
-    {Ipopt::Invalid_Option, "Invalid_Option", SolveStatus::kNumericalError},
-    {Ipopt::Invalid_Number_Detected, "Invalid_Number_Detected",
-     SolveStatus::kNumericalError},
-    {Ipopt::Unrecoverable_Exception, "Unrecoverable_Exception",
-     SolveStatus::kNumericalError},
-    {Ipopt::NonIpopt_Exception_Thrown, "NonIpopt_Exception_Thrown",
-     SolveStatus::kNumericalError},
-    {Ipopt::Insufficient_Memory, "Insufficient_Memory",
-     SolveStatus::kNumericalError},
-    {Ipopt::Internal_Error, "Internal_Error", SolveStatus::kNumericalError},
-};
-
-const CodeInfo* FindCode(int code) {
-  for (const CodeInfo& info : kCodes) {
-    if (static_cast<int>(info.code) == code) return &info;
-  }
-  return nullptr;
-}
-
-// Ipopt's registered options, built once per thread (the IpoptApplication
-// constructor that registers them all took ~0.2 ms, 7% of the tip part):
-// per thread, since SmartPtr reference counts are not atomic. They serve
-// option typing and every solve's application.
-Ipopt::SmartPtr<Ipopt::RegisteredOptions> Registry() {
-  thread_local const Ipopt::SmartPtr<Ipopt::RegisteredOptions> registry = [] {
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app =
-        new Ipopt::IpoptApplication(false, false);
-    return app->RegOptions();
-  }();
-  return registry;
-}
-
-// bladepath's own keys (option_specs); everything else under ipopt.* goes
-// to Ipopt.
-bool IsOwnKey(const std::string& key) {
-  static const std::set<std::string> keys = [] {
-    std::set<std::string> k;
-    for (const OptionSpec& spec : IpoptSolver().option_specs()) {
-      k.insert(spec.key);
-    }
-    return k;
-  }();
-  return keys.count(key) > 0;
-}
-
-// Ipopt settings bladepath changes from Ipopt's defaults (all overridable).
-nlohmann::json DefaultIpoptOptions() {
-  return {
-      {"print_level", 0},          // nothing on stdout, which carries JSON
-      {"sb", "yes"},               // no banner
-      {"linear_solver", "mumps"},  // the one Debian ships
-      // Inequalities are not relaxed: feasibility is judged on exact depth.
-      {"bound_relax_factor", 0.0},
-      // Constraint values F (about m^2) to near round-off, whatever tol is.
-      {"constr_viol_tol", 1e-12},
-      // lambda * slack of an inequality is energy given away: keep it tiny.
-      {"compl_inf_tol", 1e-12},
-      // Speed (docs/ipopt.md): no least-squares multiplier start (the first
-      // Newton step finds them), AMD ordering (METIS runs are not
-      // bit-reproducible here), and a MUMPS workspace sized for these
-      // banded systems instead of 10x the estimate.
-      {"constr_mult_init_max", 0.0},
-      {"mumps_pivot_order", 0},
-      {"mumps_mem_percent", 10},
-      // No MUMPS scaling: its automatic choice recomputed a scaling at every
-      // factorisation, which cost more than it bought on these small, well-
-      // scaled systems (Ipopt's residual check still triggers refinement).
-      {"mumps_scaling", 0},
-      // Adaptive mu: fewer iterations when inequalities bind. LOQO's rule
-      // takes as few iterations here as Mehrotra's probing, without its extra
-      // (predictor) solve per iteration.
-      {"mu_strategy", "adaptive"},
-      {"mu_oracle", "loqo"},
-      // No forced refinement solve per step: one MUMPS call less each time;
-      // Ipopt still refines whenever the residual ratio exceeds its bound.
-      {"min_refinement_steps", 0},
-      // Inequality bound multipliers start near 0 instead of 1: most rows of
-      // a start are inactive or held by pins (equalities), and z = 1 set a
-      // large initial complementarity that mu then had to work off (the
-      // searches' re-solves took up to 14 iterations). The Newton steps
-      // find the multipliers, as with constr_mult_init_max = 0.
-      {"bound_mult_init_val", 1e-8},
-  };
-}
-
-constexpr double kDefaultTol = 1e-10;
-// RunOutcome::code before any Ipopt run (a limit hit first).
-constexpr int kNotRun = 1000;
-// Re-solves the search over face changes may spend.
-constexpr int kMaxCrossingTrials = 12;
-// Ipopt iterations allowed to each exploratory re-solve (the searches'
-// trials).
-constexpr int kTrialCap = 60;
-// ... and to each first-level detour start. A detour that goes round the far
-// side can need many assignment rounds: on one random middle segment the
-// best one was still descending at 60 and 200 and settled in the basin 27 %
-// lower by 500 (docs/ipopt.md).
-constexpr int kDetourStartCap = 500;
-
-// Ipopt's tol is absolute. Below about sqrt(eps E) the energy cannot resolve
-// a Newton step's decrease and the line search stalls, so the default is
-// lifted to a multiple of that floor, with E_ref = |goal - start|^2 / (N - 1)
-// (the straight line's energy, a lower bound). A gradient error g costs
-// about n^2 g^2 / (8 L^2) of relative energy: < 1e-10 at the floor.
-double DefaultTol(const Problem& problem) {
-  const double e_ref = (problem.goal - problem.start).squaredNorm() /
-                       (problem.num_waypoints - 1);
-  const double floor =
-      4.0 * std::sqrt(std::numeric_limits<double>::epsilon() * e_ref);
-  return std::max(kDefaultTol, 10.0 * floor);
-}
-
-std::string Unquote(const std::string& s) {
-  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') {
-    return s.substr(1, s.size() - 2);
-  }
-  return s;
-}
-
-nlohmann::json TypeIpoptOption(const std::string& key, const std::string& raw,
-                               const std::string& field) {
-  Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt =
-      Registry()->GetOption(key);
-  if (!Ipopt::IsValid(opt)) {
-    throw InputError(field,
-                     "unknown option; expected one of init, coarse_waypoints, "
-                     "refine_ratio, max_rounds, polish, multi_start, "
-                     "edge_search, reuse_settled, detour_start, "
-                     "cut_search, discrete_start or an Ipopt 3.11 option");
-  }
-  const std::string value = Unquote(raw);
-  switch (opt->Type()) {
-    case Ipopt::OT_Integer: {
-      char* end = nullptr;
-      errno = 0;
-      const long v = std::strtol(value.c_str(), &end, 10);
-      if (value.empty() || *end != '\0' || errno != 0 ||
-          v < std::numeric_limits<int>::min() ||
-          v > std::numeric_limits<int>::max() ||
-          !opt->IsValidIntegerSetting(static_cast<Ipopt::Index>(v))) {
-        std::ostringstream msg;
-        msg << "invalid value '" << value << "'; expected an integer";
-        if (opt->HasLower()) msg << " >= " << opt->LowerInteger();
-        if (opt->HasUpper()) msg << " <= " << opt->UpperInteger();
-        throw InputError(field, msg.str());
-      }
-      return static_cast<int>(v);
-    }
-    case Ipopt::OT_Number: {
-      char* end = nullptr;
-      const double v = std::strtod(value.c_str(), &end);
-      if (value.empty() || *end != '\0' || !std::isfinite(v) ||
-          !opt->IsValidNumberSetting(v)) {
-        std::ostringstream msg;
-        msg << "invalid value '" << value << "'; expected a number";
-        if (opt->HasLower()) {
-          msg << (opt->LowerStrict() ? " > " : " >= ") << opt->LowerNumber();
-        }
-        if (opt->HasUpper()) {
-          msg << (opt->UpperStrict() ? " < " : " <= ") << opt->UpperNumber();
-        }
-        throw InputError(field, msg.str());
-      }
-      return v;
-    }
-    case Ipopt::OT_String: {
-      if (!opt->IsValidStringSetting(value)) {
-        std::string valid;
-        for (const auto& entry : opt->GetValidStrings()) {
-          valid += (valid.empty() ? "" : ", ") + entry.value_;
-        }
-        throw InputError(
-            field, "unknown value '" + value + "'; expected one of " + valid);
-      }
-      return opt->MapStringSetting(value);
-    }
-    default:
-      throw InputError(field, "option of unknown type");
-  }
-}
-
-// Applies one typed option to Ipopt, by Ipopt's declared type.
-void SetIpoptOption(Ipopt::OptionsList& options, const std::string& key,
-                    const nlohmann::json& value) {
-  Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt =
-      Registry()->GetOption(key);
-  if (!Ipopt::IsValid(opt)) {
-    throw InputError("ipopt." + key, "unknown option");
-  }
-  bool ok = false;
-  switch (opt->Type()) {
-    case Ipopt::OT_Integer:
-      ok = options.SetIntegerValue(key, value.get<int>());
-      break;
-    case Ipopt::OT_Number:
-      ok = options.SetNumericValue(key, value.get<double>());
-      break;
-    case Ipopt::OT_String:
-      ok = options.SetStringValue(key, value.get<std::string>());
-      break;
-    default:
-      break;
-  }
-  if (!ok) throw InputError("ipopt." + key, "rejected by Ipopt");
-}
-
-// The TNLP: PathNlp's evaluations plus the start point and the solution.
-class PathTnlp : public Ipopt::TNLP {
- public:
-  // `arrival` (optional) is asked after every iteration whether the iterate
-  // (the last point a gradient was taken at) is where the run would end; if
-  // so the run stops (User_Requested_Stop) and arrived() is true.
-  using Arrival = std::function<bool(const double* x)>;
-  PathTnlp(const PathNlp& nlp, const double* x0, Clock::time_point deadline,
-           const Arrival* arrival = nullptr)
-      : nlp_(nlp),
-        x0_(x0),
-        deadline_(deadline),
-        arrival_(arrival),
-        x_(x0, x0 + nlp.num_variables()),
-        lambda_(nlp.num_constraints(), 0.0) {}
-
-  const std::vector<double>& x() const { return x_; }
-  const std::vector<double>& lambda() const { return lambda_; }
-  bool finalized() const { return finalized_; }
-  bool arrived() const { return arrived_; }
-
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
-                    Ipopt::Index& nnz_h_lag,
-                    IndexStyleEnum& index_style) override {
-    n = nlp_.num_variables();
-    m = nlp_.num_constraints();
-    nnz_jac_g = nlp_.jacobian_nnz();
-    nnz_h_lag = nlp_.hessian_nnz();
-    index_style = C_STYLE;
-    return true;
-  }
-  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u,
-                       Ipopt::Index /*m*/, Ipopt::Number* g_l,
-                       Ipopt::Number* g_u) override {
-    std::fill(x_l, x_l + n, -PathNlp::kInfinity);
-    std::fill(x_u, x_u + n, PathNlp::kInfinity);
-    nlp_.ConstraintBounds(g_l, g_u);
-    return true;
-  }
-  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x,
-                          bool /*init_z*/, Ipopt::Number* /*z_L*/,
-                          Ipopt::Number* /*z_U*/, Ipopt::Index /*m*/,
-                          bool /*init_lambda*/,
-                          Ipopt::Number* /*lambda*/) override {
-    if (init_x) std::copy(x0_, x0_ + n, x);
-    return true;
-  }
-  bool eval_f(Ipopt::Index /*n*/, const Ipopt::Number* x, bool /*new_x*/,
-              Ipopt::Number& obj_value) override {
-    obj_value = nlp_.Objective(x);
-    return true;
-  }
-  bool eval_grad_f(Ipopt::Index /*n*/, const Ipopt::Number* x, bool /*new_x*/,
-                   Ipopt::Number* grad_f) override {
-    nlp_.Gradient(x, grad_f);
-    if (arrival_ != nullptr) iterate_.assign(x, x + nlp_.num_variables());
-    return true;
-  }
-  bool eval_g(Ipopt::Index /*n*/, const Ipopt::Number* x, bool /*new_x*/,
-              Ipopt::Index /*m*/, Ipopt::Number* g) override {
-    nlp_.Constraints(x, g);
-    return true;
-  }
-  bool eval_jac_g(Ipopt::Index /*n*/, const Ipopt::Number* x, bool /*new_x*/,
-                  Ipopt::Index /*m*/, Ipopt::Index /*nele_jac*/,
-                  Ipopt::Index* iRow, Ipopt::Index* jCol,
-                  Ipopt::Number* values) override {
-    if (values == nullptr) {
-      nlp_.JacobianStructure(iRow, jCol);
-    } else {
-      nlp_.JacobianValues(x, values);
-    }
-    return true;
-  }
-  bool eval_h(Ipopt::Index /*n*/, const Ipopt::Number* x, bool /*new_x*/,
-              Ipopt::Number obj_factor, Ipopt::Index /*m*/,
-              const Ipopt::Number* lambda, bool /*new_lambda*/,
-              Ipopt::Index /*nele_hess*/, Ipopt::Index* iRow,
-              Ipopt::Index* jCol, Ipopt::Number* values) override {
-    if (values == nullptr) {
-      nlp_.HessianStructure(iRow, jCol);
-    } else {
-      nlp_.HessianValues(x, obj_factor, lambda, values);
-    }
-    return true;
-  }
-  void finalize_solution(Ipopt::SolverReturn /*status*/, Ipopt::Index n,
-                         const Ipopt::Number* x, const Ipopt::Number* /*z_L*/,
-                         const Ipopt::Number* /*z_U*/, Ipopt::Index m,
-                         const Ipopt::Number* /*g*/,
-                         const Ipopt::Number* lambda,
-                         Ipopt::Number /*obj_value*/,
-                         const Ipopt::IpoptData* /*ip_data*/,
-                         Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
-    if (x != nullptr) x_.assign(x, x + n);
-    if (lambda != nullptr) lambda_.assign(lambda, lambda + m);
-    finalized_ = true;
-  }
-  bool intermediate_callback(
-      Ipopt::AlgorithmMode /*mode*/, Ipopt::Index /*iter*/,
-      Ipopt::Number /*obj_value*/, Ipopt::Number /*inf_pr*/,
-      Ipopt::Number /*inf_du*/, Ipopt::Number /*mu*/, Ipopt::Number /*d_norm*/,
-      Ipopt::Number /*regularization_size*/, Ipopt::Number /*alpha_du*/,
-      Ipopt::Number /*alpha_pr*/, Ipopt::Index /*ls_trials*/,
-      const Ipopt::IpoptData* /*ip_data*/,
-      Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
-    if (arrival_ != nullptr && !iterate_.empty() &&
-        (*arrival_)(iterate_.data())) {
-      arrived_ = true;
-      return false;
-    }
-    return Clock::now() < deadline_;  // false: User_Requested_Stop
-  }
-
- private:
-  const PathNlp& nlp_;
-  const double* x0_;
-  Clock::time_point deadline_;
-  const Arrival* arrival_;
-  std::vector<double> iterate_;
-  bool arrived_ = false;
-  std::vector<double> x_;
-  std::vector<double> lambda_;
-  bool finalized_ = false;
-};
-
-struct SolveSettings {
-  std::string init = "surface";
-  int coarse_waypoints = 0;
-  int refine_ratio = 8;
-  int max_rounds = 20;
-  bool polish = true;
-  bool multi_start = true;
-  bool edge_search = true;
-  bool reuse_settled = true;
-  bool detour_start = true;
-  bool cut_search = true;
-  bool discrete_start = true;
-  nlohmann::json ipopt = nlohmann::json::object();  // typed Ipopt options
-  double tol = kDefaultTol;
-  int max_iterations = -1;  // total over all Ipopt runs; -1: Ipopt's own
-  Clock::time_point deadline = Clock::time_point::max();
-  bool timed = false;
-};
-
-struct RunOutcome {
-  int code = kNotRun;
-  int iterations = 0;
-  double kkt_error = std::numeric_limits<double>::quiet_NaN();
-  double constraint_violation = std::numeric_limits<double>::quiet_NaN();
-  double dual_infeasibility = std::numeric_limits<double>::quiet_NaN();
-  double complementarity = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> lambda;
-  bool arrived = false;  // stopped where PathTnlp's arrival test said
-};
-
-// One IpoptApplication per DoSolve, reused by every run.
-Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeApplication(
-    const SolveSettings& settings) {
-  // What IpoptApplication(false, false) builds, minus the registration.
-  Ipopt::SmartPtr<Ipopt::RegisteredOptions> registry = Registry();
-  Ipopt::SmartPtr<Ipopt::Journalist> journalist = new Ipopt::Journalist();
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(
-      registry, new Ipopt::OptionsList(registry, journalist), journalist);
-  // print_level applies to the journal named "console"; ours is stderr so
-  // that a verbose run never corrupts the result JSON on stdout.
-  app->Jnlst()->AddFileJournal("console", "stderr", Ipopt::J_ITERSUMMARY);
-  Ipopt::OptionsList& options = *app->Options();
-  options.SetNumericValue("tol", settings.tol);
-  for (auto it = settings.ipopt.begin(); it != settings.ipopt.end(); ++it) {
-    SetIpoptOption(options, it.key(), it.value());
-  }
-  std::istringstream no_options_file;  // never read ./ipopt.opt
-  if (app->Initialize(no_options_file) != Ipopt::Solve_Succeeded) {
-    throw std::runtime_error("Ipopt: Initialize failed");
-  }
-  return app;
-}
-
-// One Ipopt run of nlp from *path; writes the solution back into *path.
-RunOutcome RunIpopt(Ipopt::IpoptApplication& app, const PathNlp& nlp,
-                    const SolveSettings& settings, int iteration_budget,
-                    Path* path, const PathTnlp::Arrival* arrival = nullptr) {
-  Ipopt::OptionsList& options = *app.Options();
-  // The budgets shrink from run to run; a user's ipopt.max_iter wins.
-  if (iteration_budget >= 0 && !settings.ipopt.contains("max_iter")) {
-    options.SetIntegerValue("max_iter", iteration_budget);
-  }
-  if (settings.timed && !settings.ipopt.contains("max_cpu_time")) {
-    const double remaining =
-        std::chrono::duration<double>(settings.deadline - Clock::now()).count();
-    options.SetNumericValue("max_cpu_time", std::max(remaining, 1e-6));
-  }
-  RunOutcome out;
-  Ipopt::ApplicationReturnStatus status;
-  Ipopt::SmartPtr<PathTnlp> tnlp =
-      new PathTnlp(nlp, path->data() + 3, settings.deadline, arrival);
-  status = app.OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
-  out.code = status;
-  out.arrived = tnlp->arrived();
-  Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app.Statistics();
-  if (Ipopt::IsValid(stats)) {
-    out.iterations = stats->IterationCount();
-    stats->Infeasibilities(out.dual_infeasibility, out.constraint_violation,
-                           out.complementarity, out.kkt_error);
-  }
-  if (tnlp->finalized()) {
-    std::copy(tnlp->x().begin(), tnlp->x().end(), path->data() + 3);
-    out.lambda = tnlp->lambda();
-  } else {
-    out.lambda.assign(nlp.num_constraints(), 0.0);
-  }
-  return out;
-}
-
-// Waypoint counts from coarse to fine, ending at n.
-std::vector<int> Levels(int n, int coarse, int ratio) {
-  std::vector<int> levels = {n};
-  if (coarse <= 0) return levels;
-  while (levels.front() > 2 * coarse) {
-    levels.insert(levels.begin(),
-                  std::max(coarse, (levels.front() - 1) / ratio + 1));
-  }
-  return levels;
-}
-
-// Outer face-assignment loop at one waypoint count: solve, re-assign, until
-// the assignment is stable (or a limit or an Ipopt failure stops it).
-struct LevelOutcome {
-  SolveStatus status = SolveStatus::kConverged;
-  int rounds = 0;
-  int iterations = 0;
-  bool stable = false;
-  bool stop = false;   // a limit or a failure: no further levels
-  int edge_moves = 0;  // rounds that ImproveAcrossEdges started
-  RunOutcome last;
-  bool reused = false;  // ended on a known result (KnownResults)
-};
-
-// The results one solve's searches have settled, each under the face
-// assignment and path its last Ipopt run ended with. Most search trials lead
-// back to one of them; the rest of a level depends only on that state, so a
-// run on the same assignment whose iterate comes within kSameStateDistance x
-// size of the path stops there and takes the result.
-class KnownResults {
- public:
-  struct Entry {
-    Assignment faces;
-    Path path;
-    LevelOutcome outcome;
-  };
-  explicit KnownResults(const Problem& problem)
-      : near_(kSameStateDistance * problem.Size()) {}
-
-  void Add(const Assignment& faces, const Path& path,
-           const LevelOutcome& outcome) {
-    entries_.push_back({faces, path, outcome});
-  }
-  // The entry on `faces` whose free waypoints lie within reach of the
-  // iterate x (free waypoints, row-major), or null.
-  const Entry* Near(const Assignment& faces, const double* x) const {
-    for (const Entry& e : entries_) {
-      if (!SameFaces(faces, e.faces)) continue;
-      const int free = static_cast<int>(e.path.rows()) - 2;
-      const Eigen::Map<const Path> iterate(x, free, 3);
-      if (LargestWaypointDistance(iterate, e.path.middleRows(1, free)) <=
-          near_) {
-        return &e;
-      }
-    }
-    return nullptr;
-  }
-  bool Any(const Assignment& faces) const {
-    for (const Entry& e : entries_) {
-      if (SameFaces(faces, e.faces)) return true;
-    }
-    return false;
-  }
-  int reuses = 0;
-
- private:
-  static bool SameFaces(const Assignment& a, const Assignment& b) {
-    if (a.size() != b.size()) return false;
-    for (size_t i = 1; i + 1 < a.size(); ++i) {
-      if (a[i].face != b[i].face || a[i].pinned != b[i].pinned) return false;
-    }
-    return true;
-  }
-  double near_;
-  std::vector<Entry> entries_;
-};
-
-// `known` (optional): settled results a run may arrive at (KnownResults).
-LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
-                        const SolveSettings& s, int* total_iterations,
-                        Path* path, Assignment* faces, int cap = -1,
-                        KnownResults* known = nullptr) {
-  const Solid& solid = *problem.solid;
-  LevelOutcome out;
-  struct KktPoint {
-    Path path;
-    Assignment faces;
-    RunOutcome last;
-    double energy = 0.0;
-  };
-  std::optional<KktPoint> kkt;  // the last KKT point of the disjunction
-  while (out.rounds < s.max_rounds) {
-    int budget = -1;
-    if (s.max_iterations >= 0) {
-      budget = s.max_iterations - *total_iterations;
-      if (budget <= 0) {
-        out.status = SolveStatus::kIterationLimit;
-        out.stop = true;
-        return out;
-      }
-    }
-    if (cap >= 0) {
-      // An exploratory start's own allowance (not the user's budget).
-      const int left = cap - out.iterations;
-      if (left <= 0) {
-        out.status = SolveStatus::kIterationLimit;
-        return out;
-      }
-      budget = budget < 0 ? left : std::min(budget, left);
-    }
-    if (s.timed && Clock::now() >= s.deadline) {
-      out.status = SolveStatus::kTimeLimit;
-      out.stop = true;
-      return out;
-    }
-    const std::vector<ConstraintRow> rows =
-        BuildRows(solid, *faces, problem.feasibility, *path);
-    const PathNlp nlp(solid, problem.start, problem.goal,
-                      static_cast<int>(path->rows()), rows);
-    const KnownResults::Entry* arrived_at = nullptr;
-    const PathTnlp::Arrival arrival = [&](const double* x) {
-      arrived_at = known->Near(*faces, x);
-      return arrived_at != nullptr;
-    };
-    const bool watch = known != nullptr && known->Any(*faces);
-    out.last = RunIpopt(app, nlp, s, budget, path, watch ? &arrival : nullptr);
-    ++out.rounds;
-    out.iterations += out.last.iterations;
-    *total_iterations += out.last.iterations;
-    if (out.last.arrived && arrived_at != nullptr) {
-      ++known->reuses;
-      *path = arrived_at->path;
-      *faces = arrived_at->faces;
-      out.last = arrived_at->outcome.last;
-      out.status = arrived_at->outcome.status;
-      out.stable = arrived_at->outcome.stable;
-      out.reused = true;
-      return out;
-    }
-    out.status = StatusFromReturnCode(out.last.code);
-    if (!IsSuccess(out.status)) {
-      out.stop = true;
-      return out;
-    }
-    if (UpdateAssignment(solid, problem.feasibility, *path, rows,
-                         out.last.lambda, faces) == 0) {
-      // A KKT point of the disjunction. If the edge moves since the last
-      // one did not lower the energy, they only cycle: keep the lower one.
-      const double energy = PathEnergy(*path);
-      if (kkt && !(energy < kkt->energy * (1.0 - 1e-12))) {
-        *path = kkt->path;
-        *faces = kkt->faces;
-        out.last = kkt->last;
-        out.stable = true;
-        return out;
-      }
-      kkt = KktPoint{*path, *faces, out.last, energy};
-      // Try moving waypoints across edges.
-      Path moved = *path;
-      if (ImproveAcrossEdges(solid, problem.feasibility, &moved, faces) == 0) {
-        out.stable = true;
-        return out;
-      }
-      *path = std::move(moved);
-      ++out.edge_moves;
-    }
-  }
-  // Still changing after max_rounds: the outer loop's own limit, unless a
-  // KKT point was reached on the way (the later rounds only tried edge
-  // moves from it).
-  if (kkt) {
-    *path = kkt->path;
-    *faces = kkt->faces;
-    out.last = kkt->last;
-    out.stable = true;
-    return out;
-  }
-  out.status = SolveStatus::kIterationLimit;
-  return out;
-}
-
-nlohmann::json LevelLog(int waypoints, const LevelOutcome& o) {
-  return {{"waypoints", waypoints},
-          {"rounds", o.rounds},
-          {"iterations", o.iterations},
-          {"assignment_stable", o.stable},
-          {"edge_move_rounds", o.edge_moves},
-          {"ipopt_status", ReturnCodeName(o.last.code)}};
-}
-
-}  // namespace
-
-std::vector<int> AllReturnCodes() {
-  std::vector<int> codes;
-  for (const CodeInfo& info : kCodes) codes.push_back(info.code);
-  return codes;
-}
-
-std::string ReturnCodeName(int code) {
-  if (code == kNotRun) return "not_run";
-  const CodeInfo* info = FindCode(code);
-  return info ? info->name : "unknown(" + std::to_string(code) + ")";
-}
-
-bool IsIpoptOption(const std::string& key) {
-  return Ipopt::IsValid(Registry()->GetOption(key));
-}
-
-SolveStatus StatusFromReturnCode(int code) {
-  const CodeInfo* info = FindCode(code);
-  return info ? info->status : SolveStatus::kNumericalError;
-}
-
-}  // namespace ipopt
-
-std::vector<OptionSpec> IpoptSolver::option_specs() const {
-  using T = OptionSpec::Type;
-  std::vector<OptionSpec> specs = {
-      {"init",
-       T::kString,
-       "surface",
-       {"surface", "straight"},
-       "surface: the straight line projected onto the boundary, solved "
-       "coarse-to-fine; straight: the plain straight line (eq. 15) at N"},
-      {"coarse_waypoints",
-       T::kInt,
-       16,
-       {},
-       "first level of coarse-to-fine (N > 2x this); 0 disables it"},
-      {"refine_ratio", T::kInt, 8, {}, "waypoint ratio between levels (>= 2)"},
-      {"max_rounds",
-       T::kInt,
-       20,
-       {},
-       "face re-assignment rounds per level (>= 1)"},
-      {"polish",
-       T::kBool,
-       true,
-       {},
-       "project waypoints onto their faces after the last solve"},
-      {"multi_start",
-       T::kBool,
-       true,
-       {},
-       "if the projected straight line jumps across the solid, also start "
-       "from four detours round it and keep the best"},
-      {"edge_search",
-       T::kBool,
-       true,
-       {},
-       "shift each change of face by one waypoint either way while that "
-       "lowers the energy"},
-      {"detour_start",
-       T::kBool,
-       true,
-       {},
-       "if the solved path jumps through the solid, re-solve from four "
-       "detours round the part, each also evenly spaced "
-       "(docs/cut_search.md)"},
-      {"reuse_settled",
-       T::kBool,
-       true,
-       {},
-       "a search trial whose iterate reaches a settled result's face "
-       "assignment next to its path stops there and takes that result "
-       "(docs/ipopt.md)"},
-  };
-  for (OptionSpec& spec : SharedSearchOptionSpecs()) {
-    specs.push_back(std::move(spec));
-  }
-  return specs;
-}
-
-nlohmann::json IpoptSolver::ResolveOptions(
-    const std::map<std::string, std::string>& raw) const {
-  std::map<std::string, std::string> own;
-  std::map<std::string, std::string> passed;
-  for (const auto& [full_key, value] : raw) {
-    const std::string key =
-        full_key.rfind("ipopt.", 0) == 0 ? full_key.substr(6) : full_key;
-    (ipopt::IsOwnKey(key) ? own : passed)[key] = value;
-  }
-  nlohmann::json resolved = Solver::ResolveOptions(own);
-  const int coarse = resolved["coarse_waypoints"].get<int>();
-  if (coarse < 0 || coarse == 1 || coarse == 2) {
-    throw InputError("ipopt.coarse_waypoints", "must be 0 (off) or at least 3");
-  }
-  if (resolved["refine_ratio"].get<int>() < 2) {
-    throw InputError("ipopt.refine_ratio", "must be >= 2");
-  }
-  if (resolved["max_rounds"].get<int>() < 1) {
-    throw InputError("ipopt.max_rounds", "must be >= 1");
-  }
-  resolved.update(ipopt::DefaultIpoptOptions());
-  for (const auto& [key, value] : passed) {
-    resolved[key] = ipopt::TypeIpoptOption(key, value, "ipopt." + key);
-  }
-  return resolved;
-}
 
 SolveResult IpoptSolver::DoSolve(const Problem& problem,
                                  const SolveRequest& request) const {
@@ -859,18 +42,23 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   s.detour_start = options.at("detour_start").get<bool>();
   s.cut_search = options.at("cut_search").get<bool>();
   s.discrete_start = options.at("discrete_start").get<bool>();
+  if (options.at("search.strategy").get<std::string>() == "none") {
+    // The local solver alone: the straight start at N (no coarse levels),
+    // no multi-start, crossing trials, searches or detours.
+    s.init = "straight";
+    s.multi_start = false;
+    s.edge_search = false;
+    s.reuse_settled = false;
+    s.detour_start = false;
+    s.cut_search = false;
+    s.discrete_start = false;
+  }
   for (auto it = options.begin(); it != options.end(); ++it) {
     if (!ipopt::IsOwnKey(it.key())) s.ipopt[it.key()] = it.value();
   }
   s.tol = request.common.tolerance > 0 ? request.common.tolerance
                                        : ipopt::DefaultTol(problem);
-  s.max_iterations = request.common.max_iterations;
-  if (std::isfinite(request.common.max_time_s)) {
-    s.timed = true;
-    s.deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                          std::chrono::duration<double>(
-                              std::max(0.0, request.common.max_time_s)));
-  }
+  search::Budget budget(request.common, t0);
 
   // Initial path(s) and the waypoint counts to solve at.
   const int n = problem.num_waypoints;
@@ -891,25 +79,21 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = ipopt::MakeApplication(s);
 
   // First level: every start; the lowest polished energy wins.
-  int total_iterations = 0;
   int total_rounds = 0;
   // The user's iteration or time budget is spent (checked between solves).
-  const auto budget_spent = [&] {
-    return (s.max_iterations >= 0 && total_iterations >= s.max_iterations) ||
-           (s.timed && ipopt::Clock::now() >= s.deadline);
-  };
+  const auto budget_spent = [&] { return budget.Exhausted(); };
   nlohmann::json level_log = nlohmann::json::array();
   nlohmann::json start_log = nlohmann::json::array();
   Path path;
-  ipopt::Assignment faces;
+  ipopt::FaceAssignment faces;
   ipopt::LevelOutcome outcome;
   double best_energy = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < starts.size(); ++k) {
     Path candidate = starts[k];
-    ipopt::Assignment candidate_faces =
+    ipopt::FaceAssignment candidate_faces =
         ipopt::AssignFromPath(solid, candidate, feasibility);
     const ipopt::LevelOutcome o = ipopt::SolveLevel(
-        *app, problem, s, &total_iterations, &candidate, &candidate_faces,
+        *app, problem, s, &budget, &candidate, &candidate_faces,
         k == 0 ? -1 : ipopt::kDetourStartCap);
     total_rounds += o.rounds;
     Path polished = candidate;
@@ -945,12 +129,11 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   ipopt::RunOutcome last = outcome.last;
   bool stable = outcome.stable;
   for (size_t level = 1; level < levels.size() && !stop; ++level) {
-    ipopt::Assignment fine;
+    ipopt::FaceAssignment fine;
     path = ipopt::RefinePath(solid, feasibility, path, faces, levels[level],
                              &fine);
     faces = std::move(fine);
-    outcome =
-        ipopt::SolveLevel(*app, problem, s, &total_iterations, &path, &faces);
+    outcome = ipopt::SolveLevel(*app, problem, s, &budget, &path, &faces);
     total_rounds += outcome.rounds;
     level_log.push_back(ipopt::LevelLog(levels[level], outcome));
     status = outcome.status;
@@ -988,15 +171,15 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
               std::pair<int, int>{i + 1, faces[i].face}}) {
           if (trials >= ipopt::kMaxCrossingTrials) break;
           Path trial = path;
-          ipopt::Assignment trial_faces = faces;
+          ipopt::FaceAssignment trial_faces = faces;
           if (!ipopt::MoveToFace(solid, feasibility, w, face, &trial,
                                  &trial_faces)) {
             continue;
           }
           ++trials;
           const ipopt::LevelOutcome o =
-              ipopt::SolveLevel(*app, problem, s, &total_iterations, &trial,
-                                &trial_faces, ipopt::kTrialCap);
+              ipopt::SolveLevel(*app, problem, s, &budget, &trial, &trial_faces,
+                                ipopt::kTrialCap);
           total_rounds += o.rounds;
           Path trial_polished = trial;
           ipopt::PolishPath(solid, feasibility, trial_faces, &trial_polished);
@@ -1034,9 +217,9 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   if (!stop && IsSuccess(status) && path.rows() == n &&
       n <= CutSearchSettings{}.max_waypoints &&
       (s.cut_search || s.discrete_start || s.detour_start)) {
-    ipopt::Assignment trial_faces;
+    ipopt::FaceAssignment trial_faces;
     ipopt::LevelOutcome trial_outcome;
-    const auto polished = [&](Path p, const ipopt::Assignment& f) {
+    const auto polished = [&](Path p, const ipopt::FaceAssignment& f) {
       ipopt::PolishPath(solid, feasibility, f, &p);
       return p;
     };
@@ -1048,20 +231,22 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       incumbent.status = status;
       incumbent.last = last;
       incumbent.stable = stable;
-      known.Add(faces, path, incumbent);
+      known.Add(faces, path, {faces, path, incumbent});
     }
     // Re-solves in place from a trial path (at most `cap` iterations); the
     // polished energy, or +inf if the outer loop did not settle.
     const auto resolve_capped = [&](Path* trial, int cap) {
       trial_faces = ipopt::AssignFromPath(solid, *trial, feasibility);
-      trial_outcome = ipopt::SolveLevel(*app, problem, s, &total_iterations,
-                                        trial, &trial_faces, cap,
-                                        s.reuse_settled ? &known : nullptr);
+      trial_outcome =
+          ipopt::SolveLevel(*app, problem, s, &budget, trial, &trial_faces, cap,
+                            s.reuse_settled ? &known : nullptr);
       total_rounds += trial_outcome.rounds;
       if (!IsSuccess(trial_outcome.status) || !trial_outcome.stable) {
         return std::numeric_limits<double>::infinity();
       }
-      if (!trial_outcome.reused) known.Add(trial_faces, *trial, trial_outcome);
+      if (!trial_outcome.reused) {
+        known.Add(trial_faces, *trial, {trial_faces, *trial, trial_outcome});
+      }
       solved.push_back(polished(*trial, trial_faces));
       return PathEnergy(solved.back());
     };
@@ -1071,7 +256,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
     // A path being improved, with the state of the solve that gave it.
     struct Branch {
       Path path;
-      ipopt::Assignment faces;
+      ipopt::FaceAssignment faces;
       ipopt::RunOutcome last;
       bool stable = false;
       double energy = 0.0;
@@ -1178,7 +363,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   }
   // A run cut short at a coarse level still returns N waypoints.
   if (path.rows() != n) {
-    ipopt::Assignment fine;
+    ipopt::FaceAssignment fine;
     path = ipopt::RefinePath(solid, feasibility, path, faces, n, &fine);
     faces = std::move(fine);
   }
@@ -1197,11 +382,11 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   SolveResult result;
   result.status = status;
   result.waypoints = std::move(path);
-  result.iterations = total_iterations;
+  result.iterations = budget.used();
   result.details = {
       {"ipopt_status", ipopt::ReturnCodeName(last.code)},
 
-      {"iterations", total_iterations},
+      {"iterations", budget.used()},
       {"kkt_error", last.kkt_error},
       {"constraint_violation", last.constraint_violation},
       {"dual_infeasibility", last.dual_infeasibility},
