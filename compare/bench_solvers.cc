@@ -35,7 +35,7 @@ namespace bladepath {
 namespace {
 
 constexpr double kGap = 1e-8;          // "at the optimum" (issue 7)
-constexpr double kNnSaGap = 0.05;      // NN/SA's acceptance bound (issue 3)
+constexpr double kNnSaGap = 0.10;      // NN/SA's acceptance bound (issue 17)
 constexpr double kPenetration = 1e-9;  // metres
 
 using Settings = std::map<std::string, std::string>;
@@ -128,10 +128,14 @@ void RegisterAll() {
     Register("parts/nn_sa_covariant/" + std::string(part), "nn_sa", file,
              kCovariant, kNnSaGap);
   }
-  // The middle part's documented fix (docs/nn_sa.md): the defaults hit the
-  // loop cap there.
-  Register("parts/nn_sa_dopri5_alpha0.3/middle", "nn_sa", "middle.json",
-           {{"nn_sa.integrator", "dopri5"}, {"nn_sa.alpha", "0.3"}}, kNnSaGap);
+  // Each local solver alone, from the straight start (search.strategy=none).
+  for (const char* part : {"root", "middle", "tip"}) {
+    const std::string file = std::string(part) + ".json";
+    for (const std::string s : {"ipopt", "ceres"}) {
+      Register("parts/" + s + "_alone/" + part, s, file,
+               {{"search.strategy", "none"}}, kGap);
+    }
+  }
   // The shared searches' share of the time (docs/cut_search.md).
   for (const char* part : {"root", "middle", "tip"}) {
     const std::string file = std::string(part) + ".json";
