@@ -42,6 +42,9 @@ constexpr double kOptimiserTol = 1e-8;
 constexpr double kNnSaGap = 0.05;
 // A warm start from an optimum whose basin is clear (one face) settles at once.
 constexpr int kWarmIterationsOneFace = 5;
+// ... and stays where it was, to this fraction of the part's size: an
+// energy converged to a relative 1e-12 pins waypoints to about its root.
+constexpr double kWarmMove = 1e-6;
 
 // What is asked of a backend.
 enum class Role {
@@ -140,6 +143,30 @@ class SolverConformance
   PathExample example_;
 };
 
+// An optimiser's result: a success at the optimum, feasible.
+void ExpectAtTheOptimum(const PathExample& e, const SolveResult& r) {
+  EXPECT_TRUE(IsSuccess(r.status));
+  EXPECT_NEAR(r.metrics.energy, e.optimum_energy,
+              kOptimiserTol * e.optimum_energy);
+  EXPECT_LE(r.metrics.max_penetration, kFeasibleTol);
+  if (OnSurface(e.problem)) {
+    EXPECT_LE(r.metrics.max_surface_gap, kFeasibleTol);
+  }
+}
+
+// What the paper's flow achieves: it stops converged or at its loop limit,
+// never inside the part, and near the optimum on one smooth face.
+void ExpectNnSaOutcome(const PathExample& e, const SolveResult& r) {
+  EXPECT_TRUE(r.status == SolveStatus::kConverged ||
+              r.status == SolveStatus::kIterationLimit);
+  EXPECT_LE(r.metrics.max_penetration, kFeasibleTol);
+  if (OnOneSmoothFace(e)) {
+    EXPECT_EQ(r.status, SolveStatus::kConverged);
+    EXPECT_LE(r.metrics.energy, e.optimum_energy * (1 + kNnSaGap));
+  }
+  ExpectNnSaIgnoresOnSurface(e, r);
+}
+
 TEST_P(SolverConformance, ReachesTheOptimum) {
   const PathExample& e = example_;
   const Problem& p = e.problem;
@@ -149,23 +176,10 @@ TEST_P(SolverConformance, ReachesTheOptimum) {
   ExpectWellFormed(e, r);
   switch (role_) {
     case Role::kOptimiser:
-      EXPECT_TRUE(IsSuccess(r.status));
-      EXPECT_NEAR(r.metrics.energy, e.optimum_energy,
-                  kOptimiserTol * e.optimum_energy);
-      EXPECT_LE(r.metrics.max_penetration, kFeasibleTol);
-      if (OnSurface(p)) {
-        EXPECT_LE(r.metrics.max_surface_gap, kFeasibleTol);
-      }
+      ExpectAtTheOptimum(e, r);
       break;
     case Role::kHeuristic:
-      EXPECT_TRUE(r.status == SolveStatus::kConverged ||
-                  r.status == SolveStatus::kIterationLimit);
-      EXPECT_LE(r.metrics.max_penetration, kFeasibleTol);
-      if (OnOneSmoothFace(e)) {
-        EXPECT_EQ(r.status, SolveStatus::kConverged);
-        EXPECT_LE(r.metrics.energy, e.optimum_energy * (1 + kNnSaGap));
-      }
-      ExpectNnSaIgnoresOnSurface(e, r);
+      ExpectNnSaOutcome(e, r);
       break;
     case Role::kBaseline:
       // Eq. 15 as it is: the unconstrained minimum of E, so no optimum lies
@@ -179,47 +193,72 @@ TEST_P(SolverConformance, ReachesTheOptimum) {
   }
 }
 
+TEST_P(SolverConformance, SameInputSameResult) {
+  const SolveResult a = SolveWith(backend(), example_.problem);
+  const SolveResult b = SolveWith(backend(), example_.problem);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.iterations, b.iterations);
+  ASSERT_EQ(a.waypoints.rows(), b.waypoints.rows());
+  EXPECT_TRUE((a.waypoints.array() == b.waypoints.array()).all());
+}
+
 // --init from the backend's own previous result.
 TEST_P(SolverConformance, WarmStartsFromItsOwnResult) {
   const PathExample& e = example_;
-  const Problem& p = e.problem;
-  const SolveResult cold = SolveWith(backend(), p);
-  ASSERT_EQ(cold.waypoints.rows(), p.num_waypoints);
-  const SolveResult warm = SolveWith(backend(), p, {}, cold.waypoints);
+  const SolveResult cold = SolveWith(backend(), e.problem);
+  ASSERT_EQ(cold.waypoints.rows(), e.problem.num_waypoints);
+  const SolveResult warm = SolveWith(backend(), e.problem, {}, cold.waypoints);
   SCOPED_TRACE("cold: " + Describe(cold) + "; warm: " + Describe(warm));
   ExpectWellFormed(e, warm);
   switch (role_) {
     case Role::kOptimiser:
-      EXPECT_TRUE(IsSuccess(warm.status));
+      ExpectAtTheOptimum(e, warm);
       EXPECT_LE(warm.metrics.energy, cold.metrics.energy * (1 + 1e-9));
-      EXPECT_NEAR(warm.metrics.energy, e.optimum_energy,
-                  kOptimiserTol * e.optimum_energy);
-      EXPECT_LE(warm.metrics.max_penetration, kFeasibleTol);
-      if (OnSurface(p)) {
-        EXPECT_LE(warm.metrics.max_surface_gap, kFeasibleTol);
-      }
       EXPECT_LE(warm.iterations, cold.iterations);
       // On the cambered sections both backends run their whole search
       // again from the optimum (issue 15), so only "no more" is asked there.
       if (OnOneSmoothFace(e)) {
         EXPECT_LE(warm.iterations, kWarmIterationsOneFace);
+        EXPECT_LE(LargestWaypointDistance(warm.waypoints, cold.waypoints),
+                  kWarmMove * e.problem.Size());
       }
       break;
     case Role::kHeuristic:
       // The flow restarts its temperature schedule: a warm start is no
-      // cheaper and may end a little higher, within the same gap.
-      EXPECT_TRUE(warm.status == SolveStatus::kConverged ||
-                  warm.status == SolveStatus::kIterationLimit);
+      // cheaper and may end a little higher, within the same gap. From a
+      // result stalled far off the part it may end with waypoints inside
+      // (the flatback), so nothing more than the status is claimed there.
       if (OnOneSmoothFace(e)) {
-        EXPECT_EQ(warm.status, SolveStatus::kConverged);
-        EXPECT_LE(warm.metrics.energy, e.optimum_energy * (1 + kNnSaGap));
-        EXPECT_LE(warm.metrics.max_penetration, kFeasibleTol);
+        ExpectNnSaOutcome(e, warm);
+      } else {
+        EXPECT_TRUE(warm.status == SolveStatus::kConverged ||
+                    warm.status == SolveStatus::kIterationLimit);
+        ExpectNnSaIgnoresOnSurface(e, warm);
       }
-      ExpectNnSaIgnoresOnSurface(e, warm);
       break;
     case Role::kBaseline:
       EXPECT_TRUE(warm.waypoints == cold.waypoints);
       EXPECT_EQ(warm.status, cold.status);
+      break;
+  }
+}
+
+// --init with the seed's straight line (eq. 15), a poor start.
+TEST_P(SolverConformance, WarmStartsFromTheStraightLine) {
+  const PathExample& e = example_;
+  const Path line = StraightLinePath(e.problem);
+  const SolveResult r = SolveWith(backend(), e.problem, {}, line);
+  SCOPED_TRACE(Describe(r));
+  ExpectWellFormed(e, r);
+  switch (role_) {
+    case Role::kOptimiser:
+      ExpectAtTheOptimum(e, r);
+      break;
+    case Role::kHeuristic:
+      ExpectNnSaOutcome(e, r);
+      break;
+    case Role::kBaseline:
+      EXPECT_TRUE(r.waypoints == line);
       break;
   }
 }
