@@ -107,13 +107,11 @@ void ExpectWellFormed(const PathExample& e, const SolveResult& r) {
   }
 }
 
-// The optimum stays on one smooth face (the cylinders' side, the cone's):
-// its basin is clear. There the paper's flow reaches it to kNnSaGap; on the
-// cambered sections it stops at its loop limit far above it (see nn_sa's
-// rows in tests/regression/baseline.csv), so no energy is claimed there.
-bool OnOneSmoothFace(const PathExample& e) {
-  return e.closed_form || e.name == "elliptic_cone_tip";
-}
+// Where the optimum stays on one smooth face the paper's flow reaches it to
+// kNnSaGap; on the cambered sections it stops at its loop limit far above
+// it (see nn_sa's rows in tests/regression/baseline.csv), so no energy is
+// claimed there.
+bool OnOneSmoothFace(const PathExample& e) { return e.one_face; }
 
 // The seed's method keeps waypoints outside only: it has no on-surface mode
 // and solves an on_surface problem as outside. Asserted as it stands, so
@@ -216,7 +214,7 @@ TEST_P(SolverConformance, WarmStartsFromItsOwnResult) {
       EXPECT_LE(warm.metrics.energy, cold.metrics.energy * (1 + 1e-9));
       EXPECT_LE(warm.iterations, cold.iterations);
       // On the cambered sections both backends run their whole search
-      // again from the optimum (issue 15), so only "no more" is asked there.
+      // again from the optimum, so only "no more" is asked there.
       if (OnOneSmoothFace(e)) {
         EXPECT_LE(warm.iterations, kWarmIterationsOneFace);
         EXPECT_LE(LargestWaypointDistance(warm.waypoints, cold.waypoints),
@@ -313,11 +311,11 @@ INSTANTIATE_TEST_SUITE_P(
 
 // ------------------------------------------------------------ a NaN face
 
-// Conformance cases a backend is known to miss, each asserted as it stands
-// (a fix fails the test: delete the entry) and reported on issue 15.
-// Ceres screens ten starts and drops those whose evaluation fails; with the
-// side's gradient NaN on the wedge only the start the long way round
-// survives, and Ceres reports it converged at about twice the optimum.
+// Cases a backend is known to miss, asserted as they stand (a fix fails the
+// test: delete the entry). Ceres screens several starts and drops those
+// whose evaluation fails; with the side's gradient NaN on the wedge only a
+// start the long way round survives, and Ceres reports that path converged,
+// well above the optimum, instead of the failure it met.
 bool KnownToClaimSuccess(const std::string& backend, NanPart part) {
   return backend == "ceres" && part == NanPart::kGradient;
 }

@@ -28,6 +28,9 @@ struct PathExample {
   double optimum_energy = std::numeric_limits<double>::quiet_NaN();
   std::string optimum_source;  // "closed form" or the committed file
   bool closed_form = false;
+  // The optimum stays on one smooth face (a cylinder's side, the cone's):
+  // its basin is clear, with no discrete choice of faces to search.
+  bool one_face = false;
 };
 
 // The lowest energy of a converged run of `problem` in a committed runs CSV
@@ -93,6 +96,7 @@ inline PathExample CylinderExample(const std::string& name, double dtheta,
   e.optimum_energy = CylinderOptimalEnergy(radius, dtheta, dz, waypoints);
   e.optimum_source = "closed form (CylinderOptimalEnergy)";
   e.closed_form = true;
+  e.one_face = true;
   return e;
 }
 
@@ -126,7 +130,9 @@ inline PathExample ConformanceExample(const std::string& name) {
     return CylinderExample(name, 0.95 * kPi, 2.0, 25, "on_surface");
   }
   if (name == "elliptic_cone_tip") {
-    return FileExample(name, "problems/tip.json", baseline);
+    PathExample e = FileExample(name, "problems/tip.json", baseline);
+    e.one_face = true;
+    return e;
   }
   if (name == "middle") {
     return FileExample(name, "problems/middle.json", baseline);
