@@ -15,6 +15,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <tuple>
 
@@ -25,6 +26,11 @@
 #include "solvers/test/path_examples.h"
 
 namespace bladepath {
+namespace testing {
+// Test parameters print by name (ctest lists them).
+void PrintTo(NanPart part, std::ostream* os) { *os << NanPartName(part); }
+}  // namespace testing
+
 namespace {
 
 using testing::ConformanceExample;
@@ -363,6 +369,68 @@ INSTANTIATE_TEST_SUITE_P(
                                          NanPart::kEverything),
                        ::testing::Values("outside", "on_surface")),
     NanParamName);
+
+// --------------------------------------------------- an --init that misfits
+
+// The CLI's LoadInitialPath rejects an --init whose size or ends differ
+// from the problem's; through the API each backend meets it itself. It must
+// throw InputError naming "init", or return N waypoints from the problem's
+// start to its goal.
+enum class Misfit { kSize, kEnds };
+
+void PrintTo(Misfit misfit, std::ostream* os) {
+  *os << (misfit == Misfit::kSize ? "size" : "ends");
+}
+
+// Cases known to miss that, asserted as they stand (a fix fails the test:
+// delete the entry). ipopt, nn_sa and straight keep the init's own ends;
+// ipopt solves a shorter init as a coarse level between its own ends and
+// refines that; nn_sa and straight return it as their path (Solver::Solve
+// falls back to the initial path when a backend returns the wrong size).
+bool KnownToMisfit(const std::string& backend, Misfit) {
+  return backend == "ipopt" || backend == "nn_sa" || backend == "straight";
+}
+
+class InitConformance
+    : public ::testing::TestWithParam<std::tuple<std::string, Misfit>> {};
+
+TEST_P(InitConformance, MisfitIsRejectedOrMadeToFit) {
+  const auto& [backend, misfit] = GetParam();
+  ASSERT_TRUE(RoleOf(backend).has_value()) << backend;
+  const Problem p = ParseProblem(
+      testing::CylinderProblemJson(0.95, 0.3 * M_PI, 1.0, 12, "outside"));
+  Path init = StraightLinePath(p);
+  if (misfit == Misfit::kSize) {
+    init = Path(init.topRows(5));
+  } else {
+    init(0, 0) += 0.1;
+  }
+  std::optional<SolveResult> r;
+  try {
+    r = SolveWith(backend, p, {}, init);
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.field(), "init") << error.what();
+  }
+  const bool fits =
+      !r || (r->waypoints.rows() == p.num_waypoints &&
+             r->waypoints.row(0).transpose() == p.start &&
+             r->waypoints.row(p.num_waypoints - 1).transpose() == p.goal);
+  if (KnownToMisfit(backend, misfit)) {
+    EXPECT_FALSE(fits) << "now rejected or made to fit: remove it from "
+                          "KnownToMisfit";
+  } else {
+    EXPECT_TRUE(fits) << (r ? Describe(*r) : "");
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Backends, InitConformance,
+    ::testing::Combine(::testing::ValuesIn(SolverNames()),
+                       ::testing::Values(Misfit::kSize, Misfit::kEnds)),
+    [](const ::testing::TestParamInfo<std::tuple<std::string, Misfit>>& i) {
+      return std::get<0>(i.param) +
+             (std::get<1>(i.param) == Misfit::kSize ? "_size" : "_ends");
+    });
 
 // ------------------------------------------------- the suite's own pieces
 
