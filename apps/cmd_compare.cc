@@ -104,10 +104,17 @@ void AddFiguresCommand(CLI::App& app, int* exit_code) {
       if (r.run.repeat != 0) continue;
       const nlohmann::json& w = r.result["waypoints"];
       if (!w.is_array() || w.empty()) continue;
+      // A run that failed numerically has non-finite waypoints (null in
+      // JSON): it has no path to draw.
       Path p(w.size(), 3);
-      for (size_t i = 0; i < w.size(); ++i) {
-        for (int k = 0; k < 3; ++k) p(i, k) = w[i][k].get<double>();
+      bool finite = true;
+      for (size_t i = 0; i < w.size() && finite; ++i) {
+        for (int k = 0; k < 3 && finite; ++k) {
+          finite = w[i].is_array() && w[i].size() == 3 && w[i][k].is_number();
+          if (finite) p(i, k) = w[i][k].get<double>();
+        }
       }
+      if (!finite) continue;
       paths[r.run.problem].push_back({r.run.solver.label, p});
       files[r.run.problem] = r.run.problem_file;
     }

@@ -57,13 +57,16 @@ enum class Role {
   kOptimiser,  // reaches the optimum of every example
   kHeuristic,  // the seed's NN/SA flow: not expected to reach optima
   kBaseline,   // returns the seed's straight initial path (eq. 15)
+  // The seed's energy E_l + E_c at fixed temperatures, minimised: a soft
+  // penalty, so waypoints may end inside, and the status it reports says
+  // only that the minimisation ended (ceres_energy; docs/ceres.md).
+  kPenalty,
 };
 
 std::optional<Role> RoleOf(const std::string& backend) {
   static const std::map<std::string, Role> kRoles = {
-      {"ceres", Role::kOptimiser},
-      {"ipopt", Role::kOptimiser},
-      {"nn_sa", Role::kHeuristic},
+      {"ceres", Role::kOptimiser},      {"ipopt", Role::kOptimiser},
+      {"ceres_energy", Role::kPenalty}, {"nn_sa", Role::kHeuristic},
       {"straight", Role::kBaseline},
   };
   const auto it = kRoles.find(backend);
@@ -171,6 +174,14 @@ void ExpectNnSaOutcome(const PathExample& e, const SolveResult& r) {
   ExpectNnSaIgnoresOnSurface(e, r);
 }
 
+// A penalty method ends as its minimisation does; a feasible end cannot lie
+// below the optimum (ExpectWellFormed), and an infeasible one is no success
+// for the shared metrics, whatever status it reports.
+void ExpectPenaltyOutcome(const SolveResult& r) {
+  EXPECT_TRUE(IsSuccess(r.status) || r.status == SolveStatus::kIterationLimit);
+  EXPECT_TRUE(r.waypoints.allFinite());
+}
+
 TEST_P(SolverConformance, ReachesTheOptimum) {
   const PathExample& e = example_;
   const Problem& p = e.problem;
@@ -193,6 +204,9 @@ TEST_P(SolverConformance, ReachesTheOptimum) {
       EXPECT_LE(r.metrics.energy, e.optimum_energy);
       EXPECT_GT(r.metrics.max_penetration, 0.0);
       EXPECT_EQ(r.status, SolveStatus::kInfeasible);
+      break;
+    case Role::kPenalty:
+      ExpectPenaltyOutcome(r);
       break;
   }
 }
@@ -244,6 +258,9 @@ TEST_P(SolverConformance, WarmStartsFromItsOwnResult) {
       EXPECT_TRUE(warm.waypoints == cold.waypoints);
       EXPECT_EQ(warm.status, cold.status);
       break;
+    case Role::kPenalty:
+      ExpectPenaltyOutcome(warm);
+      break;
   }
 }
 
@@ -263,6 +280,9 @@ TEST_P(SolverConformance, WarmStartsFromTheStraightLine) {
       break;
     case Role::kBaseline:
       EXPECT_TRUE(r.waypoints == line);
+      break;
+    case Role::kPenalty:
+      ExpectPenaltyOutcome(r);
       break;
   }
 }
