@@ -37,6 +37,9 @@ void AddDescribeCommand(CLI::App& app, int* exit_code) {
     j["bounding_box"] = {{"min", {box.min[0], box.min[1], box.min[2]}},
                          {"max", {box.max[0], box.max[1], box.max[2]}},
                          {"diagonal", box.Diagonal()}};
+    // Resolved points (start and goal may be given as surface coordinates).
+    j["start"] = {problem.start[0], problem.start[1], problem.start[2]};
+    j["goal"] = {problem.goal[0], problem.goal[1], problem.goal[2]};
     j["start_distance"] = solid.BoundaryDistance(problem.start);
     j["goal_distance"] = solid.BoundaryDistance(problem.goal);
     j["waypoints"] = problem.num_waypoints;

@@ -1,5 +1,5 @@
 add_library(bladepath_problems
-  json_fields.cc face.cc solid.cc solids.cc problem.cc metrics.cc solver.cc result_io.cc)
+  json_fields.cc face.cc blade_interp.cc blade_surface.cc blade_loft.cc blade_solid.cc solid.cc solids.cc problem.cc metrics.cc solver.cc result_io.cc)
 add_library(bladepath::problems ALIAS bladepath_problems)
 set_target_properties(bladepath_problems PROPERTIES EXPORT_NAME problems)
 target_include_directories(bladepath_problems PUBLIC

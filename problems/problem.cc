@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "problems/blade_solid.h"
 #include "problems/json_fields.h"
 
 namespace bladepath {
@@ -27,22 +28,37 @@ void CheckOnBoundary(const Problem& problem, const Vec3& p,
   }
 }
 
+// [x, y, z], or surface coordinates on a blade.
+Vec3 ParsePoint(const nlohmann::json& j, const std::string& key,
+                const Solid& solid) {
+  if (j.contains(key) && j.at(key).is_object()) {
+    return BladeSurfacePoint(solid, j.at(key), key);
+  }
+  return GetVec3(j, key, "");
+}
+
+std::string Directory(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? "/" : path.substr(0, slash);
+}
+
 }  // namespace
 
 const char* FeasibilityName(Feasibility f) {
   return f == Feasibility::kOutside ? "outside" : "on_surface";
 }
 
-Problem ParseProblem(const nlohmann::json& j) {
+Problem ParseProblem(const nlohmann::json& j, const std::string& base_dir) {
   CheckKeys(j, "",
             {"name", "solid", "start", "goal", "waypoints", "feasibility"},
             {"options"});
   Problem problem;
   problem.name = GetString(j, "name", "");
   if (problem.name.empty()) throw InputError("name", "must not be empty");
-  problem.solid = MakeSolid(j.at("solid"), "solid");
-  problem.start = GetVec3(j, "start", "");
-  problem.goal = GetVec3(j, "goal", "");
+  problem.solid = MakeSolid(j.at("solid"), "solid", base_dir);
+  problem.start = ParsePoint(j, "start", *problem.solid);
+  problem.goal = ParsePoint(j, "goal", *problem.solid);
   const long long n = GetInteger(j, "waypoints", "");
   if (n < 3 || n > 1000000) {
     throw InputError("waypoints",
@@ -88,7 +104,7 @@ Problem ParseProblem(const nlohmann::json& j) {
 
 Problem LoadProblem(const std::string& path) {
   const nlohmann::json j = ReadJsonFile(path, "problem");
-  Problem problem = ParseProblem(j);
+  Problem problem = ParseProblem(j, Directory(path));
   problem.source = path;
   return problem;
 }

@@ -64,7 +64,9 @@ class Solid {
 };
 
 // Builds a solid from its problem-file object; `field` prefixes errors.
+// Files a solid names (windio_blade) are relative to `base_dir` if not empty.
 std::shared_ptr<const Solid> MakeSolid(const nlohmann::json& j,
-                                       const std::string& field = "solid");
+                                       const std::string& field = "solid",
+                                       const std::string& base_dir = "");
 
 }  // namespace bladepath

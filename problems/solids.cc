@@ -1,9 +1,15 @@
-// The named solid types of problem files, each built from quadric faces.
+// The named solid types of problem files: quadric faces, and the lofted
+// windIO blade (problems/blade_solid.h).
 #include <cmath>
 #include <limits>
 
+#include "problems/blade_solid.h"
 #include "problems/json_fields.h"
 #include "problems/solid.h"
+#if __has_include("problems/windio.h")
+#include "problems/windio.h"
+#define BLADEPATH_HAS_WINDIO_READER 1
+#endif
 
 namespace bladepath {
 namespace {
@@ -219,10 +225,37 @@ std::shared_ptr<const Solid> MakeQuadrics(const nlohmann::json& j,
   return std::make_shared<Solid>("quadrics", std::move(faces), box, j);
 }
 
+// A windIO blade between two spans; the file is relative to the problem
+// file's directory.
+std::shared_ptr<const Solid> MakeWindioBlade(const nlohmann::json& j,
+                                             const std::string& field,
+                                             const std::string& base_dir) {
+  CheckKeys(j, field, {"type", "file", "span"});
+  const std::string file = GetString(j, "file", field);
+  if (file.empty()) throw InputError(Join(field, "file"), "must not be empty");
+  const nlohmann::json& span = j.at("span");
+  if (!span.is_array() || span.size() != 2 || !span[0].is_number() ||
+      !span[1].is_number()) {
+    throw InputError(Join(field, "span"), "expected [s0, s1], two numbers");
+  }
+  const std::string path =
+      file[0] == '/' || base_dir.empty() ? file : base_dir + "/" + file;
+#ifdef BLADEPATH_HAS_WINDIO_READER
+  return MakeBladeSolid(ReadWindioBlade(path), span[0].get<double>(),
+                        span[1].get<double>(), field, j);
+#else
+  throw InputError(
+      Join(field, "file"),
+      "cannot read '" + path +
+          "': this build has no windIO reader (problems/windio.h)");
+#endif
+}
+
 }  // namespace
 
 std::shared_ptr<const Solid> MakeSolid(const nlohmann::json& j,
-                                       const std::string& field) {
+                                       const std::string& field,
+                                       const std::string& base_dir) {
   RequireObject(j, field);
   if (!j.contains("type")) throw InputError(Join(field, "type"), "missing key");
   const std::string type = GetString(j, "type", field);
@@ -230,10 +263,11 @@ std::shared_ptr<const Solid> MakeSolid(const nlohmann::json& j,
   if (type == "elliptic_cone") return MakeEllipticCone(j, field);
   if (type == "cambered_segment") return MakeCamberedSegment(j, field);
   if (type == "quadrics") return MakeQuadrics(j, field);
+  if (type == "windio_blade") return MakeWindioBlade(j, field, base_dir);
   throw InputError(Join(field, "type"),
                    "unknown solid type '" + type +
                        "' (expected cylinder, elliptic_cone, "
-                       "cambered_segment or quadrics)");
+                       "cambered_segment, quadrics or windio_blade)");
 }
 
 }  // namespace bladepath

@@ -1,0 +1,179 @@
+#include "problems/blade_interp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace bladepath {
+namespace {
+
+// Fritsch-Carlson slopes of one strictly increasing piece [lo, hi).
+void PchipSlopes(const std::vector<double>& x, const std::vector<double>& y,
+                 size_t lo, size_t hi, std::vector<double>* d) {
+  const size_t n = hi - lo;
+  if (n == 1) {
+    (*d)[lo] = 0.0;
+    return;
+  }
+  std::vector<double> h(n - 1), delta(n - 1);
+  for (size_t i = 0; i + 1 < n; ++i) {
+    h[i] = x[lo + i + 1] - x[lo + i];
+    delta[i] = (y[lo + i + 1] - y[lo + i]) / h[i];
+  }
+  if (n == 2) {
+    (*d)[lo] = (*d)[lo + 1] = delta[0];
+    return;
+  }
+  for (size_t i = 1; i + 1 < n; ++i) {
+    if (delta[i - 1] * delta[i] <= 0.0) {
+      (*d)[lo + i] = 0.0;
+    } else {  // weighted harmonic mean
+      const double w1 = 2.0 * h[i] + h[i - 1], w2 = h[i] + 2.0 * h[i - 1];
+      (*d)[lo + i] = (w1 + w2) / (w1 / delta[i - 1] + w2 / delta[i]);
+    }
+  }
+  // One-sided three-point ends, limited to keep monotonicity (scipy).
+  auto end = [](double h0, double h1, double m0, double m1) {
+    double e = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1);
+    if (e * m0 <= 0.0) {
+      e = 0.0;
+    } else if (m0 * m1 <= 0.0 && std::abs(e) > 3.0 * std::abs(m0)) {
+      e = 3.0 * m0;
+    }
+    return e;
+  };
+  (*d)[lo] = end(h[0], h[1], delta[0], delta[1]);
+  (*d)[hi - 1] = end(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
+}
+
+}  // namespace
+
+Pchip::Pchip(const std::vector<double>& x, const std::vector<double>& y)
+    : x_(x), y_(y), d_(x.size()) {
+  if (x.empty() || x.size() != y.size()) {
+    throw std::invalid_argument("needs as many values as grid points");
+  }
+  for (size_t i = 0; i + 1 < x.size(); ++i) {
+    if (!(x[i + 1] >= x[i])) {
+      throw std::invalid_argument("grid must be non-decreasing");
+    }
+  }
+  size_t lo = 0;
+  for (size_t i = 1; i <= x.size(); ++i) {
+    if (i == x.size() || x[i] == x[i - 1]) {
+      PchipSlopes(x_, y_, lo, i, &d_);
+      lo = i;
+    }
+  }
+}
+
+double Pchip::operator()(double t) const {
+  if (t <= x_.front()) return y_.front();
+  if (t >= x_.back()) return y_.back();
+  // Last knot <= t, so a step takes its right-hand value.
+  const size_t i = std::upper_bound(x_.begin(), x_.end(), t) - x_.begin() - 1;
+  const double h = x_[i + 1] - x_[i];
+  const double u = (t - x_[i]) / h;
+  const double h00 = (1 + 2 * u) * (1 - u) * (1 - u),
+               h10 = u * (1 - u) * (1 - u);
+  const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
+  return h00 * y_[i] + h10 * h * d_[i] + h01 * y_[i + 1] + h11 * h * d_[i + 1];
+}
+
+std::vector<double> NaturalSecondDerivatives(const std::vector<double>& x,
+                                             const std::vector<double>& y) {
+  const size_t n = x.size();
+  std::vector<double> m(n, 0.0);
+  if (n < 3) return m;
+  // Thomas algorithm on the interior equations.
+  std::vector<double> c(n, 0.0), r(n, 0.0);
+  for (size_t i = 1; i + 1 < n; ++i) {
+    const double h0 = x[i] - x[i - 1], h1 = x[i + 1] - x[i];
+    const double a = h0 / 6.0, b = (h0 + h1) / 3.0, cc = h1 / 6.0;
+    const double rhs = (y[i + 1] - y[i]) / h1 - (y[i] - y[i - 1]) / h0;
+    const double denom = b - a * c[i - 1];
+    c[i] = cc / denom;
+    r[i] = (rhs - a * r[i - 1]) / denom;
+  }
+  for (size_t i = n - 2; i >= 1; --i) m[i] = r[i] - c[i] * m[i + 1];
+  return m;
+}
+
+std::vector<double> PeriodicSecondDerivatives(const std::vector<double>& y,
+                                              double h) {
+  // h/6 m_{k-1} + 2h/3 m_k + h/6 m_{k+1} = (y_{k+1} - 2 y_k + y_{k-1}) / h,
+  // cyclic: Sherman-Morrison on the Thomas solve.
+  const int n = static_cast<int>(y.size());
+  std::vector<double> rhs(n), m(n);
+  for (int k = 0; k < n; ++k) {
+    rhs[k] = (y[(k + 1) % n] - 2.0 * y[k] + y[(k + n - 1) % n]) / h;
+  }
+  const double a = h / 6.0, b = 2.0 * h / 3.0;
+  // A = T + u v^T with u = (gamma, 0.., a), v = (1, 0.., a / gamma).
+  const double gamma = -b;
+  std::vector<double> diag(n, b);
+  diag[0] = b - gamma;
+  diag[n - 1] = b - a * a / gamma;
+  auto thomas = [&](std::vector<double> d) {
+    std::vector<double> c(n), x(n);
+    c[0] = a / diag[0];
+    d[0] /= diag[0];
+    for (int i = 1; i < n; ++i) {
+      const double denom = diag[i] - a * c[i - 1];
+      c[i] = a / denom;
+      d[i] = (d[i] - a * d[i - 1]) / denom;
+    }
+    x[n - 1] = d[n - 1];
+    for (int i = n - 2; i >= 0; --i) x[i] = d[i] - c[i] * x[i + 1];
+    return x;
+  };
+  const std::vector<double> x = thomas(rhs);
+  std::vector<double> u(n, 0.0);
+  u[0] = gamma;
+  u[n - 1] = a;
+  const std::vector<double> z = thomas(u);
+  const double vx = x[0] + a / gamma * x[n - 1];
+  const double vz = z[0] + a / gamma * z[n - 1];
+  const double f = vx / (1.0 + vz);
+  for (int k = 0; k < n; ++k) m[k] = x[k] - f * z[k];
+  return m;
+}
+
+Sample1d CubicOnInterval(double x0, double h, double y0, double y1, double m0,
+                         double m1, double t) {
+  const double b = (t - x0) / h, a = 1.0 - b;
+  Sample1d s;
+  s.v = a * y0 + b * y1 +
+        ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
+  s.d1 = (y1 - y0) / h +
+         (-(3.0 * a * a - 1.0) * m0 + (3.0 * b * b - 1.0) * m1) * h / 6.0;
+  s.d2 = a * m0 + b * m1;
+  return s;
+}
+
+NaturalSpline::NaturalSpline(const std::vector<double>& x,
+                             const std::vector<double>& y)
+    : x_(x), y_(y), m_(NaturalSecondDerivatives(x, y)) {}
+
+Sample1d NaturalSpline::Eval(double t) const {
+  const size_t n = x_.size();
+  if (n == 1) return {y_[0], 0.0, 0.0};
+  size_t i;
+  if (t <= x_.front()) {
+    i = 0;
+  } else if (t >= x_.back()) {
+    i = n - 2;
+  } else {
+    i = std::upper_bound(x_.begin(), x_.end(), t) - x_.begin() - 1;
+  }
+  const double h = x_[i + 1] - x_[i];
+  if (t < x_.front() || t > x_.back()) {  // linear beyond the ends
+    const size_t e = t < x_.front() ? 0 : n - 1;
+    const Sample1d at =
+        CubicOnInterval(x_[i], h, y_[i], y_[i + 1], m_[i], m_[i + 1], x_[e]);
+    return {at.v + at.d1 * (t - x_[e]), at.d1, 0.0};
+  }
+  return CubicOnInterval(x_[i], h, y_[i], y_[i + 1], m_[i], m_[i + 1], t);
+}
+
+}  // namespace bladepath

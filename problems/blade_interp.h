@@ -1,0 +1,59 @@
+#pragma once
+
+#include <vector>
+
+namespace bladepath {
+
+// One-dimensional interpolants the lofted blade is built from.
+
+// Value and first two derivatives of an interpolant at one point.
+struct Sample1d {
+  double v = 0.0, d1 = 0.0, d2 = 0.0;
+};
+
+// Piecewise cubic Hermite interpolation with Fritsch-Carlson slopes
+// (scipy's PchipInterpolator, which WISDEM uses for windIO data): monotone
+// between knots, C1. A repeated knot is a step: the curve is split there and
+// each piece interpolated on its own (right-continuous at the step). Outside
+// the knots the end values are held.
+class Pchip {
+ public:
+  Pchip() = default;
+  // x non-decreasing, at least one point; throws std::invalid_argument
+  // otherwise (callers name the field).
+  Pchip(const std::vector<double>& x, const std::vector<double>& y);
+  double operator()(double t) const;
+
+ private:
+  std::vector<double> x_, y_, d_;  // knots, values, slopes
+};
+
+// Natural cubic spline through (x_i, y_i), x strictly increasing, extended
+// linearly beyond the ends (the natural end condition makes that C2).
+class NaturalSpline {
+ public:
+  NaturalSpline() = default;
+  NaturalSpline(const std::vector<double>& x, const std::vector<double>& y);
+  Sample1d Eval(double t) const;
+  const std::vector<double>& second_derivatives() const { return m_; }
+
+ private:
+  std::vector<double> x_, y_, m_;
+};
+
+// Second derivatives at the knots of the natural cubic spline through y on
+// the knots x (the tridiagonal solve alone; linear in y).
+std::vector<double> NaturalSecondDerivatives(const std::vector<double>& x,
+                                             const std::vector<double>& y);
+
+// Second derivatives at the knots of the periodic cubic spline through y_k at
+// k h, k = 0..n-1, period n h (cyclic tridiagonal solve; linear in y).
+std::vector<double> PeriodicSecondDerivatives(const std::vector<double>& y,
+                                              double h);
+
+// The cubic of one spline interval [x0, x0 + h] from end values y0, y1 and
+// second derivatives m0, m1, at t (any t: the cubic is extended).
+Sample1d CubicOnInterval(double x0, double h, double y0, double y1, double m0,
+                         double m1, double t);
+
+}  // namespace bladepath

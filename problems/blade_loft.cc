@@ -1,0 +1,441 @@
+#include "problems/blade_loft.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace bladepath {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+using Mat2 = Eigen::Matrix2d;
+constexpr int K = BladeSurface::kKnots;
+constexpr double kTwoPi = 2.0 * M_PI;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kStride = 4;  // knots between in-plane coarse samples
+
+// Inward normal of a unit tangent t for the section's orientation o.
+Vec2 Inward(double o, const Vec2& t) { return o * Vec2(t.y(), -t.x()); }
+
+// d/dx of the unit vector v / |v| given dv/dx.
+Vec2 UnitDerivative(const Vec2& unit, double norm, const Vec2& dv) {
+  return (dv - unit * unit.dot(dv)) / norm;
+}
+
+}  // namespace
+
+BladeLoftFace::BladeLoftFace(std::string name,
+                             std::shared_ptr<const BladeSurface> surface)
+    : Face(std::move(name)), surface_(std::move(surface)) {
+  const int J = BladeSurface::kStations;
+  grid_.reserve(J * kGridPerStation);
+  for (int j = 0; j < J; ++j) {
+    const double s = double(j) / (J - 1);
+    const BladeSurface::Frame f = surface_->SpanFrame(s);
+    const double z = f.ref_z.v;
+    grid_z_.push_back(z);
+    for (int k = 0; k <= K; k += 2) {
+      const Vec2 q = surface_->KnotPoint(f, k);
+      grid_.emplace_back(q.x(), q.y(), z);
+    }
+    const Vec2 a = surface_->KnotPoint(f, 0), b = surface_->KnotPoint(f, K);
+    for (int i = 1; i <= 3; ++i) {
+      const Vec2 q = b + 0.25 * i * (a - b);
+      grid_.emplace_back(q.x(), q.y(), z);
+    }
+  }
+}
+
+Vec3 BladeLoftFace::SurfacePoint(double phi, double s) const {
+  const Vec2 q = surface_->Eval(phi, s).p;
+  return Vec3(q.x(), q.y(), surface_->Z(s).v);
+}
+
+BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(const Vec2& q,
+                                                     double s) const {
+  const BladeSurface& S = *surface_;
+  const BladeSurface::Frame frame = S.SpanFrame(s);
+  // Coarse samples; Newton from the three best discrete local minima.
+  constexpr int n = K / kStride + 1;
+  double d2[n];
+  for (int i = 0; i < n; ++i) {
+    d2[i] = (S.KnotPoint(frame, i * kStride) - q).squaredNorm();
+  }
+  int best[3] = {-1, -1, -1};
+  for (int i = 0; i < n; ++i) {
+    const bool local =
+        (i == 0 || d2[i] <= d2[i - 1]) && (i == n - 1 || d2[i] <= d2[i + 1]);
+    if (!local) continue;
+    for (int r = 0; r < 3; ++r) {
+      if (best[r] < 0 || d2[i] < d2[best[r]]) {
+        for (int t = 2; t > r; --t) best[t] = best[t - 1];
+        best[r] = i;
+        break;
+      }
+    }
+  }
+  InPlane out;
+  out.dist = kInf;
+  const double h = kTwoPi / K;
+  auto consider = [&](Kind kind, double t, double d) {
+    if (d < out.dist) out = InPlane{kind, t, d};
+  };
+  for (int r = 0; r < 3 && best[r] >= 0; ++r) {
+    // Minimise e(phi) = |P - q|^2 on the bracket round the sample.
+    double lo = std::max(0.0, (best[r] - 1) * kStride * h);
+    double hi = std::min(kTwoPi, (best[r] + 1) * kStride * h);
+    auto de = [&](double phi, double* dde) {
+      const BladeSurface::Section sec = S.Eval(phi, s);
+      const Vec2 r2 = sec.p - q;
+      *dde = sec.p_f.squaredNorm() + r2.dot(sec.p_ff);
+      return r2.dot(sec.p_f);
+    };
+    double dd;
+    const double g_lo = de(lo, &dd), g_hi = de(hi, &dd);
+    double phi;
+    if (g_lo >= 0.0 && g_hi <= 0.0) {  // two endpoint minima: take both
+      for (double e : {lo, hi}) {
+        consider(Kind::kSide, e, (S.Eval(e, s).p - q).norm());
+      }
+      continue;
+    }
+    if (g_lo >= 0.0) {
+      phi = lo;
+    } else if (g_hi <= 0.0) {
+      phi = hi;
+    } else {
+      // Root of e' in (lo, hi): Newton safeguarded by bisection.
+      phi = 0.5 * (lo + hi);
+      for (int it = 0; it < 100; ++it) {
+        const double g = de(phi, &dd);
+        if (g == 0.0) break;
+        (g < 0.0 ? lo : hi) = phi;
+        double next = dd > 0.0 ? phi - g / dd : 0.5 * (lo + hi);
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+        const bool done =
+            std::abs(next - phi) <= 1e-15 * kTwoPi || hi - lo <= 1e-15 * kTwoPi;
+        phi = next;
+        if (done) break;
+      }
+    }
+    consider(Kind::kSide, phi, (S.Eval(phi, s).p - q).norm());
+  }
+  // The trailing-edge segment from the pressure corner B to the suction
+  // corner A, and the corners themselves.
+  const Vec2 a = S.KnotPoint(frame, 0), b = S.KnotPoint(frame, K);
+  const Vec2 d = a - b;
+  const double l2 = d.squaredNorm();
+  const bool blunt = l2 > 1e-24 * S.max_chord() * S.max_chord();
+  if (blunt) {
+    const double tau = (q - b).dot(d) / l2;
+    if (tau > 0.0 && tau < 1.0) {
+      consider(Kind::kSegment, tau, (b + tau * d - q).norm());
+    }
+    if (out.kind == Kind::kSide && out.t == 0.0)
+      out.kind = Kind::kCornerSuction;
+    if (out.kind == Kind::kSide && out.t == kTwoPi) {
+      out.kind = Kind::kCornerPressure;
+    }
+  }
+  return out;
+}
+
+BladeLoftFace::Jet BladeLoftFace::Compute(const Vec3& p) const {
+  const BladeSurface& S = *surface_;
+  const double s = S.SpanAt(p.z());
+  const Sample1d z = S.Z(s);
+  const double s1 = 1.0 / z.d1, s2 = -z.d2 / (z.d1 * z.d1 * z.d1);
+  const Vec2 q(p.x(), p.y());
+  const InPlane hit = NearestInPlane(q, s);
+  const double o = S.orientation();
+  // F, dF/dq, dF/ds and the (q, s) Hessian, then chained through s(z).
+  double f = 0.0, f_s = 0.0, f_ss = 0.0;
+  Vec2 f_q = Vec2::Zero(), f_qs = Vec2::Zero();
+  Mat2 f_qq = Mat2::Zero();
+  if (hit.kind == Kind::kSide) {
+    const BladeSurface::Section c = S.Eval(hit.t, s);
+    const double speed = c.p_f.norm();
+    const Vec2 t = c.p_f / speed;
+    const Vec2 n = Inward(o, t);
+    const Vec2 n_f = Inward(o, UnitDerivative(t, speed, c.p_ff));
+    const Vec2 n_s = Inward(o, UnitDerivative(t, speed, c.p_fs));
+    const Vec2 r = c.p - q;
+    const double h_f = c.p_f.squaredNorm() + r.dot(c.p_ff);
+    const double h_s = c.p_s.dot(c.p_f) + r.dot(c.p_fs);
+    const Vec2 phi_q = c.p_f / h_f;
+    const double phi_s = -h_s / h_f;
+    f = n.dot(q - c.p);
+    f_q = n;
+    f_s = -n.dot(c.p_s);
+    f_qq = n_f * phi_q.transpose();
+    const double k = n_f.dot(c.p_s) + n.dot(c.p_fs);
+    // d(f_q)/ds and d(f_s)/dq agree; average for symmetry in round-off.
+    f_qs = 0.5 * ((n_f * phi_s + n_s) - k * phi_q);
+    f_ss = -k * phi_s - n_s.dot(c.p_s) - n.dot(c.p_ss);
+  } else {
+    const BladeSurface::Section ca = S.Eval(0.0, s);
+    const BladeSurface::Section cb = S.Eval(kTwoPi, s);
+    if (hit.kind == Kind::kSegment) {
+      const Vec2 d = ca.p - cb.p, d_s = ca.p_s - cb.p_s,
+                 d_ss = ca.p_ss - cb.p_ss;
+      const double l = d.norm();
+      const Vec2 u = d / l;
+      const double l_s = u.dot(d_s);
+      const Vec2 u_s = (d_s - u * l_s) / l;
+      const double l_ss = u_s.dot(d_s) + u.dot(d_ss);
+      const Vec2 u_ss = (d_ss - 2.0 * u_s * l_s - u * l_ss) / l;
+      const Vec2 n = Inward(o, u), n_s = Inward(o, u_s), n_ss = Inward(o, u_ss);
+      const Vec2 r = q - cb.p;
+      f = n.dot(r);
+      f_q = n;
+      f_s = n_s.dot(r) - n.dot(cb.p_s);
+      f_qs = n_s;
+      f_ss = n_ss.dot(r) - 2.0 * n_s.dot(cb.p_s) - n.dot(cb.p_ss);
+    } else {
+      const BladeSurface::Section& c =
+          hit.kind == Kind::kCornerSuction ? ca : cb;
+      const Vec2 r = q - c.p;
+      const double d = r.norm();
+      // A convex corner: outside unless q is on the inner side of both the
+      // side's and the segment's normals.
+      const Vec2 tn = Inward(o, c.p_f.normalized());
+      const Vec2 sn = Inward(o, (ca.p - cb.p).normalized());
+      const double sign = (r.dot(tn) > 0.0 && r.dot(sn) > 0.0) ? 1.0 : -1.0;
+      if (d > 0.0) {
+        const Vec2 e = r / d;
+        const Mat2 proj = (Mat2::Identity() - e * e.transpose()) / d;
+        f = sign * d;
+        f_q = sign * e;
+        f_s = -sign * e.dot(c.p_s);
+        f_qq = sign * proj;
+        f_qs = -sign * proj * c.p_s;
+        f_ss = sign * (c.p_s.dot(proj * c.p_s) - e.dot(c.p_ss));
+      } else {
+        f_q = -tn;  // on the corner: any normal of the cone; the side's
+        f_s = tn.dot(c.p_s);
+      }
+    }
+  }
+  Jet jet;
+  jet.f = f;
+  jet.g << f_q, f_s * s1;
+  jet.h.topLeftCorner<2, 2>() = 0.5 * (f_qq + f_qq.transpose());
+  jet.h.block<2, 1>(0, 2) = f_qs * s1;
+  jet.h.block<1, 2>(2, 0) = (f_qs * s1).transpose();
+  jet.h(2, 2) = f_ss * s1 * s1 + f_s * s2;
+  return jet;
+}
+
+const BladeLoftFace::Jet& BladeLoftFace::Evaluate(const Vec3& p) const {
+  // Solvers ask for F, grad F and the Hessian at one point in turn: keep the
+  // last point's jet (per thread, so concurrent solves stay independent).
+  struct Cache {
+    const BladeLoftFace* face = nullptr;
+    Vec3 p = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    Jet jet;
+  };
+  thread_local Cache cache;
+  if (cache.face != this || cache.p != p) {
+    cache.jet = Compute(p);
+    cache.face = this;
+    cache.p = p;
+  }
+  return cache.jet;
+}
+
+double BladeLoftFace::Value(const Vec3& p) const { return Evaluate(p).f; }
+Vec3 BladeLoftFace::Gradient(const Vec3& p) const { return Evaluate(p).g; }
+Mat3 BladeLoftFace::Hessian(const Vec3& p) const { return Evaluate(p).h; }
+
+namespace {
+
+// A patch point and its derivatives in the patch parameters (a, s).
+struct Patch {
+  Vec3 x, x_a, x_s, x_aa, x_as, x_ss;
+};
+
+}  // namespace
+
+BladeLoftFace::Candidate BladeLoftFace::Minimise(const Vec3& p,
+                                                 Candidate c) const {
+  const BladeSurface& S = *surface_;
+  auto eval = [&](double a, double s) {
+    Patch pt;
+    const Sample1d z = S.Z(s);
+    if (!c.strip) {
+      const BladeSurface::Section sec = S.Eval(a, s);
+      pt.x << sec.p, z.v;
+      pt.x_a << sec.p_f, 0.0;
+      pt.x_s << sec.p_s, z.d1;
+      pt.x_aa << sec.p_ff, 0.0;
+      pt.x_as << sec.p_fs, 0.0;
+      pt.x_ss << sec.p_ss, z.d2;
+    } else {
+      const BladeSurface::Section ca = S.Eval(0.0, s), cb = S.Eval(kTwoPi, s);
+      pt.x << cb.p + a * (ca.p - cb.p), z.v;
+      pt.x_a << ca.p - cb.p, 0.0;
+      pt.x_s << cb.p_s + a * (ca.p_s - cb.p_s), z.d1;
+      pt.x_aa.setZero();
+      pt.x_as << ca.p_s - cb.p_s, 0.0;
+      pt.x_ss << cb.p_ss + a * (ca.p_ss - cb.p_ss), z.d2;
+    }
+    return pt;
+  };
+  const Vec2 lo(0.0, S.s_min());
+  const Vec2 hi(c.strip ? 1.0 : kTwoPi, S.s_max());
+  Vec2 x(std::clamp(c.a, lo[0], hi[0]), std::clamp(c.s, lo[1], hi[1]));
+  Patch pt = eval(x[0], x[1]);
+  double e = (pt.x - p).squaredNorm();
+  for (int it = 0; it < 100; ++it) {
+    const Vec3 r = pt.x - p;
+    const Vec2 g(2.0 * pt.x_a.dot(r), 2.0 * pt.x_s.dot(r));
+    Mat2 jtj;
+    jtj << pt.x_a.squaredNorm(), pt.x_a.dot(pt.x_s), pt.x_a.dot(pt.x_s),
+        pt.x_s.squaredNorm();
+    Mat2 hess = 2.0 * jtj;
+    hess(0, 0) += 2.0 * r.dot(pt.x_aa);
+    hess(0, 1) += 2.0 * r.dot(pt.x_as);
+    hess(1, 0) += 2.0 * r.dot(pt.x_as);
+    hess(1, 1) += 2.0 * r.dot(pt.x_ss);
+    // Variables held at a bound the gradient pushes against.
+    bool fixed[2];
+    for (int i = 0; i < 2; ++i) {
+      fixed[i] = (x[i] <= lo[i] && g[i] > 0.0) || (x[i] >= hi[i] && g[i] < 0.0);
+    }
+    Vec2 step = Vec2::Zero();
+    auto solve = [&](const Mat2& m) {
+      Vec2 st = Vec2::Zero();
+      if (!fixed[0] && !fixed[1]) {
+        Eigen::LDLT<Mat2> ldlt(m);
+        if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
+        st = -ldlt.solve(g);
+      } else {
+        for (int i = 0; i < 2; ++i) {
+          if (fixed[i]) continue;
+          if (!(m(i, i) > 0.0)) return false;
+          st[i] = -g[i] / m(i, i);
+        }
+      }
+      if (!st.allFinite()) return false;
+      step = st;
+      return true;
+    };
+    const bool convex = hess.determinant() > 0.0 && hess(0, 0) > 0.0;
+    if (!((convex || fixed[0] || fixed[1]) && solve(hess))) {
+      // Gauss-Newton, damped: always a descent direction.
+      const double lambda = 1e-12 * (jtj.trace() + 1e-300);
+      if (!solve(2.0 * jtj + lambda * Mat2::Identity())) break;
+    }
+    // Backtrack on e within the box.
+    double t = 1.0;
+    Vec2 next;
+    Patch next_pt;
+    double next_e = kInf;
+    for (int ls = 0; ls < 40; ++ls, t *= 0.5) {
+      next = (x + t * step).cwiseMax(lo).cwiseMin(hi);
+      next_pt = eval(next[0], next[1]);
+      next_e = (next_pt.x - p).squaredNorm();
+      if (next_e <= e) break;
+    }
+    if (!(next_e <= e)) break;
+    const double moved = (next_pt.x - pt.x).norm();
+    x = next;
+    pt = next_pt;
+    e = next_e;
+    if (moved <= 1e-15 * (1.0 + p.norm())) break;
+  }
+  c.a = x[0];
+  c.s = x[1];
+  c.dist2 = e;
+  return c;
+}
+
+std::vector<BladeLoftFace::Candidate> BladeLoftFace::Starts(
+    const Vec3& p) const {
+  const BladeSurface& S = *surface_;
+  std::vector<Candidate> starts;
+  double best = kInf;
+  // The in-plane nearest point of the section through p (clamped to the
+  // surface's span) is on the surface, so it bounds the distance.
+  const double sp = std::clamp(S.SpanAt(p.z()), S.s_min(), S.s_max());
+  const InPlane hit = NearestInPlane(Vec2(p.x(), p.y()), sp);
+  const bool strip = hit.kind == Kind::kSegment;
+  Candidate c{strip, hit.t, sp, 0.0};
+  if (hit.kind == Kind::kCornerSuction) c.a = 0.0;
+  if (hit.kind == Kind::kCornerPressure) c.a = kTwoPi;
+  best = (CandidatePoint(c) - p).norm();
+  starts.push_back(c);
+  if (hit.kind == Kind::kCornerSuction || hit.kind == Kind::kCornerPressure) {
+    starts.push_back({true, hit.kind == Kind::kCornerSuction ? 1.0 : 0.0, sp});
+  }
+  // Coarse grid: only stations within the bound in z can be nearer.
+  const int J = BladeSurface::kStations;
+  int best_index = -1;
+  double best2 = best * best;
+  const int j0 =
+      std::lower_bound(grid_z_.begin(), grid_z_.end(), p.z() - best) -
+      grid_z_.begin();
+  for (int j = std::max(0, j0 - 1); j < J; ++j) {
+    if (grid_z_[j] > p.z() + best && j > j0) break;
+    for (int i = 0; i < kGridPerStation; ++i) {
+      const int idx = j * kGridPerStation + i;
+      const double d2 = (grid_[idx] - p).squaredNorm();
+      if (d2 < best2) {
+        best2 = d2;
+        best_index = idx;
+      }
+    }
+  }
+  if (best_index >= 0) {
+    const int j = best_index / kGridPerStation,
+              i = best_index % kGridPerStation;
+    const double s = double(j) / (J - 1);
+    if (i < kGridSide) {
+      starts.push_back({false, BladeSurface::KnotPhi(2 * i), s});
+    } else {
+      starts.push_back({true, 0.25 * (i - kGridSide + 1), s});
+    }
+  }
+  return starts;
+}
+
+Vec3 BladeLoftFace::CandidatePoint(const Candidate& c) const {
+  if (!c.strip) return SurfacePoint(c.a, c.s);
+  const BladeSurface::Section ca = surface_->Eval(0.0, c.s);
+  const BladeSurface::Section cb = surface_->Eval(kTwoPi, c.s);
+  const Vec2 q = cb.p + c.a * (ca.p - cb.p);
+  return Vec3(q.x(), q.y(), surface_->Z(c.s).v);
+}
+
+bool BladeLoftFace::NearestSurfacePoint(const Vec3& p, Vec3* nearest) const {
+  Candidate best;
+  best.dist2 = kInf;
+  for (const Candidate& start : Starts(p)) {
+    const Candidate c = Minimise(p, start);
+    if (c.dist2 < best.dist2) best = c;
+  }
+  if (!std::isfinite(best.dist2)) return false;
+  *nearest = CandidatePoint(best);
+  return true;
+}
+
+std::vector<Vec3> BladeLoftFace::SurfaceStationaryPoints(const Vec3& p) const {
+  std::vector<Vec3> points;
+  Vec3 nearest;
+  if (NearestSurfacePoint(p, &nearest)) points.push_back(nearest);
+  // Local minima from the in-plane nearest points of the end sections.
+  for (double s : {surface_->s_min(), surface_->s_max()}) {
+    const InPlane hit = NearestInPlane(Vec2(p.x(), p.y()), s);
+    Candidate c{hit.kind == Kind::kSegment, hit.t, s, 0.0};
+    if (hit.kind == Kind::kCornerPressure) c.a = kTwoPi;
+    if (hit.kind == Kind::kCornerSuction) c.a = 0.0;
+    const Vec3 x = CandidatePoint(Minimise(p, c));
+    bool known = false;
+    for (const Vec3& y : points) known = known || (y - x).norm() < 1e-9;
+    if (!known) points.push_back(x);
+  }
+  return points;
+}
+
+}  // namespace bladepath

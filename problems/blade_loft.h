@@ -1,0 +1,72 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "problems/blade_surface.h"
+#include "problems/face.h"
+
+namespace bladepath {
+
+// The lofted blade surface as a face (docs/blades.md, "Lofted surface").
+// F(p) is the signed distance from (p_x, p_y) to the closed section curve in
+// the plane z = p_z (the section at s = s(p_z)): positive inside. Its zero
+// set is the lofted surface; F is smooth wherever the in-plane nearest point
+// is unique and not a trailing-edge corner (there it is C1), and its value,
+// gradient and Hessian are exact derivatives of that definition (implicit
+// differentiation of the in-plane nearest point, chained through s(z)).
+class BladeLoftFace final : public Face {
+ public:
+  BladeLoftFace(std::string name, std::shared_ptr<const BladeSurface> surface);
+
+  double Value(const Vec3& p) const override;
+  Vec3 Gradient(const Vec3& p) const override;
+  Mat3 Hessian(const Vec3& p) const override;
+  // Nearest point of the surface over s in [s_min, s_max] (the data span and
+  // a small margin), by Newton on (phi, s) or on the trailing-edge strip.
+  bool NearestSurfacePoint(const Vec3& p, Vec3* nearest) const override;
+  std::vector<Vec3> SurfaceStationaryPoints(const Vec3& p) const override;
+
+  const BladeSurface& surface() const { return *surface_; }
+  // The surface point of section s at phi (0 trailing edge, suction side,
+  // pi leading edge, pressure side, 2 pi trailing edge).
+  Vec3 SurfacePoint(double phi, double s) const;
+
+  // Where a point's in-plane nearest point lies.
+  enum class Kind { kSide, kSegment, kCornerSuction, kCornerPressure };
+  struct InPlane {
+    Kind kind = Kind::kSide;
+    double t = 0.0;     // phi on the side, tau in [0, 1] on the segment
+    double dist = 0.0;  // unsigned in-plane distance
+  };
+  InPlane NearestInPlane(const Eigen::Vector2d& q, double s) const;
+
+ private:
+  struct Jet {
+    double f = 0.0;
+    Vec3 g = Vec3::Zero();
+    Mat3 h = Mat3::Zero();
+  };
+  const Jet& Evaluate(const Vec3& p) const;
+  Jet Compute(const Vec3& p) const;
+
+  struct Candidate {
+    bool strip = false;  // the trailing-edge strip (a = tau) or side (a = phi)
+    double a = 0.0, s = 0.0;
+    double dist2 = 0.0;
+  };
+  Candidate Minimise(const Vec3& p, Candidate start) const;
+  std::vector<Candidate> Starts(const Vec3& p) const;
+  Vec3 CandidatePoint(const Candidate& c) const;
+
+  std::shared_ptr<const BladeSurface> surface_;
+  // Coarse samples for Newton starts: station j, points of knots 0, 2, ..,
+  // kKnots and three trailing-edge strip points.
+  static constexpr int kGridSide = BladeSurface::kKnots / 2 + 1;
+  static constexpr int kGridPerStation = kGridSide + 3;
+  std::vector<Vec3> grid_;
+  std::vector<double> grid_z_;
+};
+
+}  // namespace bladepath

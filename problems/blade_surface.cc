@@ -1,0 +1,306 @@
+#include "problems/blade_surface.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+namespace bladepath {
+namespace {
+
+constexpr int K = BladeSurface::kKnots;
+
+Pchip CurvePchip(const SpanCurve& c, const std::string& field) {
+  if (c.grid.empty()) throw InputError(field, "missing or empty");
+  for (size_t i = 0; i < c.grid.size(); ++i) {
+    if (!std::isfinite(c.grid[i]) ||
+        (i < c.values.size() && !std::isfinite(c.values[i]))) {
+      throw InputError(field, "values must be finite numbers");
+    }
+  }
+  try {
+    return Pchip(c.grid, c.values);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(field, e.what());
+  }
+}
+
+// An airfoil's y at the phi knots: entry 0 the suction-side trailing edge,
+// kKnots the pressure-side one. The points are interpolated in phi =
+// arccos(2 x - 1) (2 pi minus that on the pressure side), in which a round
+// leading edge is smooth (y ~ sqrt(x) ~ pi - phi).
+std::vector<double> AirfoilAtKnots(const AirfoilShape& a,
+                                   const std::string& field) {
+  const size_t n = a.x.size();
+  if (n < 5 || a.y.size() != n) {
+    throw InputError(field, "needs at least 5 points with as many x as y");
+  }
+  size_t le = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(a.x[i]) || !std::isfinite(a.y[i])) {
+      throw InputError(field, "coordinates must be finite numbers");
+    }
+    if (a.x[i] < a.x[le]) le = i;
+  }
+  std::vector<double> phi, y;
+  for (size_t i = 0; i < n; ++i) {
+    const double c = std::acos(std::clamp(2.0 * a.x[i] - 1.0, -1.0, 1.0));
+    const double f = i <= le ? c : 2.0 * M_PI - c;
+    if (!phi.empty() && !(f > phi.back())) {
+      if (f == phi.back() && y.back() == a.y[i]) continue;  // shared point
+      throw InputError(field,
+                       "x must decrease from the trailing edge to the "
+                       "leading edge and increase back (point " +
+                           std::to_string(i) + ")");
+    }
+    phi.push_back(f);
+    y.push_back(a.y[i]);
+  }
+  const Pchip side(phi, y);
+  std::vector<double> out(K + 1);
+  out[0] = a.y.front();
+  out[K] = a.y.back();
+  for (int k = 1; k < K; ++k) out[k] = side(BladeSurface::KnotPhi(k));
+  return out;
+}
+
+std::vector<double> Column(const std::vector<double>& grid, int k,
+                           int stations) {
+  std::vector<double> c(stations);
+  for (int j = 0; j < stations; ++j) c[j] = grid[j * K + k];
+  return c;
+}
+
+}  // namespace
+
+BladeSurface::BladeSurface(const BladeOuterShape& shape,
+                           const std::string& field) {
+  const int J = kStations;
+  ds_ = 1.0 / (J - 1);
+  stations_.resize(J);
+  for (int j = 0; j < J; ++j) stations_[j] = j * ds_;
+
+  // Span quantities: PCHIP on their own grids (WISDEM), sampled at the
+  // stations, then natural cubic splines through the samples (C2).
+  auto spline_of = [&](const SpanCurve& c, const std::string& name) {
+    const Pchip p = CurvePchip(c, field + ": " + name);
+    std::vector<double> v(J);
+    for (int j = 0; j < J; ++j) v[j] = p(stations_[j]);
+    return v;
+  };
+  const std::vector<double> chord = spline_of(shape.chord, "chord");
+  for (double c : chord) {
+    if (!(c > 0.0)) throw InputError(field + ": chord", "must be positive");
+    max_chord_ = std::max(max_chord_, c);
+  }
+  const std::vector<double> rz = spline_of(shape.ref_z, "reference_axis.z");
+  for (int j = 0; j + 1 < J; ++j) {
+    if (!(rz[j + 1] > rz[j])) {
+      throw InputError(field + ": reference_axis.z",
+                       "must increase along the span");
+    }
+  }
+  chord_ = NaturalSpline(stations_, chord);
+  twist_ = NaturalSpline(stations_, spline_of(shape.twist, "twist"));
+  pitch_axis_ =
+      NaturalSpline(stations_, spline_of(shape.pitch_axis, "pitch_axis"));
+  ref_x_ = NaturalSpline(stations_, spline_of(shape.ref_x, "reference_axis.x"));
+  ref_y_ = NaturalSpline(stations_, spline_of(shape.ref_y, "reference_axis.y"));
+  ref_z_ = NaturalSpline(stations_, rz);
+  for (double s : {s_min(), 0.5 * ds_, 1.0 - 0.5 * ds_, s_max()}) {
+    if (!(ref_z_.Eval(s).d1 > 0.0)) {
+      throw InputError(field + ": reference_axis.z",
+                       "must increase along the span");
+    }
+    if (!(chord_.Eval(s).v > 0.0)) {
+      throw InputError(field + ": chord", "must be positive");
+    }
+  }
+
+  // Airfoils: at the knots, then blended by relative thickness with PCHIP
+  // (WISDEM's convention for windIO 1.x).
+  if (shape.airfoil_span.empty() ||
+      shape.airfoil_span.size() != shape.airfoil_names.size()) {
+    throw InputError(field + ": airfoil_position",
+                     "needs as many airfoil names as span positions");
+  }
+  std::map<std::string, const AirfoilShape*> library;
+  for (const AirfoilShape& a : shape.airfoils) library[a.name] = &a;
+  std::vector<double> used_r;
+  std::map<double, std::vector<double>> by_r;  // first airfoil of each t/c
+  for (size_t i = 0; i < shape.airfoil_names.size(); ++i) {
+    const auto it = library.find(shape.airfoil_names[i]);
+    const std::string af = field + ": airfoils[" + shape.airfoil_names[i] + "]";
+    if (it == library.end()) throw InputError(af, "not in the airfoil list");
+    const double r = it->second->relative_thickness;
+    if (!(r > 0.0) || !std::isfinite(r)) {
+      throw InputError(af + ".relative_thickness", "must be positive");
+    }
+    used_r.push_back(r);
+    if (!by_r.count(r)) by_r[r] = AirfoilAtKnots(*it->second, af);
+  }
+  const Pchip r_of_s = shape.rthick.grid.empty()
+                           ? CurvePchip({shape.airfoil_span, used_r},
+                                        field + ": airfoil_position")
+                           : CurvePchip(shape.rthick, field + ": rthick");
+  std::vector<double> r_knots;
+  std::vector<std::vector<double>> y_knots(K + 1);
+  for (const auto& [r, ys] : by_r) {
+    r_knots.push_back(r);
+    for (int k = 0; k <= K; ++k) y_knots[k].push_back(ys[k]);
+  }
+  std::vector<Pchip> blend;
+  for (int k = 0; k <= K; ++k) blend.emplace_back(r_knots, y_knots[k]);
+
+  v_.assign(J * K, 0.0);
+  m_.assign(J * K, 0.0);
+  std::vector<double> gap(J);
+  const double h = 2.0 * M_PI / K;
+  for (int j = 0; j < J; ++j) {
+    const double r = r_of_s(stations_[j]);
+    std::vector<double> y(K + 1);
+    for (int k = 0; k <= K; ++k) y[k] = blend[k](r);
+    gap[j] = y[0] - y[K];
+    std::vector<double> yhat(K);
+    for (int k = 0; k < K; ++k) yhat[k] = y[k] - gap[j] * (0.5 - double(k) / K);
+    const std::vector<double> m = PeriodicSecondDerivatives(yhat, h);
+    std::copy(yhat.begin(), yhat.end(), v_.begin() + j * K);
+    std::copy(m.begin(), m.end(), m_.begin() + j * K);
+  }
+  gap_ = NaturalSpline(stations_, gap);
+  v_ss_.assign(J * K, 0.0);
+  m_ss_.assign(J * K, 0.0);
+  for (int k = 0; k < K; ++k) {
+    const std::vector<double> a =
+        NaturalSecondDerivatives(stations_, Column(v_, k, J));
+    const std::vector<double> b =
+        NaturalSecondDerivatives(stations_, Column(m_, k, J));
+    for (int j = 0; j < J; ++j) {
+      v_ss_[j * K + k] = a[j];
+      m_ss_[j * K + k] = b[j];
+    }
+  }
+  // Orientation from the signed area of the mid-span section.
+  const Frame f = SpanFrame(0.5);
+  double area = 0.0;
+  for (int k = 0; k < K; ++k) {
+    const Eigen::Vector2d a = KnotPoint(f, k), b = KnotPoint(f, k + 1);
+    area += a.x() * b.y() - b.x() * a.y();
+  }
+  orientation_ = area < 0.0 ? 1.0 : -1.0;
+}
+
+BladeSurface::Frame BladeSurface::SpanFrame(double s) const {
+  Frame f;
+  f.s = s;
+  f.chord = chord_.Eval(s);
+  f.twist = twist_.Eval(s);
+  f.pitch_axis = pitch_axis_.Eval(s);
+  f.ref_x = ref_x_.Eval(s);
+  f.ref_y = ref_y_.Eval(s);
+  f.ref_z = ref_z_.Eval(s);
+  f.gap = gap_.Eval(s);
+  f.station =
+      std::clamp(static_cast<int>(std::floor(s / ds_)), 0, kStations - 2);
+  f.cos_t = std::cos(f.twist.v);
+  f.sin_t = std::sin(f.twist.v);
+  return f;
+}
+
+namespace {
+
+// A knot series along the span at s: the natural spline's interval j,
+// extended linearly beyond the ends.
+Sample1d SpanSample(const std::vector<double>& v, const std::vector<double>& m,
+                    int j, int k, double ds, double s) {
+  const double s0 = j * ds;
+  const int a = j * K + k, b = (j + 1) * K + k;
+  const double end = s < 0.0 ? 0.0 : (s > 1.0 ? 1.0 : s);
+  Sample1d out = CubicOnInterval(s0, ds, v[a], v[b], m[a], m[b], end);
+  if (end != s) {
+    out.v += out.d1 * (s - end);
+    out.d2 = 0.0;
+  }
+  return out;
+}
+
+Eigen::Vector2d Rot(double c, double s, const Eigen::Vector2d& w) {
+  return {c * w[0] + s * w[1], -s * w[0] + c * w[1]};
+}
+Eigen::Vector2d RotT(double c, double s, const Eigen::Vector2d& w) {
+  return {-s * w[0] + c * w[1], -c * w[0] - s * w[1]};
+}
+
+}  // namespace
+
+Eigen::Vector2d BladeSurface::KnotPoint(const Frame& f, int k) const {
+  const int kk = k % K;
+  const Sample1d v = SpanSample(v_, v_ss_, f.station, kk, ds_, f.s);
+  const double ya = v.v + f.gap.v * (0.5 - double(k) / K);
+  const double xa = 0.5 * (1.0 + std::cos(KnotPhi(k)));
+  const Eigen::Vector2d w(ya, xa - f.pitch_axis.v);
+  return Eigen::Vector2d(f.ref_x.v, f.ref_y.v) +
+         f.chord.v * Rot(f.cos_t, f.sin_t, w);
+}
+
+BladeSurface::Section BladeSurface::Eval(double phi, double s) const {
+  const Frame f = SpanFrame(s);
+  const double h = 2.0 * M_PI / K;
+  const int k = std::clamp(static_cast<int>(std::floor(phi / h)), 0, K - 1);
+  const int k1 = (k + 1) % K;
+  const int j = f.station;
+  const Sample1d v0 = SpanSample(v_, v_ss_, j, k, ds_, s);
+  const Sample1d v1 = SpanSample(v_, v_ss_, j, k1, ds_, s);
+  const Sample1d m0 = SpanSample(m_, m_ss_, j, k, ds_, s);
+  const Sample1d m1 = SpanSample(m_, m_ss_, j, k1, ds_, s);
+  const double x0 = k * h;
+  // yhat and its phi derivatives from the span value, slope and curvature
+  // of the four knot series (the spline in phi is linear in them).
+  const Sample1d y = CubicOnInterval(x0, h, v0.v, v1.v, m0.v, m1.v, phi);
+  const Sample1d y_s = CubicOnInterval(x0, h, v0.d1, v1.d1, m0.d1, m1.d1, phi);
+  const Sample1d y_ss = CubicOnInterval(x0, h, v0.d2, v1.d2, m0.d2, m1.d2, phi);
+  const double lin = 0.5 - phi / (2.0 * M_PI);
+  const double ya = y.v + f.gap.v * lin;
+  const double ya_f = y.d1 - f.gap.v / (2.0 * M_PI);
+  const double ya_ff = y.d2;
+  const double ya_s = y_s.v + f.gap.d1 * lin;
+  const double ya_fs = y_s.d1 - f.gap.d1 / (2.0 * M_PI);
+  const double ya_ss = y_ss.v + f.gap.d2 * lin;
+  const double xa = 0.5 * (1.0 + std::cos(phi));
+  const double xa_f = -0.5 * std::sin(phi), xa_ff = -0.5 * std::cos(phi);
+  const double pa = f.pitch_axis.v, pa_s = f.pitch_axis.d1,
+               pa_ss = f.pitch_axis.d2;
+  const Eigen::Vector2d w(ya, xa - pa), w_f(ya_f, xa_f), w_ff(ya_ff, xa_ff);
+  const Eigen::Vector2d w_s(ya_s, -pa_s), w_fs(ya_fs, 0.0), w_ss(ya_ss, -pa_ss);
+  const double c = f.chord.v, c1 = f.chord.d1, c2 = f.chord.d2;
+  const double t1 = f.twist.d1, t2 = f.twist.d2;
+  const double ct = f.cos_t, st = f.sin_t;
+  Section out;
+  out.p = Eigen::Vector2d(f.ref_x.v, f.ref_y.v) + c * Rot(ct, st, w);
+  out.p_f = c * Rot(ct, st, w_f);
+  out.p_ff = c * Rot(ct, st, w_ff);
+  out.p_s = Eigen::Vector2d(f.ref_x.d1, f.ref_y.d1) + c1 * Rot(ct, st, w) +
+            c * t1 * RotT(ct, st, w) + c * Rot(ct, st, w_s);
+  out.p_fs = c1 * Rot(ct, st, w_f) + c * t1 * RotT(ct, st, w_f) +
+             c * Rot(ct, st, w_fs);
+  out.p_ss = Eigen::Vector2d(f.ref_x.d2, f.ref_y.d2) + c2 * Rot(ct, st, w) +
+             2.0 * c1 * t1 * RotT(ct, st, w) + 2.0 * c1 * Rot(ct, st, w_s) +
+             c * t2 * RotT(ct, st, w) - c * t1 * t1 * Rot(ct, st, w) +
+             2.0 * c * t1 * RotT(ct, st, w_s) + c * Rot(ct, st, w_ss);
+  return out;
+}
+
+double BladeSurface::SpanAt(double z) const {
+  // Newton on the increasing cubic from the linear estimate of its interval.
+  const double z0 = ref_z_.Eval(0.0).v, z1 = ref_z_.Eval(1.0).v;
+  double s = (z - z0) / (z1 - z0);
+  for (int it = 0; it < 50; ++it) {
+    const Sample1d zs = ref_z_.Eval(s);
+    const double step = (zs.v - z) / zs.d1;
+    s -= step;
+    if (std::abs(step) <= 1e-15 * (1.0 + std::abs(s))) break;
+  }
+  return s;
+}
+
+}  // namespace bladepath

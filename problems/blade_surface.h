@@ -1,0 +1,74 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "problems/blade_interp.h"
+#include "problems/blade_shape.h"
+#include "problems/types.h"
+
+namespace bladepath {
+
+// The lofted outer surface of a blade (docs/blades.md, "Lofted surface"), in
+// the blade root frame: x towards the suction side, y towards the trailing
+// edge, z along the pitch axis. Each section lies in a plane z = z(s). A
+// section point is
+//   (x, y) = r(s) + c(s) R(theta(s)) (y_a, x_a - p(s)),
+//   R(theta) = [cos theta, sin theta; -sin theta, cos theta],
+// with the normalised airfoil x_a(phi) = (1 + cos phi) / 2 (phi in [0, 2 pi]:
+// trailing edge over the suction side to the leading edge at phi = pi and
+// back over the pressure side) and y_a(phi, s) = yhat(phi, s) + g(s) (1/2 -
+// phi / 2 pi): g is the trailing-edge gap, yhat a periodic cubic spline in
+// phi. Every span quantity is a natural cubic spline over the stations, so
+// the surface is C2 in (phi, s); a straight segment closes each section's
+// blunt trailing edge.
+class BladeSurface {
+ public:
+  static constexpr int kKnots = 256;       // phi knots per section
+  static constexpr int kStations = 201;    // uniform span stations on [0, 1]
+  static constexpr double kMargin = 0.02;  // span the surface extends past 0, 1
+
+  // Throws InputError naming `field` and the quantity on bad data.
+  BladeSurface(const BladeOuterShape& shape, const std::string& field);
+
+  // The 2-D section point in the plane z = z(s) and its derivatives.
+  struct Section {
+    Eigen::Vector2d p, p_f, p_ff, p_s, p_fs, p_ss;  // f: phi
+  };
+  Section Eval(double phi, double s) const;
+  // Only the point, at knot k (0..kKnots; kKnots is phi = 2 pi).
+  struct Frame;
+  Eigen::Vector2d KnotPoint(const Frame& frame, int k) const;
+
+  // Span quantities at s.
+  struct Frame {
+    double s = 0.0;
+    Sample1d chord, twist, pitch_axis, ref_x, ref_y, ref_z, gap;
+    int station = 0;  // span interval
+    double cos_t = 1.0, sin_t = 0.0;
+  };
+  Frame SpanFrame(double s) const;
+
+  Sample1d Z(double s) const { return ref_z_.Eval(s); }
+  // The span s of the section plane through height z (z(s) is increasing).
+  double SpanAt(double z) const;
+
+  double s_min() const { return -kMargin; }
+  double s_max() const { return 1.0 + kMargin; }
+  // +1 if phi runs clockwise in (x, y), so the inward normal is (t_y, -t_x).
+  double orientation() const { return orientation_; }
+  double max_chord() const { return max_chord_; }
+  static double KnotPhi(int k) { return 2.0 * M_PI * k / kKnots; }
+
+ private:
+  double ds_ = 0.0;
+  std::vector<double> stations_;
+  NaturalSpline chord_, twist_, pitch_axis_, ref_x_, ref_y_, ref_z_, gap_;
+  // Per station j and knot k (index j * kKnots + k): yhat, its periodic
+  // second derivative in phi, and the span second derivatives of both.
+  std::vector<double> v_, m_, v_ss_, m_ss_;
+  double orientation_ = 1.0;
+  double max_chord_ = 0.0;
+};
+
+}  // namespace bladepath

@@ -1,0 +1,501 @@
+// The lofted blade surface: derivatives against central differences, nearest
+// points against brute force, a blade of circles against the cylinder's
+// closed forms, surface coordinates.
+#include "problems/blade_loft.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "problems/blade_interp.h"
+#include "problems/blade_solid.h"
+#include "problems/metrics.h"
+#include "problems/problem.h"
+#include "solvers/registry.h"
+
+namespace bladepath {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+constexpr double kTwoPi = 2.0 * M_PI;
+
+SpanCurve Curve(std::vector<double> grid, std::vector<double> values) {
+  return SpanCurve{std::move(grid), std::move(values)};
+}
+
+// A circle of diameter 1 through (1, 0) and (0, 0), at phi = 2 pi i / (2K):
+// the knots and the midpoints between them.
+AirfoilShape Circle() {
+  AirfoilShape a;
+  a.name = "circle";
+  a.relative_thickness = 1.0;
+  const int n = 2 * BladeSurface::kKnots;
+  for (int i = 0; i <= n; ++i) {
+    const double phi = kTwoPi * i / n;
+    a.x.push_back(0.5 * (1.0 + std::cos(phi)));
+    a.y.push_back(0.5 * std::sin(phi));
+  }
+  return a;
+}
+
+// A blade of circles of radius R (a cylinder about the z axis from z = 0 to
+// `length`), twisted by a constant angle, which changes nothing.
+BladeOuterShape CircleBlade(double radius, double length) {
+  BladeOuterShape b;
+  b.airfoils = {Circle()};
+  b.airfoil_span = {0.0, 1.0};
+  b.airfoil_names = {"circle", "circle"};
+  b.chord = Curve({0.0, 1.0}, {2.0 * radius, 2.0 * radius});
+  b.twist = Curve({0.0, 1.0}, {0.3, 0.3});
+  b.pitch_axis = Curve({0.0, 1.0}, {0.5, 0.5});
+  b.ref_x = Curve({0.0, 1.0}, {0.0, 0.0});
+  b.ref_y = Curve({0.0, 1.0}, {0.0, 0.0});
+  b.ref_z = Curve({0.0, 1.0}, {0.0, length});
+  return b;
+}
+
+// NACA 4-digit-like section (thickness added normal to the chord, so x is
+// monotone on each side) with its open, blunt trailing edge.
+AirfoilShape Naca(const std::string& name, double m, double p, double t) {
+  AirfoilShape a;
+  a.name = name;
+  a.relative_thickness = t;
+  const int n = 90;
+  auto side = [&](double x, double sign) {
+    const double yt = 5.0 * t *
+                      (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x +
+                       0.2843 * x * x * x - 0.1015 * x * x * x * x);
+    const double yc =
+        x < p ? m / (p * p) * (2 * p * x - x * x)
+              : m / ((1 - p) * (1 - p)) * ((1 - 2 * p) + 2 * p * x - x * x);
+    return yc + sign * yt;
+  };
+  for (int i = 0; i <= n; ++i) {  // suction: trailing edge to leading edge
+    const double x = 0.5 * (1.0 + std::cos(M_PI * i / n));
+    a.x.push_back(x);
+    a.y.push_back(side(x, 1.0));
+  }
+  for (int i = n - 1; i >= 0; --i) {  // pressure: back to the trailing edge
+    const double x = 0.5 * (1.0 + std::cos(M_PI * i / n));
+    a.x.push_back(x);
+    a.y.push_back(side(x, -1.0));
+  }
+  return a;
+}
+
+// A 20 m blade: chord 3 to 1 m, twist 0.25 to -0.03 rad, prebend and sweep,
+// three airfoils blended by relative thickness.
+BladeOuterShape NacaBlade() {
+  BladeOuterShape b;
+  b.airfoils = {Naca("naca4430", 0.04, 0.4, 0.30),
+                Naca("naca4418", 0.04, 0.4, 0.18),
+                Naca("naca2412", 0.02, 0.4, 0.12)};
+  b.airfoil_span = {0.0, 0.4, 1.0};
+  b.airfoil_names = {"naca4430", "naca4418", "naca2412"};
+  b.chord = Curve({0.0, 0.3, 1.0}, {2.5, 3.0, 1.0});
+  b.twist = Curve({0.0, 0.5, 1.0}, {0.25, 0.05, -0.03});
+  b.pitch_axis = Curve({0.0, 1.0}, {0.35, 0.3});
+  b.ref_x = Curve({0.0, 0.5, 1.0}, {0.0, -0.1, -0.5});
+  b.ref_y = Curve({0.0, 1.0}, {0.0, 0.1});
+  b.ref_z = Curve({0.0, 1.0}, {0.0, 20.0});
+  return b;
+}
+
+std::shared_ptr<const BladeLoftFace> Loft(const BladeOuterShape& b) {
+  return std::make_shared<BladeLoftFace>(
+      "loft", std::make_shared<const BladeSurface>(b, "blade"));
+}
+
+// Inward unit normal of the section curve at (phi, s), in the plane.
+Vec2 InwardNormal(const BladeSurface& surface, double phi, double s) {
+  const Vec2 t = surface.Eval(phi, s).p_f.normalized();
+  return surface.orientation() * Vec2(t.y(), -t.x());
+}
+
+Vec3 Offset(const BladeLoftFace& face, double phi, double s, double d) {
+  const Vec2 n = InwardNormal(face.surface(), phi, s);
+  return face.SurfacePoint(phi, s) + d * Vec3(n.x(), n.y(), 0.0);
+}
+
+// Points round a NACA blade: on, just off and further off the sides
+// (leading edge included), and about the blunt trailing edge.
+std::vector<Vec3> TestPoints(const BladeLoftFace& face) {
+  std::vector<Vec3> points;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 40; ++i) {
+    const double phi = 0.3 + (kTwoPi - 0.6) * u(rng);
+    const double s = 0.05 + 0.9 * u(rng);
+    for (double d : {0.0, 4e-3, -4e-3, -0.2, 0.3}) {
+      points.push_back(Offset(face, phi, s, d));
+    }
+  }
+  for (double s : {0.2, 0.7}) {  // leading edge
+    for (double d : {0.0, 2e-3, -2e-3, -0.05}) {
+      points.push_back(Offset(face, M_PI, s, d));
+      points.push_back(Offset(face, M_PI + 0.02, s, d));
+    }
+  }
+  const BladeSurface& surface = face.surface();
+  for (double s : {0.3, 0.8}) {  // trailing edge
+    const BladeSurface::Section a = surface.Eval(0.0, s);
+    const BladeSurface::Section b = surface.Eval(kTwoPi, s);
+    const Vec2 mid = 0.5 * (a.p + b.p);
+    const Vec2 d = (a.p - b.p).normalized();
+    const Vec2 back = surface.orientation() * Vec2(-d.y(), d.x());
+    const double z = surface.Z(s).v;
+    for (double e : {1e-4, 0.01, 0.2}) {
+      const Vec2 q = mid + e * back;  // behind the segment
+      points.emplace_back(q.x(), q.y(), z);
+    }
+    const Vec2 in = mid - 2e-4 * back;  // just inside the segment
+    points.emplace_back(in.x(), in.y(), z);
+    const Vec2 corner = a.p + 0.01 * (back + d);  // beyond the suction corner
+    points.emplace_back(corner.x(), corner.y(), z);
+  }
+  return points;
+}
+
+TEST(BladeInterp, PeriodicSplineOfASineIsFourthOrder) {
+  const int n = 64;
+  const double h = kTwoPi / n;
+  std::vector<double> y(n);
+  for (int k = 0; k < n; ++k) y[k] = std::sin(k * h);
+  const std::vector<double> m = PeriodicSecondDerivatives(y, h);
+  double err = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const Sample1d c = CubicOnInterval(k * h, h, y[k], y[(k + 1) % n], m[k],
+                                       m[(k + 1) % n], (k + 0.5) * h);
+    err = std::max(err, std::abs(c.v - std::sin((k + 0.5) * h)));
+  }
+  EXPECT_LT(err, 5.0 / 384.0 * std::pow(h, 4));
+}
+
+TEST(BladeInterp, PchipIsExactOnLinesAndHoldsSteps) {
+  const Pchip line({0.0, 1.0, 3.0, 4.0}, {1.0, 3.0, 7.0, 9.0});
+  for (double t : {0.0, 0.3, 1.7, 3.9})
+    EXPECT_NEAR(line(t), 1.0 + 2.0 * t, 1e-14);
+  const Pchip step({0.0, 1.0, 1.0, 2.0}, {0.0, 0.0, 1.0, 1.0});
+  EXPECT_EQ(step(0.5), 0.0);
+  EXPECT_EQ(step(1.0), 1.0);
+  EXPECT_EQ(step(1.5), 1.0);
+}
+
+// F's gradient and Hessian against central differences of F and grad F.
+TEST(BladeLoft, GradientAndHessianMatchCentralDifferences) {
+  const auto face = Loft(NacaBlade());
+  const double h = 1e-6;
+  int checked = 0;
+  for (const Vec3& p : TestPoints(*face)) {
+    const Vec3 g = face->Gradient(p);
+    const Mat3 hess = face->Hessian(p);
+    Vec3 fd_g;
+    Mat3 fd_h;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 e = h * Vec3::Unit(i);
+      fd_g[i] = (face->Value(p + e) - face->Value(p - e)) / (2 * h);
+      fd_h.col(i) = (face->Gradient(p + e) - face->Gradient(p - e)) / (2 * h);
+    }
+    EXPECT_LE((fd_g - g).norm(), 1e-7 * (1.0 + g.norm())) << p.transpose();
+    EXPECT_LE((fd_h - hess).norm(), 1e-5 * (1.0 + hess.norm()))
+        << p.transpose() << "\n"
+        << hess << "\nfd\n"
+        << fd_h;
+    EXPECT_LE((hess - hess.transpose()).norm(), 1e-12 * (1.0 + hess.norm()));
+    ++checked;
+  }
+  EXPECT_GT(checked, 200);
+}
+
+// F = 0 on the surface, F > 0 inside, and F is the in-plane signed distance.
+TEST(BladeLoft, ValueIsTheInPlaneSignedDistance) {
+  const auto face = Loft(NacaBlade());
+  for (double s : {0.1, 0.5, 0.9}) {
+    for (double phi : {0.9, 1.5, M_PI, 4.0, 5.4}) {
+      EXPECT_NEAR(face->Value(face->SurfacePoint(phi, s)), 0.0, 1e-12);
+      EXPECT_NEAR(face->Value(Offset(*face, phi, s, 0.003)), 0.003, 1e-12);
+      EXPECT_NEAR(face->Value(Offset(*face, phi, s, -0.3)), -0.3, 1e-12);
+    }
+  }
+}
+
+// Brute force: the surface sampled densely (side and trailing-edge strip),
+// the best sample refined by Newton on (a, s) with the surface's own
+// derivatives.
+struct BruteForce {
+  const BladeSurface& surface;
+  Vec3 Point(bool strip, double a, double s, Vec3* x_a, Vec3* x_s) const {
+    const double z = surface.Z(s).v, z_s = surface.Z(s).d1;
+    if (!strip) {
+      const BladeSurface::Section c = surface.Eval(a, s);
+      *x_a << c.p_f, 0.0;
+      *x_s << c.p_s, z_s;
+      return Vec3(c.p.x(), c.p.y(), z);
+    }
+    const BladeSurface::Section ca = surface.Eval(0.0, s);
+    const BladeSurface::Section cb = surface.Eval(kTwoPi, s);
+    *x_a << ca.p - cb.p, 0.0;
+    *x_s << cb.p_s + a * (ca.p_s - cb.p_s), z_s;
+    const Vec2 q = cb.p + a * (ca.p - cb.p);
+    return Vec3(q.x(), q.y(), z);
+  }
+  struct Sample {
+    double d2;
+    bool strip;
+    double a, s;
+  };
+  // Second derivatives of a patch point.
+  void Second(bool strip, double a, double s, Vec3* x_aa, Vec3* x_as,
+              Vec3* x_ss) const {
+    const double z_ss = surface.Z(s).d2;
+    if (!strip) {
+      const BladeSurface::Section c = surface.Eval(a, s);
+      *x_aa << c.p_ff, 0.0;
+      *x_as << c.p_fs, 0.0;
+      *x_ss << c.p_ss, z_ss;
+      return;
+    }
+    const BladeSurface::Section ca = surface.Eval(0.0, s);
+    const BladeSurface::Section cb = surface.Eval(kTwoPi, s);
+    x_aa->setZero();
+    *x_as << ca.p_s - cb.p_s, 0.0;
+    *x_ss << cb.p_ss + a * (ca.p_ss - cb.p_ss), z_ss;
+  }
+  // Newton on |x(a, s) - p|^2 from one sample (Gauss-Newton where the
+  // Hessian is not positive definite), backtracking, with a held at its
+  // bound when the step pushes past it.
+  double Refine(const Vec3& p, const Sample& start) const {
+    double a = start.a, s = start.s;
+    const double a_max = start.strip ? 1.0 : kTwoPi;
+    Vec3 xa, xs, xaa, xas, xss;
+    double e = start.d2;
+    for (int it = 0; it < 200; ++it) {
+      const Vec3 r = Point(start.strip, a, s, &xa, &xs) - p;
+      Second(start.strip, a, s, &xaa, &xas, &xss);
+      const Vec2 g(xa.dot(r), xs.dot(r));
+      Eigen::Matrix2d jtj, h;
+      jtj << xa.dot(xa), xa.dot(xs), xa.dot(xs), xs.dot(xs);
+      h = jtj;
+      h(0, 0) += r.dot(xaa);
+      h(0, 1) += r.dot(xas);
+      h(1, 0) += r.dot(xas);
+      h(1, 1) += r.dot(xss);
+      const bool held = (a <= 0.0 && g[0] > 0.0) || (a >= a_max && g[0] < 0.0);
+      Vec2 step;
+      if (held) {
+        step = Vec2(0.0, -g[1] / (h(1, 1) > 0.0 ? h(1, 1) : jtj(1, 1)));
+      } else if (h.determinant() > 0.0 && h(0, 0) > 0.0) {
+        step = -h.ldlt().solve(g);
+      } else {
+        step = -jtj.ldlt().solve(g);
+      }
+      double t = 1.0, na = a, ns = s, ne = e;
+      for (int ls = 0; ls < 60; ++ls, t *= 0.5) {
+        na = std::clamp(a + t * step[0], 0.0, a_max);
+        ns = std::clamp(s + t * step[1], surface.s_min(), surface.s_max());
+        ne = (Point(start.strip, na, ns, &xa, &xs) - p).squaredNorm();
+        if (ne <= e) break;
+      }
+      if (!(ne <= e)) break;
+      const bool done = std::abs(na - a) + std::abs(ns - s) < 1e-15;
+      a = na, s = ns, e = ne;
+      if (done) break;
+    }
+    return std::sqrt(e);
+  }
+  double Distance(const Vec3& p) const {
+    // The best sample of each patch and of each span row, refined.
+    std::vector<Sample> best;
+    Sample side{1e300, false, 0, 0}, strip{1e300, true, 0, 0};
+    Vec3 xa, xs;
+    for (int j = 0; j <= 200; ++j) {
+      const double s =
+          surface.s_min() + (surface.s_max() - surface.s_min()) * j / 200;
+      Sample row{1e300, false, 0, 0};
+      for (int i = 0; i <= 1024; ++i) {
+        const double a = kTwoPi * i / 1024;
+        const double d = (Point(false, a, s, &xa, &xs) - p).squaredNorm();
+        if (d < row.d2) row = {d, false, a, s};
+      }
+      for (int i = 0; i <= 16; ++i) {
+        const double d = (Point(true, i / 16.0, s, &xa, &xs) - p).squaredNorm();
+        if (d < strip.d2) strip = {d, true, i / 16.0, s};
+      }
+      best.push_back(row);
+      if (row.d2 < side.d2) side = row;
+    }
+    std::sort(best.begin(), best.end(),
+              [](const Sample& x, const Sample& y) { return x.d2 < y.d2; });
+    best.resize(6);
+    best.push_back(side);
+    best.push_back(strip);
+    double d = 1e300;
+    for (const Sample& b : best) d = std::min(d, Refine(p, b));
+    return d;
+  }
+};
+
+TEST(BladeLoft, NearestPointsMatchBruteForce) {
+  const auto face = Loft(NacaBlade());
+  const BruteForce brute{face->surface()};
+  std::vector<Vec3> points = TestPoints(*face);
+  // And far points round the blade.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 8; ++i) {
+    points.emplace_back(4.0 * u(rng), 4.0 * u(rng), 10.0 + 9.0 * u(rng));
+  }
+  int n = 0;
+  for (size_t i = 0; i < points.size(); i += 11) {  // a spread subset
+    const Vec3& p = points[i];
+    Vec3 q;
+    ASSERT_TRUE(face->NearestSurfacePoint(p, &q));
+    EXPECT_LE(std::abs(face->Value(q)), 1e-10) << p.transpose();
+    const double expected = brute.Distance(p);
+    EXPECT_LE((q - p).norm(), expected + 1e-9) << p.transpose();
+    EXPECT_GE((q - p).norm(), expected - 1e-9) << p.transpose();
+    ++n;
+  }
+  EXPECT_GT(n, 20);
+}
+
+TEST(BladeLoft, CircleBladeIsTheCylinder) {
+  const double radius = 0.95;
+  const auto face = Loft(CircleBlade(radius, 4.0));
+  double worst = 0.0;
+  for (int j = 0; j <= 20; ++j) {
+    const double s = j / 20.0;
+    for (int i = 0; i < 1000; ++i) {
+      const Vec3 x = face->SurfacePoint(kTwoPi * (i + 0.37) / 1000, s);
+      worst = std::max(worst, std::abs(x.head<2>().norm() - radius));
+      EXPECT_NEAR(x.z(), 4.0 * s, 1e-12);
+    }
+  }
+  EXPECT_LE(worst, 1e-9 * radius);
+  // Curvatures 0 along the axis and 1/R round it; F = R - rho near it.
+  for (double angle : {0.2, 1.0, 2.5, 4.0, 6.0}) {
+    for (double rho : {radius, 0.9, 1.3}) {
+      const Vec3 p(rho * std::cos(angle), rho * std::sin(angle), 1.7);
+      EXPECT_NEAR(face->Value(p), radius - rho, 1e-9);
+      if (rho != radius) continue;
+      // From F's Hessian, against the section curve's own curvature
+      // |p_f x p_ff| / |p_f|^3 (the span direction is straight), and
+      // against 1/R to the spline's O(h^2) curvature error.
+      const Eigen::Vector2d k = PrincipalCurvatures(*face, p);
+      const double s = face->surface().SpanAt(p.z());
+      const double phi = face->NearestInPlane(p.head<2>(), s).t;
+      const BladeSurface::Section c = face->surface().Eval(phi, s);
+      const double own =
+          std::abs(c.p_f.x() * c.p_ff.y() - c.p_f.y() * c.p_ff.x()) /
+          std::pow(c.p_f.norm(), 3);
+      EXPECT_NEAR(k[0], 0.0, 1e-9);
+      EXPECT_NEAR(k[1], own, 1e-9 * own);
+      EXPECT_NEAR(k[1], 1.0 / radius, 1e-4 / radius);
+    }
+  }
+}
+
+// The circle blade reproduces the cylinder's closed-form discrete optimum.
+TEST(BladeLoft, CircleBladeReachesCylinderOptimumWithIpoptAndCeres) {
+  const double radius = 0.95;
+  Problem problem;
+  problem.name = "circle-blade";
+  problem.solid = MakeBladeSolid(CircleBlade(radius, 4.0), 0.0, 1.0, "solid");
+  const double dtheta = -0.75 * M_PI, dz = 2.0, z0 = 0.8;
+  problem.start = Vec3(radius, 0.0, z0);
+  problem.goal =
+      Vec3(radius * std::cos(dtheta), radius * std::sin(dtheta), z0 + dz);
+  problem.num_waypoints = 30;
+  const double expected =
+      CylinderOptimalEnergy(radius, dtheta, dz, problem.num_waypoints);
+  for (Feasibility feasibility :
+       {Feasibility::kOutside, Feasibility::kOnSurface}) {
+    problem.feasibility = feasibility;
+    for (const std::string name : {"ipopt", "ceres"}) {
+      const std::unique_ptr<Solver> solver = MakeSolver(name);
+      const SolveRequest request = BuildRequest(problem, *solver, {});
+      const SolveResult r = solver->Solve(problem, request);
+      EXPECT_NEAR(r.metrics.energy, expected, 1e-8 * expected)
+          << name << " " << FeasibilityName(feasibility) << " "
+          << r.details.dump();
+      EXPECT_LE(r.metrics.max_penetration, 1e-9) << name;
+      if (feasibility == Feasibility::kOnSurface) {
+        EXPECT_LE(r.metrics.max_surface_gap, 1e-9) << name;
+      }
+    }
+  }
+}
+
+TEST(BladeSolid, SurfaceCoordinatesResolveOnTheSurface) {
+  const auto solid = MakeBladeSolid(NacaBlade(), 0.1, 0.9, "solid");
+  const auto& face = dynamic_cast<const BladeLoftFace&>(solid->face(0));
+  const BladeSurface& surface = face.surface();
+  for (const std::string side : {"suction", "pressure"}) {
+    for (double s : {0.1, 0.35, 0.9}) {
+      for (double x_c : {0.0, 0.25, 0.6, 1.0}) {
+        const nlohmann::json c = {{"s", s}, {"side", side}, {"x_c", x_c}};
+        const Vec3 p = BladeSurfacePoint(*solid, c, "start");
+        EXPECT_NEAR(face.Value(p), 0.0, 1e-12);
+        EXPECT_LE(solid->BoundaryDistance(p), 1e-9);
+        // Back to the section frame: chord coordinate and side.
+        const BladeSurface::Frame f = surface.SpanFrame(s);
+        EXPECT_NEAR(p.z(), f.ref_z.v, 1e-12);
+        const Vec2 r = (p.head<2>() - Vec2(f.ref_x.v, f.ref_y.v)) / f.chord.v;
+        const double y_a = f.cos_t * r.x() - f.sin_t * r.y();
+        const double x_a = f.sin_t * r.x() + f.cos_t * r.y() + f.pitch_axis.v;
+        EXPECT_NEAR(x_a, x_c, 1e-12);
+        if (x_c > 0.0 && x_c < 1.0) {
+          EXPECT_EQ(y_a > 0.0, side == "suction") << s << " " << x_c;
+        }
+      }
+    }
+  }
+}
+
+TEST(BladeSolid, BadSurfaceCoordinatesNameTheField) {
+  const auto blade = MakeBladeSolid(NacaBlade(), 0.1, 0.9, "solid");
+  auto message = [&](const Solid& solid, const nlohmann::json& c) {
+    try {
+      BladeSurfacePoint(solid, c, "start");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(*blade, {{"s", 0.3}, {"side", "top"}, {"x_c", 0.4}}),
+            "start.side: must be \"suction\" or \"pressure\"");
+  EXPECT_EQ(message(*blade, {{"s", 0.3}, {"side", "suction"}, {"x_c", 1.4}}),
+            "start.x_c: must be in [0, 1]");
+  EXPECT_EQ(message(*blade, {{"s", 0.95}, {"side", "suction"}, {"x_c", 0.4}}),
+            "start.s: must lie within the solid's span");
+  EXPECT_NE(message(*blade, {{"s", 0.3}, {"x_c", 0.4}}).find("start"),
+            std::string::npos);
+  // On a solid that is not a blade, through the problem parser.
+  const nlohmann::json j = {
+      {"name", "cyl"},
+      {"solid",
+       {{"type", "cylinder"}, {"radius", 1.0}, {"z_min", 0.0}, {"z_max", 2.0}}},
+      {"start", {{"s", 0.3}, {"side", "suction"}, {"x_c", 0.4}}},
+      {"goal", {1.0, 0.0, 1.0}},
+      {"waypoints", 10},
+      {"feasibility", "outside"}};
+  try {
+    ParseProblem(j);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "start");
+  }
+  try {
+    MakeBladeSolid(NacaBlade(), 0.5, 0.2, "solid");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "solid.span");
+  }
+}
+
+}  // namespace
+}  // namespace bladepath
