@@ -42,9 +42,13 @@ std::vector<double> AirfoilAtKnots(const AirfoilShape& a,
     }
     if (a.x[i] < a.x[le]) le = i;
   }
+  // A nose reaching ahead of x = 0 (re-fitted noses do, by 1e-5 chords) is
+  // stretched along x to start at 0: x_a = cos-spaced cannot go below it.
+  const double x0 = std::min(0.0, a.x[le]);
   std::vector<double> phi, y;
   for (size_t i = 0; i < n; ++i) {
-    const double c = std::acos(std::clamp(2.0 * a.x[i] - 1.0, -1.0, 1.0));
+    const double x = (a.x[i] - x0) / (1.0 - x0);
+    const double c = std::acos(std::clamp(2.0 * x - 1.0, -1.0, 1.0));
     const double f = i <= le ? c : 2.0 * M_PI - c;
     if (!phi.empty() && !(f > phi.back())) {
       if (f == phi.back() && y.back() == a.y[i]) continue;  // shared point
@@ -107,6 +111,13 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
   ref_x_ = NaturalSpline(stations_, spline_of(shape.ref_x, "reference_axis.x"));
   ref_y_ = NaturalSpline(stations_, spline_of(shape.ref_y, "reference_axis.y"));
   ref_z_ = NaturalSpline(stations_, rz);
+  // The linear extension must keep the sections sound: a tip chord that
+  // falls steeply would soon pass zero.
+  while (margin_ > 1e-6 &&
+         !(chord_.Eval(-margin_).v > 0.5 * chord.front() &&
+           chord_.Eval(1.0 + margin_).v > 0.5 * chord.back())) {
+    margin_ *= 0.5;
+  }
   for (double s : {s_min(), 0.5 * ds_, 1.0 - 0.5 * ds_, s_max()}) {
     if (!(ref_z_.Eval(s).d1 > 0.0)) {
       throw InputError(field + ": reference_axis.z",

@@ -24,9 +24,11 @@ namespace bladepath {
 // blunt trailing edge.
 class BladeSurface {
  public:
-  static constexpr int kKnots = 256;       // phi knots per section
-  static constexpr int kStations = 201;    // uniform span stations on [0, 1]
-  static constexpr double kMargin = 0.02;  // span the surface extends past 0, 1
+  static constexpr int kKnots = 256;     // phi knots per section
+  static constexpr int kStations = 201;  // uniform span stations on [0, 1]
+  // Span the surface extends past 0 and 1 at most (less where the chord
+  // would shrink below half its end value).
+  static constexpr double kMargin = 0.02;
 
   // Throws InputError naming `field` and the quantity on bad data.
   BladeSurface(const BladeOuterShape& shape, const std::string& field);
@@ -53,8 +55,8 @@ class BladeSurface {
   // The span s of the section plane through height z (z(s) is increasing).
   double SpanAt(double z) const;
 
-  double s_min() const { return -kMargin; }
-  double s_max() const { return 1.0 + kMargin; }
+  double s_min() const { return -margin_; }
+  double s_max() const { return 1.0 + margin_; }
   // +1 if phi runs clockwise in (x, y), so the inward normal is (t_y, -t_x).
   double orientation() const { return orientation_; }
   double max_chord() const { return max_chord_; }
@@ -68,6 +70,7 @@ class BladeSurface {
   // second derivative in phi, and the span second derivatives of both.
   std::vector<double> v_, m_, v_ss_, m_ss_;
   double orientation_ = 1.0;
+  double margin_ = kMargin;
   double max_chord_ = 0.0;
 };
 
