@@ -59,9 +59,15 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(const Vec2& q,
   // Coarse samples; Newton from the three best discrete local minima.
   constexpr int n = K / kStride + 1;
   double d2[n];
+  double spacing = 0.0;  // longest chord between neighbouring samples
+  Vec2 prev = Vec2::Zero();
   for (int i = 0; i < n; ++i) {
-    d2[i] = (S.KnotPoint(frame, i * kStride) - q).squaredNorm();
+    const Vec2 x = S.KnotPoint(frame, i * kStride);
+    d2[i] = (x - q).squaredNorm();
+    if (i > 0) spacing = std::max(spacing, (x - prev).squaredNorm());
+    prev = x;
   }
+  spacing = std::sqrt(spacing);
   int best[3] = {-1, -1, -1};
   for (int i = 0; i < n; ++i) {
     const bool local =
@@ -82,11 +88,16 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(const Vec2& q,
     if (d < out.dist) out = InPlane{kind, t, d};
   };
   for (int r = 0; r < 3 && best[r] >= 0; ++r) {
+    // A bracket's curve lies within `spacing` of its samples, so it cannot
+    // beat the best sample by more than that.
+    if (r > 0 && std::sqrt(d2[best[r]]) - spacing > std::sqrt(d2[best[0]])) {
+      continue;
+    }
     // Minimise e(phi) = |P - q|^2 on the bracket round the sample.
     double lo = std::max(0.0, (best[r] - 1) * kStride * h);
     double hi = std::min(kTwoPi, (best[r] + 1) * kStride * h);
     auto de = [&](double phi, double* dde) {
-      const BladeSurface::Section sec = S.Eval(phi, s);
+      const BladeSurface::Section sec = S.Eval(phi, frame);
       const Vec2 r2 = sec.p - q;
       *dde = sec.p_f.squaredNorm() + r2.dot(sec.p_ff);
       return r2.dot(sec.p_f);
@@ -96,7 +107,7 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(const Vec2& q,
     double phi;
     if (g_lo >= 0.0 && g_hi <= 0.0) {  // two endpoint minima: take both
       for (double e : {lo, hi}) {
-        consider(Kind::kSide, e, (S.Eval(e, s).p - q).norm());
+        consider(Kind::kSide, e, (S.Eval(e, frame).p - q).norm());
       }
       continue;
     }
@@ -105,8 +116,10 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(const Vec2& q,
     } else if (g_hi <= 0.0) {
       phi = hi;
     } else {
-      // Root of e' in (lo, hi): Newton safeguarded by bisection.
-      phi = 0.5 * (lo + hi);
+      // Root of e' in (lo, hi): Newton from the sample, safeguarded by
+      // bisection.
+      phi = best[r] * kStride * h;
+      if (!(phi > lo && phi < hi)) phi = 0.5 * (lo + hi);
       for (int it = 0; it < 100; ++it) {
         const double g = de(phi, &dd);
         if (g == 0.0) break;
@@ -119,7 +132,7 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(const Vec2& q,
         if (done) break;
       }
     }
-    consider(Kind::kSide, phi, (S.Eval(phi, s).p - q).norm());
+    consider(Kind::kSide, phi, (S.Eval(phi, frame).p - q).norm());
   }
   // The trailing-edge segment from the pressure corner B to the suction
   // corner A, and the corners themselves.
@@ -148,13 +161,14 @@ BladeLoftFace::Jet BladeLoftFace::Compute(const Vec3& p) const {
   const double s1 = 1.0 / z.d1, s2 = -z.d2 / (z.d1 * z.d1 * z.d1);
   const Vec2 q(p.x(), p.y());
   const InPlane hit = NearestInPlane(q, s);
+  const BladeSurface::Frame frame = S.SpanFrame(s);
   const double o = S.orientation();
   // F, dF/dq, dF/ds and the (q, s) Hessian, then chained through s(z).
   double f = 0.0, f_s = 0.0, f_ss = 0.0;
   Vec2 f_q = Vec2::Zero(), f_qs = Vec2::Zero();
   Mat2 f_qq = Mat2::Zero();
   if (hit.kind == Kind::kSide) {
-    const BladeSurface::Section c = S.Eval(hit.t, s);
+    const BladeSurface::Section c = S.Eval(hit.t, frame);
     const double speed = c.p_f.norm();
     const Vec2 t = c.p_f / speed;
     const Vec2 n = Inward(o, t);
@@ -174,8 +188,8 @@ BladeLoftFace::Jet BladeLoftFace::Compute(const Vec3& p) const {
     f_qs = 0.5 * ((n_f * phi_s + n_s) - k * phi_q);
     f_ss = -k * phi_s - n_s.dot(c.p_s) - n.dot(c.p_ss);
   } else {
-    const BladeSurface::Section ca = S.Eval(0.0, s);
-    const BladeSurface::Section cb = S.Eval(kTwoPi, s);
+    const BladeSurface::Section ca = S.Eval(0.0, frame);
+    const BladeSurface::Section cb = S.Eval(kTwoPi, frame);
     if (hit.kind == Kind::kSegment) {
       const Vec2 d = ca.p - cb.p, d_s = ca.p_s - cb.p_s,
                  d_ss = ca.p_ss - cb.p_ss;
@@ -264,7 +278,8 @@ BladeLoftFace::Candidate BladeLoftFace::Minimise(const Vec3& p,
     Patch pt;
     const Sample1d z = S.Z(s);
     if (!c.strip) {
-      const BladeSurface::Section sec = S.Eval(a, s);
+      const BladeSurface::Frame frame = S.SpanFrame(s);
+      const BladeSurface::Section sec = S.Eval(a, frame);
       pt.x << sec.p, z.v;
       pt.x_a << sec.p_f, 0.0;
       pt.x_s << sec.p_s, z.d1;

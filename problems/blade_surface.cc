@@ -81,6 +81,8 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
                            const std::string& field) {
   const int J = kStations;
   ds_ = 1.0 / (J - 1);
+  for (int k = 0; k <= K; ++k)
+    knot_x_.push_back(0.5 * (1.0 + std::cos(KnotPhi(k))));
   stations_.resize(J);
   for (int j = 0; j < J; ++j) stations_[j] = j * ds_;
 
@@ -248,14 +250,13 @@ Eigen::Vector2d BladeSurface::KnotPoint(const Frame& f, int k) const {
   const int kk = k % K;
   const Sample1d v = SpanSample(v_, v_ss_, f.station, kk, ds_, f.s);
   const double ya = v.v + f.gap.v * (0.5 - double(k) / K);
-  const double xa = 0.5 * (1.0 + std::cos(KnotPhi(k)));
-  const Eigen::Vector2d w(ya, xa - f.pitch_axis.v);
+  const Eigen::Vector2d w(ya, knot_x_[k] - f.pitch_axis.v);
   return Eigen::Vector2d(f.ref_x.v, f.ref_y.v) +
          f.chord.v * Rot(f.cos_t, f.sin_t, w);
 }
 
-BladeSurface::Section BladeSurface::Eval(double phi, double s) const {
-  const Frame f = SpanFrame(s);
+BladeSurface::Section BladeSurface::Eval(double phi, const Frame& f) const {
+  const double s = f.s;
   const double h = 2.0 * M_PI / K;
   const int k = std::clamp(static_cast<int>(std::floor(phi / h)), 0, K - 1);
   const int k1 = (k + 1) % K;
@@ -309,7 +310,7 @@ double BladeSurface::SpanAt(double z) const {
     const Sample1d zs = ref_z_.Eval(s);
     const double step = (zs.v - z) / zs.d1;
     s -= step;
-    if (std::abs(step) <= 1e-15 * (1.0 + std::abs(s))) break;
+    if (std::abs(step) <= 1e-14 * (1.0 + std::abs(s))) break;
   }
   return s;
 }

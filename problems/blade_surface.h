@@ -37,11 +37,6 @@ class BladeSurface {
   struct Section {
     Eigen::Vector2d p, p_f, p_ff, p_s, p_fs, p_ss;  // f: phi
   };
-  Section Eval(double phi, double s) const;
-  // Only the point, at knot k (0..kKnots; kKnots is phi = 2 pi).
-  struct Frame;
-  Eigen::Vector2d KnotPoint(const Frame& frame, int k) const;
-
   // Span quantities at s.
   struct Frame {
     double s = 0.0;
@@ -50,6 +45,11 @@ class BladeSurface {
     double cos_t = 1.0, sin_t = 0.0;
   };
   Frame SpanFrame(double s) const;
+
+  Section Eval(double phi, double s) const { return Eval(phi, SpanFrame(s)); }
+  Section Eval(double phi, const Frame& frame) const;
+  // Only the point, at knot k (0..kKnots; kKnots is phi = 2 pi).
+  Eigen::Vector2d KnotPoint(const Frame& frame, int k) const;
 
   Sample1d Z(double s) const { return ref_z_.Eval(s); }
   // The span s of the section plane through height z (z(s) is increasing).
@@ -72,6 +72,7 @@ class BladeSurface {
   double orientation_ = 1.0;
   double margin_ = kMargin;
   double max_chord_ = 0.0;
+  std::vector<double> knot_x_;  // x_a at the knots 0..kKnots
 };
 
 }  // namespace bladepath
