@@ -6,10 +6,7 @@
 #include "problems/blade_solid.h"
 #include "problems/json_fields.h"
 #include "problems/solid.h"
-#if __has_include("problems/windio.h")
 #include "problems/windio.h"
-#define BLADEPATH_HAS_WINDIO_READER 1
-#endif
 
 namespace bladepath {
 namespace {
@@ -240,15 +237,8 @@ std::shared_ptr<const Solid> MakeWindioBlade(const nlohmann::json& j,
   }
   const std::string path =
       file[0] == '/' || base_dir.empty() ? file : base_dir + "/" + file;
-#ifdef BLADEPATH_HAS_WINDIO_READER
   return MakeBladeSolid(ReadWindioBlade(path), span[0].get<double>(),
                         span[1].get<double>(), field, j);
-#else
-  throw InputError(
-      Join(field, "file"),
-      "cannot read '" + path +
-          "': this build has no windIO reader (problems/windio.h)");
-#endif
 }
 
 }  // namespace
