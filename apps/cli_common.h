@@ -23,5 +23,6 @@ void AddFiguresCommand(CLI::App& app, int* exit_code);
 void AddPlotCommands(CLI::App& app, int* exit_code);
 void AddNnSaCommands(CLI::App& app, int* exit_code);
 void AddExportCommand(CLI::App& app, int* exit_code);
+void AddBladeCommands(CLI::App& app, int* exit_code);
 
 }  // namespace bladepath

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "tests/test_util.h"
 
@@ -154,6 +155,75 @@ TEST(Cli, ExportRejectsAResultOfAnotherProblem) {
   EXPECT_NE(r.err.find(result + ": problem"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(std::ifstream(vtp).good());
+}
+
+std::string Blade(const std::string& file) {
+  return testing::SourcePath("problems/blades/windio/" + file);
+}
+
+TEST(Cli, BladeTableHasEveryRegionAndSide) {
+  const CliRun r =
+      RunCli("blade table " + Blade("IEA-15-240-RWT.windIO2.yaml"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  int rows = 0;
+  double root_end = -1.0, middle_pressure_kmax = -1.0;
+  std::stringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) {
+    char region[32], side[32];
+    double s0, s1, kmin, kmax;
+    if (std::sscanf(line.c_str(), "| %31s | %lf-%lf | %31s | %lf | %lf |",
+                    region, &s0, &s1, side, &kmin, &kmax) != 6) {
+      continue;
+    }
+    ++rows;
+    EXPECT_LE(kmin, kmax) << line;
+    if (std::string(region) == "root") root_end = s1;
+    if (std::string(region) == "middle" && std::string(side) == "pressure") {
+      middle_pressure_kmax = kmax;
+    }
+  }
+  EXPECT_EQ(rows, 8) << r.out;
+  // IEA-15's root is circular within 2 % for its first ~4.6 m of 117 m,
+  // and its leading edge (radius about chord / 48) curves ~23 1/m.
+  EXPECT_GT(root_end * 117.0, 3.0);
+  EXPECT_LT(root_end * 117.0, 6.0);
+  EXPECT_GT(middle_pressure_kmax, 10.0);
+  EXPECT_LT(middle_pressure_kmax, 50.0);
+}
+
+TEST(Cli, BladeFitWritesProblemsThatLoad) {
+  const std::string out =
+      ::testing::TempDir() + "/fit." + std::to_string(getpid());
+  const CliRun r = RunCli("blade fit " + Blade("IEA-3.4-130-RWT.windIO1.yaml") +
+                          " --name t --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json fit = nlohmann::json::parse(r.out);
+  ASSERT_EQ(fit["parts"].size(), 3u);
+  for (const nlohmann::json& part : fit["parts"]) {
+    const std::string name = part["part"];
+    // The idealisation is coarse but of the blade's size, not wild.
+    EXPECT_LT(part["rms_error_m"].get<double>(), 0.5) << name;
+    EXPECT_LE(part["rms_error_m"].get<double>(),
+              part["max_error_m"].get<double>());
+    for (const char* kind : {"-loft.json", "-idealised.json"}) {
+      const CliRun d = RunCli("describe " + out + "/" + name + kind);
+      EXPECT_EQ(d.code, 0) << name << kind << ": " << d.err;
+    }
+  }
+  EXPECT_EQ(fit["parts"][0]["shape"], "cylinder");
+  // The root cylinder of a 2.6 m root chord.
+  EXPECT_NEAR(fit["parts"][0]["fitted"]["radius"].get<double>(), 1.3, 0.05);
+}
+
+TEST(Cli, BladeFitRejectsABadBandAndWritesNothing) {
+  const std::string out =
+      ::testing::TempDir() + "/fit-never." + std::to_string(getpid());
+  const CliRun r = RunCli("blade fit " + Blade("IEA-3.4-130-RWT.windIO1.yaml") +
+                          " --band 2 --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--band"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::ifstream(out + "/fit.json").good());
 }
 
 }  // namespace

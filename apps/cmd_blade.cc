@@ -1,0 +1,181 @@
+// blade table and blade fit: the paper's Table 1 and its idealised parts,
+// from a windIO blade.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "apps/cli_common.h"
+#include "problems/blade_regions.h"
+#include "problems/blade_solid.h"
+#include "problems/result_io.h"
+#include "problems/windio.h"
+
+namespace bladepath {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BladeArgs {
+  std::string file, out, name;
+  RegionOptions regions;
+  double band = 0.05;  // span width of the fitted middle band
+};
+
+void AddRegionOptions(CLI::App* cmd, BladeArgs* args) {
+  cmd->add_option("blade", args->file, "windIO file (YAML)")->required();
+  cmd->add_option("--root-tolerance", args->regions.root_tolerance,
+                  "Root: sections whose radius spread / mean radius is at "
+                  "most this");
+  cmd->add_option("--tip-start", args->regions.tip_start,
+                  "Span s where the tip region begins");
+}
+
+std::shared_ptr<const Solid> WholeBlade(const std::string& file) {
+  const BladeOuterShape shape = ReadWindioBlade(file);
+  return MakeBladeSolid(shape, 0.0, 1.0, "blade");
+}
+
+// The nearest point of a solid's boundary among its faces' nearest points
+// that lie on the solid (the fitted parts' start and goal).
+Vec3 OntoBoundary(const Solid& solid, const Vec3& p) {
+  Vec3 best = p;
+  double best_d = 1e300;
+  for (int m = 0; m < solid.num_faces(); ++m) {
+    Vec3 q;
+    if (!solid.face(m).NearestSurfacePoint(p, &q)) continue;
+    if (solid.BoundaryDistance(q) > 1e-9 * solid.bounding_box().Diagonal()) {
+      continue;
+    }
+    if ((q - p).norm() < best_d) best_d = (q - p).norm(), best = q;
+  }
+  return best;
+}
+
+int Waypoints(const Vec3& a, const Vec3& b) {
+  // The robot's 0.15 m step over a surface path taken as 1.25 x the chord.
+  return static_cast<int>(std::ceil(1.25 * (b - a).norm() / 0.15)) + 1;
+}
+
+nlohmann::json FitPart(const BladeLoftFace& loft, const Solid& blade,
+                       const std::string& part, double s0, double s1,
+                       const std::string& yaml_rel, const std::string& prefix,
+                       std::map<std::string, std::string>* files) {
+  const std::vector<SurfaceSection> sections =
+      SampleSections(loft, s0, s1, 21, 48);
+  const FittedPart fit = part == "root"     ? FitRootCylinder(sections)
+                         : part == "middle" ? FitMiddleBand(sections)
+                                            : FitTipCone(sections);
+  const double ds = s1 - s0;
+  const nlohmann::json start = {
+      {"s", s0 + 0.2 * ds}, {"side", "suction"}, {"x_c", 0.4}};
+  const nlohmann::json goal = {
+      {"s", s0 + 0.8 * ds}, {"side", "pressure"}, {"x_c", 0.7}};
+  const Vec3 a = BladeSurfacePoint(blade, start, "start");
+  const Vec3 b = BladeSurfacePoint(blade, goal, "goal");
+  const int n = Waypoints(a, b);
+  const nlohmann::json loft_problem = {
+      {"name", prefix + part + "-loft"},
+      {"solid",
+       {{"type", "windio_blade"}, {"file", yaml_rel}, {"span", {s0, s1}}}},
+      {"start", start},
+      {"goal", goal},
+      {"waypoints", n},
+      {"feasibility", "outside"}};
+  const Vec3 offset(fit.fitted["offset"][0], fit.fitted["offset"][1],
+                    fit.fitted["offset"][2]);
+  const std::shared_ptr<const Solid> ideal = MakeSolid(fit.solid);
+  const Vec3 ia = OntoBoundary(*ideal, a - offset);
+  const Vec3 ib = OntoBoundary(*ideal, b - offset);
+  const nlohmann::json ideal_problem = {{"name", prefix + part + "-idealised"},
+                                        {"solid", fit.solid},
+                                        {"start", {ia[0], ia[1], ia[2]}},
+                                        {"goal", {ib[0], ib[1], ib[2]}},
+                                        {"waypoints", n},
+                                        {"feasibility", "outside"}};
+  (*files)[part + "-loft.json"] = DumpJson(loft_problem);
+  (*files)[part + "-idealised.json"] = DumpJson(ideal_problem);
+  return {{"part", part},
+          {"shape", fit.shape},
+          {"span", {s0, s1}},
+          {"fitted", fit.fitted},
+          {"max_error_m", fit.max_error},
+          {"rms_error_m", fit.rms_error},
+          {"samples", fit.samples},
+          {"start_moved_m", (ia + offset - a).norm()},
+          {"goal_moved_m", (ib + offset - b).norm()}};
+}
+
+}  // namespace
+
+void AddBladeCommands(CLI::App& app, int* exit_code) {
+  CLI::App* blade = app.add_subcommand(
+      "blade", "Real blades: the paper's Table 1 and its idealised parts");
+  blade->require_subcommand(1);
+
+  auto table = std::make_shared<BladeArgs>();
+  CLI::App* t = blade->add_subcommand(
+      "table", "k_min and k_max per region and side of a windIO blade");
+  AddRegionOptions(t, table.get());
+  t->callback([table, exit_code] {
+    const auto solid = WholeBlade(table->file);
+    const BladeLoftFace& loft = LoftOf(*solid, "blade");
+    std::printf("| region | span | side | k_min (1/m) | k_max (1/m) |\n");
+    std::printf("|---|---|---|---|---|\n");
+    for (const BladeRegion& r : FindRegions(loft, table->regions)) {
+      for (const RegionCurvature& k :
+           RegionCurvatures(loft, r, table->regions)) {
+        std::printf("| %s | %.4g-%.4g | %s | %.6g | %.6g |\n", r.name.c_str(),
+                    r.s0, r.s1, k.side.c_str(), k.k_min, k.k_max);
+      }
+    }
+    *exit_code = kExitOk;
+  });
+
+  auto fit = std::make_shared<BladeArgs>();
+  CLI::App* f = blade->add_subcommand(
+      "fit",
+      "Write the paper's idealised parts fitted to a windIO blade, "
+      "and the same problems on the blade itself");
+  AddRegionOptions(f, fit.get());
+  f->add_option("--out", fit->out, "Output directory")->required();
+  f->add_option("--name", fit->name,
+                "Prefix of the problems' names, e.g. the turbine");
+  f->add_option("--band", fit->band,
+                "Span width of the middle band, centred in the middle region");
+  f->callback([fit, exit_code] {
+    if (!(fit->band > 0.0 && fit->band < 1.0)) {
+      throw InputError("--band", "must be between 0 and 1");
+    }
+    const auto solid = WholeBlade(fit->file);
+    const BladeLoftFace& loft = LoftOf(*solid, "blade");
+    const std::vector<BladeRegion> regions = FindRegions(loft, fit->regions);
+    const std::string yaml_rel =
+        fs::relative(fs::absolute(fit->file), fs::absolute(fit->out)).string();
+    const double mid = 0.5 * (regions[2].s0 + regions[2].s1);
+    const std::string prefix = fit->name.empty() ? "" : fit->name + "-";
+    std::map<std::string, std::string> files;  // written once all fits hold
+    nlohmann::json parts = nlohmann::json::array();
+    parts.push_back(FitPart(loft, *solid, "root", regions[0].s0, regions[0].s1,
+                            yaml_rel, prefix, &files));
+    parts.push_back(FitPart(loft, *solid, "middle", mid - 0.5 * fit->band,
+                            mid + 0.5 * fit->band, yaml_rel, prefix, &files));
+    parts.push_back(FitPart(loft, *solid, "tip", regions[3].s0, regions[3].s1,
+                            yaml_rel, prefix, &files));
+    nlohmann::json summary = {{"blade", yaml_rel}, {"parts", parts}};
+    for (const BladeRegion& r : regions) {
+      summary["regions"].push_back({{"name", r.name}, {"span", {r.s0, r.s1}}});
+    }
+    files["fit.json"] = DumpJson(summary);
+    fs::create_directories(fit->out);
+    for (const auto& [name, text] : files) {
+      WriteFileAtomically(fit->out + "/" + name, text);
+    }
+    std::cout << DumpJson(summary);
+    *exit_code = kExitOk;
+  });
+}
+
+}  // namespace bladepath
