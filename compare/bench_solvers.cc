@@ -37,6 +37,7 @@ namespace {
 constexpr double kGap = 1e-8;          // "at the optimum" (issue 7)
 constexpr double kNnSaGap = 0.10;      // NN/SA's acceptance bound (issue 17)
 constexpr double kPenetration = 1e-9;  // metres
+constexpr double kBladeGap = 1e-4;     // see the blades/ entries
 
 using Settings = std::map<std::string, std::string>;
 
@@ -147,6 +148,16 @@ void RegisterAll() {
   }
   Register("parts/nn_sa_rk4x8_alpha0.3/middle", "nn_sa", "middle.json",
            {{"nn_sa.substeps", "8"}, {"nn_sa.alpha", "0.3"}}, kNnSaGap);
+  // Real blades (issue 16): IEA-15's root-to-tip path at N = 400 on the
+  // surface, and a path round its trailing edge. The bound on the gap is
+  // looser than kGap: on the root-to-tip path the two backends end 6e-5
+  // apart (results/blades/README.md).
+  for (const char* problem : {"root-to-tip", "round-trailing-edge"}) {
+    for (const std::string s : {"ipopt", "ceres"}) {
+      Register("blades/" + s + "/" + problem, s,
+               "blades/" + std::string(problem) + ".json", {}, kBladeGap);
+    }
+  }
   for (const char* part : {"root", "tip"}) {
     for (int n : {10, 100, 1000, 10000}) {
       const std::string file =

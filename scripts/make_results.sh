@@ -14,6 +14,25 @@ for suite in results-parts results-scaling; do
   "$BIN" figures "results/${suite#results-}"
 done
 
+# Real blades (issue 16): the paper's parts fitted to two reference blades,
+# then every blade problem with Ipopt and Ceres, and nn_sa on the short ones.
+W=problems/blades/windio
+"$BIN" blade fit "$W/IEA-15-240-RWT.windIO2.yaml" --name iea15 \
+  --out problems/blades/iea15-fit >/dev/null
+"$BIN" blade fit "$W/IEA-3.4-130-RWT.windIO1.yaml" --name iea34 \
+  --out problems/blades/iea34-fit >/dev/null
+for suite in results-blades results-blades-nn_sa; do
+  rm -rf "results/${suite#results-}"
+  "$BIN" compare "compare/suites/$suite.json" --out "results/${suite#results-}" --jobs "$JOBS" >/dev/null
+  "$BIN" figures "results/${suite#results-}"
+done
+"$BIN" blade table "$W/IEA-15-240-RWT.windIO2.yaml" > results/blades/table1_iea15.md
+"$BIN" blade table "$W/IEA-3.4-130-RWT.windIO1.yaml" > results/blades/table1_iea34.md
+cp problems/blades/iea15-fit/fit.json results/blades/fit_iea15.json
+cp problems/blades/iea34-fit/fit.json results/blades/fit_iea34.json
+python3 scripts/blade_convergence.py results/blades/runs.csv blade-suction-side-N \
+  results/blades/convergence.md
+
 # The paper's experiments (issues 3, 17), under nn_sa's defaults: alpha
 # sweep (Figure 9), start-point update (Section 3.2), the middle part's flow
 # (Figure 7).

@@ -33,11 +33,14 @@ struct PathExample {
   bool one_face = false;
 };
 
-// The lowest energy of a converged run of `problem` in a committed runs CSV
-// (bladepath compare's runs.csv format: problem, solver, repeat, status,
-// energy, ...). Throws std::runtime_error if the file or the row is missing.
+// The lowest energy of a converged, feasible run of `problem` in a
+// committed runs CSV (bladepath compare's runs.csv format: problem, solver,
+// repeat, status, energy, ...); feasible to 1e-9 m, and on the surface too
+// if `on_surface`. Throws std::runtime_error if the file or the row is
+// missing.
 inline double CommittedBestEnergy(const std::string& csv_rel,
-                                  const std::string& problem) {
+                                  const std::string& problem,
+                                  bool on_surface = false) {
   std::ifstream in(SourcePath(csv_rel));
   if (!in) throw std::runtime_error("cannot read " + csv_rel);
   std::string line;
@@ -55,7 +58,9 @@ inline double CommittedBestEnergy(const std::string& csv_rel,
     throw std::runtime_error(csv_rel + ": no column " + name);
   };
   const size_t c_problem = column("problem"), c_status = column("status"),
-               c_energy = column("energy");
+               c_energy = column("energy"),
+               c_penetration = column("max_penetration"),
+               c_gap = column("max_surface_gap");
   double best = std::numeric_limits<double>::infinity();
   while (std::getline(in, line)) {
     std::vector<std::string> cells;
@@ -64,6 +69,12 @@ inline double CommittedBestEnergy(const std::string& csv_rel,
     while (std::getline(ss, cell, ',')) cells.push_back(cell);
     if (cells.size() != header.size() || cells[c_problem] != problem ||
         (cells[c_status] != "converged" && cells[c_status] != "acceptable")) {
+      continue;
+    }
+    // A run that ends inside (or off the surface of an on_surface problem)
+    // is no optimum, whatever its status: the shared metrics decide.
+    if (std::stod(cells[c_penetration]) > 1e-9 ||
+        (on_surface && std::stod(cells[c_gap]) > 1e-9)) {
       continue;
     }
     best = std::min(best, std::stod(cells[c_energy]));
@@ -106,7 +117,9 @@ inline PathExample FileExample(const std::string& name, const std::string& file,
   PathExample e;
   e.name = name;
   e.problem = LoadProblem(SourcePath(file));
-  e.optimum_energy = CommittedBestEnergy(csv_rel, e.problem.name);
+  e.optimum_energy =
+      CommittedBestEnergy(csv_rel, e.problem.name,
+                          e.problem.feasibility == Feasibility::kOnSurface);
   e.optimum_source = csv_rel + " (" + e.problem.name + ")";
   return e;
 }
