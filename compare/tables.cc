@@ -181,7 +181,9 @@ std::string ReportMarkdown(const std::string& suite_name,
   const auto groups = ByProblem(records);
   std::map<std::string, std::vector<double>> times;    // per solver, all runs
   std::map<std::string, std::pair<int, int>> success;  // per solver
-  std::map<std::string, int> within_5pc;               // issue 3's bound
+  // NN/SA's acceptance bound (issue 17): feasible and within 10 %.
+  constexpr double kNearGap = 0.10;
+  std::map<std::string, int> near;
   for (const auto& [name, group] : groups) {
     bool closed = false;
     const double best = GroupBest(group, &closed);
@@ -204,8 +206,8 @@ std::string ReportMarkdown(const std::string& suite_name,
         const std::string status = r->result.value("status", "");
         if ((status == "converged" || status == "acceptable") &&
             Num(r->result, "max_penetration") <= kFeasibleDepth &&
-            Num(r->result, "energy") <= best * 1.05) {
-          within_5pc[label]++;
+            Num(r->result, "energy") <= best * (1 + kNearGap)) {
+          near[label]++;
         }
       }
       const nlohmann::json& j = runs.front()->result;
@@ -223,14 +225,14 @@ std::string ReportMarkdown(const std::string& suite_name,
   }
   out << "## Overall\n\nShifted geometric mean of time with a shift of 1 "
          "ms.\n\n"
-      << "| solver | success | feasible and within 5 % | shifted geo. mean ms "
+      << "| solver | success | feasible and within 10 % | shifted geo. mean ms "
          "|\n"
       << "|---|---|---|---|\n";
   for (const auto& [label, t] : times) {
     double s = 0;
     for (double x : t) s += std::log(x + 1.0);
     out << "| " << label << " | " << success[label].first << "/"
-        << success[label].second << " | " << within_5pc[label] << "/"
+        << success[label].second << " | " << near[label] << "/"
         << success[label].second << " | " << Short(std::exp(s / t.size()) - 1.0)
         << " |\n";
   }
