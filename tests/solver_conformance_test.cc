@@ -200,6 +200,13 @@ void ExpectPenaltyOutcome(const SolveResult& r) {
   EXPECT_TRUE(r.waypoints.allFinite());
 }
 
+// A cold or straight-line start: what each role promises of its end.
+void ExpectOutcome(Role role, const PathExample& e, const SolveResult& r) {
+  if (role == Role::kOptimiser) ExpectAtTheOptimum(e, r);
+  if (role == Role::kHeuristic) ExpectNnSaOutcome(e, r);
+  if (role == Role::kPenalty) ExpectPenaltyOutcome(r);
+}
+
 TEST_P(SolverConformance, ReachesTheOptimum) {
   const PathExample& e = example_;
   const Problem& p = e.problem;
@@ -289,19 +296,10 @@ TEST_P(SolverConformance, WarmStartsFromTheStraightLine) {
   const SolveResult r = SolveWith(backend(), e.problem, {}, line);
   SCOPED_TRACE(Describe(r));
   ExpectWellFormed(e, r);
-  switch (role_) {
-    case Role::kOptimiser:
-      ExpectAtTheOptimum(e, r);
-      break;
-    case Role::kHeuristic:
-      ExpectNnSaOutcome(e, r);
-      break;
-    case Role::kBaseline:
-      EXPECT_TRUE(r.waypoints == line);
-      break;
-    case Role::kPenalty:
-      ExpectPenaltyOutcome(r);
-      break;
+  if (role_ == Role::kBaseline) {
+    EXPECT_TRUE(r.waypoints == line);
+  } else {
+    ExpectOutcome(role_, e, r);
   }
 }
 
