@@ -85,9 +85,9 @@ SolveRequest BuildRequest(const Problem& problem, const Solver& solver,
       // The shared strategy's options mean the same for every backend that
       // runs it; a solver without it is its local method alone already.
       const std::vector<OptionSpec> specs = solver.option_specs();
-      const bool declared =
-          std::any_of(specs.begin(), specs.end(),
-                      [&](const OptionSpec& spec) { return spec.key == key; });
+      const bool declared = std::any_of(
+          specs.begin(), specs.end(),
+          [&key = key](const OptionSpec& spec) { return spec.key == key; });
       if (declared) {
         raw[solver.name()][key] = value;
       } else if (!(key == "search.strategy" && value == "none")) {
