@@ -34,8 +34,8 @@
 namespace bladepath {
 namespace {
 
-constexpr double kGap = 1e-8;          // "at the optimum" (issue 7)
-constexpr double kNnSaGap = 0.10;      // NN/SA's acceptance bound (issue 17)
+constexpr double kGap = kOptimumGap;
+constexpr double kNnSaGap = kNearOptimumGap;
 constexpr double kPenetration = 1e-9;  // metres
 constexpr double kBladeGap = 1e-4;     // see the blades/ entries
 

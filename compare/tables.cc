@@ -181,8 +181,6 @@ std::string ReportMarkdown(const std::string& suite_name,
   const auto groups = ByProblem(records);
   std::map<std::string, std::vector<double>> times;    // per solver, all runs
   std::map<std::string, std::pair<int, int>> success;  // per solver
-  // NN/SA's acceptance bound (issue 17): feasible and within 10 %.
-  constexpr double kNearGap = 0.10;
   std::map<std::string, int> near;
   for (const auto& [name, group] : groups) {
     bool closed = false;
@@ -206,7 +204,7 @@ std::string ReportMarkdown(const std::string& suite_name,
         const std::string status = r->result.value("status", "");
         if ((status == "converged" || status == "acceptable") &&
             Num(r->result, "max_penetration") <= kFeasibleDepth &&
-            Num(r->result, "energy") <= best * (1 + kNearGap)) {
+            Num(r->result, "energy") <= best * (1 + kNearOptimumGap)) {
           near[label]++;
         }
       }

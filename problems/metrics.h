@@ -6,6 +6,13 @@
 
 namespace bladepath {
 
+// The project's acceptance bounds on a result's energy E against the best
+// known E*, shared by the reports, the benchmarks and the tests:
+// "at the optimum" is E <= E* (1 + kOptimumGap); NN/SA's bar (its sigmoid
+// penalty holds waypoints off the surface) is E <= E* (1 + kNearOptimumGap).
+inline constexpr double kOptimumGap = 1e-8;
+inline constexpr double kNearOptimumGap = 0.10;
+
 // The shared judge of every solver, computed from waypoints alone.
 struct Metrics {
   double energy = 0.0;           // sum |P_{i+1} - P_i|^2 (the seed's E_l)

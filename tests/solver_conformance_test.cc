@@ -40,12 +40,11 @@ using testing::PathExample;
 // Feasibility as the project states it: no waypoint deeper than this inside
 // (outside), or farther than this from the boundary (on_surface).
 constexpr double kFeasibleTol = 1e-9;
-// Ipopt and Ceres must reach the best known energy to this, relative.
-constexpr double kOptimiserTol = 1e-8;
-// nn_sa on one smooth face: the flow stops at a finite temperature whose
-// sigmoid penalty holds waypoints about its width off the surface, so a few
-// per cent above the optimum.
-constexpr double kNnSaGap = 0.10;
+// Ipopt and Ceres must reach the best known energy to kOptimumGap; nn_sa on
+// one smooth face to kNearOptimumGap: the flow stops at a finite temperature
+// whose sigmoid penalty holds waypoints about its width off the surface.
+constexpr double kOptimiserTol = kOptimumGap;
+constexpr double kNnSaGap = kNearOptimumGap;
 // A warm start from an optimum whose basin is clear (one face) settles at once.
 constexpr int kWarmIterationsOneFace = 5;
 // ... and stays where it was, to this fraction of the part's size: an
