@@ -1,9 +1,13 @@
 #pragma once
 
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "problems/problem.h"
+#include "solvers/registry.h"
 
 namespace bladepath::testing {
 
@@ -27,6 +31,17 @@ inline nlohmann::json CylinderProblemJson(
       {"goal", {radius * std::cos(dtheta), radius * std::sin(dtheta), z0 + dz}},
       {"waypoints", waypoints},
       {"feasibility", feasibility}};
+}
+
+// One solve through the registry, as the command line runs it.
+inline SolveResult SolveWith(const std::string& solver_name,
+                             const Problem& problem,
+                             const std::map<std::string, std::string>& set = {},
+                             const std::optional<Path>& init = std::nullopt) {
+  const std::unique_ptr<Solver> solver = MakeSolver(solver_name);
+  SolveRequest request = BuildRequest(problem, *solver, set);
+  request.initial_path = init;
+  return solver->Solve(problem, request);
 }
 
 }  // namespace bladepath::testing
