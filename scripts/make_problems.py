@@ -19,6 +19,9 @@ def load(name):
 
 
 def write(name, problem):
+    # The paper states alpha for its three parts only: a variant drops the
+    # part's solver options, so NN/SA takes eq. 14 for the new geometry.
+    problem = {k: v for k, v in problem.items() if k != "options"}
     EXTRA.mkdir(exist_ok=True)
     (EXTRA / f"{name}.json").write_text(json.dumps(problem, indent=2) + "\n")
 
