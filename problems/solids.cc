@@ -1,6 +1,7 @@
 // The named solid types of problem files: quadric faces, and the lofted
 // windIO blade (problems/blade_solid.h).
 #include <cmath>
+#include <fstream>
 #include <limits>
 
 #include "problems/blade_solid.h"
@@ -237,6 +238,11 @@ std::shared_ptr<const Solid> MakeWindioBlade(const nlohmann::json& j,
   }
   const std::string path =
       file[0] == '/' || base_dir.empty() ? file : base_dir + "/" + file;
+  // The problem file's field is what the user wrote; the reader names yaml
+  // paths inside the file once it is open.
+  if (!std::ifstream(path)) {
+    throw InputError(Join(field, "file"), "cannot open '" + path + "'");
+  }
   return MakeBladeSolid(ReadWindioBlade(path), span[0].get<double>(),
                         span[1].get<double>(), field, j);
 }

@@ -46,6 +46,13 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadCase{"missing_name", [](auto& j) { j.erase("name"); }, "name"},
         BadCase{"unknown_key", [](auto& j) { j["wayponts"] = 3; }, "wayponts"},
+        BadCase{"windio_file_missing",
+                [](auto& j) {
+                  j["solid"] = {{"type", "windio_blade"},
+                                {"file", "no-such-blade.yaml"},
+                                {"span", {0.3, 0.5}}};
+                },
+                "solid.file"},
         BadCase{"unknown_solid_key", [](auto& j) { j["solid"]["radus"] = 1; },
                 "solid.radus"},
         BadCase{"missing_radius", [](auto& j) { j["solid"].erase("radius"); },
