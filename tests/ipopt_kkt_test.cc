@@ -19,23 +19,15 @@
 namespace bladepath {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using testing::LoadPart;
+using testing::RelativeError;
 
-Problem LoadPart(const std::string& name, const std::string& feasibility) {
-  Problem p = LoadProblem(testing::SourcePath("problems/" + name + ".json"));
-  p.feasibility = feasibility == "outside" ? Feasibility::kOutside
-                                           : Feasibility::kOnSurface;
-  return p;
-}
+constexpr double kPi = 3.14159265358979323846;
 
 SolveResult SolveIpopt(const Problem& problem,
                        const std::map<std::string, std::string>& set = {},
                        const std::optional<Path>& init = std::nullopt) {
   return testing::SolveWith("ipopt", problem, set, init);
-}
-
-double RelativeError(double value, double reference) {
-  return (value - reference) / reference;
 }
 
 // Two unit cylinders along z, axes 1 apart, cut by z planes: a lens prism

@@ -22,6 +22,9 @@
 namespace bladepath {
 namespace {
 
+using testing::LoadPart;
+using testing::RelativeError;
+
 constexpr double kPi = 3.14159265358979323846;
 
 // A tall cylinder (z in [-10, 10]) so that no route over an end plane can
@@ -42,22 +45,10 @@ Problem Cylinder(double radius, double dtheta, double dz, int n,
   return ParseProblem(j);
 }
 
-Problem LoadPart(const std::string& name, const std::string& feasibility) {
-  Problem p = LoadProblem(std::string(BLADEPATH_SOURCE_DIR) + "/problems/" +
-                          name + ".json");
-  p.feasibility = feasibility == "outside" ? Feasibility::kOutside
-                                           : Feasibility::kOnSurface;
-  return p;
-}
-
 SolveResult SolveIpopt(const Problem& problem,
                        const std::map<std::string, std::string>& set = {},
                        const std::optional<Path>& init = std::nullopt) {
   return testing::SolveWith("ipopt", problem, set, init);
-}
-
-double RelativeError(double value, double reference) {
-  return (value - reference) / reference;
 }
 
 // ---------------------------------------------------------------- optima

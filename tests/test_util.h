@@ -33,6 +33,21 @@ inline nlohmann::json CylinderProblemJson(
       {"feasibility", feasibility}};
 }
 
+// problems/<name>.json with its feasibility mode set ("outside" or
+// "on_surface").
+inline Problem LoadPart(const std::string& name,
+                        const std::string& feasibility) {
+  Problem p = LoadProblem(SourcePath("problems/" + name + ".json"));
+  p.feasibility = feasibility == "outside" ? Feasibility::kOutside
+                                           : Feasibility::kOnSurface;
+  return p;
+}
+
+// (value - reference) / reference.
+inline double RelativeError(double value, double reference) {
+  return (value - reference) / reference;
+}
+
 // One solve through the registry, as the command line runs it.
 inline SolveResult SolveWith(const std::string& solver_name,
                              const Problem& problem,
