@@ -10,16 +10,62 @@
 
 #include "solvers/ceres/local_solve.h"
 #include "solvers/cut_search.h"
-#include "solvers/detour_start.h"
-#include "solvers/discrete_start.h"
 #include "solvers/registry.h"
 #include "solvers/search/resample.h"
+#include "solvers/search/strategy.h"
 
 namespace bladepath {
 namespace ceres_backend {
 namespace {
 
 using nlohmann::json;
+
+// Settled: the continuation met its tolerance, or the polish converged on
+// the faces where it crawled.
+bool Settled(const Refined& r) {
+  return r.c.status != SolveStatus::kNumericalError &&
+         (r.c.met_tolerance || (r.polish.accepted && r.polish.converged));
+}
+
+// The refinement at N as the shared search phase's local solver: every
+// re-solve is a full refinement (the effort does not change it), reusing
+// the settled results of the whole solve.
+class SearchLocal final : public search::LocalSolver {
+ public:
+  SearchLocal(const Problem& problem, const Settings& s, Budget* budget,
+              SettledResults* reuse, const SettledResults& known)
+      : problem_(problem),
+        s_(s),
+        budget_(budget),
+        reuse_(reuse),
+        known_(known) {}
+
+  static search::LocalResult ToResult(Refined r) {
+    search::LocalResult out;
+    out.path = r.path;
+    out.settled = Settled(r);
+    if (out.settled) out.energy = r.energy;
+    out.state = std::move(r);
+    return out;
+  }
+  search::LocalResult Resolve(const Path& start, search::Effort) override {
+    return ToResult(RefineAtN(problem_, s_, budget_, start, true, reuse_));
+  }
+  Path OnBoundary(const search::LocalResult& result) const override {
+    Path path = result.path;
+    int moved = 0;
+    ProjectPath(problem_, &path, &moved);
+    return path;
+  }
+  int settled_reuses() const override { return known_.reuses; }
+
+ private:
+  const Problem& problem_;
+  const Settings& s_;
+  Budget* budget_;
+  SettledResults* reuse_;
+  const SettledResults& known_;
+};
 
 SolveResult SolveFeasibility(const Problem& problem,
                              const SolveRequest& request, const Settings& s,
@@ -151,107 +197,24 @@ SolveResult SolveFeasibility(const Problem& problem,
   }
   // Two discrete choices the continuation cannot make (docs/cut_search.md):
   // how many waypoints lie on each side of a jump through the solid or a
-  // change of face (the shared local search), and which basin the path is
-  // in (the shared discrete program over boundary samples, re-solved from
-  // if it finds another one).
-  CutSearchResult cuts;
-  DiscreteStart discrete;
-  bool discrete_won = false;
-  json resolved_energies = json::array();
-  json detour_energies = json::array();
-  bool detour_won = false;
-  // Settled: the continuation met its tolerance, or the polish converged
-  // on the faces where it crawled.
-  const auto settled = [](const Refined& r) {
-    return r.c.status != SolveStatus::kNumericalError &&
-           (r.c.met_tolerance || (r.polish.accepted && r.polish.converged));
-  };
-  if (settled(best) && !budget->Exhausted() &&
-      n <= CutSearchSettings{}.max_waypoints &&
-      (s.cut_search || s.discrete_start || s.detour_start)) {
-    Refined trial_result;
-    std::vector<Path> solved;  // every re-solve's optimum, for the challengers
-    const auto resolve = [&](Path* trial) {
-      trial_result = RefineAtN(problem, s, budget, *trial, true, reuse);
-      *trial = trial_result.path;
-      if (!settled(trial_result)) {
-        return std::numeric_limits<double>::infinity();
-      }
-      solved.push_back(trial_result.path);
-      return trial_result.energy;
-    };
-    const auto exhausted = [&] { return budget->Exhausted(); };
-    const auto search = [&](Refined* r) {
-      if (!s.cut_search) return;
-      const auto accept = [&] { *r = std::move(trial_result); };
-      Path start = r->path;
-      const CutSearchResult result =
-          SearchCuts(problem, CutSearchSettings{}, r->energy, &start, resolve,
-                     accept, exhausted);
-      cuts.trials += result.trials;
-      cuts.accepted += result.accepted;
-    };
-    // A re-solve from another basin's start: a result within
-    // kChallengerSearchMargin of `reference` gets the cut search too, and
-    // replaces the best if lower. Returns the re-solve's energy (infinite if
-    // it did not settle).
-    const auto challenge = [&](Path start, double reference, bool* won) {
-      const double e = resolve(&start);
-      if (e <= reference * (1.0 + kChallengerSearchMargin)) {
-        Refined challenger = std::move(trial_result);
-        search(&challenger);
-        if (challenger.energy < best.energy * (1.0 - 1e-12)) {
-          best = std::move(challenger);
-          *won = true;
-        }
-      }
-      return std::isfinite(e) ? json(e) : json(nullptr);
-    };
-    best.energy = ProjectedEnergy(problem, best.path);
-    // Checked on the refined path, before the cut search moves its jump.
-    const bool split = s.detour_start && HasSplit(*problem.solid, best.path);
-    search(&best);
-    if (s.discrete_start && !budget->Exhausted()) {
-      Path incumbent = best.path;
-      int moved = 0;
-      ProjectPath(problem, &incumbent, &moved);
-      const std::vector<DiscreteStart> found =
-          DiscretePaths(problem, DiscreteStartSettings{}, best.energy);
-      discrete = found.front();
-      const double incumbent_energy = best.energy;
-      for (const DiscreteStart& d : found) {
-        if (budget->Exhausted() ||
-            !IsChallenger(problem, d, incumbent, solved)) {
-          continue;
-        }
-        resolved_energies.push_back(
-            challenge(d.path, incumbent_energy, &discrete_won));
-      }
-    }
-    // The path jumps through the solid: going round on some side may be
-    // cheaper, in a basin neither the multi-start nor the sample reached
-    // (as Ipopt's first level does for its own split starts).
-    if (split) {
-      const double incumbent_energy = best.energy;
-      for (Path& start : DetourPaths(problem, n)) {
-        if (budget->Exhausted()) break;
-        detour_energies.push_back(
-            challenge(std::move(start), incumbent_energy, &detour_won));
-      }
-    }
-  }
-  details["cut_search"] = {{"trials", cuts.trials},
-                           {"accepted", cuts.accepted}};
-  details["discrete_start"] = {
-      {"run", discrete.run},
-      {"waypoints", discrete.waypoints},
-      {"samples", discrete.samples},
-      {"candidates", discrete.candidates},
-      {"energy", discrete.run ? json(discrete.energy) : json(nullptr)},
-      {"resolved_energies", resolved_energies},
-      {"won", discrete_won}};
-  details["detour_start"] = {{"energies", detour_energies},
-                             {"won", detour_won}};
+  // change of face, and which basin the path is in: the shared search
+  // phase over this backend's refinement at N. Its detours are triggered
+  // by the shared split test on the refined path, before the cut search,
+  // and are not re-spaced.
+  search::SearchPhaseSettings phase = search::DefaultSearchPhaseSettings();
+  phase.cut_search = s.cut_search;
+  phase.discrete_start = s.discrete_start;
+  phase.detour_start = s.detour_start;
+  phase.split_depth_ratio = kSplitDepthRatio;
+  phase.split_on_boundary = false;
+  phase.recheck_split = false;
+  phase.respace_detours = false;
+  phase.solved_on_boundary = false;
+  SearchLocal local(problem, s, budget, reuse, known_results);
+  const search::SearchPhaseResult searched = search::RunSearchPhase(
+      problem, local, phase, *budget, SearchLocal::ToResult(best));
+  search::WriteSearchDetails(searched, &details);
+  if (searched.ran) best = std::any_cast<const Refined&>(searched.best.state);
   path = best.path;
   Continuation& c = best.c;
   const int flips = best.flips;
@@ -290,7 +253,6 @@ SolveResult SolveFeasibility(const Problem& problem,
   details["linear_solver"] = c.linear_solver;
   details["reassignments"] = c.reassignments;
   details["boundary_shifts"] = flips;
-  details["settled_reuses"] = known_results.reuses;
   details["coarse_iterations"] = coarse_iterations;
   details["fine_iterations"] = budget->used() - coarse_iterations;
   details["violation_before_projection"] = c.violation;

@@ -9,11 +9,11 @@
 #include <limits>
 
 #include "problems/metrics.h"
-#include "solvers/cut_search.h"
 #include "solvers/detour_start.h"
-#include "solvers/discrete_start.h"
 #include "solvers/ipopt/ipopt_local.h"
+#include "solvers/ipopt/search_local.h"
 #include "solvers/registry.h"
+#include "solvers/search/strategy.h"
 
 namespace bladepath {
 
@@ -204,162 +204,25 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   }
   // Two discrete choices the smooth NLP cannot make (docs/cut_search.md):
   // how many waypoints lie on each side of a jump through the solid or a
-  // change of face (the shared local search), and which basin the path is
-  // in (the shared discrete program over boundary samples, re-solved from
-  // if it finds another one).
-  CutSearchResult cuts;
-  DiscreteStart discrete;
-  bool discrete_won = false;
-  nlohmann::json resolved_energies = nlohmann::json::array();
-  nlohmann::json detour_energies = nlohmann::json::array();
-  bool detour_won = false;
-  int settled_reuses = 0;
-  if (!stop && IsSuccess(status) && path.rows() == n &&
-      n <= CutSearchSettings{}.max_waypoints &&
-      (s.cut_search || s.discrete_start || s.detour_start)) {
-    ipopt::FaceAssignment trial_faces;
-    ipopt::LevelOutcome trial_outcome;
-    const auto polished = [&](Path p, const ipopt::FaceAssignment& f) {
-      ipopt::PolishPath(solid, feasibility, f, &p);
-      return p;
-    };
-    std::vector<Path> solved;  // every re-solve's optimum, for the challengers
-    // The incumbent and every settled re-solve, for trials that lead back.
-    ipopt::KnownResults known(problem);
-    {
-      ipopt::LevelOutcome incumbent;
-      incumbent.status = status;
-      incumbent.last = last;
-      incumbent.stable = stable;
-      known.Add(faces, path, {faces, path, incumbent});
-    }
-    // Re-solves in place from a trial path (at most `cap` iterations); the
-    // polished energy, or +inf if the outer loop did not settle.
-    const auto resolve_capped = [&](Path* trial, int cap) {
-      trial_faces = ipopt::AssignFromPath(solid, *trial, feasibility);
-      trial_outcome =
-          ipopt::SolveLevel(*app, problem, s, &budget, trial, &trial_faces, cap,
-                            s.reuse_settled ? &known : nullptr);
-      total_rounds += trial_outcome.rounds;
-      if (!IsSuccess(trial_outcome.status) || !trial_outcome.stable) {
-        return std::numeric_limits<double>::infinity();
-      }
-      if (!trial_outcome.reused) {
-        known.Add(trial_faces, *trial, {trial_faces, *trial, trial_outcome});
-      }
-      solved.push_back(polished(*trial, trial_faces));
-      return PathEnergy(solved.back());
-    };
-    const auto resolve = [&](Path* trial) {
-      return resolve_capped(trial, ipopt::kTrialCap);
-    };
-    // A path being improved, with the state of the solve that gave it.
-    struct Branch {
-      Path path;
-      ipopt::FaceAssignment faces;
-      ipopt::RunOutcome last;
-      bool stable = false;
-      double energy = 0.0;
-    };
-    const auto search = [&](Branch* b) {
-      if (!s.cut_search) return;
-      const auto accept = [&] {
-        b->faces = trial_faces;
-        b->last = trial_outcome.last;
-        b->stable = trial_outcome.stable;
-      };
-      const CutSearchResult r =
-          SearchCuts(problem, CutSearchSettings{}, b->energy, &b->path, resolve,
-                     accept, budget_spent);
-      b->energy = r.energy;
-      cuts.trials += r.trials;
-      cuts.accepted += r.accepted;
-    };
-    const Path solved_path = polished(path, faces);
-    Branch best{path, faces, last, stable, PathEnergy(solved_path)};
-    // The detours' trigger: a segment over 4x the mean that cuts the solid
-    // (the cut search's depth ratio, where the shared split test asks 0.25).
-    const auto splits = [&](const Path& polished_path) {
-      return s.detour_start &&
-             HasSplit(solid, polished_path, kSplitLengthRatio, kCutDepthRatio);
-    };
-    // A re-solve from another basin's start: a result within
-    // kChallengerSearchMargin of `reference` gets the cut search too, and
-    // replaces the best if lower. Returns the re-solve's energy (+inf if it
-    // did not settle); `resolved` (optional) gets its polished path.
-    const auto challenge = [&](Path start, double reference, int cap, bool* won,
-                               Path* resolved) {
-      Branch challenger;
-      challenger.path = std::move(start);
-      challenger.energy = resolve_capped(&challenger.path, cap);
-      const double energy = challenger.energy;
-      if (resolved != nullptr && std::isfinite(energy)) {
-        *resolved = solved.back();
-      }
-      if (energy <= reference * (1.0 + kChallengerSearchMargin)) {
-        challenger.faces = trial_faces;
-        challenger.last = trial_outcome.last;
-        challenger.stable = trial_outcome.stable;
-        search(&challenger);
-        if (challenger.energy < best.energy * (1.0 - 1e-12)) {
-          best = std::move(challenger);
-          *won = true;
-        }
-      }
-      return std::isfinite(energy) ? nlohmann::json(energy)
-                                   : nlohmann::json(nullptr);
-    };
-    // Checked on the solved path, before the cut search moves its jump.
-    const bool split = splits(solved_path);
-    search(&best);
-    if (s.discrete_start && !budget_spent()) {
-      const Path incumbent = polished(best.path, best.faces);
-      const std::vector<DiscreteStart> found =
-          DiscretePaths(problem, DiscreteStartSettings{}, best.energy);
-      discrete = found.front();
-      const double incumbent_energy = best.energy;
-      for (const DiscreteStart& d : found) {
-        if (budget_spent() || !IsChallenger(problem, d, incumbent, solved)) {
-          continue;
-        }
-        resolved_energies.push_back(challenge(d.path, incumbent_energy,
-                                              ipopt::kTrialCap, &discrete_won,
-                                              nullptr));
-      }
-    }
-    // The path jumps through the solid: going round on some side may be
-    // cheaper, in a basin the first level did not reach (its own detours
-    // run only where the projected start splits). From a detour the outer
-    // loop can settle with its waypoints bunched on one face, a count the
-    // NLP cannot change, so each detour's result is also re-solved evenly
-    // spaced (docs/cut_search.md §3).
-    // (Also checked after the searches: the cut search can move a jump to
-    // where it splits the path, e.g. next to the goal.)
-    if (split || splits(polished(best.path, best.faces))) {
-      const double incumbent_energy = best.energy;
-      for (Path& start : DetourPaths(problem, n)) {
-        if (budget_spent()) break;
-        Path resolved;
-        detour_energies.push_back(challenge(std::move(start), incumbent_energy,
-                                            ipopt::kDetourStartCap, &detour_won,
-                                            &resolved));
-        if (resolved.rows() != n || budget_spent()) continue;
-        Path spaced = EvenlySpaced(problem, resolved);
-        // Re-solved only if it lies in another basin than the detour's own.
-        if (LargestWaypointDistance(spaced, resolved) <=
-            kAnotherBasinDistance * problem.Size()) {
-          continue;
-        }
-        detour_energies.push_back(challenge(std::move(spaced), incumbent_energy,
-                                            ipopt::kTrialCap, &detour_won,
-                                            nullptr));
-      }
-    }
-    path = std::move(best.path);
-    faces = std::move(best.faces);
-    last = best.last;
-    stable = best.stable;
-    settled_reuses = known.reuses;
+  // change of face, and which basin the path is in: the shared search
+  // phase over this backend's local solve.
+  search::SearchPhaseSettings phase = search::DefaultSearchPhaseSettings();
+  phase.cut_search = s.cut_search;
+  phase.discrete_start = s.discrete_start;
+  phase.detour_start = s.detour_start;
+  ipopt::SearchLocal local(*app, problem, s, &budget, &total_rounds);
+  search::LocalResult incumbent =
+      local.Incumbent(path, faces, status, last, stable);
+  incumbent.settled = !stop && IsSuccess(status);
+  search::SearchPhaseResult searched = search::RunSearchPhase(
+      problem, local, phase, budget, std::move(incumbent));
+  if (searched.ran) {
+    const ipopt::SearchState& state =
+        std::any_cast<const ipopt::SearchState&>(searched.best.state);
+    path = std::move(searched.best.path);
+    faces = state.faces;
+    last = state.last;
+    stable = state.stable;
   }
   // A run cut short at a coarse level still returns N waypoints.
   if (path.rows() != n) {
@@ -396,18 +259,6 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       {"levels", level_log},
       {"starts", start_log.size()},
       {"crossing_trials", crossing_log},
-      {"cut_search", {{"trials", cuts.trials}, {"accepted", cuts.accepted}}},
-      {"settled_reuses", settled_reuses},
-      {"discrete_start",
-       {{"run", discrete.run},
-        {"waypoints", discrete.waypoints},
-        {"samples", discrete.samples},
-        {"candidates", discrete.candidates},
-        {"energy", discrete.run ? nlohmann::json(discrete.energy)
-                                : nlohmann::json(nullptr)},
-        {"resolved_energies", resolved_energies},
-        {"won", discrete_won}}},
-      {"detour_start", {{"energies", detour_energies}, {"won", detour_won}}},
       {"start_log", start_log},
       {"init", init},
       {"tol",
@@ -417,6 +268,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       {"time_ms",
        std::chrono::duration<double, std::milli>(Clock::now() - t0).count()},
   };
+  search::WriteSearchDetails(searched, &result.details);
   if (last.code == Ipopt::Invalid_Option) {
     result.details["note"] =
         "Ipopt rejected an option at run time (e.g. a linear solver not "

@@ -1,0 +1,154 @@
+#include "solvers/search/strategy.h"
+
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "problems/metrics.h"
+
+namespace bladepath::search {
+
+using nlohmann::json;
+
+SearchPhaseSettings DefaultSearchPhaseSettings() { return {}; }
+
+SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
+                                 const SearchPhaseSettings& settings,
+                                 const Budget& budget, LocalResult incumbent) {
+  SearchPhaseResult out;
+  LocalResult& best = out.best;
+  best = std::move(incumbent);
+  const int n = problem.num_waypoints;
+  if (!best.settled || best.path.rows() != n ||
+      n > CutSearchSettings{}.max_waypoints ||
+      !(settings.cut_search || settings.discrete_start ||
+        settings.detour_start) ||
+      budget.Exhausted()) {
+    out.settled_reuses = solver.settled_reuses();
+    return out;
+  }
+  out.ran = true;
+  const auto exhausted = [&] { return budget.Exhausted(); };
+  std::vector<Path> solved;  // every settled re-solve, for the challengers
+  LocalResult trial;         // the last re-solve
+  // The judged energy of a re-solve from `start`, +inf if it did not settle.
+  const auto resolve = [&](const Path& start, Effort effort) {
+    trial = solver.Resolve(start, effort);
+    if (!trial.settled) return std::numeric_limits<double>::infinity();
+    solved.push_back(settings.solved_on_boundary ? solver.OnBoundary(trial)
+                                                 : trial.path);
+    return trial.energy;
+  };
+  const auto search = [&](LocalResult* branch) {
+    if (!settings.cut_search) return;
+    Path start = branch->path;
+    const CutSearchResult r = SearchCuts(
+        problem, CutSearchSettings{}, branch->energy, &start,
+        [&](Path* p) {
+          const double e = resolve(*p, Effort::kTrial);
+          *p = trial.path;
+          return e;
+        },
+        [&] { *branch = std::move(trial); }, exhausted);
+    branch->energy = r.energy;
+    out.cuts.trials += r.trials;
+    out.cuts.accepted += r.accepted;
+  };
+  // A re-solve from another basin's start: a result within
+  // kChallengerSearchMargin of `reference` gets the cut search too, and
+  // replaces the best if lower. Returns the re-solve's energy (null if it
+  // did not settle); `resolved` (optional) gets its path on the boundary.
+  const auto challenge = [&](Path start, double reference, Effort effort,
+                             bool* won, Path* resolved) {
+    const double e = resolve(start, effort);
+    if (resolved != nullptr && std::isfinite(e)) {
+      *resolved = solver.OnBoundary(trial);
+    }
+    if (e <= reference * (1.0 + kChallengerSearchMargin)) {
+      LocalResult challenger = std::move(trial);
+      search(&challenger);
+      if (challenger.energy < best.energy * (1.0 - 1e-12)) {
+        best = std::move(challenger);
+        *won = true;
+      }
+    }
+    return std::isfinite(e) ? json(e) : json(nullptr);
+  };
+  // The detours' trigger: a segment far longer than the mean that cuts
+  // the solid.
+  const auto splits = [&](const LocalResult& r) {
+    if (!settings.detour_start) return false;
+    const Path path =
+        settings.split_on_boundary ? solver.OnBoundary(r) : r.path;
+    return HasSplit(*problem.solid, path, kSplitLengthRatio,
+                    settings.split_depth_ratio);
+  };
+
+  best.energy = PathEnergy(solver.OnBoundary(best));
+  // Checked before the cut search moves the jump.
+  const bool split = splits(best);
+  search(&best);
+  if (settings.discrete_start && !budget.Exhausted()) {
+    const Path incumbent_path = solver.OnBoundary(best);
+    const std::vector<DiscreteStart> found =
+        DiscretePaths(problem, DiscreteStartSettings{}, best.energy);
+    out.discrete = found.front();
+    const double incumbent_energy = best.energy;
+    for (const DiscreteStart& d : found) {
+      if (budget.Exhausted() ||
+          !IsChallenger(problem, d, incumbent_path, solved)) {
+        continue;
+      }
+      out.resolved_energies.push_back(challenge(d.path, incumbent_energy,
+                                                Effort::kTrial,
+                                                &out.discrete_won, nullptr));
+    }
+  }
+  // The path jumps through the solid: going round on some side may be
+  // cheaper, in a basin the first stage did not reach. From a detour a
+  // fixed face assignment can settle with its waypoints bunched on one
+  // face, a count the local solver cannot change, so each detour's result
+  // may also be re-solved evenly spaced (docs/cut_search.md §3).
+  if (split || (settings.recheck_split && splits(best))) {
+    const double incumbent_energy = best.energy;
+    for (Path& start : DetourPaths(problem, n)) {
+      if (budget.Exhausted()) break;
+      Path resolved;
+      out.detour_energies.push_back(challenge(
+          std::move(start), incumbent_energy, Effort::kDetour, &out.detour_won,
+          settings.respace_detours ? &resolved : nullptr));
+      if (resolved.rows() != n || budget.Exhausted()) continue;
+      Path spaced = EvenlySpaced(problem, resolved);
+      // Re-solved only if it lies in another basin than the detour's own.
+      if (LargestWaypointDistance(spaced, resolved) <=
+          kAnotherBasinDistance * problem.Size()) {
+        continue;
+      }
+      out.detour_energies.push_back(challenge(std::move(spaced),
+                                              incumbent_energy, Effort::kTrial,
+                                              &out.detour_won, nullptr));
+    }
+  }
+  out.settled_reuses = solver.settled_reuses();
+  return out;
+}
+
+void WriteSearchDetails(const SearchPhaseResult& r, json* details) {
+  const DiscreteStart& d = r.discrete;
+  (*details)["cut_search"] = {{"trials", r.cuts.trials},
+                              {"accepted", r.cuts.accepted}};
+  (*details)["settled_reuses"] = r.settled_reuses;
+  (*details)["discrete_start"] = {
+      {"run", d.run},
+      {"waypoints", d.waypoints},
+      {"samples", d.samples},
+      {"candidates", d.candidates},
+      {"energy", d.run ? json(d.energy) : json(nullptr)},
+      {"resolved_energies", r.resolved_energies},
+      {"won", r.discrete_won}};
+  (*details)["detour_start"] = {{"energies", r.detour_energies},
+                                {"won", r.detour_won}};
+}
+
+}  // namespace bladepath::search

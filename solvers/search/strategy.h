@@ -1,0 +1,66 @@
+#pragma once
+
+// The search phase every constrained backend runs after its own first
+// stage, written once over a LocalSolver (docs/cut_search.md): the cut
+// search over the incumbent, the discrete program's challengers, the
+// detours round the part and their evenly spaced re-solves.
+
+#include <nlohmann/json.hpp>
+
+#include "problems/problem.h"
+#include "solvers/cut_search.h"
+#include "solvers/detour_start.h"
+#include "solvers/discrete_start.h"
+#include "solvers/search/budget.h"
+#include "solvers/search/local_solver.h"
+
+namespace bladepath::search {
+
+struct SearchPhaseSettings {
+  bool cut_search = true;
+  bool discrete_start = true;
+  bool detour_start = true;
+  // The detours' trigger: HasSplit with this depth ratio, on the
+  // incumbent's path on the boundary (else the path as the backend holds
+  // it), before the cut search and, if `recheck_split`, after it too (the
+  // cut search can move a jump to where it splits the path).
+  double split_depth_ratio = kCutDepthRatio;
+  bool split_on_boundary = true;
+  bool recheck_split = true;
+  // Each detour's result is also re-solved evenly spaced (EvenlySpaced) if
+  // that lies in another basin: from a detour a fixed face assignment can
+  // settle with its waypoints bunched on one face.
+  bool respace_detours = true;
+  // The re-solves a discrete program's path must lie away from, to be
+  // worth a re-solve, are taken on the boundary (else as held).
+  bool solved_on_boundary = true;
+};
+
+// The one behaviour (Ipopt's before the driver was shared).
+SearchPhaseSettings DefaultSearchPhaseSettings();
+
+struct SearchPhaseResult {
+  bool ran = false;      // false: the incumbent came back untouched
+  LocalResult best;      // the incumbent, or the challenger that beat it
+  CutSearchResult cuts;  // summed over every branch searched
+  DiscreteStart discrete;
+  nlohmann::json resolved_energies = nlohmann::json::array();
+  bool discrete_won = false;
+  nlohmann::json detour_energies = nlohmann::json::array();
+  bool detour_won = false;
+  int settled_reuses = 0;
+};
+
+// Runs the phase if the incumbent is settled, has the problem's waypoint
+// count (at most CutSearchSettings::max_waypoints), some search is on and
+// the budget is not spent; otherwise returns the incumbent. `budget` is
+// polled between re-solves (the solver draws on it).
+SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
+                                 const SearchPhaseSettings& settings,
+                                 const Budget& budget, LocalResult incumbent);
+
+// The details keys cut_search, discrete_start, detour_start and
+// settled_reuses, written into `details`.
+void WriteSearchDetails(const SearchPhaseResult& r, nlohmann::json* details);
+
+}  // namespace bladepath::search

@@ -1,0 +1,271 @@
+// The shared search phase (solvers/search/strategy.h) driven over a fake
+// local solver with canned energies: which result it keeps, which re-solves
+// it asks for, when it stops, and the details it writes.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <vector>
+
+#include "problems/metrics.h"
+#include "solvers/detour_start.h"
+#include "solvers/search/strategy.h"
+#include "tests/test_util.h"
+
+namespace bladepath::search {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kN = 9;
+
+// Returns each re-solve's start as its result, with the next canned
+// (energy, settled) pair (after the last: a high settled energy). Each
+// re-solve spends one iteration of the budget.
+class FakeLocalSolver final : public LocalSolver {
+ public:
+  struct Canned {
+    double energy;
+    bool settled;
+  };
+  FakeLocalSolver(Budget* budget, std::deque<Canned> canned)
+      : budget_(budget), canned_(std::move(canned)) {}
+
+  LocalResult Resolve(const Path& start, Effort effort) override {
+    efforts.push_back(effort);
+    starts.push_back(start);
+    budget_->Add(1);
+    Canned c{1e9, true};
+    if (!canned_.empty()) {
+      c = canned_.front();
+      canned_.pop_front();
+    }
+    LocalResult r;
+    r.path = bunch ? Bunched(start) : start;
+    r.settled = c.settled;
+    r.energy = c.settled ? c.energy : kInf;
+    r.state = static_cast<int>(starts.size());  // which re-solve
+    return r;
+  }
+  Path OnBoundary(const LocalResult& result) const override {
+    return result.path;
+  }
+  int settled_reuses() const override { return 7; }
+
+  // Every inside waypoint at the first inside one's place: far from evenly
+  // spaced.
+  static Path Bunched(const Path& start) {
+    Path p = start;
+    for (int i = 2; i + 1 < p.rows(); ++i) p.row(i) = p.row(1);
+    return p;
+  }
+
+  bool bunch = false;
+  std::vector<Effort> efforts;
+  std::vector<Path> starts;
+
+ private:
+  Budget* budget_;
+  std::deque<Canned> canned_;
+};
+
+class SearchStrategyTest : public ::testing::Test {
+ protected:
+  SearchStrategyTest()
+      : problem_(
+            ParseProblem(testing::CylinderProblemJson(1.0, kPi, 0.0, kN))) {
+    // On the surface near the start for five waypoints, near the goal for
+    // four, with one jump through the cylinder between them.
+    Path p(kN, 3);
+    for (int i = 0; i < kN; ++i) {
+      const double phi = i < 5 ? 0.05 * i : kPi - 0.05 * (kN - 1 - i);
+      p.row(i) << std::cos(phi), std::sin(phi), 0.5;
+    }
+    incumbent_.path = p;
+    incumbent_.settled = true;
+    incumbent_.state = 0;
+  }
+
+  // Only the detours, not re-spaced.
+  static SearchPhaseSettings DetoursOnly() {
+    SearchPhaseSettings s = DefaultSearchPhaseSettings();
+    s.cut_search = false;
+    s.discrete_start = false;
+    s.respace_detours = false;
+    return s;
+  }
+
+  double IncumbentEnergy() const { return PathEnergy(incumbent_.path); }
+
+  Problem problem_;
+  LocalResult incumbent_;
+};
+
+TEST_F(SearchStrategyTest, IncumbentJumpsThroughTheSolid) {
+  // The fixture's premise: the detours' trigger fires on its path.
+  EXPECT_TRUE(HasSplit(*problem_.solid, incumbent_.path, kSplitLengthRatio,
+                       kCutDepthRatio));
+  EXPECT_EQ(DetourPaths(problem_, kN).size(), 4u);
+}
+
+TEST_F(SearchStrategyTest, LowerSettledDetourWinsUnsettledNever) {
+  const double e0 = IncumbentEnergy();
+  Budget budget{CommonOptions{}};
+  FakeLocalSolver fake(&budget, {{0.5 * e0, false},
+                                 {0.95 * e0, true},
+                                 {0.97 * e0, true},
+                                 {1.5 * e0, true}});
+  const SearchPhaseResult r =
+      RunSearchPhase(problem_, fake, DetoursOnly(), budget, incumbent_);
+  ASSERT_TRUE(r.ran);
+  ASSERT_EQ(fake.starts.size(), 4u);
+  for (Effort e : fake.efforts) EXPECT_EQ(e, Effort::kDetour);
+  // The second detour (the lowest settled one) is kept, as it came back.
+  EXPECT_EQ(std::any_cast<int>(r.best.state), 2);
+  EXPECT_DOUBLE_EQ(r.best.energy, 0.95 * e0);
+  EXPECT_EQ(LargestWaypointDistance(r.best.path, fake.starts[1]), 0.0);
+  EXPECT_TRUE(r.detour_won);
+  ASSERT_EQ(r.detour_energies.size(), 4u);
+  EXPECT_TRUE(r.detour_energies[0].is_null());
+  EXPECT_DOUBLE_EQ(r.detour_energies[1].get<double>(), 0.95 * e0);
+  EXPECT_DOUBLE_EQ(r.detour_energies[3].get<double>(), 1.5 * e0);
+  EXPECT_EQ(r.settled_reuses, 7);
+  EXPECT_EQ(r.cuts.trials, 0);
+}
+
+TEST_F(SearchStrategyTest, NothingLowerKeepsTheIncumbent) {
+  const double e0 = IncumbentEnergy();
+  Budget budget{CommonOptions{}};
+  // A tie within the 1e-12 margin does not replace the incumbent.
+  FakeLocalSolver fake(&budget, {{e0 * (1 - 1e-14), true},
+                                 {0.1 * e0, false},
+                                 {1.01 * e0, true},
+                                 {2.0 * e0, true}});
+  const SearchPhaseResult r =
+      RunSearchPhase(problem_, fake, DetoursOnly(), budget, incumbent_);
+  ASSERT_TRUE(r.ran);
+  EXPECT_EQ(fake.starts.size(), 4u);
+  EXPECT_FALSE(r.detour_won);
+  EXPECT_EQ(std::any_cast<int>(r.best.state), 0);
+  EXPECT_DOUBLE_EQ(r.best.energy, e0);
+}
+
+TEST_F(SearchStrategyTest, SpentBudgetStopsTheDetours) {
+  const double e0 = IncumbentEnergy();
+  CommonOptions common;
+  common.max_iterations = 2;
+  Budget budget(common);
+  FakeLocalSolver fake(
+      &budget,
+      {{1.2 * e0, true}, {1.1 * e0, true}, {0.5 * e0, true}, {0.4 * e0, true}});
+  const SearchPhaseResult r =
+      RunSearchPhase(problem_, fake, DetoursOnly(), budget, incumbent_);
+  EXPECT_EQ(fake.starts.size(), 2u);
+  EXPECT_EQ(r.detour_energies.size(), 2u);
+  EXPECT_FALSE(r.detour_won);
+  EXPECT_DOUBLE_EQ(r.best.energy, e0);
+}
+
+TEST_F(SearchStrategyTest, SpentBudgetOrUnsettledIncumbentSkipsThePhase) {
+  CommonOptions common;
+  common.max_iterations = 0;
+  Budget spent(common);
+  FakeLocalSolver a(&spent, {});
+  const SearchPhaseResult r1 = RunSearchPhase(
+      problem_, a, DefaultSearchPhaseSettings(), spent, incumbent_);
+  EXPECT_FALSE(r1.ran);
+  EXPECT_TRUE(a.starts.empty());
+
+  Budget budget{CommonOptions{}};
+  FakeLocalSolver b(&budget, {});
+  LocalResult unsettled = incumbent_;
+  unsettled.settled = false;
+  const SearchPhaseResult r2 = RunSearchPhase(
+      problem_, b, DefaultSearchPhaseSettings(), budget, unsettled);
+  EXPECT_FALSE(r2.ran);
+  EXPECT_TRUE(b.starts.empty());
+  EXPECT_FALSE(r2.best.settled);
+  EXPECT_EQ(r2.settled_reuses, 7);
+}
+
+TEST_F(SearchStrategyTest, BunchedDetourResultsAreReSolvedEvenlySpaced) {
+  const double e0 = IncumbentEnergy();
+  Budget budget{CommonOptions{}};
+  FakeLocalSolver fake(&budget, {{2 * e0, true},
+                                 {0.9 * e0, true},  // the first re-spacing
+                                 {3 * e0, false}});
+  fake.bunch = true;
+  SearchPhaseSettings s = DetoursOnly();
+  s.respace_detours = true;
+  const SearchPhaseResult r =
+      RunSearchPhase(problem_, fake, s, budget, incumbent_);
+  // A settled detour is followed by its re-spacing; an unsettled one
+  // (the second detour) is not.
+  const std::vector<Effort> expected = {
+      Effort::kDetour, Effort::kTrial,  Effort::kDetour, Effort::kDetour,
+      Effort::kTrial,  Effort::kDetour, Effort::kTrial};
+  EXPECT_EQ(fake.efforts, expected);
+  EXPECT_EQ(r.detour_energies.size(), expected.size());
+  EXPECT_EQ(std::any_cast<int>(r.best.state), 2);
+  EXPECT_TRUE(r.detour_won);
+  // The re-spaced start is the first detour's result evenly spaced.
+  const Path spaced =
+      EvenlySpaced(problem_, FakeLocalSolver::Bunched(fake.starts[0]));
+  EXPECT_LT(LargestWaypointDistance(fake.starts[1], spaced), 1e-15);
+}
+
+TEST_F(SearchStrategyTest, CutSearchKeepsTheLowerMove) {
+  const double e0 = IncumbentEnergy();
+  Budget budget{CommonOptions{}};
+  FakeLocalSolver fake(&budget, {{1.1 * e0, true}, {0.8 * e0, true}});
+  SearchPhaseSettings s = DetoursOnly();
+  s.cut_search = true;
+  s.detour_start = false;
+  const SearchPhaseResult r =
+      RunSearchPhase(problem_, fake, s, budget, incumbent_);
+  EXPECT_EQ(r.cuts.accepted, 1);
+  // Every trial after the kept one is higher; the search ends after a pass
+  // without a gain (or its trial limit).
+  EXPECT_GT(r.cuts.trials, 2);
+  EXPECT_LE(r.cuts.trials, CutSearchSettings{}.max_trials);
+  EXPECT_EQ(static_cast<int>(fake.starts.size()), r.cuts.trials);
+  EXPECT_EQ(std::any_cast<int>(r.best.state), 2);
+  EXPECT_DOUBLE_EQ(r.best.energy, 0.8 * e0);
+  EXPECT_EQ(LargestWaypointDistance(r.best.path, fake.starts[1]), 0.0);
+}
+
+TEST_F(SearchStrategyTest, DetailsHoldEveryKeyOfThePhase) {
+  const double e0 = IncumbentEnergy();
+  Budget budget{CommonOptions{}};
+  FakeLocalSolver fake(&budget, {{0.95 * e0, true}});
+  const SearchPhaseResult r = RunSearchPhase(
+      problem_, fake, DefaultSearchPhaseSettings(), budget, incumbent_);
+  nlohmann::json details = {{"other", 1}};
+  WriteSearchDetails(r, &details);
+  EXPECT_EQ(details.at("other"), 1);
+  EXPECT_EQ(details.at("cut_search").at("trials").get<int>(), r.cuts.trials);
+  EXPECT_EQ(details.at("cut_search").at("accepted").get<int>(),
+            r.cuts.accepted);
+  EXPECT_EQ(details.at("settled_reuses").get<int>(), 7);
+  const nlohmann::json& d = details.at("discrete_start");
+  EXPECT_TRUE(d.at("run").get<bool>());
+  EXPECT_EQ(d.at("run").get<bool>(), r.discrete.run);
+  EXPECT_TRUE(d.at("energy").is_number());
+  EXPECT_EQ(d.at("resolved_energies"), r.resolved_energies);
+  EXPECT_EQ(d.at("won").get<bool>(), r.discrete_won);
+  for (const char* key : {"waypoints", "samples", "candidates"}) {
+    EXPECT_TRUE(d.at(key).is_number_integer()) << key;
+  }
+  EXPECT_EQ(details.at("detour_start").at("energies"), r.detour_energies);
+  EXPECT_EQ(details.at("detour_start").at("won").get<bool>(), r.detour_won);
+  EXPECT_FALSE(r.detour_energies.empty());
+  // Every re-solve is accounted for in one of the lists or the cut search.
+  EXPECT_EQ(static_cast<int>(fake.starts.size()),
+            r.cuts.trials + static_cast<int>(r.resolved_energies.size()) +
+                static_cast<int>(r.detour_energies.size()));
+}
+
+}  // namespace
+}  // namespace bladepath::search
