@@ -198,18 +198,12 @@ SolveResult SolveFeasibility(const Problem& problem,
   // Two discrete choices the continuation cannot make (docs/cut_search.md):
   // how many waypoints lie on each side of a jump through the solid or a
   // change of face, and which basin the path is in: the shared search
-  // phase over this backend's refinement at N. Its detours are triggered
-  // by the shared split test on the refined path, before the cut search,
-  // and are not re-spaced.
+  // phase over this backend's refinement at N, with the same settings as
+  // every backend.
   search::SearchPhaseSettings phase = search::DefaultSearchPhaseSettings();
   phase.cut_search = s.cut_search;
   phase.discrete_start = s.discrete_start;
   phase.detour_start = s.detour_start;
-  phase.split_depth_ratio = kSplitDepthRatio;
-  phase.split_on_boundary = false;
-  phase.recheck_split = false;
-  phase.respace_detours = false;
-  phase.solved_on_boundary = false;
   SearchLocal local(problem, s, budget, reuse, known_results);
   const search::SearchPhaseResult searched = search::RunSearchPhase(
       problem, local, phase, *budget, SearchLocal::ToResult(best));
