@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "solvers/ceres/local_solve.h"
+#include "solvers/ceres/search_local.h"
 #include "solvers/cut_search.h"
 #include "solvers/registry.h"
 #include "solvers/search/resample.h"
@@ -19,53 +20,6 @@ namespace ceres_backend {
 namespace {
 
 using nlohmann::json;
-
-// Settled: the continuation met its tolerance, or the polish converged on
-// the faces where it crawled.
-bool Settled(const Refined& r) {
-  return r.c.status != SolveStatus::kNumericalError &&
-         (r.c.met_tolerance || (r.polish.accepted && r.polish.converged));
-}
-
-// The refinement at N as the shared search phase's local solver: every
-// re-solve is a full refinement (the effort does not change it), reusing
-// the settled results of the whole solve.
-class SearchLocal final : public search::LocalSolver {
- public:
-  SearchLocal(const Problem& problem, const Settings& s, Budget* budget,
-              SettledResults* reuse, const SettledResults& known)
-      : problem_(problem),
-        s_(s),
-        budget_(budget),
-        reuse_(reuse),
-        known_(known) {}
-
-  static search::LocalResult ToResult(Refined r) {
-    search::LocalResult out;
-    out.path = r.path;
-    out.settled = Settled(r);
-    if (out.settled) out.energy = r.energy;
-    out.state = std::move(r);
-    return out;
-  }
-  search::LocalResult Resolve(const Path& start, search::Effort) override {
-    return ToResult(RefineAtN(problem_, s_, budget_, start, true, reuse_));
-  }
-  Path OnBoundary(const search::LocalResult& result) const override {
-    Path path = result.path;
-    int moved = 0;
-    ProjectPath(problem_, &path, &moved);
-    return path;
-  }
-  int settled_reuses() const override { return known_.reuses; }
-
- private:
-  const Problem& problem_;
-  const Settings& s_;
-  Budget* budget_;
-  SettledResults* reuse_;
-  const SettledResults& known_;
-};
 
 SolveResult SolveFeasibility(const Problem& problem,
                              const SolveRequest& request, const Settings& s,
