@@ -8,10 +8,21 @@ BIN="${BUILD_DIR:-$ROOT/build}/apps/bladepath"
 cd "$ROOT"
 JOBS="${JOBS:-$(nproc)}"
 
+# A suite's directory is rebuilt from scratch; its hand-written README.md
+# (the findings) is kept.
+run_suite() {
+  local dir="results/${1#results-}" readme
+  readme="$(mktemp)"
+  [[ -f "$dir/README.md" ]] && cp "$dir/README.md" "$readme"
+  rm -rf "$dir"
+  "$BIN" compare "compare/suites/$1.json" --out "$dir" --jobs "$JOBS" >/dev/null
+  [[ -s "$readme" ]] && cp "$readme" "$dir/README.md"
+  rm -f "$readme"
+  "$BIN" figures "$dir"
+}
+
 for suite in results-parts results-scaling; do
-  rm -rf "results/${suite#results-}"
-  "$BIN" compare "compare/suites/$suite.json" --out "results/${suite#results-}" --jobs "$JOBS" >/dev/null
-  "$BIN" figures "results/${suite#results-}"
+  run_suite "$suite"
 done
 
 # Real blades (issue 16): the paper's parts fitted to two reference blades,
@@ -22,9 +33,7 @@ W=problems/blades/windio
 "$BIN" blade fit "$W/IEA-3.4-130-RWT.windIO1.yaml" --name iea34 \
   --out problems/blades/iea34-fit >/dev/null
 for suite in results-blades results-blades-nn_sa; do
-  rm -rf "results/${suite#results-}"
-  "$BIN" compare "compare/suites/$suite.json" --out "results/${suite#results-}" --jobs "$JOBS" >/dev/null
-  "$BIN" figures "results/${suite#results-}"
+  run_suite "$suite"
 done
 "$BIN" blade table "$W/IEA-15-240-RWT.windIO2.yaml" > results/blades/table1_iea15.md
 "$BIN" blade table "$W/IEA-3.4-130-RWT.windIO1.yaml" > results/blades/table1_iea34.md
