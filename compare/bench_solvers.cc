@@ -6,6 +6,9 @@
 //       --benchmark_report_aggregates_only=true
 // Groups (filter with --benchmark_filter=REGEX):
 //   parts/<solver>/<part>         each backend on each default part, default N
+//   blades/<solver>/<problem>     IEA-15 paths (problems/blades/)
+//   wrap/<solver>/<problem>       cambered segments against a cylinder
+//                                 (problems/bench/README.md)
 //   scaling/<solver>/<part>/N<n>  root cylinder and tip cone, N = 10 ... 10^4
 //   flow/nn_sa_<flow>/root/N<n>   faithful against covariant NN/SA across N
 //   flow_scaled_tol/...           the same with the tolerance scaled by
@@ -115,7 +118,7 @@ benchmark::internal::Benchmark* Register(const std::string& name,
       ->Unit(benchmark::kMillisecond);
 }
 
-const Settings kCovariant = {{"nn_sa.flow", "covariant"}};
+const Settings kCovariant = {{"nn_sa.reading", "covariant"}};
 
 void RegisterAll() {
   const std::vector<std::string> solvers = SolverNames();
@@ -156,6 +159,21 @@ void RegisterAll() {
     for (const std::string s : {"ipopt", "ceres"}) {
       Register("blades/" + s + "/" + problem, s,
                "blades/" + std::string(problem) + ".json", {}, kBladeGap);
+    }
+  }
+  // Issue 15's wrap-round target: cambered segments of about 30 waypoints
+  // against a 25-waypoint cylinder (problems/bench/README.md); the local
+  // solver alone on the cylinder is the plain NLP the strategy is measured
+  // against.
+  for (const std::string s : {"ipopt", "ceres"}) {
+    Register("wrap/" + s + "/cylinder-N25", s, "bench/cylinder-N25.json", {},
+             kGap);
+    Register("wrap/" + s + "_alone/cylinder-N25", s, "bench/cylinder-N25.json",
+             {{"search.strategy", "none"}}, kGap);
+    for (int k : {0, 2, 4, 5, 9, 13, 18}) {
+      const std::string name = "cambered-s7-" + std::to_string(k) + "-N30";
+      Register("wrap/" + s + "/" + name, s, "bench/" + name + ".json", {},
+               kGap);
     }
   }
   for (const char* part : {"root", "tip"}) {
