@@ -11,6 +11,27 @@ namespace bladepath::search {
 
 using nlohmann::json;
 
+namespace {
+
+// The straight line from start to goal dips into the solid by more than
+// this x its length: the path has to bend round the part, and which way is
+// a discrete choice. (A chord along one convex face dips by its sagitta, a
+// fraction of a per cent on a blade's side.)
+constexpr double kChordDepthRatio = 0.05;
+
+bool ChordCutsDeep(const Problem& problem) {
+  const Vec3 chord = problem.goal - problem.start;
+  for (const double t : {0.25, 0.5, 0.75}) {
+    const Vec3 x = problem.start + t * chord;
+    if (problem.solid->Penetration(x) > kChordDepthRatio * chord.norm()) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 SearchPhaseSettings DefaultSearchPhaseSettings() { return {}; }
 
 SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
@@ -110,14 +131,24 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   // fixed face assignment can settle with its waypoints bunched on one
   // face, a count the local solver cannot change, so each detour's result
   // may also be re-solved evenly spaced (docs/cut_search.md §3).
-  if (split || (settings.recheck_split && splits(best))) {
+  // Where the discrete program cannot sample the boundary (faces that are
+  // not quadrics, e.g. a lofted blade), the detours stand in for its
+  // second opinion on which way round the part the path goes, if that is
+  // a question: the chord from start to goal cuts deep through the solid.
+  const bool unsampled = settings.discrete_start && settings.detour_start &&
+                         out.discrete.samples == 0 && ChordCutsDeep(problem);
+  const bool split_found = split || (settings.recheck_split && splits(best));
+  if (split_found || unsampled) {
     const double incumbent_energy = best.energy;
     for (Path& start : DetourPaths(problem, n)) {
       if (budget.Exhausted()) break;
       Path resolved;
-      out.detour_energies.push_back(challenge(
-          std::move(start), incumbent_energy, Effort::kDetour, &out.detour_won,
-          settings.respace_detours ? &resolved : nullptr));
+      // (Only for a path that jumps: the respacing fixes the bunching of a
+      // detour that settled on the jump's far side.)
+      const bool respace = settings.respace_detours && split_found;
+      out.detour_energies.push_back(
+          challenge(std::move(start), incumbent_energy, Effort::kDetour,
+                    &out.detour_won, respace ? &resolved : nullptr));
       if (resolved.rows() != n || budget.Exhausted()) continue;
       Path spaced = EvenlySpaced(problem, resolved);
       // Re-solved only if it lies in another basin than the detour's own.

@@ -1,0 +1,46 @@
+// Paths on a real blade (IEA-15's loft) through the shared search: the two
+// constrained backends reach the same optimum where the path has to choose
+// which way round the section to go, and the detours that stand in for the
+// discrete program on a loft run only where that choice exists.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "problems/metrics.h"
+#include "problems/problem.h"
+#include "tests/test_util.h"
+
+namespace bladepath {
+namespace {
+
+Problem Blade(const std::string& name) {
+  return LoadProblem(testing::SourcePath("problems/blades/" + name + ".json"));
+}
+
+// The chord from suction to pressure side cuts through the section: Ipopt's
+// projected start settles round the trailing edge, 52 % longer, unless the
+// search tries going round the other way.
+TEST(BladePaths, RoundTheLeadingEdgeBothBackendsAgree) {
+  const Problem p = Blade("round-leading-edge");
+  const SolveResult ipopt = testing::SolveWith("ipopt", p);
+  const SolveResult ceres = testing::SolveWith("ceres", p);
+  ASSERT_TRUE(IsSuccess(ipopt.status)) << StatusName(ipopt.status);
+  ASSERT_TRUE(IsSuccess(ceres.status)) << StatusName(ceres.status);
+  const double best = std::min(ipopt.metrics.energy, ceres.metrics.energy);
+  EXPECT_LE(ipopt.metrics.energy, best * (1 + kOptimumGap));
+  EXPECT_LE(ceres.metrics.energy, best * (1 + kOptimumGap));
+  EXPECT_LE(ipopt.metrics.max_penetration, 1e-9);
+  EXPECT_LE(ceres.metrics.max_penetration, 1e-9);
+  EXPECT_FALSE(ipopt.details.at("detour_start").at("energies").empty());
+}
+
+// Along one side the chord only grazes the convex face: no detours.
+TEST(BladePaths, AlongOneSideNoDetours) {
+  const SolveResult r = testing::SolveWith("ipopt", Blade("suction-side-N50"));
+  ASSERT_TRUE(IsSuccess(r.status)) << StatusName(r.status);
+  EXPECT_TRUE(r.details.at("detour_start").at("energies").empty());
+}
+
+}  // namespace
+}  // namespace bladepath
