@@ -55,5 +55,8 @@ std::vector<double> PeriodicSecondDerivatives(const std::vector<double>& y,
 // second derivatives m0, m1, at t (any t: the cubic is extended).
 Sample1d CubicOnInterval(double x0, double h, double y0, double y1, double m0,
                          double m1, double t);
+// Its value alone (the same arithmetic as CubicOnInterval(..).v).
+double CubicValueOnInterval(double x0, double h, double y0, double y1,
+                            double m0, double m1, double t);
 
 }  // namespace bladepath

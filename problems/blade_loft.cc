@@ -2,8 +2,12 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <vector>
 
 namespace bladepath {
 namespace {
@@ -23,11 +27,16 @@ Vec2 UnitDerivative(const Vec2& unit, double norm, const Vec2& dv) {
   return (dv - unit * unit.dot(dv)) / norm;
 }
 
+unsigned long long NextFaceId() {
+  static std::atomic<unsigned long long> next{1};
+  return next.fetch_add(1);
+}
+
 }  // namespace
 
 BladeLoftFace::BladeLoftFace(std::string name,
                              std::shared_ptr<const BladeSurface> surface)
-    : Face(std::move(name)), surface_(std::move(surface)) {
+    : Face(std::move(name)), surface_(std::move(surface)), id_(NextFaceId()) {
   const int J = BladeSurface::kStations;
   grid_.reserve(J * kGridPerStation);
   for (int j = 0; j < J; ++j) {
@@ -54,8 +63,12 @@ Vec3 BladeLoftFace::SurfacePoint(double phi, double s) const {
 
 BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(const Vec2& q,
                                                      double s) const {
+  return NearestInPlane(q, surface_->SpanFrame(s));
+}
+
+BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(
+    const Vec2& q, const BladeSurface::Frame& frame) const {
   const BladeSurface& S = *surface_;
-  const BladeSurface::Frame frame = S.SpanFrame(s);
   // Coarse samples; Newton from the three best discrete local minima.
   constexpr int n = K / kStride + 1;
   double d2[n];
@@ -97,7 +110,7 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(const Vec2& q,
     double lo = std::max(0.0, (best[r] - 1) * kStride * h);
     double hi = std::min(kTwoPi, (best[r] + 1) * kStride * h);
     auto de = [&](double phi, double* dde) {
-      const BladeSurface::Section sec = S.Eval(phi, frame);
+      const BladeSurface::Curve sec = S.EvalCurve(phi, frame);
       const Vec2 r2 = sec.p - q;
       *dde = sec.p_f.squaredNorm() + r2.dot(sec.p_ff);
       return r2.dot(sec.p_f);
@@ -107,7 +120,7 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(const Vec2& q,
     double phi;
     if (g_lo >= 0.0 && g_hi <= 0.0) {  // two endpoint minima: take both
       for (double e : {lo, hi}) {
-        consider(Kind::kSide, e, (S.Eval(e, frame).p - q).norm());
+        consider(Kind::kSide, e, (S.EvalCurve(e, frame).p - q).norm());
       }
       continue;
     }
@@ -132,7 +145,7 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(const Vec2& q,
         if (done) break;
       }
     }
-    consider(Kind::kSide, phi, (S.Eval(phi, frame).p - q).norm());
+    consider(Kind::kSide, phi, (S.EvalCurve(phi, frame).p - q).norm());
   }
   // The trailing-edge segment from the pressure corner B to the suction
   // corner A, and the corners themselves.
@@ -160,8 +173,8 @@ BladeLoftFace::Jet BladeLoftFace::Compute(const Vec3& p) const {
   const Sample1d z = S.Z(s);
   const double s1 = 1.0 / z.d1, s2 = -z.d2 / (z.d1 * z.d1 * z.d1);
   const Vec2 q(p.x(), p.y());
-  const InPlane hit = NearestInPlane(q, s);
   const BladeSurface::Frame frame = S.SpanFrame(s);
+  const InPlane hit = NearestInPlane(q, frame);
   const double o = S.orientation();
   // F, dF/dq, dF/ds and the (q, s) Hessian, then chained through s(z).
   double f = 0.0, f_s = 0.0, f_ss = 0.0;
@@ -242,20 +255,33 @@ BladeLoftFace::Jet BladeLoftFace::Compute(const Vec3& p) const {
 }
 
 const BladeLoftFace::Jet& BladeLoftFace::Evaluate(const Vec3& p) const {
-  // Solvers ask for F, grad F and the Hessian at one point in turn: keep the
-  // last point's jet (per thread, so concurrent solves stay independent).
-  struct Cache {
-    const BladeLoftFace* face = nullptr;
-    Vec3 p = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  // Solvers ask for F at every waypoint, then for the gradients and Hessians
+  // at the same points, each point in turn: keep the jets of many recent
+  // points in a direct-mapped table (per thread, so concurrent solves stay
+  // independent), keyed by the face and the point's bits.
+  struct Entry {
+    unsigned long long face = 0;  // no face has id 0
+    Vec3 p = Vec3::Zero();
     Jet jet;
   };
-  thread_local Cache cache;
-  if (cache.face != this || cache.p != p) {
-    cache.jet = Compute(p);
-    cache.face = this;
-    cache.p = p;
+  constexpr int kBits = 12;
+  thread_local std::vector<Entry> table;
+  if (table.empty()) table.resize(std::size_t{1} << kBits);
+  std::uint64_t h = id_ * 0x9e3779b97f4a7c15ULL;
+  for (int i = 0; i < 3; ++i) {
+    const double c = p[i] + 0.0;  // -0 and +0 compare equal: one slot
+    std::uint64_t bits;
+    std::memcpy(&bits, &c, sizeof bits);
+    h = (h ^ bits) * 0xff51afd7ed558ccdULL;
+    h ^= h >> 33;
   }
-  return cache.jet;
+  Entry& e = table[h >> (64 - kBits)];
+  if (e.face != id_ || e.p != p) {
+    e.jet = Compute(p);
+    e.face = id_;
+    e.p = p;
+  }
+  return e.jet;
 }
 
 double BladeLoftFace::Value(const Vec3& p) const { return Evaluate(p).f; }

@@ -41,6 +41,8 @@ class BladeLoftFace final : public Face {
     double dist = 0.0;  // unsigned in-plane distance
   };
   InPlane NearestInPlane(const Eigen::Vector2d& q, double s) const;
+  InPlane NearestInPlane(const Eigen::Vector2d& q,
+                         const BladeSurface::Frame& frame) const;
 
  private:
   struct Jet {
@@ -61,6 +63,9 @@ class BladeLoftFace final : public Face {
   Vec3 CandidatePoint(const Candidate& c) const;
 
   std::shared_ptr<const BladeSurface> surface_;
+  // Distinct for every face ever made: the jet cache's key, which a face
+  // built at a freed face's address must not match.
+  const unsigned long long id_;
   // Coarse samples for Newton starts: station j, points of knots 0, 2, ..,
   // kKnots and three trailing-edge strip points.
   static constexpr int kGridSide = BladeSurface::kKnots / 2 + 1;

@@ -237,6 +237,14 @@ Sample1d SpanSample(const std::vector<double>& v, const std::vector<double>& m,
   return out;
 }
 
+// SpanSample's value alone (the slope only where it is extended).
+double SpanValue(const std::vector<double>& v, const std::vector<double>& m,
+                 int j, int k, double ds, double s) {
+  if (s < 0.0 || s > 1.0) return SpanSample(v, m, j, k, ds, s).v;
+  const int a = j * K + k, b = (j + 1) * K + k;
+  return CubicValueOnInterval(j * ds, ds, v[a], v[b], m[a], m[b], s);
+}
+
 Eigen::Vector2d Rot(double c, double s, const Eigen::Vector2d& w) {
   return {c * w[0] + s * w[1], -s * w[0] + c * w[1]};
 }
@@ -248,8 +256,8 @@ Eigen::Vector2d RotT(double c, double s, const Eigen::Vector2d& w) {
 
 Eigen::Vector2d BladeSurface::KnotPoint(const Frame& f, int k) const {
   const int kk = k % K;
-  const Sample1d v = SpanSample(v_, v_ss_, f.station, kk, ds_, f.s);
-  const double ya = v.v + f.gap.v * (0.5 - double(k) / K);
+  const double v = SpanValue(v_, v_ss_, f.station, kk, ds_, f.s);
+  const double ya = v + f.gap.v * (0.5 - double(k) / K);
   const Eigen::Vector2d w(ya, knot_x_[k] - f.pitch_axis.v);
   return Eigen::Vector2d(f.ref_x.v, f.ref_y.v) +
          f.chord.v * Rot(f.cos_t, f.sin_t, w);
@@ -299,6 +307,32 @@ BladeSurface::Section BladeSurface::Eval(double phi, const Frame& f) const {
              2.0 * c1 * t1 * RotT(ct, st, w) + 2.0 * c1 * Rot(ct, st, w_s) +
              c * t2 * RotT(ct, st, w) - c * t1 * t1 * Rot(ct, st, w) +
              2.0 * c * t1 * RotT(ct, st, w_s) + c * Rot(ct, st, w_ss);
+  return out;
+}
+
+BladeSurface::Curve BladeSurface::EvalCurve(double phi, const Frame& f) const {
+  const double s = f.s;
+  const double h = 2.0 * M_PI / K;
+  const int k = std::clamp(static_cast<int>(std::floor(phi / h)), 0, K - 1);
+  const int k1 = (k + 1) % K;
+  const int j = f.station;
+  const double v0 = SpanValue(v_, v_ss_, j, k, ds_, s);
+  const double v1 = SpanValue(v_, v_ss_, j, k1, ds_, s);
+  const double m0 = SpanValue(m_, m_ss_, j, k, ds_, s);
+  const double m1 = SpanValue(m_, m_ss_, j, k1, ds_, s);
+  const Sample1d y = CubicOnInterval(k * h, h, v0, v1, m0, m1, phi);
+  const double lin = 0.5 - phi / (2.0 * M_PI);
+  const double ya = y.v + f.gap.v * lin;
+  const double ya_f = y.d1 - f.gap.v / (2.0 * M_PI);
+  const double xa = 0.5 * (1.0 + std::cos(phi));
+  const double xa_f = -0.5 * std::sin(phi), xa_ff = -0.5 * std::cos(phi);
+  const Eigen::Vector2d w(ya, xa - f.pitch_axis.v), w_f(ya_f, xa_f),
+      w_ff(y.d2, xa_ff);
+  const double c = f.chord.v, ct = f.cos_t, st = f.sin_t;
+  Curve out;
+  out.p = Eigen::Vector2d(f.ref_x.v, f.ref_y.v) + c * Rot(ct, st, w);
+  out.p_f = c * Rot(ct, st, w_f);
+  out.p_ff = c * Rot(ct, st, w_ff);
   return out;
 }
 

@@ -48,6 +48,12 @@ class BladeSurface {
 
   Section Eval(double phi, double s) const { return Eval(phi, SpanFrame(s)); }
   Section Eval(double phi, const Frame& frame) const;
+  // The point and its phi derivatives alone, for searches within a section:
+  // the same numbers as Eval's p, p_f and p_ff, without the span derivatives.
+  struct Curve {
+    Eigen::Vector2d p, p_f, p_ff;
+  };
+  Curve EvalCurve(double phi, const Frame& frame) const;
   // Only the point, at knot k (0..kKnots; kKnots is phi = 2 pi).
   Eigen::Vector2d KnotPoint(const Frame& frame, int k) const;
 
