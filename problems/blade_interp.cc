@@ -139,25 +139,6 @@ std::vector<double> PeriodicSecondDerivatives(const std::vector<double>& y,
   return m;
 }
 
-Sample1d CubicOnInterval(double x0, double h, double y0, double y1, double m0,
-                         double m1, double t) {
-  const double b = (t - x0) / h, a = 1.0 - b;
-  Sample1d s;
-  s.v = a * y0 + b * y1 +
-        ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
-  s.d1 = (y1 - y0) / h +
-         (-(3.0 * a * a - 1.0) * m0 + (3.0 * b * b - 1.0) * m1) * h / 6.0;
-  s.d2 = a * m0 + b * m1;
-  return s;
-}
-
-double CubicValueOnInterval(double x0, double h, double y0, double y1,
-                            double m0, double m1, double t) {
-  const double b = (t - x0) / h, a = 1.0 - b;
-  return a * y0 + b * y1 +
-         ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
-}
-
 NaturalSpline::NaturalSpline(const std::vector<double>& x,
                              const std::vector<double>& y)
     : x_(x), y_(y), m_(NaturalSecondDerivatives(x, y)) {}

@@ -52,11 +52,26 @@ std::vector<double> PeriodicSecondDerivatives(const std::vector<double>& y,
                                               double h);
 
 // The cubic of one spline interval [x0, x0 + h] from end values y0, y1 and
-// second derivatives m0, m1, at t (any t: the cubic is extended).
-Sample1d CubicOnInterval(double x0, double h, double y0, double y1, double m0,
-                         double m1, double t);
+// second derivatives m0, m1, at t (any t: the cubic is extended). Inline:
+// the lofted surface evaluates it in its innermost loops.
+inline Sample1d CubicOnInterval(double x0, double h, double y0, double y1,
+                                double m0, double m1, double t) {
+  const double b = (t - x0) / h, a = 1.0 - b;
+  Sample1d s;
+  s.v = a * y0 + b * y1 +
+        ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
+  s.d1 = (y1 - y0) / h +
+         (-(3.0 * a * a - 1.0) * m0 + (3.0 * b * b - 1.0) * m1) * h / 6.0;
+  s.d2 = a * m0 + b * m1;
+  return s;
+}
+
 // Its value alone (the same arithmetic as CubicOnInterval(..).v).
-double CubicValueOnInterval(double x0, double h, double y0, double y1,
-                            double m0, double m1, double t);
+inline double CubicValueOnInterval(double x0, double h, double y0, double y1,
+                                   double m0, double m1, double t) {
+  const double b = (t - x0) / h, a = 1.0 - b;
+  return a * y0 + b * y1 +
+         ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
+}
 
 }  // namespace bladepath
