@@ -141,7 +141,9 @@ std::vector<double> PeriodicSecondDerivatives(const std::vector<double>& y,
 
 NaturalSpline::NaturalSpline(const std::vector<double>& x,
                              const std::vector<double>& y)
-    : x_(x), y_(y), m_(NaturalSecondDerivatives(x, y)) {}
+    : x_(x), y_(y), m_(NaturalSecondDerivatives(x, y)) {
+  if (x.size() > 1) inv_mean_h_ = (x.size() - 1) / (x.back() - x.front());
+}
 
 Sample1d NaturalSpline::Eval(double t) const {
   const size_t n = x_.size();
@@ -152,7 +154,12 @@ Sample1d NaturalSpline::Eval(double t) const {
   } else if (t >= x_.back()) {
     i = n - 2;
   } else {
-    i = std::upper_bound(x_.begin(), x_.end(), t) - x_.begin() - 1;
+    // The last knot <= t: guessed as on an even grid, searched if wrong.
+    const double guess = (t - x_.front()) * inv_mean_h_;
+    i = guess < double(n - 2) ? static_cast<size_t>(guess) : n - 2;
+    if (!(x_[i] <= t && t < x_[i + 1])) {
+      i = std::upper_bound(x_.begin(), x_.end(), t) - x_.begin() - 1;
+    }
   }
   const double h = x_[i + 1] - x_[i];
   if (t < x_.front() || t > x_.back()) {  // linear beyond the ends

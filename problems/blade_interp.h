@@ -39,6 +39,7 @@ class NaturalSpline {
 
  private:
   std::vector<double> x_, y_, m_;
+  double inv_mean_h_ = 0.0;  // first guess of the interval on even grids
 };
 
 // Second derivatives at the knots of the natural cubic spline through y on

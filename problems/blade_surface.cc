@@ -238,8 +238,9 @@ Sample1d SpanSample(const std::vector<double>& v, const std::vector<double>& m,
 }
 
 // SpanSample's value alone (the slope only where it is extended).
-double SpanValue(const std::vector<double>& v, const std::vector<double>& m,
-                 int j, int k, double ds, double s) {
+inline double SpanValue(const std::vector<double>& v,
+                        const std::vector<double>& m, int j, int k, double ds,
+                        double s) {
   if (s < 0.0 || s > 1.0) return SpanSample(v, m, j, k, ds, s).v;
   const int a = j * K + k, b = (j + 1) * K + k;
   return CubicValueOnInterval(j * ds, ds, v[a], v[b], m[a], m[b], s);
