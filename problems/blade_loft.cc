@@ -71,11 +71,13 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(
   const BladeSurface& S = *surface_;
   // Coarse samples; Newton from the three best discrete local minima.
   constexpr int n = K / kStride + 1;
+  Vec2 samples[n];
+  S.KnotPoints(frame, kStride, samples);
   double d2[n];
   double spacing = 0.0;  // longest chord between neighbouring samples
   Vec2 prev = Vec2::Zero();
   for (int i = 0; i < n; ++i) {
-    const Vec2 x = S.KnotPoint(frame, i * kStride);
+    const Vec2& x = samples[i];
     d2[i] = (x - q).squaredNorm();
     if (i > 0) spacing = std::max(spacing, (x - prev).squaredNorm());
     prev = x;
@@ -149,7 +151,7 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(
   }
   // The trailing-edge segment from the pressure corner B to the suction
   // corner A, and the corners themselves.
-  const Vec2 a = S.KnotPoint(frame, 0), b = S.KnotPoint(frame, K);
+  const Vec2 a = samples[0], b = samples[n - 1];  // knots 0 and K
   const Vec2 d = a - b;
   const double l2 = d.squaredNorm();
   const bool blunt = l2 > 1e-24 * S.max_chord() * S.max_chord();

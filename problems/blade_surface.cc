@@ -264,6 +264,11 @@ Eigen::Vector2d BladeSurface::KnotPoint(const Frame& f, int k) const {
          f.chord.v * Rot(f.cos_t, f.sin_t, w);
 }
 
+void BladeSurface::KnotPoints(const Frame& f, int stride,
+                              Eigen::Vector2d* out) const {
+  for (int k = 0, i = 0; k <= K; k += stride, ++i) out[i] = KnotPoint(f, k);
+}
+
 BladeSurface::Section BladeSurface::Eval(double phi, const Frame& f) const {
   const double s = f.s;
   const double h = 2.0 * M_PI / K;

@@ -56,6 +56,9 @@ class BladeSurface {
   Curve EvalCurve(double phi, const Frame& frame) const;
   // Only the point, at knot k (0..kKnots; kKnots is phi = 2 pi).
   Eigen::Vector2d KnotPoint(const Frame& frame, int k) const;
+  // KnotPoint at k = 0, stride, .., kKnots (stride divides kKnots) into
+  // out[0 .. kKnots / stride], in one pass.
+  void KnotPoints(const Frame& frame, int stride, Eigen::Vector2d* out) const;
 
   Sample1d Z(double s) const { return ref_z_.Eval(s); }
   // The span s of the section plane through height z (z(s) is increasing).
