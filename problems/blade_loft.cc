@@ -140,7 +140,13 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(
         if (g == 0.0) break;
         (g < 0.0 ? lo : hi) = phi;
         double next = dd > 0.0 ? phi - g / dd : 0.5 * (lo + hi);
-        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+        if (!(next > lo && next < hi)) {
+          // A Newton step within round-off that lands on the bracket end phi
+          // has just become: phi is the root, which bisection would only
+          // creep back to.
+          if (dd > 0.0 && std::abs(next - phi) <= 1e-15 * kTwoPi) break;
+          next = 0.5 * (lo + hi);
+        }
         const bool done =
             std::abs(next - phi) <= 1e-15 * kTwoPi || hi - lo <= 1e-15 * kTwoPi;
         phi = next;
