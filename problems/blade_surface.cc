@@ -266,7 +266,31 @@ Eigen::Vector2d BladeSurface::KnotPoint(const Frame& f, int k) const {
 
 void BladeSurface::KnotPoints(const Frame& f, int stride,
                               Eigen::Vector2d* out) const {
-  for (int k = 0, i = 0; k <= K; k += stride, ++i) out[i] = KnotPoint(f, k);
+  const double s = f.s;
+  if (s < 0.0 || s > 1.0) {  // the extensions: KnotPoint as it is
+    for (int k = 0, i = 0; k <= K; k += stride, ++i) out[i] = KnotPoint(f, k);
+    return;
+  }
+  // KnotPoint's arithmetic, with what does not depend on k taken out of the
+  // loop (the results are the same to the bit: tests/blade_eval_test.cc).
+  const int j = f.station;
+  const double* v0 = v_.data() + j * K;
+  const double* v1 = v0 + K;
+  const double* m0 = v_ss_.data() + j * K;
+  const double* m1 = m0 + K;
+  const double b = (s - j * ds_) / ds_, a = 1.0 - b;
+  const double ca = a * a * a - a, cb = b * b * b - b;
+  const double gap = f.gap.v, pitch = f.pitch_axis.v, chord = f.chord.v;
+  const double ct = f.cos_t, st = f.sin_t, rx = f.ref_x.v, ry = f.ref_y.v;
+  for (int k = 0, i = 0; k <= K; k += stride, ++i) {
+    const int kk = k % K;
+    const double v =
+        a * v0[kk] + b * v1[kk] + (ca * m0[kk] + cb * m1[kk]) * ds_ * ds_ / 6.0;
+    const double w0 = v + gap * (0.5 - double(k) / K);
+    const double w1 = knot_x_[k] - pitch;
+    out[i] = Eigen::Vector2d(rx + chord * (ct * w0 + st * w1),
+                             ry + chord * (-st * w0 + ct * w1));
+  }
 }
 
 BladeSurface::Section BladeSurface::Eval(double phi, const Frame& f) const {

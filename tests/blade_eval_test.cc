@@ -1,6 +1,7 @@
 // The lofted face's fast paths give exactly what the full evaluation gives:
-// the in-plane section evaluation against BladeSurface::Eval, and the jet
-// cache against faces that have never been asked anything.
+// the in-plane section evaluation and the knot points against
+// BladeSurface::Eval and KnotPoint, and the jet cache against faces that
+// have never been asked anything.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -57,6 +58,26 @@ TEST(BladeEval, CurveIsTheSectionsInPlanePart) {
       ExpectSame(curve.p, full.p);
       ExpectSame(curve.p_f, full.p_f);
       ExpectSame(curve.p_ff, full.p_ff);
+    }
+  }
+}
+
+TEST(BladeEval, KnotPointsAreKnotPointInOnePass) {
+  const BladeSurface& S = *Iea15();
+  constexpr int K = BladeSurface::kKnots;
+  for (double s : {S.s_min(), 0.0, 0.3, 0.7 + 1e-9, 1.0, S.s_max()}) {
+    const BladeSurface::Frame frame = S.SpanFrame(s);
+    for (int stride : {1, 4}) {
+      std::vector<Vec2> points(K / stride + 1);
+      S.KnotPoints(frame, stride, points.data());
+      for (int i = 0; i <= K / stride; ++i) {
+        ExpectSame(points[i], S.KnotPoint(frame, i * stride));
+      }
+    }
+    // And the knots are the section's points there.
+    for (int k = 0; k <= K; k += 8) {
+      const Vec2 d = S.KnotPoint(frame, k) - S.Eval(S.KnotPhi(k), frame).p;
+      EXPECT_LT(d.norm(), 1e-12 * S.max_chord()) << "s " << s << " knot " << k;
     }
   }
 }
