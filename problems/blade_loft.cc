@@ -264,9 +264,9 @@ BladeLoftFace::Jet BladeLoftFace::Compute(const Vec3& p) const {
 
 const BladeLoftFace::Jet& BladeLoftFace::Evaluate(const Vec3& p) const {
   // Solvers ask for F at every waypoint, then for the gradients and Hessians
-  // at the same points, each point in turn: keep the jets of many recent
-  // points in a direct-mapped table (per thread, so concurrent solves stay
-  // independent), keyed by the face and the point's bits.
+  // at the same points: keep the jets of many recent points in a
+  // direct-mapped table (per thread, so concurrent solves stay independent),
+  // keyed by the face and the point's bits.
   struct Entry {
     unsigned long long face = 0;  // no face has id 0
     Vec3 p = Vec3::Zero();
