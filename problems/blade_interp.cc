@@ -139,21 +139,11 @@ std::vector<double> PeriodicSecondDerivatives(const std::vector<double>& y,
   return m;
 }
 
-Sample1d CubicOnInterval(double x0, double h, double y0, double y1, double m0,
-                         double m1, double t) {
-  const double b = (t - x0) / h, a = 1.0 - b;
-  Sample1d s;
-  s.v = a * y0 + b * y1 +
-        ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
-  s.d1 = (y1 - y0) / h +
-         (-(3.0 * a * a - 1.0) * m0 + (3.0 * b * b - 1.0) * m1) * h / 6.0;
-  s.d2 = a * m0 + b * m1;
-  return s;
-}
-
 NaturalSpline::NaturalSpline(const std::vector<double>& x,
                              const std::vector<double>& y)
-    : x_(x), y_(y), m_(NaturalSecondDerivatives(x, y)) {}
+    : x_(x), y_(y), m_(NaturalSecondDerivatives(x, y)) {
+  if (x.size() > 1) inv_mean_h_ = (x.size() - 1) / (x.back() - x.front());
+}
 
 Sample1d NaturalSpline::Eval(double t) const {
   const size_t n = x_.size();
@@ -164,7 +154,12 @@ Sample1d NaturalSpline::Eval(double t) const {
   } else if (t >= x_.back()) {
     i = n - 2;
   } else {
-    i = std::upper_bound(x_.begin(), x_.end(), t) - x_.begin() - 1;
+    // The last knot <= t: guessed as on an even grid, searched if wrong.
+    const double guess = (t - x_.front()) * inv_mean_h_;
+    i = guess < double(n - 2) ? static_cast<size_t>(guess) : n - 2;
+    if (!(x_[i] <= t && t < x_[i + 1])) {
+      i = std::upper_bound(x_.begin(), x_.end(), t) - x_.begin() - 1;
+    }
   }
   const double h = x_[i + 1] - x_[i];
   if (t < x_.front() || t > x_.back()) {  // linear beyond the ends

@@ -48,8 +48,17 @@ class BladeSurface {
 
   Section Eval(double phi, double s) const { return Eval(phi, SpanFrame(s)); }
   Section Eval(double phi, const Frame& frame) const;
+  // The point and its phi derivatives alone, for searches within a section:
+  // the same numbers as Eval's p, p_f and p_ff, without the span derivatives.
+  struct Curve {
+    Eigen::Vector2d p, p_f, p_ff;
+  };
+  Curve EvalCurve(double phi, const Frame& frame) const;
   // Only the point, at knot k (0..kKnots; kKnots is phi = 2 pi).
   Eigen::Vector2d KnotPoint(const Frame& frame, int k) const;
+  // KnotPoint at k = 0, stride, .., kKnots (stride divides kKnots) into
+  // out[0 .. kKnots / stride], in one pass.
+  void KnotPoints(const Frame& frame, int stride, Eigen::Vector2d* out) const;
 
   Sample1d Z(double s) const { return ref_z_.Eval(s); }
   // The span s of the section plane through height z (z(s) is increasing).
