@@ -46,6 +46,12 @@ std::vector<int> CornerSegments(const Problem& problem,
   return corners;
 }
 
+bool IsNewFace(const Solid& solid, const Vec3& bridge, const Vec3& a,
+               const Vec3& b) {
+  const int face = solid.NearestFace(bridge);
+  return face != solid.NearestFace(a) && face != solid.NearestFace(b);
+}
+
 std::vector<CutMove> CutMoves(const Problem& problem,
                               const Eigen::Ref<const Path>& path,
                               const std::string& preferred) {
@@ -64,8 +70,13 @@ std::vector<CutMove> CutMoves(const Problem& problem,
     if (j + 1 < last) here.push_back({j, "advance", {{j + 1, row(j)}}});
     Vec3 bridge;
     const bool is_cut = std::binary_search(cuts.begin(), cuts.end(), j);
-    if (is_cut && problem.solid->NearestBoundaryPoint(
-                      0.5 * (row(j) + row(j + 1)), &bridge)) {
+    // A bridge onto the face of P_j or P_{j+1} leaves every face's
+    // waypoint count as the incumbent, the retreat or the advance has it:
+    // only a footprint on a face the jump skips is a new choice.
+    if (is_cut &&
+        problem.solid->NearestBoundaryPoint(0.5 * (row(j) + row(j + 1)),
+                                            &bridge) &&
+        IsNewFace(*problem.solid, bridge, row(j), row(j + 1))) {
       if (j > 0) here.push_back({j, "bridge", {{j, bridge}}});
       if (j + 1 < last) here.push_back({j, "bridge", {{j + 1, bridge}}});
     }

@@ -37,6 +37,11 @@ inline constexpr double kCornerAngle = M_PI / 3.0;
 std::vector<int> CornerSegments(const Problem& problem,
                                 const Eigen::Ref<const Path>& path);
 
+// A bridge point is worth a trial only on a face other than the nearest
+// faces of both ends of the jump (docs/cut_search.md).
+bool IsNewFace(const Solid& solid, const Vec3& bridge, const Vec3& a,
+               const Vec3& b);
+
 // One trial: each listed waypoint moved to its target (a boundary point or
 // a neighbour's position, taken from the path before the move).
 struct CutMove {
@@ -49,7 +54,8 @@ struct CutMove {
 // "retreat" (P_j onto P_{j+1}: the break moves one segment back) and
 // "advance" (P_{j+1} onto P_j: one segment on); at a cut also "bridge" (P_j,
 // then P_{j+1}, onto the boundary point nearest the segment's midpoint: a new
-// footprint inside the jump, e.g. on a flat trailing edge). For two
+// footprint inside the jump, e.g. on a flat trailing edge) if that point
+// lies on a face neither end is on (IsNewFace). For two
 // consecutive breaks, "run_advance" and "run_retreat" move both at once: the
 // run between them shifts by one waypoint, as one shift alone may raise the
 // energy where the pair lowers it. Fixed end points never move. `preferred`
