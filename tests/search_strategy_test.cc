@@ -236,6 +236,76 @@ TEST_F(SearchStrategyTest, CutSearchKeepsTheLowerMove) {
   EXPECT_EQ(LargestWaypointDistance(r.best.path, fake.starts[1]), 0.0);
 }
 
+// The cut search alone, on `path` (a lone jump), with every re-solve higher:
+// the starts it asks for and the bridge point of the jump after `j`.
+struct CutTrials {
+  std::vector<Path> starts;
+  Vec3 bridge;
+  bool new_face = false;
+};
+CutTrials RunCutsOnly(const Problem& problem, const Path& path, int j) {
+  Budget budget{CommonOptions{}};
+  FakeLocalSolver fake(&budget, {});
+  SearchPhaseSettings s = DefaultSearchPhaseSettings();
+  s.discrete_start = false;
+  s.detour_start = false;
+  LocalResult incumbent;
+  incumbent.path = path;
+  incumbent.settled = true;
+  const SearchPhaseResult r =
+      RunSearchPhase(problem, fake, s, budget, incumbent);
+  EXPECT_EQ(r.cuts.accepted, 0);
+  EXPECT_EQ(static_cast<int>(fake.starts.size()), r.cuts.trials);
+  CutTrials out;
+  out.starts = fake.starts;
+  const Vec3 a = path.row(j).transpose();
+  const Vec3 b = path.row(j + 1).transpose();
+  EXPECT_TRUE(problem.solid->NearestBoundaryPoint(0.5 * (a + b), &out.bridge));
+  out.new_face = IsNewFace(*problem.solid, out.bridge, a, b);
+  return out;
+}
+
+// Starts with some waypoint at `q`.
+int StartsThrough(const std::vector<Path>& starts, const Vec3& q) {
+  int count = 0;
+  for (const Path& p : starts) {
+    bool through = false;
+    for (int i = 0; i < p.rows(); ++i) {
+      through = through || (p.row(i).transpose() - q).norm() < 1e-12;
+    }
+    count += through;
+  }
+  return count;
+}
+
+TEST_F(SearchStrategyTest, BridgesOnlyOntoAFaceTheJumpSkips) {
+  // The fixture's jump passes near the axis: the boundary point nearest
+  // its midpoint is on the bottom cap, a face neither end is on. Retreat,
+  // advance, both bridges, to_goal and to_start are tried.
+  const CutTrials deep = RunCutsOnly(problem_, incumbent_.path, 4);
+  EXPECT_TRUE(deep.new_face);
+  EXPECT_NEAR(deep.bridge.z(), 0.0, 1e-12);
+  EXPECT_EQ(deep.starts.size(), 6u);
+  EXPECT_EQ(StartsThrough(deep.starts, deep.bridge), 2);
+
+  // A shallower jump (phi 0.2 -> 1.65 on the unit cylinder): its midpoint
+  // is 0.25 below the lateral face and 0.5 above the cap, so the bridge
+  // point is on the face both ends are on. The bridges are not tried.
+  const Problem shallow =
+      ParseProblem(testing::CylinderProblemJson(1.0, 1.8, 0.0, kN));
+  Path p(kN, 3);
+  for (int i = 0; i < kN; ++i) {
+    const double phi = i < 5 ? 0.05 * i : 1.8 - 0.05 * (kN - 1 - i);
+    p.row(i) << std::cos(phi), std::sin(phi), 0.5;
+  }
+  ASSERT_EQ(CutSegments(shallow, p), std::vector<int>{4});
+  const CutTrials flat = RunCutsOnly(shallow, p, 4);
+  EXPECT_FALSE(flat.new_face);
+  EXPECT_NEAR(flat.bridge.head<2>().norm(), 1.0, 1e-9);
+  EXPECT_EQ(flat.starts.size(), 4u);
+  EXPECT_EQ(StartsThrough(flat.starts, flat.bridge), 0);
+}
+
 TEST_F(SearchStrategyTest, DetailsHoldEveryKeyOfThePhase) {
   const double e0 = IncumbentEnergy();
   Budget budget{CommonOptions{}};
