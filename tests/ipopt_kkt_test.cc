@@ -306,7 +306,7 @@ TEST(IpoptSettledReuse, SamePathFewerIterations) {
        std::vector<std::pair<std::string, std::string>>{
            {"middle", "outside"},
            {"middle", "on_surface"},
-           {"extra/middle-flatback", "outside"}}) {
+           {"extra/middle-detour", "on_surface"}}) {
     SCOPED_TRACE(part + " " + mode);
     const Problem p = LoadPart(part, mode);
     const SolveResult reused = SolveIpopt(p);
