@@ -13,6 +13,22 @@ using nlohmann::json;
 
 SearchPhaseSettings DefaultSearchPhaseSettings() { return {}; }
 
+namespace {
+
+// The discrete structure of a path: each waypoint's nearest face, then
+// the segments that cut the solid (a jump and a wrap on one face differ).
+std::vector<int> Structure(const Problem& problem, const Path& path) {
+  std::vector<int> s(path.rows());
+  for (int i = 0; i < path.rows(); ++i) {
+    s[i] = problem.solid->NearestFace(path.row(i).transpose());
+  }
+  const std::vector<int> cuts = CutSegments(problem, path);
+  s.insert(s.end(), cuts.begin(), cuts.end());
+  return s;
+}
+
+}  // namespace
+
 SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
                                  const SearchPhaseSettings& settings,
                                  const Budget& budget, LocalResult incumbent) {
@@ -100,6 +116,14 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
           !IsChallenger(problem, d, incumbent_path, solved)) {
         continue;
       }
+      // A path with the structure of one already solved is that face
+      // assignment and those jumps again, from another start.
+      const std::vector<int> structure = Structure(problem, d.path);
+      bool known = structure == Structure(problem, incumbent_path);
+      for (const Path& p : solved) {
+        known = known || structure == Structure(problem, p);
+      }
+      if (known) continue;
       out.resolved_energies.push_back(challenge(d.path, incumbent_energy,
                                                 Effort::kTrial,
                                                 &out.discrete_won, nullptr));
