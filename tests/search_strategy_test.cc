@@ -306,6 +306,62 @@ TEST_F(SearchStrategyTest, BridgesOnlyOntoAFaceTheJumpSkips) {
   EXPECT_EQ(StartsThrough(flat.starts, flat.bridge), 0);
 }
 
+// Re-solves, in `starts`, from exactly `path`.
+int StartsFrom(const std::vector<Path>& starts, const Path& path) {
+  int count = 0;
+  for (const Path& p : starts) count += LargestWaypointDistance(p, path) == 0;
+  return count;
+}
+
+TEST_F(SearchStrategyTest, DiscretePathOfAKnownStructureIsNotReSolved) {
+  SearchPhaseSettings s = DefaultSearchPhaseSettings();
+  s.cut_search = false;
+  s.detour_start = false;
+  const auto program = [&](double bound) {
+    return DiscretePaths(problem_, DiscreteStartSettings{}, bound).front();
+  };
+  DiscreteStart d = program(IncumbentEnergy());
+  ASSERT_TRUE(d.run);
+  ASSERT_EQ(d.path.rows(), kN);
+  // The program's path crosses the bottom cap; the fixture's jumps through
+  // the cylinder half-way: another structure, so it is re-solved.
+  EXPECT_NE(CutSegments(problem_, d.path),
+            CutSegments(problem_, incumbent_.path));
+  {
+    Budget budget{CommonOptions{}};
+    FakeLocalSolver fake(&budget, {});
+    RunSearchPhase(problem_, fake, s, budget, incumbent_);
+    EXPECT_EQ(StartsFrom(fake.starts, d.path), 1);
+  }
+  // An incumbent across the cap too, its inside waypoints 0.3 along y: in
+  // another basin by distance (IsChallenger), but the same faces and cuts
+  // as the program's path, which is then not re-solved. The program's
+  // sample depends on its bound, the incumbent's energy: `d` is taken at
+  // the bound the phase will use.
+  LocalResult same = incumbent_;
+  for (int k = 0; k < 4; ++k) {
+    same.path = d.path;
+    same.path.col(1).segment(1, kN - 2).array() += 0.3;
+    const DiscreteStart next = program(PathEnergy(same.path));
+    if (LargestWaypointDistance(next.path, d.path) == 0) break;
+    d = next;
+  }
+  ASSERT_EQ(
+      LargestWaypointDistance(program(PathEnergy(same.path)).path, d.path),
+      0.0);
+  ASSERT_TRUE(IsChallenger(problem_, d, same.path));
+  ASSERT_EQ(CutSegments(problem_, same.path), CutSegments(problem_, d.path));
+  for (int i = 0; i < kN; ++i) {
+    ASSERT_EQ(problem_.solid->NearestFace(same.path.row(i).transpose()),
+              problem_.solid->NearestFace(d.path.row(i).transpose()));
+  }
+  Budget budget{CommonOptions{}};
+  FakeLocalSolver fake(&budget, {});
+  const SearchPhaseResult r = RunSearchPhase(problem_, fake, s, budget, same);
+  EXPECT_TRUE(r.discrete.run);
+  EXPECT_EQ(StartsFrom(fake.starts, d.path), 0);
+}
+
 TEST_F(SearchStrategyTest, DetailsHoldEveryKeyOfThePhase) {
   const double e0 = IncumbentEnergy();
   Budget budget{CommonOptions{}};
