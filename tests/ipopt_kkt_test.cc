@@ -304,8 +304,7 @@ TEST(IpoptTwoFaces, FarDetourSettlesInTheLowerBasin) {
 TEST(IpoptSettledReuse, SamePathFewerIterations) {
   for (const auto& [part, mode] :
        std::vector<std::pair<std::string, std::string>>{
-           {"middle", "outside"},
-           {"middle", "on_surface"},
+           {"extra/middle-round-edge", "outside"},
            {"extra/middle-detour", "on_surface"}}) {
     SCOPED_TRACE(part + " " + mode);
     const Problem p = LoadPart(part, mode);
