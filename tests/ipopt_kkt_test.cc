@@ -304,9 +304,8 @@ TEST(IpoptTwoFaces, FarDetourSettlesInTheLowerBasin) {
 TEST(IpoptSettledReuse, SamePathFewerIterations) {
   for (const auto& [part, mode] :
        std::vector<std::pair<std::string, std::string>>{
-           {"middle", "outside"},
-           {"middle", "on_surface"},
-           {"extra/middle-flatback", "outside"}}) {
+           {"extra/middle-round-edge", "outside"},
+           {"extra/middle-detour", "on_surface"}}) {
     SCOPED_TRACE(part + " " + mode);
     const Problem p = LoadPart(part, mode);
     const SolveResult reused = SolveIpopt(p);

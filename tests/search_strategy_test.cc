@@ -236,6 +236,132 @@ TEST_F(SearchStrategyTest, CutSearchKeepsTheLowerMove) {
   EXPECT_EQ(LargestWaypointDistance(r.best.path, fake.starts[1]), 0.0);
 }
 
+// The cut search alone, on `path` (a lone jump), with every re-solve higher:
+// the starts it asks for and the bridge point of the jump after `j`.
+struct CutTrials {
+  std::vector<Path> starts;
+  Vec3 bridge;
+  bool new_face = false;
+};
+CutTrials RunCutsOnly(const Problem& problem, const Path& path, int j) {
+  Budget budget{CommonOptions{}};
+  FakeLocalSolver fake(&budget, {});
+  SearchPhaseSettings s = DefaultSearchPhaseSettings();
+  s.discrete_start = false;
+  s.detour_start = false;
+  LocalResult incumbent;
+  incumbent.path = path;
+  incumbent.settled = true;
+  const SearchPhaseResult r =
+      RunSearchPhase(problem, fake, s, budget, incumbent);
+  EXPECT_EQ(r.cuts.accepted, 0);
+  EXPECT_EQ(static_cast<int>(fake.starts.size()), r.cuts.trials);
+  CutTrials out;
+  out.starts = fake.starts;
+  const Vec3 a = path.row(j).transpose();
+  const Vec3 b = path.row(j + 1).transpose();
+  EXPECT_TRUE(problem.solid->NearestBoundaryPoint(0.5 * (a + b), &out.bridge));
+  out.new_face = IsNewFace(*problem.solid, out.bridge, a, b);
+  return out;
+}
+
+// Starts with some waypoint at `q`.
+int StartsThrough(const std::vector<Path>& starts, const Vec3& q) {
+  int count = 0;
+  for (const Path& p : starts) {
+    bool through = false;
+    for (int i = 0; i < p.rows(); ++i) {
+      through = through || (p.row(i).transpose() - q).norm() < 1e-12;
+    }
+    count += through;
+  }
+  return count;
+}
+
+TEST_F(SearchStrategyTest, BridgesOnlyOntoAFaceTheJumpSkips) {
+  // The fixture's jump passes near the axis: the boundary point nearest
+  // its midpoint is on the bottom cap, a face neither end is on. Retreat,
+  // advance, both bridges, to_goal and to_start are tried.
+  const CutTrials deep = RunCutsOnly(problem_, incumbent_.path, 4);
+  EXPECT_TRUE(deep.new_face);
+  EXPECT_NEAR(deep.bridge.z(), 0.0, 1e-12);
+  EXPECT_EQ(deep.starts.size(), 6u);
+  EXPECT_EQ(StartsThrough(deep.starts, deep.bridge), 2);
+
+  // A shallower jump (phi 0.2 -> 1.65 on the unit cylinder): its midpoint
+  // is 0.25 below the lateral face and 0.5 above the cap, so the bridge
+  // point is on the face both ends are on. The bridges are not tried.
+  const Problem shallow =
+      ParseProblem(testing::CylinderProblemJson(1.0, 1.8, 0.0, kN));
+  Path p(kN, 3);
+  for (int i = 0; i < kN; ++i) {
+    const double phi = i < 5 ? 0.05 * i : 1.8 - 0.05 * (kN - 1 - i);
+    p.row(i) << std::cos(phi), std::sin(phi), 0.5;
+  }
+  ASSERT_EQ(CutSegments(shallow, p), std::vector<int>{4});
+  const CutTrials flat = RunCutsOnly(shallow, p, 4);
+  EXPECT_FALSE(flat.new_face);
+  EXPECT_NEAR(flat.bridge.head<2>().norm(), 1.0, 1e-9);
+  EXPECT_EQ(flat.starts.size(), 4u);
+  EXPECT_EQ(StartsThrough(flat.starts, flat.bridge), 0);
+}
+
+// Re-solves, in `starts`, from exactly `path`.
+int StartsFrom(const std::vector<Path>& starts, const Path& path) {
+  int count = 0;
+  for (const Path& p : starts) count += LargestWaypointDistance(p, path) == 0;
+  return count;
+}
+
+TEST_F(SearchStrategyTest, DiscretePathOfAKnownStructureIsNotReSolved) {
+  SearchPhaseSettings s = DefaultSearchPhaseSettings();
+  s.cut_search = false;
+  s.detour_start = false;
+  const auto program = [&](double bound) {
+    return DiscretePaths(problem_, DiscreteStartSettings{}, bound).front();
+  };
+  DiscreteStart d = program(IncumbentEnergy());
+  ASSERT_TRUE(d.run);
+  ASSERT_EQ(d.path.rows(), kN);
+  // The program's path crosses the bottom cap; the fixture's jumps through
+  // the cylinder half-way: another structure, so it is re-solved.
+  EXPECT_NE(CutSegments(problem_, d.path),
+            CutSegments(problem_, incumbent_.path));
+  {
+    Budget budget{CommonOptions{}};
+    FakeLocalSolver fake(&budget, {});
+    RunSearchPhase(problem_, fake, s, budget, incumbent_);
+    EXPECT_EQ(StartsFrom(fake.starts, d.path), 1);
+  }
+  // An incumbent across the cap too, its inside waypoints 0.3 along y: in
+  // another basin by distance (IsChallenger), but the same faces and cuts
+  // as the program's path, which is then not re-solved. The program's
+  // sample depends on its bound, the incumbent's energy: `d` is taken at
+  // the bound the phase will use.
+  LocalResult same = incumbent_;
+  for (int k = 0; k < 4; ++k) {
+    same.path = d.path;
+    same.path.col(1).segment(1, kN - 2).array() += 0.3;
+    const DiscreteStart next = program(PathEnergy(same.path));
+    if (LargestWaypointDistance(next.path, d.path) == 0) break;
+    d = next;
+  }
+  ASSERT_EQ(
+      LargestWaypointDistance(program(PathEnergy(same.path)).path, d.path),
+      0.0);
+  ASSERT_TRUE(IsChallenger(problem_, d, same.path));
+  ASSERT_EQ(CutSegments(problem_, same.path), CutSegments(problem_, d.path));
+  for (int i = 0; i < kN; ++i) {
+    ASSERT_EQ(problem_.solid->NearestFace(same.path.row(i).transpose()),
+              problem_.solid->NearestFace(d.path.row(i).transpose()));
+  }
+  Budget budget{CommonOptions{}};
+  FakeLocalSolver fake(&budget, {});
+  const SearchPhaseResult r = RunSearchPhase(problem_, fake, s, budget, same);
+  EXPECT_TRUE(r.discrete.run);
+  EXPECT_EQ(StartsFrom(fake.starts, d.path), 0);
+}
+
 TEST_F(SearchStrategyTest, DetailsHoldEveryKeyOfThePhase) {
   const double e0 = IncumbentEnergy();
   Budget budget{CommonOptions{}};
