@@ -1,5 +1,6 @@
 #include "solvers/search/strategy.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -132,6 +133,8 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
         DiscretePaths(problem, DiscreteStartSettings{}, best.energy);
     out.discrete = found.front();
     const double incumbent_energy = best.energy;
+    const std::vector<int> incumbent_structure =
+        Structure(problem, incumbent_path);
     for (const DiscreteStart& d : found) {
       if (budget.Exhausted() ||
           !IsChallenger(problem, d, incumbent_path, solved)) {
@@ -140,10 +143,11 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
       // A path with the structure of one already solved is that face
       // assignment and those jumps again, from another start.
       const std::vector<int> structure = Structure(problem, d.path);
-      bool known = structure == Structure(problem, incumbent_path);
-      for (const Path& p : solved) {
-        known = known || structure == Structure(problem, p);
-      }
+      const bool known =
+          structure == incumbent_structure ||
+          std::any_of(solved.begin(), solved.end(), [&](const Path& p) {
+            return structure == Structure(problem, p);
+          });
       if (known) continue;
       out.resolved_energies.push_back(challenge(d.path, incumbent_energy,
                                                 Effort::kTrial,
