@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "problems/metrics.h"
-#include "solvers/detour_start.h"
+#include "solvers/search/starts.h"
 #include "solvers/search/strategy.h"
 #include "tests/test_util.h"
 

@@ -11,13 +11,13 @@
 #include <random>
 
 #include "problems/metrics.h"
-#include "solvers/cut_search.h"
-#include "solvers/detour_start.h"
-#include "solvers/discrete_start.h"
 #include "solvers/registry.h"
+#include "solvers/search/discrete_program.h"
+#include "solvers/search/moves.h"
+#include "solvers/search/starts.h"
 #include "tests/test_util.h"
 
-namespace bladepath {
+namespace bladepath::search {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -465,4 +465,4 @@ TEST(CeresEnergySolver, RegisteredApart) {
 }
 
 }  // namespace
-}  // namespace bladepath
+}  // namespace bladepath::search

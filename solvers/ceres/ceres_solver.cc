@@ -10,8 +10,8 @@
 
 #include "solvers/ceres/local_solve.h"
 #include "solvers/ceres/search_local.h"
-#include "solvers/cut_search.h"
 #include "solvers/registry.h"
+#include "solvers/search/moves.h"
 #include "solvers/search/resample.h"
 #include "solvers/search/strategy.h"
 
@@ -131,8 +131,9 @@ SolveResult SolveFeasibility(const Problem& problem,
   // to reuse.
   SettledResults known_results(problem);
   SettledResults* const reuse =
-      s.reuse_settled && n <= CutSearchSettings{}.max_waypoints ? &known_results
-                                                                : nullptr;
+      s.reuse_settled && n <= search::CutSearchSettings{}.max_waypoints
+          ? &known_results
+          : nullptr;
   Refined best;
   json refined = json::array();
   for (size_t k = 0; k < also_refine.size(); ++k) {
@@ -272,7 +273,7 @@ std::vector<OptionSpec> CeresSolver::option_specs() const {
       {"threads", T::kInt, 1, {}, "Ceres threads (1: deterministic)"},
   };
   specs.insert(specs.end(), own.begin(), own.end());
-  for (OptionSpec& spec : SharedSearchOptionSpecs()) {
+  for (OptionSpec& spec : search::SharedSearchOptionSpecs()) {
     specs.push_back(std::move(spec));
   }
   return specs;

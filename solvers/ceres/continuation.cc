@@ -31,7 +31,7 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
   std::unique_ptr<NearPathStop> merge;
   if (merge_with != nullptr) {
     merge = std::make_unique<NearPathStop>(
-        path, merge_with, kAnotherBasinDistance * problem.Size());
+        path, merge_with, search::kAnotherBasinDistance * problem.Size());
   }
   double weight = initial_weight;
   for (int stage = 0; stage < max_stages; ++stage) {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "solvers/detour_start.h"
 #include "solvers/search/resample.h"
+#include "solvers/search/starts.h"
 
 namespace bladepath::ipopt {
 
@@ -139,7 +139,7 @@ FaceAssignment AssignFromPath(const Solid& solid,
 
 Path SurfaceInitialPath(const Problem& problem, int num_waypoints) {
   Path path = search::StraightLineAt(problem, num_waypoints);
-  ProjectOntoNearestFaces(problem, &path);
+  search::ProjectOntoNearestFaces(problem, &path);
   return path;
 }
 

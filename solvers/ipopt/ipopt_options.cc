@@ -10,9 +10,9 @@
 #include <set>
 #include <sstream>
 
-#include "solvers/cut_search.h"
 #include "solvers/ipopt/ipopt_local.h"
 #include "solvers/ipopt/ipopt_solver.h"
+#include "solvers/search/moves.h"
 
 // Ipopt 3.11 times every task (each evaluation, factorisation and solve)
 // with CpuTime and SysTime, two getrusage system calls each, a large share
@@ -347,7 +347,7 @@ std::vector<OptionSpec> IpoptSolver::option_specs() const {
        "assignment next to its path stops there and takes that result "
        "(docs/ipopt.md)"},
   };
-  for (OptionSpec& spec : SharedSearchOptionSpecs()) {
+  for (OptionSpec& spec : search::SharedSearchOptionSpecs()) {
     specs.push_back(std::move(spec));
   }
   return specs;

@@ -9,10 +9,10 @@
 #include <limits>
 
 #include "problems/metrics.h"
-#include "solvers/detour_start.h"
 #include "solvers/ipopt/ipopt_local.h"
 #include "solvers/ipopt/search_local.h"
 #include "solvers/registry.h"
+#include "solvers/search/starts.h"
 #include "solvers/search/strategy.h"
 
 namespace bladepath {
@@ -117,8 +117,9 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
     // The projected start's solution still cuts deep through the solid: the
     // projection split it (start and goal nearly "antipodal"). Also try
     // going round each side.
-    if (k == 0 && init == "surface" && s.multi_start && HasSplit(solid, path)) {
-      for (Path& p : DetourPaths(problem, levels.front())) {
+    if (k == 0 && init == "surface" && s.multi_start &&
+        search::HasSplit(solid, path)) {
+      for (Path& p : search::DetourPaths(problem, levels.front())) {
         starts.push_back(std::move(p));
       }
     }

@@ -11,7 +11,7 @@
 
 #include "problems/metrics.h"
 #include "problems/problem.h"
-#include "solvers/discrete_start.h"
+#include "solvers/search/discrete_program.h"
 #include "solvers/search/face_assignment.h"
 
 namespace bladepath::search {

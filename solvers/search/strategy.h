@@ -8,11 +8,11 @@
 #include <nlohmann/json.hpp>
 
 #include "problems/problem.h"
-#include "solvers/cut_search.h"
-#include "solvers/detour_start.h"
-#include "solvers/discrete_start.h"
 #include "solvers/search/budget.h"
+#include "solvers/search/discrete_program.h"
 #include "solvers/search/local_solver.h"
+#include "solvers/search/moves.h"
+#include "solvers/search/starts.h"
 
 namespace bladepath::search {
 

@@ -1,9 +1,9 @@
-#include "solvers/detour_start.h"
+#include "solvers/search/starts.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
 
-namespace bladepath {
+namespace bladepath::search {
 
 bool HasSplit(const Solid& solid, const Eigen::Ref<const Path>& path,
               double length_ratio, double depth_ratio) {
@@ -86,4 +86,4 @@ Path EvenlySpaced(const Problem& problem, const Eigen::Ref<const Path>& path) {
   return out;
 }
 
-}  // namespace bladepath
+}  // namespace bladepath::search

@@ -1,10 +1,10 @@
-#include "solvers/cut_search.h"
+#include "solvers/search/moves.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace bladepath {
+namespace bladepath::search {
 
 std::vector<int> CutSegments(const Problem& problem,
                              const Eigen::Ref<const Path>& path) {
@@ -175,4 +175,4 @@ std::vector<OptionSpec> SharedSearchOptionSpecs() {
   };
 }
 
-}  // namespace bladepath
+}  // namespace bladepath::search

@@ -9,7 +9,7 @@
 #include "problems/problem.h"
 #include "problems/types.h"
 
-namespace bladepath {
+namespace bladepath::search {
 
 // A segment longer than this x the mean, whose midpoint lies deeper inside
 // than kSplitDepthRatio x its length, splits a path across the solid.
@@ -41,4 +41,4 @@ std::vector<Path> DetourPaths(const Problem& problem, int num_waypoints);
 // the segments are about equally long.
 Path EvenlySpaced(const Problem& problem, const Eigen::Ref<const Path>& path);
 
-}  // namespace bladepath
+}  // namespace bladepath::search

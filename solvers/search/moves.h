@@ -17,7 +17,7 @@
 #include "problems/problem.h"
 #include "problems/solver.h"
 
-namespace bladepath {
+namespace bladepath::search {
 
 // A segment P_j -> P_{j+1} "cuts" the solid if its midpoint lies deeper
 // inside than this fraction of its length. Between neighbours on a smooth
@@ -94,4 +94,4 @@ CutSearchResult SearchCuts(const Problem& problem, const CutSearchSettings& s,
 // backend that runs the shared searches declares them.
 std::vector<OptionSpec> SharedSearchOptionSpecs();
 
-}  // namespace bladepath
+}  // namespace bladepath::search

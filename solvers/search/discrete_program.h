@@ -13,7 +13,7 @@
 
 #include "problems/problem.h"
 
-namespace bladepath {
+namespace bladepath::search {
 
 // A challenger re-solved from the program's path is searched further (the
 // cut search) only if it is within this of the incumbent, relative: the
@@ -100,4 +100,4 @@ int LeastScore(const double* offset, const double* x, const double* y,
 bool VectorisedLeastScore();
 }  // namespace internal
 
-}  // namespace bladepath
+}  // namespace bladepath::search

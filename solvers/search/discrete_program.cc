@@ -1,4 +1,4 @@
-#include "solvers/discrete_start.h"
+#include "solvers/search/discrete_program.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -14,9 +14,9 @@
 #endif
 
 #include "problems/metrics.h"
-#include "solvers/cut_search.h"
+#include "solvers/search/moves.h"
 
-namespace bladepath {
+namespace bladepath::search {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -453,4 +453,4 @@ bool IsChallenger(const Problem& problem, const DiscreteStart& d,
   return true;
 }
 
-}  // namespace bladepath
+}  // namespace bladepath::search
