@@ -17,6 +17,7 @@
 #include "solvers/ipopt/ipopt_solver.h"
 #include "solvers/ipopt/path_nlp.h"
 #include "solvers/registry.h"
+#include "solvers/search/starts.h"
 #include "tests/test_util.h"
 
 namespace bladepath {
@@ -263,7 +264,7 @@ TEST(IpoptWarmStart, FromAnotherPathAndFromTheOptimum) {
 
 TEST(IpoptInit, SurfacePathTakesTheShorterWayAround) {
   const Problem p = Cylinder(0.95, 0.95 * kPi, 2.0, 101, "outside");
-  const Path path = ipopt::SurfaceInitialPath(p, p.num_waypoints);
+  const Path path = search::ProjectedStart(p, p.num_waypoints);
   double previous = 0.0;
   for (int i = 1; i + 1 < path.rows(); ++i) {
     const Vec3 x = path.row(i).transpose();

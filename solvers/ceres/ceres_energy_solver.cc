@@ -9,6 +9,7 @@
 #include "solvers/ceres/ceres_solver.h"
 #include "solvers/ceres/local_solve.h"
 #include "solvers/registry.h"
+#include "solvers/search/starts.h"
 
 namespace bladepath {
 namespace {
@@ -49,7 +50,7 @@ SolveResult SolveEnergy(const Problem& problem, const SolveRequest& request,
   } else if (init == "straight") {
     candidates.push_back(StraightLinePath(problem));
   } else {
-    candidates = cb::MultiStartPaths(problem, n, s.directions);
+    candidates = search::PushOutPaths(problem, n, s.directions);
   }
   int chosen = -1;
   double best = std::numeric_limits<double>::infinity();

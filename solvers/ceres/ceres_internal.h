@@ -38,13 +38,6 @@ int AssignFace(const Solid& solid, const Vec3& p, Feasibility feasibility);
 double ViolationProxy(const Solid& solid, const Vec3& p,
                       Feasibility feasibility);
 
-// Multi-start initial paths: the straight line; the straight line with every
-// inside waypoint moved to its nearest boundary point; and, for each of
-// `directions` evenly spaced directions perpendicular to the chord, the
-// straight line with every inside waypoint pushed out along it.
-std::vector<Path> MultiStartPaths(const Problem& problem, int num_waypoints,
-                                  int directions);
-
 // "auto" picks dense normal Cholesky up to dense_max_waypoints, SuiteSparse
 // normal Cholesky above; otherwise the named solver. Throws InputError on an
 // unknown name.

@@ -13,6 +13,7 @@
 #include "solvers/registry.h"
 #include "solvers/search/moves.h"
 #include "solvers/search/resample.h"
+#include "solvers/search/starts.h"
 #include "solvers/search/strategy.h"
 
 namespace bladepath {
@@ -40,7 +41,8 @@ SolveResult SolveFeasibility(const Problem& problem,
     // Coarse multi-start: each candidate tightened by a short continuation,
     // judged by the energy of its projection; the best is refined at N.
     const int nc = std::min(n, s.coarse_waypoints);
-    std::vector<Path> candidates = MultiStartPaths(problem, nc, s.directions);
+    std::vector<Path> candidates =
+        search::PushOutPaths(problem, nc, s.directions);
     const double tol = kCoarseTolFactor * problem.Size();
     Settings coarse = s;
     coarse.function_tolerance = kCoarseFunctionTolerance;

@@ -1,5 +1,5 @@
-// Geometry helpers of the Ceres backend: normalised face values, face
-// assignment and the multi-start initial paths.
+// Geometry helpers of the Ceres backend: normalised face values and face
+// assignment (its multi-start paths are search::PushOutPaths).
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -9,7 +9,6 @@
 
 #include "problems/types.h"
 #include "solvers/ceres/ceres_internal.h"
-#include "solvers/search/resample.h"
 
 namespace bladepath::ceres_backend {
 
@@ -67,44 +66,6 @@ double ViolationProxy(const Solid& solid, const Vec3& p,
                       Feasibility feasibility) {
   const std::vector<double> v = FaceViolations(solid, p, feasibility);
   return *std::min_element(v.begin(), v.end());
-}
-
-std::vector<Path> MultiStartPaths(const Problem& problem, int num_waypoints,
-                                  int directions) {
-  const Solid& solid = *problem.solid;
-  const Path straight = search::StraightLineAt(problem, num_waypoints);
-  // Candidate 0: the seed's straight line itself; the continuation pushes
-  // each inside waypoint out through its nearest face (by phi). On thin
-  // parts this finds basins the push-outs below miss.
-  std::vector<Path> paths{straight};
-  // Candidate 1: every inside waypoint moved to its nearest boundary point.
-  Path nearest = straight;
-  for (int i = 1; i + 1 < num_waypoints; ++i) {
-    const Vec3 p = straight.row(i).transpose();
-    nearest.row(i) = solid.ProjectOutside(p).transpose();
-  }
-  paths.push_back(nearest);
-  // Candidates 2..K+1: pushed out sideways, one side of the chord each.
-  Vec3 a, b;
-  PerpendicularPair((problem.goal - problem.start).normalized(), &a, &b);
-  const double margin = 1e-6 * problem.Size();
-  for (int k = 0; k < directions; ++k) {
-    const double angle = 2.0 * M_PI * k / directions;
-    const Vec3 u = std::cos(angle) * a + std::sin(angle) * b;
-    Path path = straight;
-    bool escaped = true;
-    for (int i = 1; i + 1 < num_waypoints; ++i) {
-      const Vec3 p = straight.row(i).transpose();
-      const double t = solid.ExitDistance(p, u);
-      if (!std::isfinite(t)) {
-        escaped = false;
-        break;
-      }
-      if (t > 0.0) path.row(i) = (p + (t + margin) * u).transpose();
-    }
-    if (escaped) paths.push_back(path);
-  }
-  return paths;
 }
 
 ceres::LinearSolverType ChooseLinearSolver(const std::string& option,

@@ -5,7 +5,6 @@
 #include <limits>
 
 #include "solvers/search/resample.h"
-#include "solvers/search/starts.h"
 
 namespace bladepath::ipopt {
 
@@ -135,12 +134,6 @@ FaceAssignment AssignFromPath(const Solid& solid,
     }
   }
   return assignment;
-}
-
-Path SurfaceInitialPath(const Problem& problem, int num_waypoints) {
-  Path path = search::StraightLineAt(problem, num_waypoints);
-  search::ProjectOntoNearestFaces(problem, &path);
-  return path;
 }
 
 int UpdateAssignment(const Solid& solid, Feasibility feasibility,

@@ -34,13 +34,6 @@ FaceAssignment AssignFromPath(const Solid& solid,
                               const Eigen::Ref<const Path>& path,
                               Feasibility feasibility);
 
-// The surface-aware initial path: the straight line (eq. 15) with every
-// waypoint that must move (inside the solid; every waypoint for "on_surface")
-// replaced by the nearest point of the boundary. For an interior point that
-// is the nearest point of the nearest face, so the path starts on the side of
-// the solid the straight line passes closest to: the shorter way around.
-Path SurfaceInitialPath(const Problem& problem, int num_waypoints);
-
 // Re-assignment after a solve at `path` with Ipopt multipliers `lambda` (one
 // per row of `rows`, Ipopt's sign convention L = E + lambda^T g). Returns the
 // number of waypoints changed (0: the assignment is stable, the path is a KKT

@@ -73,7 +73,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
     init = "straight";
   } else {
     levels = ipopt::Levels(n, s.coarse_waypoints, s.refine_ratio);
-    starts.push_back(ipopt::SurfaceInitialPath(problem, levels.front()));
+    starts.push_back(search::ProjectedStart(problem, levels.front()));
     init = "surface";
   }
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = ipopt::MakeApplication(s);
