@@ -115,19 +115,11 @@ SolveResult SolveEnergy(const Problem& problem, const SolveRequest& request,
 
 std::vector<OptionSpec> CeresEnergySolver::option_specs() const {
   using T = OptionSpec::Type;
-  std::vector<OptionSpec> specs = cb::LinearSolverOptionSpecs();
+  std::vector<OptionSpec> specs = cb::SharedCeresOptionSpecs(
+      "auto: straight (eq. 15); multistart: the straight line and its "
+      "push-outs, the lowest E wins; --init wins",
+      "sideways push-out directions of the multi-start");
   const std::vector<OptionSpec> own = {
-      {"init",
-       T::kString,
-       "auto",
-       {"auto", "multistart", "straight"},
-       "auto: straight (eq. 15); multistart: the straight line and its "
-       "push-outs, the lowest E wins; --init wins"},
-      {"multistart_directions",
-       T::kInt,
-       8,
-       {},
-       "sideways push-out directions of the multi-start"},
       {"threads", T::kInt, 1, {}, "Ceres threads (1: deterministic)"},
       {"temperature", T::kDouble, 0.05, {}, "output temperature T_0"},
       {"face_temperature",

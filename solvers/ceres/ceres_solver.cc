@@ -12,6 +12,7 @@
 #include "solvers/ceres/search_local.h"
 #include "solvers/cut_search.h"
 #include "solvers/registry.h"
+#include "solvers/search/options.h"
 #include "solvers/search/resample.h"
 #include "solvers/search/strategy.h"
 
@@ -154,10 +155,8 @@ SolveResult SolveFeasibility(const Problem& problem,
   // change of face, and which basin the path is in: the shared search
   // phase over this backend's refinement at N, with the same settings as
   // every backend.
-  search::SearchPhaseSettings phase = search::DefaultSearchPhaseSettings();
-  phase.cut_search = s.cut_search;
-  phase.discrete_start = s.discrete_start;
-  phase.detour_start = s.detour_start;
+  const search::SearchPhaseSettings phase =
+      search::ReadSearchPhaseSettings(request.options);
   SearchLocal local(problem, s, budget, reuse, known_results);
   const search::SearchPhaseResult searched = search::RunSearchPhase(
       problem, local, phase, *budget, SearchLocal::ToResult(best));
@@ -216,18 +215,10 @@ SolveResult SolveFeasibility(const Problem& problem,
 
 std::vector<OptionSpec> CeresSolver::option_specs() const {
   using T = OptionSpec::Type;
-  std::vector<OptionSpec> specs = ceres_backend::LinearSolverOptionSpecs();
+  std::vector<OptionSpec> specs = ceres_backend::SharedCeresOptionSpecs(
+      "auto: multistart; --init wins",
+      "sideways push-out directions of the coarse multi-start");
   const std::vector<OptionSpec> own = {
-      {"init",
-       T::kString,
-       "auto",
-       {"auto", "multistart", "straight"},
-       "auto: multistart; --init wins"},
-      {"multistart_directions",
-       T::kInt,
-       8,
-       {},
-       "sideways push-out directions of the coarse multi-start"},
       {"coarse_waypoints",
        T::kInt,
        17,

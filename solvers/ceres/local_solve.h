@@ -87,9 +87,8 @@ struct Settings {
   bool polish = true;
   bool reuse_settled = true;
   bool merge_finalists = true;
-  bool cut_search = true;
-  bool discrete_start = true;
-  bool detour_start = true;
+  // cut_search, discrete_start and detour_start: the shared search phase's
+  // (search::ReadSearchPhaseSettings).
   // Face-boundary shifts after the continuation (a search move: off when
   // search.strategy is none).
   bool shift_boundaries = true;
@@ -106,8 +105,11 @@ struct Settings {
 // The options of a ceres or ceres_energy run; throws InputError naming the
 // field.
 Settings ReadSettings(const SolveRequest& request, bool energy_mode);
-// linear_solver and dense_max_waypoints, as both Ceres solvers declare them.
-std::vector<OptionSpec> LinearSolverOptionSpecs();
+// linear_solver, dense_max_waypoints, init and multistart_directions, as
+// both Ceres solvers declare them; the docs of the last two say what auto
+// and the multi-start mean for each.
+std::vector<OptionSpec> SharedCeresOptionSpecs(
+    const std::string& init_doc, const std::string& directions_doc);
 
 // ceres_energy: E_c's sigmoids make Gauss-Newton a poor model, so
 // line-search L-BFGS is the default (docs/ceres.md has the iterations).

@@ -2,6 +2,7 @@
 #include <nlohmann/json.hpp>
 
 #include "solvers/ceres/local_solve.h"
+#include "solvers/search/options.h"
 
 namespace bladepath::ceres_backend {
 namespace {
@@ -53,21 +54,12 @@ Settings ReadSettings(const SolveRequest& request, bool energy_mode) {
     s.feasibility_tol = PositiveDouble(o, prefix, "feasibility_tol");
     s.project = o.at("project").get<bool>();
     s.polish = o.at("polish").get<bool>();
-    s.reuse_settled = o.at("reuse_settled").get<bool>();
-    s.merge_finalists = o.at("merge_finalists").get<bool>();
-    s.cut_search = o.at("cut_search").get<bool>();
-    s.discrete_start = o.at("discrete_start").get<bool>();
-    s.detour_start = o.at("detour_start").get<bool>();
-    if (o.at("search.strategy").get<std::string>() == "none") {
-      // The local solver alone: the straight start, no search of any kind.
-      s.init = "straight";
-      s.reuse_settled = false;
-      s.merge_finalists = false;
-      s.cut_search = false;
-      s.discrete_start = false;
-      s.detour_start = false;
-      s.shift_boundaries = false;
-    }
+    // The local solver alone (search.strategy none): the straight start, no
+    // search of any kind.
+    if (search::LocalSolverAlone(o)) s.init = "straight";
+    s.reuse_settled = search::SearchOptionOn(o, "reuse_settled");
+    s.merge_finalists = search::SearchOptionOn(o, "merge_finalists");
+    s.shift_boundaries = !search::LocalSolverAlone(o);
   }
   const double tol = request.common.tolerance;
   s.function_tolerance =
@@ -75,7 +67,8 @@ Settings ReadSettings(const SolveRequest& request, bool energy_mode) {
   return s;
 }
 
-std::vector<OptionSpec> LinearSolverOptionSpecs() {
+std::vector<OptionSpec> SharedCeresOptionSpecs(
+    const std::string& init_doc, const std::string& directions_doc) {
   using T = OptionSpec::Type;
   return {
       {"linear_solver",
@@ -85,6 +78,12 @@ std::vector<OptionSpec> LinearSolverOptionSpecs() {
        "auto: dense_normal_cholesky up to dense_max_waypoints, SuiteSparse "
        "sparse_normal_cholesky above"},
       {"dense_max_waypoints", T::kInt, 12, {}, "auto switches to sparse above"},
+      {"init",
+       T::kString,
+       "auto",
+       {"auto", "multistart", "straight"},
+       init_doc},
+      {"multistart_directions", T::kInt, 8, {}, directions_doc},
   };
 }
 

@@ -60,9 +60,8 @@ struct SolveSettings {
   bool multi_start = true;
   bool edge_search = true;
   bool reuse_settled = true;
-  bool detour_start = true;
-  bool cut_search = true;
-  bool discrete_start = true;
+  // cut_search, discrete_start and detour_start: the shared search phase's
+  // (search::ReadSearchPhaseSettings).
   nlohmann::json ipopt = nlohmann::json::object();  // typed Ipopt options
   double tol = kDefaultTol;
 };

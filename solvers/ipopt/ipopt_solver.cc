@@ -13,6 +13,7 @@
 #include "solvers/ipopt/ipopt_local.h"
 #include "solvers/ipopt/search_local.h"
 #include "solvers/registry.h"
+#include "solvers/search/options.h"
 #include "solvers/search/strategy.h"
 
 namespace bladepath {
@@ -31,28 +32,18 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
     options.update(request.options);
   }
   ipopt::SolveSettings s;
-  s.init = options.at("init").get<std::string>();
+  // The local solver alone (search.strategy none): the straight start at N
+  // (no coarse levels), no multi-start, crossing trials, searches or
+  // detours.
+  const bool alone = search::LocalSolverAlone(options);
+  s.init = alone ? "straight" : options.at("init").get<std::string>();
   s.coarse_waypoints = options.at("coarse_waypoints").get<int>();
   s.refine_ratio = options.at("refine_ratio").get<int>();
   s.max_rounds = options.at("max_rounds").get<int>();
   s.polish = options.at("polish").get<bool>();
-  s.multi_start = options.at("multi_start").get<bool>();
-  s.edge_search = options.at("edge_search").get<bool>();
-  s.reuse_settled = options.at("reuse_settled").get<bool>();
-  s.detour_start = options.at("detour_start").get<bool>();
-  s.cut_search = options.at("cut_search").get<bool>();
-  s.discrete_start = options.at("discrete_start").get<bool>();
-  if (options.at("search.strategy").get<std::string>() == "none") {
-    // The local solver alone: the straight start at N (no coarse levels),
-    // no multi-start, crossing trials, searches or detours.
-    s.init = "straight";
-    s.multi_start = false;
-    s.edge_search = false;
-    s.reuse_settled = false;
-    s.detour_start = false;
-    s.cut_search = false;
-    s.discrete_start = false;
-  }
+  s.multi_start = search::SearchOptionOn(options, "multi_start");
+  s.edge_search = search::SearchOptionOn(options, "edge_search");
+  s.reuse_settled = search::SearchOptionOn(options, "reuse_settled");
   for (auto it = options.begin(); it != options.end(); ++it) {
     if (!ipopt::IsOwnKey(it.key())) s.ipopt[it.key()] = it.value();
   }
@@ -206,10 +197,8 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   // how many waypoints lie on each side of a jump through the solid or a
   // change of face, and which basin the path is in: the shared search
   // phase over this backend's local solve.
-  search::SearchPhaseSettings phase = search::DefaultSearchPhaseSettings();
-  phase.cut_search = s.cut_search;
-  phase.discrete_start = s.discrete_start;
-  phase.detour_start = s.detour_start;
+  const search::SearchPhaseSettings phase =
+      search::ReadSearchPhaseSettings(options);
   ipopt::SearchLocal local(*app, problem, s, &budget, &total_rounds);
   search::LocalResult incumbent =
       local.Incumbent(path, faces, status, last, stable);

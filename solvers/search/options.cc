@@ -1,0 +1,21 @@
+#include "solvers/search/options.h"
+
+namespace bladepath::search {
+
+bool LocalSolverAlone(const nlohmann::json& options) {
+  return options.at("search.strategy").get<std::string>() == "none";
+}
+
+bool SearchOptionOn(const nlohmann::json& options, const std::string& key) {
+  return !LocalSolverAlone(options) && options.at(key).get<bool>();
+}
+
+SearchPhaseSettings ReadSearchPhaseSettings(const nlohmann::json& options) {
+  SearchPhaseSettings s = DefaultSearchPhaseSettings();
+  s.cut_search = SearchOptionOn(options, "cut_search");
+  s.discrete_start = SearchOptionOn(options, "discrete_start");
+  s.detour_start = SearchOptionOn(options, "detour_start");
+  return s;
+}
+
+}  // namespace bladepath::search

@@ -1,0 +1,27 @@
+#pragma once
+
+// The shared search options (declared by SharedSearchOptionSpecs and each
+// backend's detour_start), read once for every backend that runs the
+// shared strategy.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "solvers/search/strategy.h"
+
+namespace bladepath::search {
+
+// Whether `search.strategy` is "none": the local solver alone, from the
+// straight line of eq. 15 (or --init).
+bool LocalSolverAlone(const nlohmann::json& options);
+
+// A boolean search option of a backend (a shared key or one of its own
+// search moves): as set, and off whenever the local solver runs alone.
+bool SearchOptionOn(const nlohmann::json& options, const std::string& key);
+
+// The search phase's settings from a backend's resolved options: the
+// defaults, with cut_search, discrete_start and detour_start as set (all
+// off when the local solver runs alone).
+SearchPhaseSettings ReadSearchPhaseSettings(const nlohmann::json& options);
+
+}  // namespace bladepath::search
