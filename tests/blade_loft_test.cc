@@ -1,6 +1,6 @@
 // The lofted blade surface: derivatives against central differences, nearest
-// points against brute force, a blade of circles against the cylinder's
-// closed forms, surface coordinates.
+// points against brute force, surface coordinates (a blade of circles
+// against the cylinder's closed forms: blade_circle_test.cc).
 #include "problems/blade_loft.h"
 
 #include <gtest/gtest.h>
@@ -13,102 +13,16 @@
 
 #include "problems/blade_interp.h"
 #include "problems/blade_solid.h"
-#include "problems/metrics.h"
 #include "problems/problem.h"
-#include "solvers/registry.h"
+#include "tests/blade_examples.h"
 
 namespace bladepath {
 namespace {
 
+using testing::kTwoPi;
+using testing::Loft;
+using testing::NacaBlade;
 using Vec2 = Eigen::Vector2d;
-constexpr double kTwoPi = 2.0 * M_PI;
-
-SpanCurve Curve(std::vector<double> grid, std::vector<double> values) {
-  return SpanCurve{std::move(grid), std::move(values)};
-}
-
-// A circle of diameter 1 through (1, 0) and (0, 0), at phi = 2 pi i / (2K):
-// the knots and the midpoints between them.
-AirfoilShape Circle() {
-  AirfoilShape a;
-  a.name = "circle";
-  a.relative_thickness = 1.0;
-  const int n = 2 * BladeSurface::kKnots;
-  for (int i = 0; i <= n; ++i) {
-    const double phi = kTwoPi * i / n;
-    a.x.push_back(0.5 * (1.0 + std::cos(phi)));
-    a.y.push_back(0.5 * std::sin(phi));
-  }
-  return a;
-}
-
-// A blade of circles of radius R (a cylinder about the z axis from z = 0 to
-// `length`), twisted by a constant angle, which changes nothing.
-BladeOuterShape CircleBlade(double radius, double length) {
-  BladeOuterShape b;
-  b.airfoils = {Circle()};
-  b.airfoil_span = {0.0, 1.0};
-  b.airfoil_names = {"circle", "circle"};
-  b.chord = Curve({0.0, 1.0}, {2.0 * radius, 2.0 * radius});
-  b.twist = Curve({0.0, 1.0}, {0.3, 0.3});
-  b.pitch_axis = Curve({0.0, 1.0}, {0.5, 0.5});
-  b.ref_x = Curve({0.0, 1.0}, {0.0, 0.0});
-  b.ref_y = Curve({0.0, 1.0}, {0.0, 0.0});
-  b.ref_z = Curve({0.0, 1.0}, {0.0, length});
-  return b;
-}
-
-// NACA 4-digit-like section (thickness added normal to the chord, so x is
-// monotone on each side) with its open, blunt trailing edge.
-AirfoilShape Naca(const std::string& name, double m, double p, double t) {
-  AirfoilShape a;
-  a.name = name;
-  a.relative_thickness = t;
-  const int n = 90;
-  auto side = [&](double x, double sign) {
-    const double yt = 5.0 * t *
-                      (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x +
-                       0.2843 * x * x * x - 0.1015 * x * x * x * x);
-    const double yc =
-        x < p ? m / (p * p) * (2 * p * x - x * x)
-              : m / ((1 - p) * (1 - p)) * ((1 - 2 * p) + 2 * p * x - x * x);
-    return yc + sign * yt;
-  };
-  for (int i = 0; i <= n; ++i) {  // suction: trailing edge to leading edge
-    const double x = 0.5 * (1.0 + std::cos(M_PI * i / n));
-    a.x.push_back(x);
-    a.y.push_back(side(x, 1.0));
-  }
-  for (int i = n - 1; i >= 0; --i) {  // pressure: back to the trailing edge
-    const double x = 0.5 * (1.0 + std::cos(M_PI * i / n));
-    a.x.push_back(x);
-    a.y.push_back(side(x, -1.0));
-  }
-  return a;
-}
-
-// A 20 m blade: chord 3 to 1 m, twist 0.25 to -0.03 rad, prebend and sweep,
-// three airfoils blended by relative thickness.
-BladeOuterShape NacaBlade() {
-  BladeOuterShape b;
-  b.airfoils = {Naca("naca4430", 0.04, 0.4, 0.30),
-                Naca("naca4418", 0.04, 0.4, 0.18),
-                Naca("naca2412", 0.02, 0.4, 0.12)};
-  b.airfoil_span = {0.0, 0.4, 1.0};
-  b.airfoil_names = {"naca4430", "naca4418", "naca2412"};
-  b.chord = Curve({0.0, 0.3, 1.0}, {2.5, 3.0, 1.0});
-  b.twist = Curve({0.0, 0.5, 1.0}, {0.25, 0.05, -0.03});
-  b.pitch_axis = Curve({0.0, 1.0}, {0.35, 0.3});
-  b.ref_x = Curve({0.0, 0.5, 1.0}, {0.0, -0.1, -0.5});
-  b.ref_y = Curve({0.0, 1.0}, {0.0, 0.1});
-  b.ref_z = Curve({0.0, 1.0}, {0.0, 20.0});
-  return b;
-}
-
-std::shared_ptr<const BladeLoftFace> Loft(const BladeOuterShape& b) {
-  return std::make_shared<BladeLoftFace>(
-      "loft", std::make_shared<const BladeSurface>(b, "blade"));
-}
 
 // Inward unit normal of the section curve at (phi, s), in the plane.
 Vec2 InwardNormal(const BladeSurface& surface, double phi, double s) {
@@ -361,73 +275,6 @@ TEST(BladeLoft, NearestPointsMatchBruteForce) {
     ++n;
   }
   EXPECT_GT(n, 20);
-}
-
-TEST(BladeLoft, CircleBladeIsTheCylinder) {
-  const double radius = 0.95;
-  const auto face = Loft(CircleBlade(radius, 4.0));
-  double worst = 0.0;
-  for (int j = 0; j <= 20; ++j) {
-    const double s = j / 20.0;
-    for (int i = 0; i < 1000; ++i) {
-      const Vec3 x = face->SurfacePoint(kTwoPi * (i + 0.37) / 1000, s);
-      worst = std::max(worst, std::abs(x.head<2>().norm() - radius));
-      EXPECT_NEAR(x.z(), 4.0 * s, 1e-12);
-    }
-  }
-  EXPECT_LE(worst, 1e-9 * radius);
-  // Curvatures 0 along the axis and 1/R round it; F = R - rho near it.
-  for (double angle : {0.2, 1.0, 2.5, 4.0, 6.0}) {
-    for (double rho : {radius, 0.9, 1.3}) {
-      const Vec3 p(rho * std::cos(angle), rho * std::sin(angle), 1.7);
-      EXPECT_NEAR(face->Value(p), radius - rho, 1e-9);
-      if (rho != radius) continue;
-      // From F's Hessian, against the section curve's own curvature
-      // |p_f x p_ff| / |p_f|^3 (the span direction is straight), and
-      // against 1/R to the spline's O(h^2) curvature error.
-      const Eigen::Vector2d k = PrincipalCurvatures(*face, p);
-      const double s = face->surface().SpanAt(p.z());
-      const double phi = face->NearestInPlane(p.head<2>(), s).t;
-      const BladeSurface::Section c = face->surface().Eval(phi, s);
-      const double own =
-          std::abs(c.p_f.x() * c.p_ff.y() - c.p_f.y() * c.p_ff.x()) /
-          std::pow(c.p_f.norm(), 3);
-      EXPECT_NEAR(k[0], 0.0, 1e-9);
-      EXPECT_NEAR(k[1], own, 1e-9 * own);
-      EXPECT_NEAR(k[1], 1.0 / radius, 1e-4 / radius);
-    }
-  }
-}
-
-// The circle blade reproduces the cylinder's closed-form discrete optimum.
-TEST(BladeLoft, CircleBladeReachesCylinderOptimumWithIpoptAndCeres) {
-  const double radius = 0.95;
-  Problem problem;
-  problem.name = "circle-blade";
-  problem.solid = MakeBladeSolid(CircleBlade(radius, 4.0), 0.0, 1.0, "solid");
-  const double dtheta = -0.75 * M_PI, dz = 2.0, z0 = 0.8;
-  problem.start = Vec3(radius, 0.0, z0);
-  problem.goal =
-      Vec3(radius * std::cos(dtheta), radius * std::sin(dtheta), z0 + dz);
-  problem.num_waypoints = 30;
-  const double expected =
-      CylinderOptimalEnergy(radius, dtheta, dz, problem.num_waypoints);
-  for (Feasibility feasibility :
-       {Feasibility::kOutside, Feasibility::kOnSurface}) {
-    problem.feasibility = feasibility;
-    for (const std::string name : {"ipopt", "ceres"}) {
-      const std::unique_ptr<Solver> solver = MakeSolver(name);
-      const SolveRequest request = BuildRequest(problem, *solver, {});
-      const SolveResult r = solver->Solve(problem, request);
-      EXPECT_NEAR(r.metrics.energy, expected, 1e-8 * expected)
-          << name << " " << FeasibilityName(feasibility) << " "
-          << r.details.dump();
-      EXPECT_LE(r.metrics.max_penetration, 1e-9) << name;
-      if (feasibility == Feasibility::kOnSurface) {
-        EXPECT_LE(r.metrics.max_surface_gap, 1e-9) << name;
-      }
-    }
-  }
 }
 
 TEST(BladeSolid, SurfaceCoordinatesResolveOnTheSurface) {

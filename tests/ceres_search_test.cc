@@ -1,0 +1,102 @@
+// The searches the Ceres backend runs over its refinement: settled-result
+// reuse, merged multi-start finalists and the detour starts, each judged
+// against the same solve with the option off (the defaults: ceres_test.cc).
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+
+#include "problems/problem.h"
+#include "problems/solver.h"
+#include "solvers/registry.h"
+#include "tests/test_util.h"
+
+namespace bladepath {
+namespace {
+
+// The file's problem solved with the defaults (`on`) and with the option
+// `key` false (`off`); both are expected to converge.
+struct OnAndOff {
+  SolveResult on, off;
+};
+OnAndOff SolveWithAndWithout(const char* file, const std::string& key) {
+  const Problem problem = LoadProblem(testing::SourcePath(file));
+  OnAndOff out{testing::SolveWith("ceres", problem),
+               testing::SolveWith("ceres", problem, {{key, "false"}})};
+  EXPECT_EQ(out.on.status, SolveStatus::kConverged);
+  EXPECT_EQ(out.off.status, SolveStatus::kConverged);
+  return out;
+}
+
+// Reusing a settled result where a search trial reaches its assignment must
+// not change what the searches find, only what they cost.
+TEST(CeresSettledReuse, SameOptimumFewerIterations) {
+  for (const char* file :
+       {"problems/middle.json", "problems/extra/middle-on_surface.json",
+        "problems/extra/middle-flatback.json"}) {
+    SCOPED_TRACE(file);
+    const auto [reused, full] =
+        SolveWithAndWithout(file, "ceres.reuse_settled");
+    EXPECT_EQ(full.details.at("settled_reuses"), 0);
+    EXPECT_GT(reused.details.at("settled_reuses").get<int>(), 0);
+    EXPECT_NEAR(reused.metrics.energy, full.metrics.energy,
+                1e-10 * full.metrics.energy);
+    EXPECT_LE(reused.metrics.max_penetration, 1e-9);
+    EXPECT_LT(reused.iterations, full.iterations);
+  }
+}
+
+// A runner-up finalist stopped on its way into the first finalist's basin
+// was in that basin: run to convergence, it ends where the first did (the
+// multi-start's same-basin test, kSameBasin = 1e-6), and stopping it changes
+// nothing but the iterations.
+TEST(CeresMergeFinalists, TheStoppedRunnerUpEndsInTheFirstsBasin) {
+  int merges = 0;
+  for (const char* file : {"problems/root.json", "problems/tip.json"}) {
+    SCOPED_TRACE(file);
+    const auto [merged, full] =
+        SolveWithAndWithout(file, "ceres.merge_finalists");
+    const nlohmann::json& m = merged.details.at("multistart");
+    const nlohmann::json& f = full.details.at("multistart");
+    EXPECT_TRUE(f.at("merged_finalists").empty());
+    const int chosen = m.at("chosen").get<int>();
+    const double first =
+        f.at("finalist_energies").at(std::to_string(chosen)).get<double>();
+    for (const nlohmann::json& k : m.at("merged_finalists")) {
+      const double runner_up = f.at("finalist_energies")
+                                   .at(std::to_string(k.get<int>()))
+                                   .get<double>();
+      EXPECT_NEAR(runner_up, first, 1e-6 * first);
+      ++merges;
+    }
+    EXPECT_EQ(merged.metrics.energy, full.metrics.energy);
+    EXPECT_LE(merged.metrics.max_penetration, 1e-9);
+    EXPECT_LE(merged.iterations, full.iterations);
+  }
+  EXPECT_GT(merges, 0);
+}
+
+// problems/extra/middle-detour.json: Ceres's multi-start and the discrete
+// start both end in the basin that jumps through the part next to the goal;
+// the detours reach the one 27 % lower that crosses over the trailing edge,
+// where Ipopt's own first level ends.
+TEST(CeresDetourStart, ReachesTheBasinOverTheTrailingEdge) {
+  const Problem problem =
+      LoadProblem(testing::SourcePath("problems/extra/middle-detour.json"));
+  const SolveResult with = testing::SolveWith("ceres", problem);
+  const SolveResult without =
+      testing::SolveWith("ceres", problem, {{"ceres.detour_start", "false"}});
+  const std::unique_ptr<Solver> ipopt = MakeSolver("ipopt");
+  const SolveResult reference =
+      ipopt->Solve(problem, BuildRequest(problem, *ipopt, {}));
+  ASSERT_EQ(with.status, SolveStatus::kConverged);
+  ASSERT_EQ(reference.status, SolveStatus::kConverged);
+  EXPECT_TRUE(with.details.at("detour_start").at("won").get<bool>());
+  EXPECT_LE(with.metrics.max_surface_gap, 1e-9);
+  EXPECT_NEAR(with.metrics.energy, reference.metrics.energy,
+              1e-8 * reference.metrics.energy);
+  EXPECT_GT(without.metrics.energy, 1.3 * with.metrics.energy);
+}
+
+}  // namespace
+}  // namespace bladepath
