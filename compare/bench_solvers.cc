@@ -153,8 +153,9 @@ void RegisterAll() {
            {{"nn_sa.substeps", "8"}, {"nn_sa.alpha", "0.3"}}, kNnSaGap);
   // Real blades (issue 16): IEA-15's root-to-tip path at N = 400 on the
   // surface, and a path round its trailing edge. The bound on the gap is
-  // looser than kGap: on the root-to-tip path the two backends end 6e-5
-  // apart (results/blades/README.md).
+  // looser than kGap: the root-to-tip path has several local optima close
+  // together, and the two backends end in different ones
+  // (results/blades/README.md gives the gap).
   for (const char* problem : {"root-to-tip", "round-trailing-edge"}) {
     for (const std::string s : {"ipopt", "ceres"}) {
       Register("blades/" + s + "/" + problem, s,
@@ -192,8 +193,9 @@ void RegisterAll() {
   }
   // Faithful against covariant NN/SA across N on the root cylinder, by the
   // paper's rule (|dE| < 1e-5) and by that rule scaled with E's size
-  // (E* ~ 1/(N-1)): 1e-5 * 21 / (N - 1). N >= 1000 runs seconds to minutes
-  // per solve: one iteration, and at N = 10^4 one repetition.
+  // (E* ~ 1/(N-1)): 1e-5 * 21 / (N - 1). The large N are long solves, so
+  // one iteration each, and at N = 10^4 one repetition
+  // (docs/performance.md).
   for (int n : {22, 100, 1000, 10000}) {
     const std::string file =
         n == 22 ? "root.json" : "extra/root-N" + std::to_string(n) + ".json";

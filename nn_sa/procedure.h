@@ -32,7 +32,7 @@ struct ProcedureOptions {
   FaceTemperature face_temperature = FaceTemperature::kGradient;
   double eta_1 = 1.0;  // eq. 11 rate (inside)
   double eta_2 = 0.5;  // eq. 12 rate (outside), eta_1 > eta_2
-  double step = 0.5;  // ODE time advanced per loop
+  double step = 0.5;   // ODE time advanced per loop
   // What eq. 13's t counts: kLoop, the loop number K; kOdeTime, the time of
   // eqs. 8-12 at the loop's end, K * step (docs/nn_sa.md).
   enum class Clock { kLoop, kOdeTime };
@@ -52,10 +52,13 @@ struct ProcedureOptions {
   enum class Flow { kFaithful, kCovariant };
   Flow flow = Flow::kFaithful;
   double covariant_smoothing = 0.5;  // kappa (nn_sa/covariant.h)
-  double covariant_step = 0.5;  // its step (explicit: 0.05 diverges at N = 22)
+  // Its step h: large, since the implicit penalty lifts the explicit
+  // step's stability bound (docs/performance.md).
+  double covariant_step = 0.5;
   // Which terms a covariant loop treats linearly implicitly
-  // (nn_sa/covariant.h): kNone, the constant W (thrown off the surface at
-  // N = 10^4); kPenalty, the penalty; kAll, the penalty and the length term.
+  // (nn_sa/covariant.h): kNone, the constant W (unstable at large N:
+  // docs/performance.md); kPenalty, the penalty; kAll, the penalty and the
+  // length term.
   enum class CovariantImplicit { kNone, kPenalty, kAll };
   CovariantImplicit covariant_implicit = CovariantImplicit::kPenalty;
   // Trust region: a covariant loop moves no waypoint farther than this times

@@ -22,9 +22,9 @@ double CircleCurvature(const std::vector<double>& x,
 
 // The nose band (chord fractions aft of the leading-edge point) whose flanks
 // carry the fit, and the ratio of leading-edge to fitted curvature beyond
-// which the nose is taken as an artefact. On the reference airfoils the
-// ratio is 0.6-2.2 for sound noses and 10-30 for the FFA-W3 sections that
-// were re-interpolated onto a fixed x grid (docs/blades.md).
+// which the nose is taken as an artefact: a threshold well between the
+// ratios of sound noses and of sections re-interpolated onto a fixed x
+// grid on the reference airfoils (docs/blades.md gives both ranges).
 constexpr double kNoseInner = 1e-3, kNoseOuter = 2e-2;
 constexpr double kNoseOutlierRatio = 5.0;
 

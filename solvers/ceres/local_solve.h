@@ -58,9 +58,11 @@ inline constexpr double kInitialRadiusFactor = 0.05;
 // The coarse multi-start's runs start from push-outs of the straight line,
 // whose first Gauss-Newton steps overshoot. Dogleg measures its radius in the
 // norm scaled by sqrt(diag J^T J), which max_lm_diagonal caps at 1e-3, so the
-// radius above admits far longer steps than it says; at full size a run's
-// first iterations were rejected steps while it shrank (docs/ceres.md). A
-// hundredth of it at the coarse level avoids most of them.
+// radius above admits far longer steps than it says, and a run at full size
+// spends its first iterations on rejected steps while the radius shrinks
+// (docs/ceres.md). A hundredth of it at the coarse level avoids most of
+// them; a smaller factor, or the same one at full size, leaves some stages
+// crawling to their iteration cap.
 inline constexpr double kCoarseRadiusFactor = 0.01;
 inline constexpr double kSwitchRatio = 0.5;  // hysteresis of face re-assignment
 inline constexpr int kMaxShiftPasses = 50;   // face-boundary local search
@@ -229,8 +231,9 @@ class PathLeastSquares {
   static ceres::Problem::Options ProblemOptions() {
     ceres::Problem::Options o;
     o.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    // The blocks are built here, distinct and sized correctly; Ceres's
-    // per-block checks cost ~ms at N = 1e4.
+    // The blocks are built here, distinct and sized correctly, so Ceres's
+    // per-block checks, whose cost grows with N, find nothing
+    // (docs/ceres.md).
     o.disable_all_safety_checks = true;
     return o;
   }

@@ -35,10 +35,10 @@ Number SysTime() { return 0.0; }
 // what a save to disk (JOB=7) would write: DMUMPS_COMPUTE_MEMORY_SAVE walks
 // the ~200 fields of its structure by name, with gfortran string compares,
 // a large share of a small solve (docs/ipopt.md). The sizes only fill
-// RINFO(7:8), RINFOG(17:18)
-// and KEEP8(55:58) for the save/restore feature, which Ipopt never uses, so
-// this definition interposes libdmumps's (called through its PLT) and
-// reports 0. Built against another MUMPS it forwards to the real one.
+// RINFO(7:8), RINFOG(17:18) and KEEP8(55:58) for the save/restore feature,
+// which Ipopt never uses, so this definition interposes libdmumps's (called
+// through its PLT) and reports 0. Built against another MUMPS it forwards to
+// the real one.
 extern "C" void __dmumps_save_restore_MOD_dmumps_compute_memory_save(
     void* id, std::int64_t* total_file_size, std::int64_t* total_struc_size) {
   constexpr bool kMumps55 = MUMPS_VERSION[0] == '5' &&
@@ -164,9 +164,9 @@ nlohmann::json DefaultIpoptOptions() {
       {"constr_mult_init_max", 0.0},
       {"mumps_pivot_order", 0},
       {"mumps_mem_percent", 10},
-      // No MUMPS scaling: its automatic choice recomputed a scaling at every
-      // factorisation, which cost more than it bought on these small, well-
-      // scaled systems (Ipopt's residual check still triggers refinement).
+      // No MUMPS scaling: its automatic choice recomputes a scaling at every
+      // factorisation, more work than these small, well-scaled systems need
+      // (Ipopt's residual check still triggers refinement).
       {"mumps_scaling", 0},
       // Adaptive mu: fewer iterations when inequalities bind. LOQO's rule
       // takes as few iterations here as Mehrotra's probing, without its extra
@@ -177,10 +177,10 @@ nlohmann::json DefaultIpoptOptions() {
       // Ipopt still refines whenever the residual ratio exceeds its bound.
       {"min_refinement_steps", 0},
       // Inequality bound multipliers start near 0 instead of 1: most rows of
-      // a start are inactive or held by pins (equalities), and z = 1 set a
-      // large initial complementarity that mu then had to work off (the
-      // searches' re-solves paid for it in iterations). The Newton steps
-      // find the multipliers, as with constr_mult_init_max = 0.
+      // a start are inactive or held by pins (equalities), and z = 1 sets a
+      // large initial complementarity that mu must work off in every
+      // re-solve of the searches. The Newton steps find the multipliers, as
+      // with constr_mult_init_max = 0.
       {"bound_mult_init_val", 1e-8},
   };
 }

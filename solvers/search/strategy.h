@@ -36,7 +36,7 @@ struct SearchPhaseSettings {
   bool solved_on_boundary = true;
 };
 
-// The one behaviour (Ipopt's before the driver was shared).
+// The settings every backend runs the phase with unless it says otherwise.
 SearchPhaseSettings DefaultSearchPhaseSettings();
 
 struct SearchPhaseResult {
