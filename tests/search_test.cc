@@ -1,6 +1,6 @@
-// The shared discrete searches (solvers/cut_search, solvers/discrete_start)
-// on their own, and the agreement they buy between the constrained backends
-// on random parts.
+// The shared discrete searches (solvers/search/moves,
+// solvers/search/discrete_program) on their own, and the agreement they buy
+// between the constrained backends on random parts.
 
 #include <gtest/gtest.h>
 

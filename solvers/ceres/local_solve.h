@@ -58,9 +58,11 @@ inline constexpr double kInitialRadiusFactor = 0.05;
 // The coarse multi-start's runs start from push-outs of the straight line,
 // whose first Gauss-Newton steps overshoot. Dogleg measures its radius in the
 // norm scaled by sqrt(diag J^T J), which max_lm_diagonal caps at 1e-3, so the
-// radius above admits far longer steps than it says; at full size a run's
-// first iterations were rejected steps while it shrank (docs/ceres.md). A
-// hundredth of it at the coarse level avoids most of them.
+// radius above admits far longer steps than it says, and a run at full size
+// spends its first iterations on rejected steps while the radius shrinks
+// (docs/ceres.md). A hundredth of it at the coarse level avoids most of
+// them; a smaller factor, or the same one at full size, leaves some stages
+// crawling to their iteration cap.
 inline constexpr double kCoarseRadiusFactor = 0.01;
 inline constexpr double kSwitchRatio = 0.5;  // hysteresis of face re-assignment
 inline constexpr int kMaxShiftPasses = 50;   // face-boundary local search
@@ -87,9 +89,8 @@ struct Settings {
   bool polish = true;
   bool reuse_settled = true;
   bool merge_finalists = true;
-  bool cut_search = true;
-  bool discrete_start = true;
-  bool detour_start = true;
+  // cut_search, discrete_start and detour_start: the shared search phase's
+  // (search::ReadSearchPhaseSettings).
   // Face-boundary shifts after the continuation (a search move: off when
   // search.strategy is none).
   bool shift_boundaries = true;
@@ -106,8 +107,11 @@ struct Settings {
 // The options of a ceres or ceres_energy run; throws InputError naming the
 // field.
 Settings ReadSettings(const SolveRequest& request, bool energy_mode);
-// linear_solver and dense_max_waypoints, as both Ceres solvers declare them.
-std::vector<OptionSpec> LinearSolverOptionSpecs();
+// linear_solver, dense_max_waypoints, init and multistart_directions, as
+// both Ceres solvers declare them; the docs of the last two say what auto
+// and the multi-start mean for each.
+std::vector<OptionSpec> SharedCeresOptionSpecs(
+    const std::string& init_doc, const std::string& directions_doc);
 
 // ceres_energy: E_c's sigmoids make Gauss-Newton a poor model, so
 // line-search L-BFGS is the default (docs/ceres.md has the iterations).
@@ -227,8 +231,9 @@ class PathLeastSquares {
   static ceres::Problem::Options ProblemOptions() {
     ceres::Problem::Options o;
     o.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    // The blocks are built here, distinct and sized correctly; Ceres's
-    // per-block checks cost ~ms at N = 1e4.
+    // The blocks are built here, distinct and sized correctly, so Ceres's
+    // per-block checks, whose cost grows with N, find nothing
+    // (docs/ceres.md).
     o.disable_all_safety_checks = true;
     return o;
   }
