@@ -27,6 +27,11 @@ class BladeLoftFace final : public Face {
   // a small margin), by Newton on (phi, s) or on the trailing-edge strip.
   bool NearestSurfacePoint(const Vec3& p, Vec3* nearest) const override;
   std::vector<Vec3> SurfaceStationaryPoints(const Vec3& p) const override;
+  // u = phi at every knot (or every 2nd, 4th, .. where the widest section
+  // allows `spacing`), v = s at even steps in z over [lo.z, hi.z] within
+  // the surface's span; periodic in u across the trailing-edge segment.
+  std::unique_ptr<SurfaceGrid> SampleGrid(const Vec3& lo, const Vec3& hi,
+                                          double spacing) const override;
 
   const BladeSurface& surface() const { return *surface_; }
   // The surface point of section s at phi (0 trailing edge, suction side,

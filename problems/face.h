@@ -15,6 +15,20 @@ struct QuadricCoefficients {
   double c = 0.0;
 };
 
+// Surface points x(u_i, v_j), i < nu, j < nv, of a face's own parameters;
+// with `periodic_u`, u_{nu-1} and u_0 are neighbours (a closed section).
+// Points are computed when asked for: a search touches few of them.
+class SurfaceGrid {
+ public:
+  SurfaceGrid(int nu, int nv, bool periodic_u)
+      : nu(nu), nv(nv), periodic_u(periodic_u) {}
+  virtual ~SurfaceGrid() = default;
+  virtual Vec3 Point(int i, int j) const = 0;
+
+  const int nu, nv;
+  const bool periodic_u;
+};
+
 // One boundary surface F(p) = 0 of a solid; the solid lies where F > 0.
 // Quadrics cover the default parts; other faces (e.g. lofted airfoils)
 // implement this interface and, if they cannot project exactly, say so.
@@ -39,6 +53,17 @@ class Face {
 
   // The quadric form, or nullptr if the face is not a quadric.
   virtual const QuadricCoefficients* quadric() const { return nullptr; }
+
+  // Points of the surface on a grid of its own parameters over the part
+  // within the box [lo, hi], about `spacing` apart at the widest: what a
+  // global search over paths on the face (search/surface_path.h) walks.
+  // Returns nullptr if the face has no such parameterisation (quadrics: their
+  // discrete program samples them by lines instead).
+  virtual std::unique_ptr<SurfaceGrid> SampleGrid(const Vec3& /*lo*/,
+                                                  const Vec3& /*hi*/,
+                                                  double /*spacing*/) const {
+    return nullptr;
+  }
 
  private:
   std::string name_;

@@ -1,0 +1,67 @@
+// The loft's surface grid, for global searches over paths on the blade.
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include "problems/blade_loft.h"
+
+namespace bladepath {
+
+namespace {
+
+// Knots every `stride`, sections evenly spaced in z; each section's span
+// frame is made the first time one of its points is asked for.
+class LoftGrid final : public SurfaceGrid {
+ public:
+  LoftGrid(const BladeSurface& surface, int stride, int nv, double z0,
+           double z1)
+      : SurfaceGrid(BladeSurface::kKnots / stride + 1, nv, true),
+        surface_(surface),
+        stride_(stride),
+        z0_(z0),
+        z1_(z1),
+        frames_(nv) {}
+
+  Vec3 Point(int i, int j) const override {
+    std::optional<BladeSurface::Frame>& f = frames_[j];
+    if (!f)
+      f = surface_.SpanFrame(surface_.SpanAt(z0_ + (z1_ - z0_) * j / (nv - 1)));
+    const Eigen::Vector2d q = surface_.KnotPoint(*f, i * stride_);
+    return Vec3(q.x(), q.y(), f->ref_z.v);
+  }
+
+ private:
+  const BladeSurface& surface_;
+  const int stride_;
+  const double z0_, z1_;
+  mutable std::vector<std::optional<BladeSurface::Frame>> frames_;
+};
+
+}  // namespace
+
+std::unique_ptr<SurfaceGrid> BladeLoftFace::SampleGrid(const Vec3& lo,
+                                                       const Vec3& hi,
+                                                       double spacing) const {
+  const BladeSurface& S = *surface_;
+  const double s0 = std::max(S.s_min(), S.SpanAt(lo.z()));
+  const double s1 = std::min(S.s_max(), S.SpanAt(hi.z()));
+  if (!(s1 > s0) || !(spacing > 0.0)) return nullptr;
+  // A convex curve of diameter d is at most pi d long, and a section's
+  // diameter is about its chord: with knots evenly spaced in phi this bounds
+  // their spacing on the widest section (a concave pressure side or a
+  // blunt trailing edge adds little).
+  int stride = 1;
+  while (stride < BladeSurface::kKnots / 32 &&
+         M_PI * S.max_chord() * (2 * stride) / BladeSurface::kKnots <=
+             spacing) {
+    stride *= 2;
+  }
+  const double z0 = S.Z(s0).v, z1 = S.Z(s1).v;
+  const int nv =
+      std::max(2, static_cast<int>(std::ceil((z1 - z0) / spacing)) + 1);
+  return std::make_unique<LoftGrid>(S, stride, nv, z0, z1);
+}
+
+}  // namespace bladepath
