@@ -29,7 +29,8 @@ class BladeLoftFace final : public Face {
   std::vector<Vec3> SurfaceStationaryPoints(const Vec3& p) const override;
   // u = phi at every knot (or every 2nd, 4th, .. where the widest section
   // allows `spacing`), v = s at even steps in z over [lo.z, hi.z] within
-  // the surface's span; periodic in u across the trailing-edge segment.
+  // the surface's span, as far apart as the knots on the widest section;
+  // periodic in u across the trailing-edge segment.
   std::unique_ptr<SurfaceGrid> SampleGrid(const Vec3& lo, const Vec3& hi,
                                           double spacing) const override;
 

@@ -11,6 +11,8 @@ namespace bladepath {
 
 namespace {
 
+using Vec2 = Eigen::Vector2d;
+
 // Knots every `stride`, sections evenly spaced in z; each section's span
 // frame is made the first time one of its points is asked for.
 class LoftGrid final : public SurfaceGrid {
@@ -48,19 +50,29 @@ std::unique_ptr<SurfaceGrid> BladeLoftFace::SampleGrid(const Vec3& lo,
   const double s0 = std::max(S.s_min(), S.SpanAt(lo.z()));
   const double s1 = std::min(S.s_max(), S.SpanAt(hi.z()));
   if (!(s1 > s0) || !(spacing > 0.0)) return nullptr;
-  // A convex curve of diameter d is at most pi d long, and a section's
-  // diameter is about its chord: with knots evenly spaced in phi this bounds
-  // their spacing on the widest section (a concave pressure side or a
-  // blunt trailing edge adds little).
+  const double z0 = S.Z(s0).v, z1 = S.Z(s1).v;
+  // The longest section perimeter, sampled, sets the knots' mean spacing on
+  // the widest section; the sections are spaced the same in z so that the
+  // grid is about square there (A*'s 16 directions then err by at most a
+  // few per cent in length).
+  double perimeter = 0.0;
+  std::vector<Vec2> knots(BladeSurface::kKnots + 1);
+  for (int j = 0; j <= 20; ++j) {
+    S.KnotPoints(S.SpanFrame(s0 + (s1 - s0) * j / 20), 1, knots.data());
+    double length = (knots.front() - knots.back()).norm();
+    for (int k = 1; k <= BladeSurface::kKnots; ++k) {
+      length += (knots[k] - knots[k - 1]).norm();
+    }
+    perimeter = std::max(perimeter, length);
+  }
   int stride = 1;
   while (stride < BladeSurface::kKnots / 32 &&
-         M_PI * S.max_chord() * (2 * stride) / BladeSurface::kKnots <=
-             spacing) {
+         perimeter * (2 * stride) / BladeSurface::kKnots <= spacing) {
     stride *= 2;
   }
-  const double z0 = S.Z(s0).v, z1 = S.Z(s1).v;
-  const int nv =
-      std::max(2, static_cast<int>(std::ceil((z1 - z0) / spacing)) + 1);
+  const double dz = perimeter * stride / BladeSurface::kKnots;
+  if (!(dz > 0.0)) return nullptr;
+  const int nv = std::max(2, static_cast<int>(std::ceil((z1 - z0) / dz)) + 1);
   return std::make_unique<LoftGrid>(S, stride, nv, z0, z1);
 }
 

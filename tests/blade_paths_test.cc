@@ -19,12 +19,15 @@ Problem Blade(const std::string& name) {
 }
 
 // The chord from suction to pressure side cuts through the section: Ipopt's
-// projected start settles round the trailing edge, 52 % longer, unless the
-// search tries going round the other way.
+// projected start settles round the trailing edge, 52 % longer, unless it
+// starts from the surface path (by default) or, without that, the search
+// tries going round the other way (the detours).
 TEST(BladePaths, RoundTheLeadingEdgeBothBackendsAgree) {
   const Problem p = Blade("round-leading-edge");
   const SolveResult ipopt = testing::SolveWith("ipopt", p);
   const SolveResult ceres = testing::SolveWith("ceres", p);
+  const SolveResult detours =
+      testing::SolveWith("ipopt", p, {{"ipopt.surface_path", "false"}});
   ASSERT_TRUE(IsSuccess(ipopt.status)) << StatusName(ipopt.status);
   ASSERT_TRUE(IsSuccess(ceres.status)) << StatusName(ceres.status);
   const double best = std::min(ipopt.metrics.energy, ceres.metrics.energy);
@@ -32,7 +35,11 @@ TEST(BladePaths, RoundTheLeadingEdgeBothBackendsAgree) {
   EXPECT_LE(ceres.metrics.energy, best * (1 + kOptimumGap));
   EXPECT_LE(ipopt.metrics.max_penetration, 1e-9);
   EXPECT_LE(ceres.metrics.max_penetration, 1e-9);
-  EXPECT_FALSE(ipopt.details.at("detour_start").at("energies").empty());
+  EXPECT_EQ(ipopt.details.at("init"), "surface_path");
+  EXPECT_TRUE(ipopt.details.at("detour_start").at("energies").empty());
+  ASSERT_TRUE(IsSuccess(detours.status)) << StatusName(detours.status);
+  EXPECT_FALSE(detours.details.at("detour_start").at("energies").empty());
+  EXPECT_LE(detours.metrics.energy, best * (1 + kOptimumGap));
 }
 
 // Along one side the chord only grazes the convex face: no detours.

@@ -16,6 +16,7 @@
 #include "solvers/search/resample.h"
 #include "solvers/search/starts.h"
 #include "solvers/search/strategy.h"
+#include "solvers/search/surface_path.h"
 
 namespace bladepath {
 namespace ceres_backend {
@@ -33,15 +34,37 @@ SolveResult SolveFeasibility(const Problem& problem,
   std::vector<Path> also_refine;  // a distinct near-tied finalist, at N
   std::string init = s.init == "auto" ? "multistart" : s.init;
   if (request.initial_path) init = "warm_start";
+  // On a lofted blade the surface grid's shortest path stands in for the
+  // multi-start's candidates: it lies in the shortest geodesic's basin.
+  const int nc = std::min(n, s.coarse_waypoints);
+  search::SurfacePathSettings at_coarse;
+  at_coarse.num_waypoints = nc;
+  search::SurfacePath surface_path;
+  if (init == "multistart" && s.surface_path &&
+      (surface_path = search::ShortestSurfacePath(problem, at_coarse)).run) {
+    init = "surface_path";
+    details["surface_path"] = search::SurfacePathDetails(surface_path);
+  }
   details["init"] = init;
   if (init == "warm_start") {
     path = WarmStart(problem, *request.initial_path);
   } else if (init == "straight") {
     path = StraightLinePath(problem);
+  } else if (init == "surface_path") {
+    // Tightened at the multi-start's level first, as its finalists are: at
+    // N a continuation from a grid path crawls along the surface.
+    path = std::move(surface_path.path);
+    Settings coarse = s;
+    coarse.function_tolerance = kCoarseFunctionTolerance;
+    coarse.initial_radius *= kCoarseRadiusFactor;
+    if (nc < n) {
+      Continue(problem, &path, coarse, kCoarseTolFactor * problem.Size(),
+               kCoarseStages, budget, s.initial_weight);
+      path = search::ResampleByIndex(path, n);
+    }
   } else {
     // Coarse multi-start: each candidate tightened by a short continuation,
     // judged by the energy of its projection; the best is refined at N.
-    const int nc = std::min(n, s.coarse_waypoints);
     std::vector<Path> candidates =
         search::PushOutPaths(problem, nc, s.directions);
     const double tol = kCoarseTolFactor * problem.Size();
@@ -158,8 +181,9 @@ SolveResult SolveFeasibility(const Problem& problem,
   // change of face, and which basin the path is in: the shared search
   // phase over this backend's refinement at N, with the same settings as
   // every backend.
-  const search::SearchPhaseSettings phase =
+  search::SearchPhaseSettings phase =
       search::ReadSearchPhaseSettings(request.options);
+  phase.started_on_surface_path = init == "surface_path";
   SearchLocal local(problem, s, budget, reuse, known_results);
   const search::SearchPhaseResult searched = search::RunSearchPhase(
       problem, local, phase, *budget, SearchLocal::ToResult(best));

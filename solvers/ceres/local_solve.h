@@ -89,6 +89,7 @@ struct Settings {
   bool polish = true;
   bool reuse_settled = true;
   bool merge_finalists = true;
+  bool surface_path = true;  // (search::ShortestSurfacePath as the start)
   // cut_search, discrete_start and detour_start: the shared search phase's
   // (search::ReadSearchPhaseSettings).
   // Face-boundary shifts after the continuation (a search move: off when

@@ -60,6 +60,7 @@ struct SolveSettings {
   bool multi_start = true;
   bool edge_search = true;
   bool reuse_settled = true;
+  bool surface_path = true;
   // cut_search, discrete_start and detour_start: the shared search phase's
   // (search::ReadSearchPhaseSettings).
   nlohmann::json ipopt = nlohmann::json::object();  // typed Ipopt options

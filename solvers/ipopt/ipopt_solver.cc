@@ -15,6 +15,7 @@
 #include "solvers/search/options.h"
 #include "solvers/search/starts.h"
 #include "solvers/search/strategy.h"
+#include "solvers/search/surface_path.h"
 
 namespace bladepath {
 
@@ -44,6 +45,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   s.multi_start = search::SearchOptionOn(options, "multi_start");
   s.edge_search = search::SearchOptionOn(options, "edge_search");
   s.reuse_settled = search::SearchOptionOn(options, "reuse_settled");
+  s.surface_path = search::SearchOptionOn(options, "surface_path");
   for (auto it = options.begin(); it != options.end(); ++it) {
     if (!ipopt::IsOwnKey(it.key())) s.ipopt[it.key()] = it.value();
   }
@@ -56,12 +58,20 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   std::vector<int> levels = {n};
   std::vector<Path> starts;
   std::string init;
+  // On a lofted blade the surface grid's shortest path stands in for the
+  // projected start and its coarse levels: it is at N and in the shortest
+  // geodesic's basin, which a projected chord need not be.
+  search::SurfacePath surface_path;
   if (request.initial_path) {
     starts.push_back(*request.initial_path);
     init = "warm_start";
   } else if (s.init == "straight") {
     starts.push_back(StraightLinePath(problem));
     init = "straight";
+  } else if (s.surface_path &&
+             (surface_path = search::ShortestSurfacePath(problem)).run) {
+    starts.push_back(surface_path.path);
+    init = "surface_path";
   } else {
     levels = ipopt::Levels(n, s.coarse_waypoints, s.refine_ratio);
     starts.push_back(search::ProjectedStart(problem, levels.front()));
@@ -198,8 +208,8 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   // how many waypoints lie on each side of a jump through the solid or a
   // change of face, and which basin the path is in: the shared search
   // phase over this backend's local solve.
-  const search::SearchPhaseSettings phase =
-      search::ReadSearchPhaseSettings(options);
+  search::SearchPhaseSettings phase = search::ReadSearchPhaseSettings(options);
+  phase.started_on_surface_path = init == "surface_path";
   ipopt::SearchLocal local(*app, problem, s, &budget, &total_rounds);
   search::LocalResult incumbent =
       local.Incumbent(path, faces, status, last, stable);
@@ -259,6 +269,9 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
        std::chrono::duration<double, std::milli>(Clock::now() - t0).count()},
   };
   search::WriteSearchDetails(searched, &result.details);
+  if (surface_path.run) {
+    result.details["surface_path"] = search::SurfacePathDetails(surface_path);
+  }
   if (last.code == Ipopt::Invalid_Option) {
     result.details["note"] =
         "Ipopt rejected an option at run time (e.g. a linear solver not "

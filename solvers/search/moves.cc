@@ -172,6 +172,13 @@ std::vector<OptionSpec> SharedSearchOptionSpecs() {
        {},
        "re-solve from the best path over boundary samples (a dynamic "
        "program) if it lies in another basin (docs/cut_search.md)"},
+      {"surface_path",
+       T::kBool,
+       true,
+       {},
+       "on a face with its own surface grid (a lofted blade), start from "
+       "the grid's shortest path instead of the backend's own starts "
+       "(docs/cut_search.md)"},
   };
 }
 

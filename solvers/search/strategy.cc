@@ -163,8 +163,11 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   // not quadrics, e.g. a lofted blade), the detours stand in for its
   // second opinion on which way round the part the path goes, if that is
   // a question: the chord from start to goal cuts deep through the solid.
+  // A start from the surface path has already answered that question.
   const bool unsampled = settings.discrete_start && settings.detour_start &&
-                         out.discrete.samples == 0 && ChordCutsDeep(problem);
+                         out.discrete.samples == 0 &&
+                         !settings.started_on_surface_path &&
+                         ChordCutsDeep(problem);
   const bool split_found = split || (settings.recheck_split && splits(best));
   if (split_found || unsampled) {
     const double incumbent_energy = best.energy;

@@ -34,6 +34,10 @@ struct SearchPhaseSettings {
   // The re-solves a discrete program's path must lie away from, to be
   // worth a re-solve, are taken on the boundary (else as held).
   bool solved_on_boundary = true;
+  // The first stage began from the surface grid's shortest path
+  // (surface_path.h), a global opinion on which way round the part the path
+  // goes: the detours do not stand in for the discrete program then.
+  bool started_on_surface_path = false;
 };
 
 // The settings every backend runs the phase with unless it says otherwise.

@@ -130,6 +130,7 @@ Path ResampleByLength(const std::vector<Vec3>& polyline, int n) {
 SurfacePath ShortestSurfacePath(const Problem& problem,
                                 const SurfacePathSettings& s) {
   SurfacePath out;
+  const int n = s.num_waypoints > 0 ? s.num_waypoints : problem.num_waypoints;
   const Solid& solid = *problem.solid;
   const BoundingBox& box = solid.bounding_box();
   const double spacing = s.spacing_ratio * problem.Size();
@@ -141,7 +142,8 @@ SurfacePath ShortestSurfacePath(const Problem& problem,
   }
   if (!grid || grid->nu < 2 || grid->nv < 2) return out;
   const SurfaceGrid& g = *grid;
-  Nodes nodes(solid, face, g, 1e-9 * problem.Size());
+  const double tol = 1e-9 * problem.Size();
+  Nodes nodes(solid, face, g, tol);
   const int source = NearestNode(g, &nodes, problem.start);
   const int target = NearestNode(g, &nodes, problem.goal);
   if (source < 0 || target < 0) return out;
@@ -183,10 +185,21 @@ SurfacePath ShortestSurfacePath(const Problem& problem,
   }
   polyline.push_back(problem.start);
   std::reverse(polyline.begin(), polyline.end());
-  out.path = ResampleByLength(polyline, problem.num_waypoints);
-  for (int i = 1; i + 1 < problem.num_waypoints; ++i) {
+  out.path = ResampleByLength(polyline, n);
+  // Each waypoint lies on a chord between two grid points, next to the
+  // face: Newton along its gradient puts it on the face, and only where
+  // that leaves the solid's boundary (past another face) does the general
+  // projection run.
+  const Face& f = solid.face(face);
+  for (int i = 1; i + 1 < n; ++i) {
     const Vec3 p = out.path.row(i).transpose();
-    out.path.row(i) = solid.ProjectOntoBoundary(p).transpose();
+    Vec3 q = ProjectAlongGradient(f, p);
+    bool on_boundary = std::abs(f.Value(q)) <= tol;
+    for (int m = 0; m < solid.num_faces() && on_boundary; ++m) {
+      on_boundary = m == face || solid.face(m).Value(q) >= -tol;
+    }
+    if (!on_boundary) q = solid.ProjectOntoBoundary(p);
+    out.path.row(i) = q.transpose();
   }
   for (size_t k = 1; k < polyline.size(); ++k) {
     out.length += (polyline[k] - polyline[k - 1]).norm();
@@ -195,6 +208,14 @@ SurfacePath ShortestSurfacePath(const Problem& problem,
   out.face = face;
   out.nodes = nodes.evaluated();
   return out;
+}
+
+nlohmann::json SurfacePathDetails(const SurfacePath& r) {
+  return {{"run", r.run},
+          {"face", r.face},
+          {"nodes", r.nodes},
+          {"visited", r.visited},
+          {"length", r.length}};
 }
 
 }  // namespace bladepath::search

@@ -9,11 +9,15 @@
 // The grid's shortest path lies near the shortest geodesic, whose basin
 // the local solver then finds (docs/cut_search.md).
 
+#include <nlohmann/json.hpp>
+
 #include "problems/problem.h"
 
 namespace bladepath::search {
 
 struct SurfacePathSettings {
+  // Waypoints of the path returned; 0: the problem's N.
+  int num_waypoints = 0;
   // Grid spacing, x the part's size (its bounding box's diagonal).
   double spacing_ratio = 2e-3;
 };
@@ -24,7 +28,7 @@ struct SurfacePath {
   int nodes = 0;        // grid points evaluated
   int visited = 0;      // nodes A* settled
   double length = 0.0;  // of the grid path, start and goal included
-  Path path;            // at the problem's N, evenly spaced by arc length,
+  Path path;            // at num_waypoints, evenly spaced by arc length,
                         // interior waypoints on the boundary
 };
 
@@ -32,5 +36,8 @@ struct SurfacePath {
 // grid at their nearest grid points.
 SurfacePath ShortestSurfacePath(const Problem& problem,
                                 const SurfacePathSettings& s = {});
+
+// The details entry "surface_path" of a solve that started from it.
+nlohmann::json SurfacePathDetails(const SurfacePath& r);
 
 }  // namespace bladepath::search
