@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 
 namespace bladepath {
@@ -243,25 +244,43 @@ int Solid::NearestFace(const Vec3& p) const {
 const CurvatureRange& Solid::FaceCurvatureRange(int m) const {
   CurvatureRange& range = curvature_cache_[m];
   if (range.samples > 0) return range;
-  // Project a deterministic grid over the (slightly enlarged) bounding box
-  // onto face m and keep the points that bound S.
+  range.k_min = kInf;
+  range.k_max = -kInf;
+  const auto sample = [&](const Vec3& q) {
+    const Eigen::Vector2d kappa = PrincipalCurvatures(*faces_[m], q);
+    if (!kappa.allFinite()) return;
+    range.k_min = std::min(range.k_min, kappa[0]);
+    range.k_max = std::max(range.k_max, kappa[1]);
+    ++range.samples;
+  };
+  // A face with its own surface grid is sampled there, off the seam of a
+  // closed grid: that is where its parameterisation closes, over edges
+  // such as a blunt trailing edge's corners, whose curvature is not the
+  // surface's. Projecting box points would land on those corners often.
+  const std::unique_ptr<SurfaceGrid> grid =
+      faces_[m]->SampleGrid(box_.min, box_.max, 0.02 * box_.Diagonal());
+  if (grid) {
+    const int seam = grid->periodic_u ? 1 : 0;
+    for (int j = 0; j < grid->nv; ++j) {
+      for (int i = seam; i < grid->nu - seam; ++i) {
+        const Vec3 q = grid->Point(i, j);
+        if (OnSolid(q, m)) sample(q);
+      }
+    }
+  }
+  // Otherwise project a deterministic grid over the (slightly enlarged)
+  // bounding box onto face m and keep the points that bound S.
   constexpr int kGrid = 20;
   const Vec3 pad = 0.05 * (box_.max - box_.min) + Vec3::Constant(1e-9);
   const Vec3 lo = box_.min - pad, hi = box_.max + pad;
-  range.k_min = kInf;
-  range.k_max = -kInf;
-  for (int i = 0; i <= kGrid; ++i) {
+  for (int i = 0; i <= kGrid && !grid; ++i) {
     for (int j = 0; j <= kGrid; ++j) {
       for (int k = 0; k <= kGrid; ++k) {
         const Vec3 u(i, j, k);
         const Vec3 p = lo + (u / kGrid).cwiseProduct(hi - lo);
         Vec3 q;
         if (!faces_[m]->NearestSurfacePoint(p, &q) || !OnSolid(q, m)) continue;
-        const Eigen::Vector2d kappa = PrincipalCurvatures(*faces_[m], q);
-        if (!kappa.allFinite()) continue;
-        range.k_min = std::min(range.k_min, kappa[0]);
-        range.k_max = std::max(range.k_max, kappa[1]);
-        ++range.samples;
+        sample(q);
       }
     }
   }

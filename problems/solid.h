@@ -67,8 +67,9 @@ class Solid {
   // projections where that point is on an edge).
   Vec3 ProjectOntoBoundary(const Vec3& p) const;
 
-  // k_min, k_max of face m over the part of it that bounds S; sampled on a
-  // deterministic grid and cached.
+  // k_min, k_max of face m over the part of it that bounds S; sampled on the
+  // face's own surface grid if it has one (off its seam), else on box points
+  // projected onto it; deterministic and cached.
   const CurvatureRange& FaceCurvatureRange(int m) const;
 
   // The solid as a `quadrics` JSON object; throws if a face is not a quadric.
