@@ -267,20 +267,23 @@ const CurvatureRange& Solid::FaceCurvatureRange(int m) const {
         if (OnSolid(q, m)) sample(q);
       }
     }
-  }
-  // Otherwise project a deterministic grid over the (slightly enlarged)
-  // bounding box onto face m and keep the points that bound S.
-  constexpr int kGrid = 20;
-  const Vec3 pad = 0.05 * (box_.max - box_.min) + Vec3::Constant(1e-9);
-  const Vec3 lo = box_.min - pad, hi = box_.max + pad;
-  for (int i = 0; i <= kGrid && !grid; ++i) {
-    for (int j = 0; j <= kGrid; ++j) {
-      for (int k = 0; k <= kGrid; ++k) {
-        const Vec3 u(i, j, k);
-        const Vec3 p = lo + (u / kGrid).cwiseProduct(hi - lo);
-        Vec3 q;
-        if (!faces_[m]->NearestSurfacePoint(p, &q) || !OnSolid(q, m)) continue;
-        sample(q);
+  } else {
+    // Otherwise project a deterministic grid over the (slightly enlarged)
+    // bounding box onto face m and keep the points that bound S.
+    constexpr int kGrid = 20;
+    const Vec3 pad = 0.05 * (box_.max - box_.min) + Vec3::Constant(1e-9);
+    const Vec3 lo = box_.min - pad, hi = box_.max + pad;
+    for (int i = 0; i <= kGrid; ++i) {
+      for (int j = 0; j <= kGrid; ++j) {
+        for (int k = 0; k <= kGrid; ++k) {
+          const Vec3 u(i, j, k);
+          const Vec3 p = lo + (u / kGrid).cwiseProduct(hi - lo);
+          Vec3 q;
+          if (!faces_[m]->NearestSurfacePoint(p, &q) || !OnSolid(q, m)) {
+            continue;
+          }
+          sample(q);
+        }
       }
     }
   }

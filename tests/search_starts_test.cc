@@ -29,6 +29,17 @@ constexpr int kDirections = 8;
 // |distance to the boundary| below this counts as on it (metres).
 constexpr double kOnBoundary = 1e-9;
 
+// f(problem) for every default part in both feasibility modes, traced.
+template <class F>
+void ForEachPartAndMode(F f) {
+  for (const char* part : kParts) {
+    for (const char* mode : kModes) {
+      SCOPED_TRACE(std::string(part) + " " + mode);
+      f(LoadPart(part, mode));
+    }
+  }
+}
+
 // N rows, row 0 the start and row N-1 the goal exactly, every entry finite.
 void ExpectStartToGoal(const Problem& p, const Path& path,
                        const std::string& what) {
@@ -63,31 +74,27 @@ TEST(SearchStarts, StraightRunsFromStartToGoal) {
 // the boundary, the others stay exactly where they were. On the surface:
 // every interior waypoint is on the boundary.
 TEST(SearchStarts, ProjectedStartLiesOnTheBoundaryWhereItMoved) {
-  for (const char* part : kParts) {
-    for (const char* mode : kModes) {
-      SCOPED_TRACE(std::string(part) + " " + mode);
-      const Problem p = LoadPart(part, mode);
-      const Solid& solid = *p.solid;
-      const Path straight = StraightLinePath(p);
-      const Path projected = ProjectedStart(p, p.num_waypoints);
-      ExpectStartToGoal(p, projected, "projected");
-      const bool on_surface = p.feasibility == Feasibility::kOnSurface;
-      int moved = 0;
-      for (int i = 1; i + 1 < p.num_waypoints; ++i) {
-        const Vec3 s = straight.row(i).transpose();
-        const Vec3 q = projected.row(i).transpose();
-        if (on_surface || solid.Inside(s)) {
-          ++moved;
-          EXPECT_LT(std::abs(solid.BoundaryDistance(q)), kOnBoundary) << i;
-        } else {
-          EXPECT_EQ(q, s) << i;
-        }
+  ForEachPartAndMode([](const Problem& p) {
+    const Solid& solid = *p.solid;
+    const Path straight = StraightLinePath(p);
+    const Path projected = ProjectedStart(p, p.num_waypoints);
+    ExpectStartToGoal(p, projected, "projected");
+    const bool on_surface = p.feasibility == Feasibility::kOnSurface;
+    int moved = 0;
+    for (int i = 1; i + 1 < p.num_waypoints; ++i) {
+      const Vec3 s = straight.row(i).transpose();
+      const Vec3 q = projected.row(i).transpose();
+      if (on_surface || solid.Inside(s)) {
+        ++moved;
+        EXPECT_LT(std::abs(solid.BoundaryDistance(q)), kOnBoundary) << i;
+      } else {
+        EXPECT_EQ(q, s) << i;
       }
-      // The chord of every default part passes through the solid, so the
-      // assertions above are not about an empty set.
-      EXPECT_GT(moved, 0);
     }
-  }
+    // The chord of every default part passes through the solid, so the
+    // assertions above are not about an empty set.
+    EXPECT_GT(moved, 0);
+  });
 }
 
 // The straight line, its nearest boundary points, then one path per
@@ -120,41 +127,32 @@ TEST(SearchStarts, PushOutsAreDistinctAndLeaveTheSolid) {
 // solid: on the middle part some lie on a face's continuation beyond the
 // part, so the boundary distance is not what is asserted here.
 TEST(SearchStarts, DetoursGoRoundOnFourDistinctSides) {
-  for (const char* part : kParts) {
-    for (const char* mode : kModes) {
-      SCOPED_TRACE(std::string(part) + " " + mode);
-      const Problem p = LoadPart(part, mode);
-      const Solid& solid = *p.solid;
-      const std::vector<Path> detours = DetourPaths(p, p.num_waypoints);
-      ASSERT_EQ(detours.size(), 4u);
-      for (size_t k = 0; k < detours.size(); ++k) {
-        ExpectStartToGoal(p, detours[k], "detour " + std::to_string(k));
-        if (p.feasibility != Feasibility::kOnSurface) continue;
-        for (int i = 1; i + 1 < p.num_waypoints; ++i) {
-          const Vec3 q = detours[k].row(i).transpose();
-          double nearest = std::numeric_limits<double>::infinity();
-          for (int m = 0; m < solid.num_faces(); ++m) {
-            nearest = std::min(
-                nearest, std::abs(SignedDistanceEstimate(solid.face(m), q)));
-          }
-          EXPECT_LT(nearest, kOnBoundary)
-              << "detour " << k << " waypoint " << i;
+  ForEachPartAndMode([](const Problem& p) {
+    const Solid& solid = *p.solid;
+    const std::vector<Path> detours = DetourPaths(p, p.num_waypoints);
+    ASSERT_EQ(detours.size(), 4u);
+    for (size_t k = 0; k < detours.size(); ++k) {
+      ExpectStartToGoal(p, detours[k], "detour " + std::to_string(k));
+      if (p.feasibility != Feasibility::kOnSurface) continue;
+      for (int i = 1; i + 1 < p.num_waypoints; ++i) {
+        const Vec3 q = detours[k].row(i).transpose();
+        double nearest = std::numeric_limits<double>::infinity();
+        for (int m = 0; m < solid.num_faces(); ++m) {
+          nearest = std::min(
+              nearest, std::abs(SignedDistanceEstimate(solid.face(m), q)));
         }
+        EXPECT_LT(nearest, kOnBoundary) << "detour " << k << " waypoint " << i;
       }
-      ExpectDistinct(p, detours);
     }
-  }
+    ExpectDistinct(p, detours);
+  });
 }
 
 TEST(SearchStarts, EvenlySpacedProjectedStartRunsFromStartToGoal) {
-  for (const char* part : kParts) {
-    for (const char* mode : kModes) {
-      SCOPED_TRACE(std::string(part) + " " + mode);
-      const Problem p = LoadPart(part, mode);
-      ExpectStartToGoal(p, EvenlySpaced(p, ProjectedStart(p, p.num_waypoints)),
-                        "spaced");
-    }
-  }
+  ForEachPartAndMode([](const Problem& p) {
+    ExpectStartToGoal(p, EvenlySpaced(p, ProjectedStart(p, p.num_waypoints)),
+                      "spaced");
+  });
 }
 
 // On one face, a plane, where the projection moves nothing: the bottom cap
@@ -163,49 +161,45 @@ TEST(SearchStarts, EvenlySpacedProjectedStartRunsFromStartToGoal) {
 // section, which is convex or, for the cone, widest there) comes out with
 // the same ends, on the cap, and with segments equal to 1e-9 relative.
 TEST(SearchStarts, EvenlySpacedGivesEqualSegmentsOnOneFace) {
-  for (const char* part : kParts) {
-    for (const char* mode : kModes) {
-      SCOPED_TRACE(std::string(part) + " " + mode);
-      const Problem p = LoadPart(part, mode);
-      const Solid& solid = *p.solid;
-      const double z_min = solid.parameters().at("z_min").get<double>();
-      const Path straight = StraightLinePath(p);
-      int first = -1, last = -1;
-      for (int i = 0; i < p.num_waypoints; ++i) {
-        if (!solid.Inside(straight.row(i).transpose())) continue;
-        if (first < 0) first = i;
-        last = i;
-      }
-      ASSERT_LT(first, last);
-      Vec3 a = straight.row(first).transpose();
-      Vec3 b = straight.row(last).transpose();
-      a.z() = z_min;
-      b.z() = z_min;
-      const int n = p.num_waypoints;
-      Path bunched(n, 3);
-      for (int i = 0; i < n; ++i) {
-        const double t = std::pow(static_cast<double>(i) / (n - 1), 3);
-        bunched.row(i) = (a + t * (b - a)).transpose();
-      }
-      bunched.row(n - 1) = b.transpose();
-      const Path spaced = EvenlySpaced(p, bunched);
-      ASSERT_EQ(spaced.rows(), n);
-      EXPECT_TRUE(spaced.row(0) == bunched.row(0));
-      EXPECT_TRUE(spaced.row(n - 1) == bunched.row(n - 1));
-      EXPECT_TRUE(spaced.allFinite());
-      const double segment = (b - a).norm() / (n - 1);
-      for (int i = 0; i < n; ++i) {
-        const Vec3 q = spaced.row(i).transpose();
-        EXPECT_LT(std::abs(q.z() - z_min), kOnBoundary) << i;
-        EXPECT_LT(solid.BoundaryDistance(q), kOnBoundary) << i;
-        if (i == 0) continue;
-        const double length = (spaced.row(i) - spaced.row(i - 1)).norm();
-        EXPECT_NEAR(length / segment, 1.0, 1e-9) << i;
-      }
-      // The input was not already evenly spaced.
-      EXPECT_GT(LargestWaypointDistance(spaced, bunched), 0.1 * segment);
+  ForEachPartAndMode([](const Problem& p) {
+    const Solid& solid = *p.solid;
+    const double z_min = solid.parameters().at("z_min").get<double>();
+    const Path straight = StraightLinePath(p);
+    int first = -1, last = -1;
+    for (int i = 0; i < p.num_waypoints; ++i) {
+      if (!solid.Inside(straight.row(i).transpose())) continue;
+      if (first < 0) first = i;
+      last = i;
     }
-  }
+    ASSERT_LT(first, last);
+    Vec3 a = straight.row(first).transpose();
+    Vec3 b = straight.row(last).transpose();
+    a.z() = z_min;
+    b.z() = z_min;
+    const int n = p.num_waypoints;
+    Path bunched(n, 3);
+    for (int i = 0; i < n; ++i) {
+      const double t = std::pow(static_cast<double>(i) / (n - 1), 3);
+      bunched.row(i) = (a + t * (b - a)).transpose();
+    }
+    bunched.row(n - 1) = b.transpose();
+    const Path spaced = EvenlySpaced(p, bunched);
+    ASSERT_EQ(spaced.rows(), n);
+    EXPECT_TRUE(spaced.row(0) == bunched.row(0));
+    EXPECT_TRUE(spaced.row(n - 1) == bunched.row(n - 1));
+    EXPECT_TRUE(spaced.allFinite());
+    const double segment = (b - a).norm() / (n - 1);
+    for (int i = 0; i < n; ++i) {
+      const Vec3 q = spaced.row(i).transpose();
+      EXPECT_LT(std::abs(q.z() - z_min), kOnBoundary) << i;
+      EXPECT_LT(solid.BoundaryDistance(q), kOnBoundary) << i;
+      if (i == 0) continue;
+      const double length = (spaced.row(i) - spaced.row(i - 1)).norm();
+      EXPECT_NEAR(length / segment, 1.0, 1e-9) << i;
+    }
+    // The input was not already evenly spaced.
+    EXPECT_GT(LargestWaypointDistance(spaced, bunched), 0.1 * segment);
+  });
 }
 
 }  // namespace

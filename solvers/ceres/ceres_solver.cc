@@ -24,6 +24,15 @@ namespace {
 
 using nlohmann::json;
 
+// The multi-start level's settings: a looser tolerance and a smaller first
+// trust region than at N.
+Settings CoarseSettings(const Settings& s) {
+  Settings coarse = s;
+  coarse.function_tolerance = kCoarseFunctionTolerance;
+  coarse.initial_radius *= kCoarseRadiusFactor;
+  return coarse;
+}
+
 SolveResult SolveFeasibility(const Problem& problem,
                              const SolveRequest& request, const Settings& s,
                              Budget* budget) {
@@ -54,12 +63,10 @@ SolveResult SolveFeasibility(const Problem& problem,
     // Tightened at the multi-start's level first, as its finalists are: at
     // N a continuation from a grid path crawls along the surface.
     path = std::move(surface_path.path);
-    Settings coarse = s;
-    coarse.function_tolerance = kCoarseFunctionTolerance;
-    coarse.initial_radius *= kCoarseRadiusFactor;
     if (nc < n) {
-      Continue(problem, &path, coarse, kCoarseTolFactor * problem.Size(),
-               kCoarseStages, budget, s.initial_weight);
+      Continue(problem, &path, CoarseSettings(s),
+               kCoarseTolFactor * problem.Size(), kCoarseStages, budget,
+               s.initial_weight);
       path = search::ResampleByIndex(path, n);
     }
   } else {
@@ -68,9 +75,7 @@ SolveResult SolveFeasibility(const Problem& problem,
     std::vector<Path> candidates =
         search::PushOutPaths(problem, nc, s.directions);
     const double tol = kCoarseTolFactor * problem.Size();
-    Settings coarse = s;
-    coarse.function_tolerance = kCoarseFunctionTolerance;
-    coarse.initial_radius *= kCoarseRadiusFactor;
+    const Settings coarse = CoarseSettings(s);
     // Screening: a few iterations each; only the most promising finalists
     // are run to convergence (most candidates share a basin, and the ones
     // that wander over a cap or an edge are the slow ones).

@@ -70,7 +70,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
     init = "straight";
   } else if (s.surface_path &&
              (surface_path = search::ShortestSurfacePath(problem)).run) {
-    starts.push_back(surface_path.path);
+    starts.push_back(std::move(surface_path.path));
     init = "surface_path";
   } else {
     levels = ipopt::Levels(n, s.coarse_waypoints, s.refine_ratio);

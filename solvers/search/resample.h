@@ -15,4 +15,8 @@ Path StraightLineAt(const Problem& problem, int num_waypoints);
 // end points are kept exactly.
 Path ResampleByIndex(const Eigen::Ref<const Path>& path, int n);
 
+// Piecewise-linear resampling of a path to n waypoints at equal arc length
+// along it; the end points are kept exactly.
+Path ResampleByLength(const Eigen::Ref<const Path>& path, int n);
+
 }  // namespace bladepath::search

@@ -110,20 +110,7 @@ std::vector<Path> DetourPaths(const Problem& problem, int num_waypoints) {
 }
 
 Path EvenlySpaced(const Problem& problem, const Eigen::Ref<const Path>& path) {
-  const int n = static_cast<int>(path.rows());
-  std::vector<double> at(n, 0.0);  // arc length at each waypoint
-  for (int i = 1; i < n; ++i) {
-    at[i] = at[i - 1] + (path.row(i) - path.row(i - 1)).norm();
-  }
-  Path out = path;
-  int j = 0;
-  for (int i = 1; i + 1 < n; ++i) {
-    const double s = at[n - 1] * i / (n - 1);
-    while (j + 2 < n && at[j + 1] < s) ++j;
-    const double span = at[j + 1] - at[j];
-    const double f = span > 0.0 ? (s - at[j]) / span : 0.0;
-    out.row(i) = (1.0 - f) * path.row(j) + f * path.row(j + 1);
-  }
+  Path out = ResampleByLength(path, static_cast<int>(path.rows()));
   ProjectOntoNearestFaces(problem, &out);
   return out;
 }

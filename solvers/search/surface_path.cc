@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "solvers/search/resample.h"
+
 namespace bladepath::search {
 
 namespace {
@@ -18,6 +20,15 @@ namespace {
 constexpr int kSteps[16][2] = {
     {1, 0}, {-1, 0}, {0, 1},  {0, -1},  {1, 1}, {1, -1}, {-1, 1}, {-1, -1},
     {2, 1}, {2, -1}, {-2, 1}, {-2, -1}, {1, 2}, {1, -2}, {-1, 2}, {-1, -2}};
+
+// p is on no face's outer side but `face`'s, to within tol: a point of that
+// face is then on the solid's boundary (not past a cutting plane).
+bool WithinOtherFaces(const Solid& solid, int face, const Vec3& p, double tol) {
+  for (int m = 0; m < solid.num_faces(); ++m) {
+    if (m != face && !(solid.face(m).Value(p) >= -tol)) return false;
+  }
+  return true;
+}
 
 // The grid's points, each computed and checked once, on first use.
 class Nodes {
@@ -50,10 +61,8 @@ class Nodes {
     ++evaluated_;
     const Vec3 p = grid_.Point(k % grid_.nu, k / grid_.nu);
     point_[k] = p;
-    bool ok = std::isfinite(p.squaredNorm());
-    for (int m = 0; m < solid_.num_faces() && ok; ++m) {
-      ok = m == face_ || solid_.face(m).Value(p) >= -tol_;
-    }
+    const bool ok = std::isfinite(p.squaredNorm()) &&
+                    WithinOtherFaces(solid_, face_, p, tol_);
     state_[k] = ok ? kValid : kInvalid;
   }
 
@@ -101,28 +110,6 @@ int NearestNode(const SurfaceGrid& g, Nodes* nodes, const Vec3& p) {
     for (const auto& step : kSteps) moved |= consider(Neighbour(g, i, j, step));
   }
   return best;
-}
-
-// `polyline` at n points evenly spaced by arc length, ends kept.
-Path ResampleByLength(const std::vector<Vec3>& polyline, int n) {
-  std::vector<double> at(polyline.size(), 0.0);
-  for (size_t k = 1; k < polyline.size(); ++k) {
-    at[k] = at[k - 1] + (polyline[k] - polyline[k - 1]).norm();
-  }
-  Path path(n, 3);
-  size_t k = 0;
-  for (int i = 0; i < n; ++i) {
-    const double t = at.back() * i / (n - 1);
-    while (k + 2 < polyline.size() && at[k + 1] < t) ++k;
-    const double span = at[k + 1] - at[k];
-    const double w =
-        span > 0.0 ? std::clamp((t - at[k]) / span, 0.0, 1.0) : 0.0;
-    const Vec3 p = (1.0 - w) * polyline[k] + w * polyline[k + 1];
-    path.row(i) = p.transpose();
-  }
-  path.row(0) = polyline.front().transpose();
-  path.row(n - 1) = polyline.back().transpose();
-  return path;
 }
 
 }  // namespace
@@ -185,7 +172,11 @@ SurfacePath ShortestSurfacePath(const Problem& problem,
   }
   polyline.push_back(problem.start);
   std::reverse(polyline.begin(), polyline.end());
-  out.path = ResampleByLength(polyline, n);
+  Path grid_path(static_cast<int>(polyline.size()), 3);
+  for (size_t k = 0; k < polyline.size(); ++k) {
+    grid_path.row(static_cast<int>(k)) = polyline[k].transpose();
+  }
+  out.path = ResampleByLength(grid_path, n);
   // Each waypoint lies on a chord between two grid points, next to the
   // face: Newton along its gradient puts it on the face, and only where
   // that leaves the solid's boundary (past another face) does the general
@@ -194,11 +185,10 @@ SurfacePath ShortestSurfacePath(const Problem& problem,
   for (int i = 1; i + 1 < n; ++i) {
     const Vec3 p = out.path.row(i).transpose();
     Vec3 q = ProjectAlongGradient(f, p);
-    bool on_boundary = std::abs(f.Value(q)) <= tol;
-    for (int m = 0; m < solid.num_faces() && on_boundary; ++m) {
-      on_boundary = m == face || solid.face(m).Value(q) >= -tol;
+    if (!(std::abs(f.Value(q)) <= tol &&
+          WithinOtherFaces(solid, face, q, tol))) {
+      q = solid.ProjectOntoBoundary(p);
     }
-    if (!on_boundary) q = solid.ProjectOntoBoundary(p);
     out.path.row(i) = q.transpose();
   }
   for (size_t k = 1; k < polyline.size(); ++k) {
