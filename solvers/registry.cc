@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <utility>
 
 #include "problems/json_fields.h"
 
@@ -21,12 +22,35 @@ const Entry kSolvers[] = {
     {"straight", MakeStraightSolver},
 };
 
+class FunctionSolver final : public Solver {
+ public:
+  FunctionSolver(std::string name, OptionSpecsFn specs, SolveFn solve)
+      : name_(std::move(name)), specs_(specs), solve_(solve) {}
+  std::string name() const override { return name_; }
+  std::vector<OptionSpec> option_specs() const override { return specs_(); }
+
+ private:
+  SolveResult DoSolve(const Problem& problem,
+                      const SolveRequest& request) const override {
+    return solve_(problem, request);
+  }
+  std::string name_;
+  OptionSpecsFn specs_;
+  SolveFn solve_;
+};
+
 std::string RawString(const nlohmann::json& v) {
   if (v.is_string()) return v.get<std::string>();
   return v.dump();
 }
 
 }  // namespace
+
+std::unique_ptr<Solver> MakeFunctionSolver(std::string name,
+                                           OptionSpecsFn option_specs,
+                                           SolveFn solve) {
+  return std::make_unique<FunctionSolver>(std::move(name), option_specs, solve);
+}
 
 std::vector<std::string> SolverNames() {
   std::vector<std::string> names;

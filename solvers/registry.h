@@ -24,6 +24,15 @@ SolveRequest BuildRequest(const Problem& problem, const Solver& solver,
 std::map<std::string, std::string> ParseSetPairs(
     const std::vector<std::string>& pairs);
 
+// A backend that needs no state of its own: its name, its option specs and
+// its solve (Solver::Solve's DoSolve). Ipopt, which also types Ipopt's own
+// options, is a class of its own.
+using OptionSpecsFn = std::vector<OptionSpec> (*)();
+using SolveFn = SolveResult (*)(const Problem&, const SolveRequest&);
+std::unique_ptr<Solver> MakeFunctionSolver(std::string name,
+                                           OptionSpecsFn option_specs,
+                                           SolveFn solve);
+
 // Factories, one per backend; each lives beside its backend.
 std::unique_ptr<Solver> MakeStraightSolver();
 std::unique_ptr<Solver> MakeNnSaSolver();

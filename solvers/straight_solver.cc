@@ -5,34 +5,28 @@
 namespace bladepath {
 namespace {
 
-class StraightSolver final : public Solver {
- public:
-  std::string name() const override { return "straight"; }
-  std::vector<OptionSpec> option_specs() const override { return {}; }
+std::vector<OptionSpec> NoOptions() { return {}; }
 
- private:
-  SolveResult DoSolve(const Problem& problem,
-                      const SolveRequest& request) const override {
-    SolveResult result;
-    result.waypoints = request.initial_path ? *request.initial_path
-                                            : StraightLinePath(problem);
-    result.iterations = 0;
-    // Nothing is optimised: the status says whether the path is feasible.
-    result.status = SolveStatus::kConverged;
-    for (Eigen::Index i = 0; i < result.waypoints.rows(); ++i) {
-      if (problem.solid->Inside(result.waypoints.row(i).transpose())) {
-        result.status = SolveStatus::kInfeasible;
-      }
+SolveResult SolveStraight(const Problem& problem, const SolveRequest& request) {
+  SolveResult result;
+  result.waypoints =
+      request.initial_path ? *request.initial_path : StraightLinePath(problem);
+  result.iterations = 0;
+  // Nothing is optimised: the status says whether the path is feasible.
+  result.status = SolveStatus::kConverged;
+  for (Eigen::Index i = 0; i < result.waypoints.rows(); ++i) {
+    if (problem.solid->Inside(result.waypoints.row(i).transpose())) {
+      result.status = SolveStatus::kInfeasible;
     }
-    result.details["note"] = "initial path of eq. 15, not optimised";
-    return result;
   }
-};
+  result.details["note"] = "initial path of eq. 15, not optimised";
+  return result;
+}
 
 }  // namespace
 
 std::unique_ptr<Solver> MakeStraightSolver() {
-  return std::make_unique<StraightSolver>();
+  return MakeFunctionSolver("straight", NoOptions, SolveStraight);
 }
 
 }  // namespace bladepath

@@ -6,7 +6,6 @@
 
 #include <limits>
 
-#include "solvers/ceres/ceres_solver.h"
 #include "solvers/ceres/local_solve.h"
 #include "solvers/registry.h"
 #include "solvers/search/starts.h"
@@ -112,9 +111,7 @@ SolveResult SolveEnergy(const Problem& problem, const SolveRequest& request,
   return result;
 }
 
-}  // namespace
-
-std::vector<OptionSpec> CeresEnergySolver::option_specs() const {
+std::vector<OptionSpec> EnergyOptionSpecs() {
   using T = OptionSpec::Type;
   std::vector<OptionSpec> specs = cb::SharedCeresOptionSpecs(
       "auto: straight (eq. 15); multistart: the straight line and its "
@@ -143,8 +140,8 @@ std::vector<OptionSpec> CeresEnergySolver::option_specs() const {
   return specs;
 }
 
-SolveResult CeresEnergySolver::DoSolve(const Problem& problem,
-                                       const SolveRequest& request) const {
+SolveResult SolveCeresEnergy(const Problem& problem,
+                             const SolveRequest& request) {
   Settings s = cb::ReadSettings(request, true);
   s.initial_radius = cb::kInitialRadiusFactor * problem.Size();
   Budget budget(request.common);
@@ -153,8 +150,14 @@ SolveResult CeresEnergySolver::DoSolve(const Problem& problem,
   return result;
 }
 
+}  // namespace
+
+// The seed's E = E_l + E_c (its penalty network at fixed temperatures)
+// minimised by Ceres from the straight line: a different algorithm from
+// `ceres`, so a solver of its own (docs/ceres.md).
 std::unique_ptr<Solver> MakeCeresEnergySolver() {
-  return std::make_unique<CeresEnergySolver>();
+  return MakeFunctionSolver("ceres_energy", EnergyOptionSpecs,
+                            SolveCeresEnergy);
 }
 
 }  // namespace bladepath

@@ -2,8 +2,6 @@
 // feasibility constraint as a continued penalty (docs/ceres.md), its
 // coarse multi-start and the shared searches over its refinement at N.
 
-#include "solvers/ceres/ceres_solver.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -49,7 +47,7 @@ SolveResult SolveFeasibility(const Problem& problem,
   search::SurfacePathSettings at_coarse;
   at_coarse.num_waypoints = nc;
   search::SurfacePath surface_path;
-  if (init == "multistart" && s.surface_path &&
+  if (init == "multistart" && s.shared.surface_path &&
       (surface_path = search::ShortestSurfacePath(problem, at_coarse)).run) {
     init = "surface_path";
     details["surface_path"] = search::SurfacePathDetails(surface_path);
@@ -162,7 +160,7 @@ SolveResult SolveFeasibility(const Problem& problem,
   // to reuse.
   SettledResults known_results(problem);
   SettledResults* const reuse =
-      s.reuse_settled && n <= search::CutSearchSettings{}.max_waypoints
+      s.shared.reuse_settled && n <= search::CutSearchSettings{}.max_waypoints
           ? &known_results
           : nullptr;
   Refined best;
@@ -242,12 +240,9 @@ SolveResult SolveFeasibility(const Problem& problem,
   return result;
 }
 
-}  // namespace
-}  // namespace ceres_backend
-
-std::vector<OptionSpec> CeresSolver::option_specs() const {
+std::vector<OptionSpec> CeresOptionSpecs() {
   using T = OptionSpec::Type;
-  std::vector<OptionSpec> specs = ceres_backend::SharedCeresOptionSpecs(
+  std::vector<OptionSpec> specs = SharedCeresOptionSpecs(
       "auto: multistart; --init wins",
       "sideways push-out directions of the coarse multi-start");
   const std::vector<OptionSpec> own = {
@@ -274,24 +269,12 @@ std::vector<OptionSpec> CeresSolver::option_specs() const {
        true,
        {},
        "exact final projection onto the boundary"},
-      {"reuse_settled",
-       T::kBool,
-       true,
-       {},
-       "a run that reaches a settled result's face assignment next to its "
-       "path takes that result instead of re-deriving it (docs/ceres.md)"},
       {"merge_finalists",
        T::kBool,
        true,
        {},
        "the multi-start's runner-up stops once it is within 5 % of the "
        "part's size of the first finalist's path (docs/ceres.md)"},
-      {"detour_start",
-       T::kBool,
-       true,
-       {},
-       "if the solved path jumps through the solid, re-solve from four "
-       "detours round the part (docs/cut_search.md)"},
       {"threads", T::kInt, 1, {}, "Ceres threads (1: deterministic)"},
   };
   specs.insert(specs.end(), own.begin(), own.end());
@@ -301,19 +284,21 @@ std::vector<OptionSpec> CeresSolver::option_specs() const {
   return specs;
 }
 
-SolveResult CeresSolver::DoSolve(const Problem& problem,
-                                 const SolveRequest& request) const {
-  ceres_backend::Settings s = ceres_backend::ReadSettings(request, false);
-  s.initial_radius = ceres_backend::kInitialRadiusFactor * problem.Size();
-  ceres_backend::Budget budget(request.common);
-  SolveResult result =
-      ceres_backend::SolveFeasibility(problem, request, s, &budget);
+SolveResult SolveCeres(const Problem& problem, const SolveRequest& request) {
+  Settings s = ReadSettings(request, false);
+  s.initial_radius = kInitialRadiusFactor * problem.Size();
+  Budget budget(request.common);
+  SolveResult result = SolveFeasibility(problem, request, s, &budget);
   result.options = request.options;
   return result;
 }
 
+}  // namespace
+}  // namespace ceres_backend
+
 std::unique_ptr<Solver> MakeCeresSolver() {
-  return std::make_unique<CeresSolver>();
+  return MakeFunctionSolver("ceres", ceres_backend::CeresOptionSpecs,
+                            ceres_backend::SolveCeres);
 }
 
 }  // namespace bladepath

@@ -21,6 +21,7 @@
 #include "solvers/ceres/ceres_internal.h"
 #include "solvers/ceres/cost_functions.h"
 #include "solvers/search/budget.h"
+#include "solvers/search/options.h"
 #include "solvers/search/settled_cache.h"
 
 namespace bladepath::ceres_backend {
@@ -87,11 +88,9 @@ struct Settings {
   double feasibility_tol = 0.0;
   bool project = true;
   bool polish = true;
-  bool reuse_settled = true;
   bool merge_finalists = true;
-  bool surface_path = true;  // (search::ShortestSurfacePath as the start)
-  // cut_search, discrete_start and detour_start: the shared search phase's
-  // (search::ReadSearchPhaseSettings).
+  search::SharedOptions
+      shared;  // (the search phase's: ReadSearchPhaseSettings)
   // Face-boundary shifts after the continuation (a search move: off when
   // search.strategy is none).
   bool shift_boundaries = true;

@@ -57,9 +57,8 @@ Settings ReadSettings(const SolveRequest& request, bool energy_mode) {
     // The local solver alone (search.strategy none): the straight start, no
     // search of any kind.
     if (search::LocalSolverAlone(o)) s.init = "straight";
-    s.reuse_settled = search::SearchOptionOn(o, "reuse_settled");
+    s.shared = search::ReadSharedOptions(o);
     s.merge_finalists = search::SearchOptionOn(o, "merge_finalists");
-    s.surface_path = search::SearchOptionOn(o, "surface_path");
     s.shift_boundaries = !search::LocalSolverAlone(o);
   }
   const double tol = request.common.tolerance;

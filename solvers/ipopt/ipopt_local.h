@@ -14,6 +14,7 @@
 #include "problems/solver.h"
 #include "solvers/ipopt/face_assignment.h"
 #include "solvers/search/budget.h"
+#include "solvers/search/options.h"
 #include "solvers/search/settled_cache.h"
 
 namespace bladepath::ipopt {
@@ -51,18 +52,17 @@ nlohmann::json DefaultIpoptOptions();
 nlohmann::json TypeIpoptOption(const std::string& key, const std::string& raw,
                                const std::string& field);
 
+// The ipopt options (IpoptSolver::option_specs) a solve reads; the search
+// phase's own come from search::ReadSearchPhaseSettings.
 struct SolveSettings {
-  std::string init = "surface";
-  int coarse_waypoints = 0;
-  int refine_ratio = 8;
-  int max_rounds = 20;
-  bool polish = true;
-  bool multi_start = true;
-  bool edge_search = true;
-  bool reuse_settled = true;
-  bool surface_path = true;
-  // cut_search, discrete_start and detour_start: the shared search phase's
-  // (search::ReadSearchPhaseSettings).
+  std::string init = "surface";  // or "straight"
+  int coarse_waypoints = 0;      // first level; 0: at N only
+  int refine_ratio = 8;          // waypoints, level to level
+  int max_rounds = 20;           // face re-assignments per level
+  bool polish = true;            // onto the faces after the last solve
+  bool multi_start = true;       // first-level detours
+  bool edge_search = true;       // one-waypoint face shifts
+  search::SharedOptions shared;
   nlohmann::json ipopt = nlohmann::json::object();  // typed Ipopt options
   double tol = kDefaultTol;
 };

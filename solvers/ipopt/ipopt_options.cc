@@ -67,47 +67,12 @@ struct CodeInfo {
   SolveStatus status;
 };
 
-// Every ApplicationReturnStatus of Ipopt 3.11 and what it means for a path.
+// Every return code of Ipopt 3.11 and its status, from return_codes.def.
 const CodeInfo kCodes[] = {
-    {Ipopt::Solve_Succeeded, "Solve_Succeeded", SolveStatus::kConverged},
-    {Ipopt::Solved_To_Acceptable_Level, "Solved_To_Acceptable_Level",
-     SolveStatus::kAcceptable},
-    {Ipopt::Infeasible_Problem_Detected, "Infeasible_Problem_Detected",
-     SolveStatus::kInfeasible},
-    {Ipopt::Search_Direction_Becomes_Too_Small,
-     "Search_Direction_Becomes_Too_Small", SolveStatus::kNumericalError},
-    {Ipopt::Diverging_Iterates, "Diverging_Iterates",
-     SolveStatus::kNumericalError},
-    // Only our intermediate callback stops Ipopt, and only on the wall clock.
-    {Ipopt::User_Requested_Stop, "User_Requested_Stop",
-     SolveStatus::kTimeLimit},
-    // A feasible point but no optimality claim (square problems, restoration).
-    {Ipopt::Feasible_Point_Found, "Feasible_Point_Found",
-     SolveStatus::kAcceptable},
-    {Ipopt::Maximum_Iterations_Exceeded, "Maximum_Iterations_Exceeded",
-     SolveStatus::kIterationLimit},
-    // Restoration failing is a convergence failure, not proof of
-    // infeasibility (every assignment's constraint set is non-empty).
-    {Ipopt::Restoration_Failed, "Restoration_Failed",
-     SolveStatus::kNumericalError},
-    {Ipopt::Error_In_Step_Computation, "Error_In_Step_Computation",
-     SolveStatus::kNumericalError},
-    {Ipopt::Maximum_CpuTime_Exceeded, "Maximum_CpuTime_Exceeded",
-     SolveStatus::kTimeLimit},
-    {Ipopt::Not_Enough_Degrees_Of_Freedom, "Not_Enough_Degrees_Of_Freedom",
-     SolveStatus::kNumericalError},
-    {Ipopt::Invalid_Problem_Definition, "Invalid_Problem_Definition",
-     SolveStatus::kNumericalError},
-    {Ipopt::Invalid_Option, "Invalid_Option", SolveStatus::kNumericalError},
-    {Ipopt::Invalid_Number_Detected, "Invalid_Number_Detected",
-     SolveStatus::kNumericalError},
-    {Ipopt::Unrecoverable_Exception, "Unrecoverable_Exception",
-     SolveStatus::kNumericalError},
-    {Ipopt::NonIpopt_Exception_Thrown, "NonIpopt_Exception_Thrown",
-     SolveStatus::kNumericalError},
-    {Ipopt::Insufficient_Memory, "Insufficient_Memory",
-     SolveStatus::kNumericalError},
-    {Ipopt::Internal_Error, "Internal_Error", SolveStatus::kNumericalError},
+#define BLADEPATH_IPOPT_CODE(code, status) \
+  {Ipopt::code, #code, SolveStatus::status},
+#include "solvers/ipopt/return_codes.def"
+#undef BLADEPATH_IPOPT_CODE
 };
 
 const CodeInfo* FindCode(int code) {
@@ -333,20 +298,6 @@ std::vector<OptionSpec> IpoptSolver::option_specs() const {
        {},
        "shift each change of face by one waypoint either way while that "
        "lowers the energy"},
-      {"detour_start",
-       T::kBool,
-       true,
-       {},
-       "if the solved path jumps through the solid, re-solve from four "
-       "detours round the part, each also evenly spaced "
-       "(docs/cut_search.md)"},
-      {"reuse_settled",
-       T::kBool,
-       true,
-       {},
-       "a search trial whose iterate reaches a settled result's face "
-       "assignment next to its path stops there and takes that result "
-       "(docs/ipopt.md)"},
   };
   for (OptionSpec& spec : search::SharedSearchOptionSpecs()) {
     specs.push_back(std::move(spec));

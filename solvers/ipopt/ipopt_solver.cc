@@ -44,8 +44,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   s.polish = options.at("polish").get<bool>();
   s.multi_start = search::SearchOptionOn(options, "multi_start");
   s.edge_search = search::SearchOptionOn(options, "edge_search");
-  s.reuse_settled = search::SearchOptionOn(options, "reuse_settled");
-  s.surface_path = search::SearchOptionOn(options, "surface_path");
+  s.shared = search::ReadSharedOptions(options);
   for (auto it = options.begin(); it != options.end(); ++it) {
     if (!ipopt::IsOwnKey(it.key())) s.ipopt[it.key()] = it.value();
   }
@@ -68,7 +67,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   } else if (s.init == "straight") {
     starts.push_back(StraightLinePath(problem));
     init = "straight";
-  } else if (s.surface_path &&
+  } else if (s.shared.surface_path &&
              (surface_path = search::ShortestSurfacePath(problem)).run) {
     starts.push_back(std::move(surface_path.path));
     init = "surface_path";

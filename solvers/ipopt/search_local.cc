@@ -50,7 +50,7 @@ search::LocalResult SearchLocal::Resolve(const Path& start,
       effort == search::Effort::kDetour ? kDetourStartCap : kTrialCap;
   const LevelOutcome o =
       SolveLevel(app_, problem_, settings_, budget_, &r.path, &state.faces, cap,
-                 settings_.reuse_settled ? &known_ : nullptr);
+                 settings_.shared.reuse_settled ? &known_ : nullptr);
   *total_rounds_ += o.rounds;
   state.last = o.last;
   state.stable = o.stable;

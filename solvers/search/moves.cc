@@ -172,6 +172,20 @@ std::vector<OptionSpec> SharedSearchOptionSpecs() {
        {},
        "re-solve from the best path over boundary samples (a dynamic "
        "program) if it lies in another basin (docs/cut_search.md)"},
+      {"detour_start",
+       T::kBool,
+       true,
+       {},
+       "if the solved path jumps through the solid, re-solve from four "
+       "detours round the part, each also evenly spaced "
+       "(docs/cut_search.md)"},
+      {"reuse_settled",
+       T::kBool,
+       true,
+       {},
+       "a run or search trial that reaches a settled result's face "
+       "assignment next to its path takes that result instead of "
+       "re-deriving it (docs/ipopt.md, docs/ceres.md)"},
       {"surface_path",
        T::kBool,
        true,

@@ -10,6 +10,13 @@ bool SearchOptionOn(const nlohmann::json& options, const std::string& key) {
   return !LocalSolverAlone(options) && options.at(key).get<bool>();
 }
 
+SharedOptions ReadSharedOptions(const nlohmann::json& options) {
+  SharedOptions s;
+  s.reuse_settled = SearchOptionOn(options, "reuse_settled");
+  s.surface_path = SearchOptionOn(options, "surface_path");
+  return s;
+}
+
 SearchPhaseSettings ReadSearchPhaseSettings(const nlohmann::json& options) {
   SearchPhaseSettings s = DefaultSearchPhaseSettings();
   s.cut_search = SearchOptionOn(options, "cut_search");

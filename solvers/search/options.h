@@ -19,6 +19,14 @@ bool LocalSolverAlone(const nlohmann::json& options);
 // search moves): as set, and off whenever the local solver runs alone.
 bool SearchOptionOn(const nlohmann::json& options, const std::string& key);
 
+// The shared options a backend's local solver and first stage read (the
+// search phase's own are SearchPhaseSettings).
+struct SharedOptions {
+  bool reuse_settled = true;  // take a settled result a run arrives at
+  bool surface_path = true;   // start from ShortestSurfacePath where it runs
+};
+SharedOptions ReadSharedOptions(const nlohmann::json& options);
+
 // The search phase's settings from a backend's resolved options: the
 // defaults, with cut_search, discrete_start and detour_start as set (all
 // off when the local solver runs alone).
