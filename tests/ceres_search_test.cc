@@ -98,5 +98,31 @@ TEST(CeresDetourStart, ReachesTheBasinOverTheTrailingEdge) {
   EXPECT_GT(without.metrics.energy, 1.3 * with.metrics.energy);
 }
 
+// Cross-check seed 1, cone18: start and goal almost opposite on a thin
+// elliptic cone. The multistart's coarse screening picks the winding the
+// other way round, 2.6e-4 higher; the projected start's re-solve reaches
+// Ipopt's (which starts from the projected chord).
+TEST(CeresProjectedChallenger, ReachesTheChordsWindingAfterAMultistart) {
+  const Problem problem = ParseProblem(nlohmann::json::parse(R"({
+    "name": "cone-winding",
+    "solid": {"type": "elliptic_cone", "semi_axis_a": 0.4808945832858471,
+              "semi_axis_b": 0.11336453724618721,
+              "apex_z": 6.9206089231406445, "z_min": 0.0, "z_max": 3.5},
+    "start": [0.3753770447824349, -0.040521443085914696, 0.9790644480897627],
+    "goal": [-0.20006928048653141, 0.034541836978943266, 3.3517889249914],
+    "waypoints": 18, "feasibility": "on_surface"})"));
+  const SolveResult ceres = testing::SolveWith("ceres", problem);
+  const SolveResult ipopt = testing::SolveWith("ipopt", problem);
+  ASSERT_EQ(ceres.status, SolveStatus::kConverged);
+  ASSERT_EQ(ipopt.status, SolveStatus::kConverged);
+  const double multistart =
+      ceres.details.at("multistart").at("refined_energies").at(0).get<double>();
+  EXPECT_GT(multistart, (1 + 1e-4) * ipopt.metrics.energy);
+  EXPECT_TRUE(ceres.details.at("projected_start").at("won").get<bool>());
+  EXPECT_NEAR(ceres.metrics.energy, ipopt.metrics.energy,
+              1e-8 * ipopt.metrics.energy);
+  EXPECT_LE(ceres.metrics.max_surface_gap, 1e-9);
+}
+
 }  // namespace
 }  // namespace bladepath

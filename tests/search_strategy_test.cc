@@ -362,6 +362,43 @@ TEST_F(SearchStrategyTest, DiscretePathOfAKnownStructureIsNotReSolved) {
   EXPECT_EQ(StartsFrom(fake.starts, d.path), 0);
 }
 
+// After a multistart the projected start at N is one more challenger, the
+// last re-solve; it replaces the incumbent only if lower.
+TEST_F(SearchStrategyTest, ProjectedChallengerIsTheLastReSolve) {
+  const double e0 = IncumbentEnergy();
+  for (const double projected : {0.9 * e0, 1.1 * e0}) {
+    Budget budget{CommonOptions{}};
+    FakeLocalSolver fake(&budget, {{2 * e0, true},
+                                   {2 * e0, true},
+                                   {2 * e0, true},
+                                   {2 * e0, true},
+                                   {projected, true}});
+    SearchPhaseSettings s = DetoursOnly();
+    s.projected_challenger = true;
+    const SearchPhaseResult r =
+        RunSearchPhase(problem_, fake, s, budget, incumbent_);
+    ASSERT_EQ(r.detour_energies.size(), 4u);
+    ASSERT_EQ(fake.starts.size(), 5u);
+    EXPECT_TRUE(fake.starts.back() == ProjectedStart(problem_, kN));
+    EXPECT_DOUBLE_EQ(r.projected_energy.get<double>(), projected);
+    EXPECT_EQ(r.projected_won, projected < e0);
+    EXPECT_EQ(std::any_cast<int>(r.best.state), projected < e0 ? 5 : 0);
+    nlohmann::json details;
+    WriteSearchDetails(r, &details);
+    EXPECT_EQ(details.at("projected_start").at("energy"), r.projected_energy);
+    EXPECT_EQ(details.at("projected_start").at("won").get<bool>(),
+              r.projected_won);
+  }
+  // Off by default: no sixth re-solve, a null energy.
+  Budget budget{CommonOptions{}};
+  FakeLocalSolver fake(&budget, {});
+  const SearchPhaseResult r =
+      RunSearchPhase(problem_, fake, DetoursOnly(), budget, incumbent_);
+  EXPECT_EQ(fake.starts.size(), r.detour_energies.size());
+  EXPECT_TRUE(r.projected_energy.is_null());
+  EXPECT_FALSE(r.projected_won);
+}
+
 TEST_F(SearchStrategyTest, DetailsHoldEveryKeyOfThePhase) {
   const double e0 = IncumbentEnergy();
   Budget budget{CommonOptions{}};

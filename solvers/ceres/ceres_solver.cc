@@ -39,6 +39,10 @@ SolveResult SolveFeasibility(const Problem& problem,
   const int n = problem.num_waypoints;
   Path path;
   std::vector<Path> also_refine;  // a distinct near-tied finalist, at N
+  // The multi-start chose a push-out, not the straight line or its
+  // projection (PushOutPaths' first two): the chord's own basin at N is
+  // still untried.
+  bool chose_push_out = false;
   std::string init = s.init == "auto" ? "multistart" : s.init;
   if (request.initial_path) init = "warm_start";
   // On a lofted blade the surface grid's shortest path stands in for the
@@ -136,6 +140,7 @@ SolveResult SolveFeasibility(const Problem& problem,
       screened_json.push_back(std::isfinite(e) ? json(e) : json(nullptr));
     }
     if (chosen < 0) chosen = order.empty() ? 0 : order[0];
+    chose_push_out = chosen > 1;
     details["multistart"] = {
         {"coarse_waypoints", nc},     {"candidates", candidates.size()},
         {"chosen", chosen},           {"screened_energies", screened_json},
@@ -187,6 +192,7 @@ SolveResult SolveFeasibility(const Problem& problem,
   search::SearchPhaseSettings phase =
       search::ReadSearchPhaseSettings(request.options);
   phase.started_on_surface_path = init == "surface_path";
+  phase.projected_challenger = chose_push_out;
   SearchLocal local(problem, s, budget, reuse, known_results);
   const search::SearchPhaseResult searched = search::RunSearchPhase(
       problem, local, phase, *budget, SearchLocal::ToResult(best));

@@ -14,6 +14,10 @@ using nlohmann::json;
 
 namespace {
 
+// A challenger within this relative energy of the incumbent has come back
+// to the incumbent's optimum.
+constexpr double kSameOptimum = 1e-9;
+
 // The straight line from start to goal dips into the solid by more than
 // this x its length: the path has to bend round the part, and which way is
 // a discrete choice. (A chord along one convex face dips by its sagitta, a
@@ -192,6 +196,24 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
                                               &out.detour_won, nullptr));
     }
   }
+  if (settings.projected_challenger && !budget.Exhausted()) {
+    const double e = resolve(ProjectedStart(problem, n), Effort::kTrial);
+    if (std::isfinite(e)) {
+      out.projected_energy = e;
+      LocalResult challenger = std::move(trial);
+      // Back at the incumbent's energy it is the incumbent's optimum (the
+      // usual case): nothing new to search.
+      const bool elsewhere =
+          std::abs(e - best.energy) > kSameOptimum * best.energy;
+      if (elsewhere && e <= best.energy * (1.0 + kChallengerSearchMargin)) {
+        search(&challenger);
+      }
+      if (challenger.energy < best.energy * (1.0 - 1e-12)) {
+        best = std::move(challenger);
+        out.projected_won = true;
+      }
+    }
+  }
   out.settled_reuses = solver.settled_reuses();
   return out;
 }
@@ -211,6 +233,8 @@ void WriteSearchDetails(const SearchPhaseResult& r, json* details) {
       {"won", r.discrete_won}};
   (*details)["detour_start"] = {{"energies", r.detour_energies},
                                 {"won", r.detour_won}};
+  (*details)["projected_start"] = {{"energy", r.projected_energy},
+                                   {"won", r.projected_won}};
 }
 
 }  // namespace bladepath::search

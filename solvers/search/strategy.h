@@ -38,6 +38,12 @@ struct SearchPhaseSettings {
   // (surface_path.h), a global opinion on which way round the part the path
   // goes: the detours do not stand in for the discrete program then.
   bool started_on_surface_path = false;
+  // The first stage picked its start by screening several at a coarse
+  // count (a multistart), which can settle in another basin than the
+  // straight line's own: the projected start (ProjectedStart) at N is
+  // re-solved as one more challenger, after the other searches, and
+  // searched only if it does not come back to the incumbent's energy.
+  bool projected_challenger = false;
 };
 
 // The settings every backend runs the phase with unless it says otherwise.
@@ -52,6 +58,8 @@ struct SearchPhaseResult {
   bool discrete_won = false;
   nlohmann::json detour_energies = nlohmann::json::array();
   bool detour_won = false;
+  nlohmann::json projected_energy;  // null: not run or did not settle
+  bool projected_won = false;
   int settled_reuses = 0;
 };
 
@@ -63,8 +71,8 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
                                  const SearchPhaseSettings& settings,
                                  const Budget& budget, LocalResult incumbent);
 
-// The details keys cut_search, discrete_start, detour_start and
-// settled_reuses, written into `details`.
+// The details keys cut_search, discrete_start, detour_start,
+// projected_start and settled_reuses, written into `details`.
 void WriteSearchDetails(const SearchPhaseResult& r, nlohmann::json* details);
 
 }  // namespace bladepath::search
