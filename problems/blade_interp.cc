@@ -80,6 +80,19 @@ double Pchip::operator()(double t) const {
   return h00 * y_[i] + h10 * h * d_[i] + h01 * y_[i + 1] + h11 * h * d_[i + 1];
 }
 
+double Pchip::Slope(double t) const {
+  if (x_.size() < 2 || t < x_.front() || t > x_.back()) return 0.0;
+  const size_t i = t == x_.back() ? x_.size() - 2
+                                  : std::upper_bound(x_.begin(), x_.end(), t) -
+                                        x_.begin() - 1;
+  const double h = x_[i + 1] - x_[i];
+  if (!(h > 0.0)) return d_[i + 1];  // t on a step's last knot
+  const double u = (t - x_[i]) / h;
+  const double g00 = 6 * u * u - 6 * u, g10 = 3 * u * u - 4 * u + 1;
+  const double g11 = 3 * u * u - 2 * u;
+  return g00 * (y_[i] - y_[i + 1]) / h + g10 * d_[i] + g11 * d_[i + 1];
+}
+
 std::vector<double> NaturalSecondDerivatives(const std::vector<double>& x,
                                              const std::vector<double>& y) {
   const size_t n = x.size();

@@ -23,6 +23,9 @@ class Pchip {
   // otherwise (callers name the field).
   Pchip(const std::vector<double>& x, const std::vector<double>& y);
   double operator()(double t) const;
+  // The derivative (one-sided from the right at a knot, from the left at the
+  // last one; 0 outside the knots, where the value is held).
+  double Slope(double t) const;
 
  private:
   std::vector<double> x_, y_, d_;  // knots, values, slopes

@@ -42,23 +42,26 @@ BladeLoftFace::BladeLoftFace(std::string name,
   for (int j = 0; j < J; ++j) {
     const double s = double(j) / (J - 1);
     const BladeSurface::Frame f = surface_->SpanFrame(s);
-    const double z = f.ref_z.v;
-    grid_z_.push_back(z);
+    const size_t first = grid_.size();
     for (int k = 0; k <= K; k += 2) {
-      const Vec2 q = surface_->KnotPoint(f, k);
-      grid_.emplace_back(q.x(), q.y(), z);
+      grid_.push_back(surface_->Place(f, surface_->KnotPoint(f, k)));
     }
     const Vec2 a = surface_->KnotPoint(f, 0), b = surface_->KnotPoint(f, K);
     for (int i = 1; i <= 3; ++i) {
-      const Vec2 q = b + 0.25 * i * (a - b);
-      grid_.emplace_back(q.x(), q.y(), z);
+      grid_.push_back(surface_->Place(f, b + 0.25 * i * (a - b)));
     }
+    double lo = kInf, hi = -kInf;
+    for (size_t i = first; i < grid_.size(); ++i) {
+      lo = std::min(lo, grid_[i].z());
+      hi = std::max(hi, grid_[i].z());
+    }
+    grid_z_.emplace_back(lo, hi);
   }
 }
 
 Vec3 BladeLoftFace::SurfacePoint(double phi, double s) const {
-  const Vec2 q = surface_->Eval(phi, s).p;
-  return Vec3(q.x(), q.y(), surface_->Z(s).v);
+  const BladeSurface::Frame f = surface_->SpanFrame(s);
+  return surface_->Place(f, surface_->Eval(phi, f).p);
 }
 
 BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(const Vec2& q,
@@ -175,16 +178,12 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(
   return out;
 }
 
-BladeLoftFace::Jet BladeLoftFace::Compute(const Vec3& p) const {
+BladeLoftFace::PlaneJet BladeLoftFace::ComputeInPlane(
+    const Vec2& q, const BladeSurface::Frame& frame) const {
   const BladeSurface& S = *surface_;
-  const double s = S.SpanAt(p.z());
-  const Sample1d z = S.Z(s);
-  const double s1 = 1.0 / z.d1, s2 = -z.d2 / (z.d1 * z.d1 * z.d1);
-  const Vec2 q(p.x(), p.y());
-  const BladeSurface::Frame frame = S.SpanFrame(s);
   const InPlane hit = NearestInPlane(q, frame);
   const double o = S.orientation();
-  // F, dF/dq, dF/ds and the (q, s) Hessian, then chained through s(z).
+  // F, dF/dq, dF/ds and the (q, s) Hessian.
   double f = 0.0, f_s = 0.0, f_ss = 0.0;
   Vec2 f_q = Vec2::Zero(), f_qs = Vec2::Zero();
   Mat2 f_qq = Mat2::Zero();
@@ -252,13 +251,71 @@ BladeLoftFace::Jet BladeLoftFace::Compute(const Vec3& p) const {
       }
     }
   }
+  return PlaneJet{f, f_s, f_ss, f_q, f_qs, f_qq};
+}
+
+BladeLoftFace::Jet BladeLoftFace::Compute(const Vec3& p) const {
+  const BladeSurface& S = *surface_;
+  if (S.tilted()) return ComputeTilted(p);
+  // Sections in planes z = z(s): chained through s(z).
+  const double s = S.SpanAt(p.z());
+  const Sample1d z = S.Z(s);
+  const double s1 = 1.0 / z.d1, s2 = -z.d2 / (z.d1 * z.d1 * z.d1);
+  const BladeSurface::Frame frame = S.SpanFrame(s);
+  const PlaneJet d = ComputeInPlane(Vec2(p.x(), p.y()), frame);
   Jet jet;
-  jet.f = f;
-  jet.g << f_q, f_s * s1;
-  jet.h.topLeftCorner<2, 2>() = 0.5 * (f_qq + f_qq.transpose());
-  jet.h.block<2, 1>(0, 2) = f_qs * s1;
-  jet.h.block<1, 2>(2, 0) = (f_qs * s1).transpose();
-  jet.h(2, 2) = f_ss * s1 * s1 + f_s * s2;
+  jet.f = d.f;
+  jet.g << d.f_q, d.f_s * s1;
+  jet.h.topLeftCorner<2, 2>() = 0.5 * (d.f_qq + d.f_qq.transpose());
+  jet.h.block<2, 1>(0, 2) = d.f_qs * s1;
+  jet.h.block<1, 2>(2, 0) = (d.f_qs * s1).transpose();
+  jet.h(2, 2) = d.f_ss * s1 * s1 + d.f_s * s2;
+  return jet;
+}
+
+BladeLoftFace::Jet BladeLoftFace::ComputeTilted(const Vec3& p) const {
+  // F(p) = d(u(p), s(p)): s(p) the root of g = n(s) . (p - r(s)), u the
+  // in-plane coordinates m_i(s) . (p - r(s)) (m_i the columns of M). The
+  // derivatives of s by implicit differentiation of g = 0, those of u and
+  // F by the chain rule.
+  const BladeSurface& S = *surface_;
+  const double s = S.SectionSpan(p);
+  const BladeSurface::Frame frame = S.SpanFrame(s);
+  const BladeSurface::Plane& pl = frame.plane;
+  const Vec3 e = p - pl.r;
+  const Vec3 n = pl.m.col(2), n_s = pl.m_s.col(2), n_ss = pl.m_ss.col(2);
+  const double g_s = n_s.dot(e) - n.dot(pl.r_s);
+  const double g_ss = n_ss.dot(e) - 2.0 * n_s.dot(pl.r_s) - n.dot(pl.r_ss);
+  const Vec3 sp = -n / g_s;  // ds/dp
+  const Mat3 spp = -(g_ss * sp * sp.transpose() + n_s * sp.transpose() +
+                     sp * n_s.transpose()) /
+                   g_s;
+  Mat3 jac;  // rows du_0/dp, du_1/dp, ds/dp
+  Mat3 u_pp[2];
+  Vec2 u;
+  for (int i = 0; i < 2; ++i) {
+    const Vec3 m = pl.m.col(i), m_s = pl.m_s.col(i), m_ss = pl.m_ss.col(i);
+    u[i] = m.dot(e);
+    const double a = m_s.dot(e) - m.dot(pl.r_s);  // du_i/ds at fixed p
+    const double b = m_ss.dot(e) - 2.0 * m_s.dot(pl.r_s) - m.dot(pl.r_ss);
+    jac.row(i) = (m + a * sp).transpose();
+    u_pp[i] = m_s * sp.transpose() + sp * m_s.transpose() +
+              b * sp * sp.transpose() + a * spp;
+  }
+  jac.row(2) = sp.transpose();
+  const PlaneJet d = ComputeInPlane(u, frame);
+  Mat3 hd;
+  hd.topLeftCorner<2, 2>() = 0.5 * (d.f_qq + d.f_qq.transpose());
+  hd.block<2, 1>(0, 2) = d.f_qs;
+  hd.block<1, 2>(2, 0) = d.f_qs.transpose();
+  hd(2, 2) = d.f_ss;
+  const Vec3 gd(d.f_q.x(), d.f_q.y(), d.f_s);
+  Jet jet;
+  jet.f = d.f;
+  jet.g = jac.transpose() * gd;
+  const Mat3 h = jac.transpose() * hd * jac + d.f_q.x() * u_pp[0] +
+                 d.f_q.y() * u_pp[1] + d.f_s * spp;
+  jet.h = 0.5 * (h + h.transpose());
   return jet;
 }
 
@@ -303,33 +360,55 @@ struct Patch {
   Vec3 x, x_a, x_s, x_aa, x_as, x_ss;
 };
 
+Vec3 Lift2(const Vec2& v) { return Vec3(v.x(), v.y(), 0.0); }
+
+// The in-plane patch point (a in place of phi) placed in the blade frame:
+// r + M (q, 0) and its derivatives.
+Patch Lift(const BladeSurface& S, const BladeSurface::Frame& f,
+           const BladeSurface::Section& c) {
+  Patch pt;
+  if (!S.tilted()) {
+    const Sample1d& z = f.ref_z;
+    pt.x << c.p, z.v;
+    pt.x_a << c.p_f, 0.0;
+    pt.x_s << c.p_s, z.d1;
+    pt.x_aa << c.p_ff, 0.0;
+    pt.x_as << c.p_fs, 0.0;
+    pt.x_ss << c.p_ss, z.d2;
+    return pt;
+  }
+  const BladeSurface::Plane& pl = f.plane;
+  const Vec3 q = Lift2(c.p), q_a = Lift2(c.p_f), q_s = Lift2(c.p_s);
+  pt.x = pl.r + pl.m * q;
+  pt.x_a = pl.m * q_a;
+  pt.x_s = pl.r_s + pl.m_s * q + pl.m * q_s;
+  pt.x_aa = pl.m * Lift2(c.p_ff);
+  pt.x_as = pl.m_s * q_a + pl.m * Lift2(c.p_fs);
+  pt.x_ss = pl.r_ss + pl.m_ss * q + 2.0 * (pl.m_s * q_s) + pl.m * Lift2(c.p_ss);
+  return pt;
+}
+
 }  // namespace
 
 BladeLoftFace::Candidate BladeLoftFace::Minimise(const Vec3& p,
                                                  Candidate c) const {
   const BladeSurface& S = *surface_;
   auto eval = [&](double a, double s) {
-    Patch pt;
-    const Sample1d z = S.Z(s);
+    const BladeSurface::Frame frame = S.SpanFrame(s);
+    BladeSurface::Section sec;  // the in-plane patch point, a for phi
     if (!c.strip) {
-      const BladeSurface::Frame frame = S.SpanFrame(s);
-      const BladeSurface::Section sec = S.Eval(a, frame);
-      pt.x << sec.p, z.v;
-      pt.x_a << sec.p_f, 0.0;
-      pt.x_s << sec.p_s, z.d1;
-      pt.x_aa << sec.p_ff, 0.0;
-      pt.x_as << sec.p_fs, 0.0;
-      pt.x_ss << sec.p_ss, z.d2;
+      sec = S.Eval(a, frame);
     } else {
-      const BladeSurface::Section ca = S.Eval(0.0, s), cb = S.Eval(kTwoPi, s);
-      pt.x << cb.p + a * (ca.p - cb.p), z.v;
-      pt.x_a << ca.p - cb.p, 0.0;
-      pt.x_s << cb.p_s + a * (ca.p_s - cb.p_s), z.d1;
-      pt.x_aa.setZero();
-      pt.x_as << ca.p_s - cb.p_s, 0.0;
-      pt.x_ss << cb.p_ss + a * (ca.p_ss - cb.p_ss), z.d2;
+      const BladeSurface::Section ca = S.Eval(0.0, frame);
+      const BladeSurface::Section cb = S.Eval(kTwoPi, frame);
+      sec.p = cb.p + a * (ca.p - cb.p);
+      sec.p_f = ca.p - cb.p;
+      sec.p_s = cb.p_s + a * (ca.p_s - cb.p_s);
+      sec.p_ff.setZero();
+      sec.p_fs = ca.p_s - cb.p_s;
+      sec.p_ss = cb.p_ss + a * (ca.p_ss - cb.p_ss);
     }
-    return pt;
+    return Lift(S, frame, sec);
   };
   const Vec2 lo(0.0, S.s_min());
   const Vec2 hi(c.strip ? 1.0 : kTwoPi, S.s_max());
@@ -407,8 +486,9 @@ std::vector<BladeLoftFace::Candidate> BladeLoftFace::Starts(
   double best = kInf;
   // The in-plane nearest point of the section through p (clamped to the
   // surface's span) is on the surface, so it bounds the distance.
-  const double sp = std::clamp(S.SpanAt(p.z()), S.s_min(), S.s_max());
-  const InPlane hit = NearestInPlane(Vec2(p.x(), p.y()), sp);
+  const double sp = std::clamp(S.SectionSpan(p), S.s_min(), S.s_max());
+  const BladeSurface::Frame frame = S.SpanFrame(sp);
+  const InPlane hit = NearestInPlane(S.InPlane(frame, p), frame);
   const bool strip = hit.kind == Kind::kSegment;
   Candidate c{strip, hit.t, sp, 0.0};
   if (hit.kind == Kind::kCornerSuction) c.a = 0.0;
@@ -422,11 +502,10 @@ std::vector<BladeLoftFace::Candidate> BladeLoftFace::Starts(
   const int J = BladeSurface::kStations;
   int best_index = -1;
   double best2 = best * best;
-  const int j0 =
-      std::lower_bound(grid_z_.begin(), grid_z_.end(), p.z() - best) -
-      grid_z_.begin();
-  for (int j = std::max(0, j0 - 1); j < J; ++j) {
-    if (grid_z_[j] > p.z() + best && j > j0) break;
+  for (int j = 0; j < J; ++j) {
+    if (grid_z_[j].second < p.z() - best || grid_z_[j].first > p.z() + best) {
+      continue;
+    }
     for (int i = 0; i < kGridPerStation; ++i) {
       const int idx = j * kGridPerStation + i;
       const double d2 = (grid_[idx] - p).squaredNorm();
@@ -451,10 +530,10 @@ std::vector<BladeLoftFace::Candidate> BladeLoftFace::Starts(
 
 Vec3 BladeLoftFace::CandidatePoint(const Candidate& c) const {
   if (!c.strip) return SurfacePoint(c.a, c.s);
-  const BladeSurface::Section ca = surface_->Eval(0.0, c.s);
-  const BladeSurface::Section cb = surface_->Eval(kTwoPi, c.s);
-  const Vec2 q = cb.p + c.a * (ca.p - cb.p);
-  return Vec3(q.x(), q.y(), surface_->Z(c.s).v);
+  const BladeSurface::Frame f = surface_->SpanFrame(c.s);
+  const BladeSurface::Section ca = surface_->Eval(0.0, f);
+  const BladeSurface::Section cb = surface_->Eval(kTwoPi, f);
+  return surface_->Place(f, cb.p + c.a * (ca.p - cb.p));
 }
 
 bool BladeLoftFace::NearestSurfacePoint(const Vec3& p, Vec3* nearest) const {
@@ -475,7 +554,8 @@ std::vector<Vec3> BladeLoftFace::SurfaceStationaryPoints(const Vec3& p) const {
   if (NearestSurfacePoint(p, &nearest)) points.push_back(nearest);
   // Local minima from the in-plane nearest points of the end sections.
   for (double s : {surface_->s_min(), surface_->s_max()}) {
-    const InPlane hit = NearestInPlane(Vec2(p.x(), p.y()), s);
+    const BladeSurface::Frame f = surface_->SpanFrame(s);
+    const InPlane hit = NearestInPlane(surface_->InPlane(f, p), f);
     Candidate c{hit.kind == Kind::kSegment, hit.t, s, 0.0};
     if (hit.kind == Kind::kCornerPressure) c.a = kTwoPi;
     if (hit.kind == Kind::kCornerSuction) c.a = 0.0;

@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "problems/blade_surface.h"
@@ -58,6 +59,16 @@ class BladeLoftFace final : public Face {
   };
   const Jet& Evaluate(const Vec3& p) const;
   Jet Compute(const Vec3& p) const;
+  Jet ComputeTilted(const Vec3& p) const;
+  // The in-plane signed distance d(q, s) and its (q, s) derivatives.
+  struct PlaneJet {
+    double f = 0.0, f_s = 0.0, f_ss = 0.0;
+    Eigen::Vector2d f_q = Eigen::Vector2d::Zero(),
+                    f_qs = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d f_qq = Eigen::Matrix2d::Zero();
+  };
+  PlaneJet ComputeInPlane(const Eigen::Vector2d& q,
+                          const BladeSurface::Frame& frame) const;
 
   struct Candidate {
     bool strip = false;  // the trailing-edge strip (a = tau) or side (a = phi)
@@ -77,7 +88,7 @@ class BladeLoftFace final : public Face {
   static constexpr int kGridSide = BladeSurface::kKnots / 2 + 1;
   static constexpr int kGridPerStation = kGridSide + 3;
   std::vector<Vec3> grid_;
-  std::vector<double> grid_z_;
+  std::vector<std::pair<double, double>> grid_z_;  // each station's z range
 };
 
 }  // namespace bladepath

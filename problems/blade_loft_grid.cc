@@ -13,7 +13,8 @@ namespace {
 
 using Vec2 = Eigen::Vector2d;
 
-// Knots every `stride`, sections evenly spaced in z; each section's span
+// Knots every `stride`, sections whose axis points are evenly spaced in z;
+// each section's span
 // frame is made the first time one of its points is asked for.
 class LoftGrid final : public SurfaceGrid {
  public:
@@ -30,8 +31,7 @@ class LoftGrid final : public SurfaceGrid {
     std::optional<BladeSurface::Frame>& f = frames_[j];
     if (!f)
       f = surface_.SpanFrame(surface_.SpanAt(z0_ + (z1_ - z0_) * j / (nv - 1)));
-    const Eigen::Vector2d q = surface_.KnotPoint(*f, i * stride_);
-    return Vec3(q.x(), q.y(), f->ref_z.v);
+    return surface_.Place(*f, surface_.KnotPoint(*f, i * stride_));
   }
 
  private:

@@ -18,7 +18,6 @@ std::shared_ptr<const Solid> MakeBladeSolid(const BladeOuterShape& shape,
   }
   auto surface = std::make_shared<const BladeSurface>(shape, field);
   auto loft = std::make_unique<BladeLoftFace>("loft", surface);
-  const double z0 = surface->Z(s0).v, z1 = surface->Z(s1).v;
   // Box: the section knots at the stations in [s0, s1] and at both ends.
   BoundingBox box{Vec3::Constant(1e300), Vec3::Constant(-1e300)};
   std::vector<double> spans = {s0, s1};
@@ -29,8 +28,7 @@ std::shared_ptr<const Solid> MakeBladeSolid(const BladeOuterShape& shape,
   for (double s : spans) {
     const BladeSurface::Frame f = surface->SpanFrame(s);
     for (int k = 0; k <= BladeSurface::kKnots; ++k) {
-      const Eigen::Vector2d q = surface->KnotPoint(f, k);
-      const Vec3 p(q.x(), q.y(), f.ref_z.v);
+      const Vec3 p = surface->Place(f, surface->KnotPoint(f, k));
       box.min = box.min.cwiseMin(p);
       box.max = box.max.cwiseMax(p);
     }
@@ -41,10 +39,17 @@ std::shared_ptr<const Solid> MakeBladeSolid(const BladeOuterShape& shape,
   box.max += pad;
   std::vector<std::unique_ptr<Face>> faces;
   faces.push_back(std::move(loft));
+  // Closed by the section planes at s0 and s1 (z = const when untilted).
+  const BladeSurface::Frame f0 = surface->SpanFrame(s0);
+  const BladeSurface::Frame f1 = surface->SpanFrame(s1);
+  const Vec3 n0 = surface->Normal(f0);
+  const Vec3 n1 = Vec3::Zero() - surface->Normal(f1);  // no -0 in print
   faces.push_back(std::make_unique<QuadricFace>(
-      "root", QuadricCoefficients{Mat3::Zero(), Vec3(0, 0, 1), -z0}, field));
+      "root", QuadricCoefficients{Mat3::Zero(), n0, -n0.dot(surface->Axis(f0))},
+      field));
   faces.push_back(std::make_unique<QuadricFace>(
-      "tip", QuadricCoefficients{Mat3::Zero(), Vec3(0, 0, -1), z1}, field));
+      "tip", QuadricCoefficients{Mat3::Zero(), n1, -n1.dot(surface->Axis(f1))},
+      field));
   if (parameters.is_null()) {
     parameters = {{"type", "windio_blade"}, {"span", {s0, s1}}};
   }
@@ -68,14 +73,15 @@ Vec3 BladeSurfacePoint(const Solid& solid, const nlohmann::json& coordinates,
   const double s = GetNumber(coordinates, "s", field);
   const std::string side = GetString(coordinates, "side", field);
   const double x_c = GetNumber(coordinates, "x_c", field);
-  // The solid's span from its cutting planes.
+  // Within the solid's span: the axis point between its cutting planes.
   const BladeSurface& surface = loft->surface();
-  const double z = surface.Z(s).v;
-  const double z0 = -solid.face(1).Value(Vec3::Zero());
-  const double z1 = solid.face(2).Value(Vec3::Zero());
-  if (!(z >= z0 - 1e-12 * (1 + std::abs(z0)) &&
-        z <= z1 + 1e-12 * (1 + std::abs(z1))) ||
-      !std::isfinite(s)) {
+  if (!std::isfinite(s)) {
+    throw InputError(Join(field, "s"), "must lie within the solid's span");
+  }
+  const Vec3 axis = surface.Axis(surface.SpanFrame(s));
+  const double tol = 1e-12 * (1.0 + axis.norm());
+  if (!(solid.face(1).Value(axis) >= -tol &&
+        solid.face(2).Value(axis) >= -tol)) {
     throw InputError(Join(field, "s"), "must lie within the solid's span");
   }
   if (side != "suction" && side != "pressure") {

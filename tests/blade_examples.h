@@ -1,7 +1,8 @@
 #pragma once
 // The example blades of the blade tests: a blade of circles (a cylinder, so
 // with closed forms) and a twisted, prebent 20 m blade of NACA-like
-// sections, built in code so that no windIO file is needed.
+// sections (and that blade read as windIO 2.x, its sections then normal to a
+// curved reference axis), built in code so that no windIO file is needed.
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -98,6 +99,16 @@ inline BladeOuterShape NacaBlade() {
   b.ref_x = Curve({0.0, 0.5, 1.0}, {0.0, -0.1, -0.5});
   b.ref_y = Curve({0.0, 1.0}, {0.0, 0.1});
   b.ref_z = Curve({0.0, 1.0}, {0.0, 20.0});
+  return b;
+}
+
+// The same blade as windIO 2.x gives it, with a reference axis curved in x
+// and in y (up to 16 degrees of tilt): its sections lie normal to the axis.
+inline BladeOuterShape TiltedNacaBlade() {
+  BladeOuterShape b = NacaBlade();
+  b.windio_major = 2;
+  b.ref_x = Curve({0.0, 0.4, 0.7, 1.0}, {0.0, -0.3, -0.9, -2.2});
+  b.ref_y = Curve({0.0, 0.5, 1.0}, {0.0, 0.2, 0.9});
   return b;
 }
 

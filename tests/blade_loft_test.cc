@@ -30,9 +30,21 @@ Vec2 InwardNormal(const BladeSurface& surface, double phi, double s) {
   return surface.orientation() * Vec2(t.y(), -t.x());
 }
 
+// A section plane's in-plane vector v in the blade frame.
+Vec3 InBlade(const BladeSurface& surface, double s, const Vec2& v) {
+  const BladeSurface::Frame f = surface.SpanFrame(s);
+  return surface.Place(f, v) - surface.Place(f, Vec2::Zero());
+}
+
 Vec3 Offset(const BladeLoftFace& face, double phi, double s, double d) {
   const Vec2 n = InwardNormal(face.surface(), phi, s);
-  return face.SurfacePoint(phi, s) + d * Vec3(n.x(), n.y(), 0.0);
+  return face.SurfacePoint(phi, s) + d * InBlade(face.surface(), s, n);
+}
+
+// The example blades: sections in planes z = const and normal to a curved
+// axis.
+std::vector<BladeOuterShape> Blades() {
+  return {NacaBlade(), testing::TiltedNacaBlade()};
 }
 
 // Points round a NACA blade: on, just off and further off the sides
@@ -61,15 +73,13 @@ std::vector<Vec3> TestPoints(const BladeLoftFace& face) {
     const Vec2 mid = 0.5 * (a.p + b.p);
     const Vec2 d = (a.p - b.p).normalized();
     const Vec2 back = surface.orientation() * Vec2(-d.y(), d.x());
-    const double z = surface.Z(s).v;
+    const BladeSurface::Frame f = surface.SpanFrame(s);
     for (double e : {1e-4, 0.01, 0.2}) {
-      const Vec2 q = mid + e * back;  // behind the segment
-      points.emplace_back(q.x(), q.y(), z);
+      points.push_back(surface.Place(f, mid + e * back));  // behind the segment
     }
-    const Vec2 in = mid - 2e-4 * back;  // just inside the segment
-    points.emplace_back(in.x(), in.y(), z);
-    const Vec2 corner = a.p + 0.01 * (back + d);  // beyond the suction corner
-    points.emplace_back(corner.x(), corner.y(), z);
+    // Just inside the segment, and beyond the suction corner.
+    points.push_back(surface.Place(f, mid - 2e-4 * back));
+    points.push_back(surface.Place(f, a.p + 0.01 * (back + d)));
   }
   return points;
 }
@@ -101,38 +111,42 @@ TEST(BladeInterp, PchipIsExactOnLinesAndHoldsSteps) {
 
 // F's gradient and Hessian against central differences of F and grad F.
 TEST(BladeLoft, GradientAndHessianMatchCentralDifferences) {
-  const auto face = Loft(NacaBlade());
-  const double h = 1e-6;
-  int checked = 0;
-  for (const Vec3& p : TestPoints(*face)) {
-    const Vec3 g = face->Gradient(p);
-    const Mat3 hess = face->Hessian(p);
-    Vec3 fd_g;
-    Mat3 fd_h;
-    for (int i = 0; i < 3; ++i) {
-      const Vec3 e = h * Vec3::Unit(i);
-      fd_g[i] = (face->Value(p + e) - face->Value(p - e)) / (2 * h);
-      fd_h.col(i) = (face->Gradient(p + e) - face->Gradient(p - e)) / (2 * h);
+  for (const BladeOuterShape& blade : Blades()) {
+    const auto face = Loft(blade);
+    const double h = 1e-6;
+    int checked = 0;
+    for (const Vec3& p : TestPoints(*face)) {
+      const Vec3 g = face->Gradient(p);
+      const Mat3 hess = face->Hessian(p);
+      Vec3 fd_g;
+      Mat3 fd_h;
+      for (int i = 0; i < 3; ++i) {
+        const Vec3 e = h * Vec3::Unit(i);
+        fd_g[i] = (face->Value(p + e) - face->Value(p - e)) / (2 * h);
+        fd_h.col(i) = (face->Gradient(p + e) - face->Gradient(p - e)) / (2 * h);
+      }
+      EXPECT_LE((fd_g - g).norm(), 1e-7 * (1.0 + g.norm())) << p.transpose();
+      EXPECT_LE((fd_h - hess).norm(), 1e-5 * (1.0 + hess.norm()))
+          << p.transpose() << "\n"
+          << hess << "\nfd\n"
+          << fd_h;
+      EXPECT_LE((hess - hess.transpose()).norm(), 1e-12 * (1.0 + hess.norm()));
+      ++checked;
     }
-    EXPECT_LE((fd_g - g).norm(), 1e-7 * (1.0 + g.norm())) << p.transpose();
-    EXPECT_LE((fd_h - hess).norm(), 1e-5 * (1.0 + hess.norm()))
-        << p.transpose() << "\n"
-        << hess << "\nfd\n"
-        << fd_h;
-    EXPECT_LE((hess - hess.transpose()).norm(), 1e-12 * (1.0 + hess.norm()));
-    ++checked;
+    EXPECT_GT(checked, 200);
   }
-  EXPECT_GT(checked, 200);
 }
 
 // F = 0 on the surface, F > 0 inside, and F is the in-plane signed distance.
 TEST(BladeLoft, ValueIsTheInPlaneSignedDistance) {
-  const auto face = Loft(NacaBlade());
-  for (double s : {0.1, 0.5, 0.9}) {
-    for (double phi : {0.9, 1.5, M_PI, 4.0, 5.4}) {
-      EXPECT_NEAR(face->Value(face->SurfacePoint(phi, s)), 0.0, 1e-12);
-      EXPECT_NEAR(face->Value(Offset(*face, phi, s, 0.003)), 0.003, 1e-12);
-      EXPECT_NEAR(face->Value(Offset(*face, phi, s, -0.3)), -0.3, 1e-12);
+  for (const BladeOuterShape& blade : Blades()) {
+    const auto face = Loft(blade);
+    for (double s : {0.1, 0.5, 0.9}) {
+      for (double phi : {0.9, 1.5, M_PI, 4.0, 5.4}) {
+        EXPECT_NEAR(face->Value(face->SurfacePoint(phi, s)), 0.0, 1e-12);
+        EXPECT_NEAR(face->Value(Offset(*face, phi, s, 0.003)), 0.003, 1e-12);
+        EXPECT_NEAR(face->Value(Offset(*face, phi, s, -0.3)), -0.3, 1e-12);
+      }
     }
   }
 }
@@ -142,20 +156,43 @@ TEST(BladeLoft, ValueIsTheInPlaneSignedDistance) {
 // derivatives.
 struct BruteForce {
   const BladeSurface& surface;
-  Vec3 Point(bool strip, double a, double s, Vec3* x_a, Vec3* x_s) const {
-    const double z = surface.Z(s).v, z_s = surface.Z(s).d1;
+  // The in-plane patch point q(a, s) and its derivatives, placed at
+  // x = r + M (q, 0) (M = I, r = (0, 0, z) untilted).
+  struct Lifted {
+    Vec3 x, x_a, x_s, x_aa, x_as, x_ss;
+  };
+  static Vec3 L(const Vec2& v) { return Vec3(v.x(), v.y(), 0.0); }
+  Lifted Lift(bool strip, double a, double s) const {
+    const BladeSurface::Frame f = surface.SpanFrame(s);
+    BladeSurface::Section c;
     if (!strip) {
-      const BladeSurface::Section c = surface.Eval(a, s);
-      *x_a << c.p_f, 0.0;
-      *x_s << c.p_s, z_s;
-      return Vec3(c.p.x(), c.p.y(), z);
+      c = surface.Eval(a, f);
+    } else {
+      const BladeSurface::Section ca = surface.Eval(0.0, f);
+      const BladeSurface::Section cb = surface.Eval(kTwoPi, f);
+      c.p = cb.p + a * (ca.p - cb.p);
+      c.p_f = ca.p - cb.p;
+      c.p_ff.setZero();
+      c.p_s = cb.p_s + a * (ca.p_s - cb.p_s);
+      c.p_fs = ca.p_s - cb.p_s;
+      c.p_ss = cb.p_ss + a * (ca.p_ss - cb.p_ss);
     }
-    const BladeSurface::Section ca = surface.Eval(0.0, s);
-    const BladeSurface::Section cb = surface.Eval(kTwoPi, s);
-    *x_a << ca.p - cb.p, 0.0;
-    *x_s << cb.p_s + a * (ca.p_s - cb.p_s), z_s;
-    const Vec2 q = cb.p + a * (ca.p - cb.p);
-    return Vec3(q.x(), q.y(), z);
+    const BladeSurface::Plane& m = f.plane;
+    Lifted out;
+    out.x = m.r + m.m * L(c.p);
+    out.x_a = m.m * L(c.p_f);
+    out.x_s = m.r_s + m.m_s * L(c.p) + m.m * L(c.p_s);
+    out.x_aa = m.m * L(c.p_ff);
+    out.x_as = m.m_s * L(c.p_f) + m.m * L(c.p_fs);
+    out.x_ss =
+        m.r_ss + m.m_ss * L(c.p) + 2.0 * m.m_s * L(c.p_s) + m.m * L(c.p_ss);
+    return out;
+  }
+  Vec3 Point(bool strip, double a, double s, Vec3* x_a, Vec3* x_s) const {
+    const Lifted l = Lift(strip, a, s);
+    *x_a = l.x_a;
+    *x_s = l.x_s;
+    return l.x;
   }
   struct Sample {
     double d2;
@@ -165,19 +202,10 @@ struct BruteForce {
   // Second derivatives of a patch point.
   void Second(bool strip, double a, double s, Vec3* x_aa, Vec3* x_as,
               Vec3* x_ss) const {
-    const double z_ss = surface.Z(s).d2;
-    if (!strip) {
-      const BladeSurface::Section c = surface.Eval(a, s);
-      *x_aa << c.p_ff, 0.0;
-      *x_as << c.p_fs, 0.0;
-      *x_ss << c.p_ss, z_ss;
-      return;
-    }
-    const BladeSurface::Section ca = surface.Eval(0.0, s);
-    const BladeSurface::Section cb = surface.Eval(kTwoPi, s);
-    x_aa->setZero();
-    *x_as << ca.p_s - cb.p_s, 0.0;
-    *x_ss << cb.p_ss + a * (ca.p_ss - cb.p_ss), z_ss;
+    const Lifted l = Lift(strip, a, s);
+    *x_aa = l.x_aa;
+    *x_as = l.x_as;
+    *x_ss = l.x_ss;
   }
   // Newton on |x(a, s) - p|^2 from one sample (Gauss-Newton where the
   // Hessian is not positive definite), backtracking, with a held at its
@@ -254,27 +282,29 @@ struct BruteForce {
 };
 
 TEST(BladeLoft, NearestPointsMatchBruteForce) {
-  const auto face = Loft(NacaBlade());
-  const BruteForce brute{face->surface()};
-  std::vector<Vec3> points = TestPoints(*face);
-  // And far points round the blade.
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int i = 0; i < 8; ++i) {
-    points.emplace_back(4.0 * u(rng), 4.0 * u(rng), 10.0 + 9.0 * u(rng));
+  for (const BladeOuterShape& blade : Blades()) {
+    const auto face = Loft(blade);
+    const BruteForce brute{face->surface()};
+    std::vector<Vec3> points = TestPoints(*face);
+    // And far points round the blade.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int i = 0; i < 8; ++i) {
+      points.emplace_back(4.0 * u(rng), 4.0 * u(rng), 10.0 + 9.0 * u(rng));
+    }
+    int n = 0;
+    for (size_t i = 0; i < points.size(); i += 11) {  // a spread subset
+      const Vec3& p = points[i];
+      Vec3 q;
+      ASSERT_TRUE(face->NearestSurfacePoint(p, &q));
+      EXPECT_LE(std::abs(face->Value(q)), 1e-10) << p.transpose();
+      const double expected = brute.Distance(p);
+      EXPECT_LE((q - p).norm(), expected + 1e-9) << p.transpose();
+      EXPECT_GE((q - p).norm(), expected - 1e-9) << p.transpose();
+      ++n;
+    }
+    EXPECT_GT(n, 20);
   }
-  int n = 0;
-  for (size_t i = 0; i < points.size(); i += 11) {  // a spread subset
-    const Vec3& p = points[i];
-    Vec3 q;
-    ASSERT_TRUE(face->NearestSurfacePoint(p, &q));
-    EXPECT_LE(std::abs(face->Value(q)), 1e-10) << p.transpose();
-    const double expected = brute.Distance(p);
-    EXPECT_LE((q - p).norm(), expected + 1e-9) << p.transpose();
-    EXPECT_GE((q - p).norm(), expected - 1e-9) << p.transpose();
-    ++n;
-  }
-  EXPECT_GT(n, 20);
 }
 
 TEST(BladeSolid, SurfaceCoordinatesResolveOnTheSurface) {
