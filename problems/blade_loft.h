@@ -11,12 +11,14 @@
 namespace bladepath {
 
 // The lofted blade surface as a face (docs/blades.md, "Lofted surface").
-// F(p) is the signed distance from (p_x, p_y) to the closed section curve in
-// the plane z = p_z (the section at s = s(p_z)): positive inside. Its zero
-// set is the lofted surface; F is smooth wherever the in-plane nearest point
-// is unique and not a trailing-edge corner (there it is C1), and its value,
-// gradient and Hessian are exact derivatives of that definition (implicit
-// differentiation of the in-plane nearest point, chained through s(z)).
+// F(p) is the signed distance from p to the closed section curve within the
+// section plane through p, s(p) (BladeSurface::SectionSpan: the plane z = p_z
+// for windIO 1.x, the plane normal to the reference axis for 2.x): positive
+// inside. Its zero set is the lofted surface; F is smooth wherever the
+// in-plane nearest point is unique and not a trailing-edge corner (there it
+// is C1), and its value, gradient and Hessian are exact derivatives of that
+// definition (implicit differentiation of the in-plane nearest point and of
+// s(p), chained through the in-plane coordinates).
 class BladeLoftFace final : public Face {
  public:
   BladeLoftFace(std::string name, std::shared_ptr<const BladeSurface> surface);

@@ -10,9 +10,9 @@
 namespace bladepath {
 
 // The blade between spans s0 < s1 (windIO's non-dimensional span, within
-// [0, 1]): the lofted surface (face "loft") cut by the section planes
-// z = z(s0) (face "root") and z = z(s1) (face "tip"). `parameters` is kept as
-// the solid's problem-file object. Throws InputError naming `field`.
+// [0, 1]): the lofted surface (face "loft") cut by the section planes at s0
+// (face "root") and s1 (face "tip"). `parameters` is kept as the solid's
+// problem-file object. Throws InputError naming `field`.
 std::shared_ptr<const Solid> MakeBladeSolid(const BladeOuterShape& shape,
                                             double s0, double s1,
                                             const std::string& field,
