@@ -313,11 +313,18 @@ double BladeSurface::SectionSpan(const Vec3& p) const {
   if (!tilted_) return s;
   // g(s) = n(s) . (p - r(s)), g' = n' . (p - r) - n . r' < 0 within the
   // axis' radius of curvature.
+  // n = Ry(b) Rx(a) e_z in closed form (the roll leaves it).
   for (int it = 0; it < 50; ++it) {
-    const Plane pl = PlaneAt(s);
-    const Vec3 e = p - pl.r;
-    const double g = pl.m.col(2).dot(e);
-    const double g_s = pl.m_s.col(2).dot(e) - pl.m.col(2).dot(pl.r_s);
+    const Sample1d x = ref_x_.Eval(s), y = ref_y_.Eval(s), z = ref_z_.Eval(s);
+    const Sample1d a = tilt_x_.Eval(s), b = tilt_y_.Eval(s);
+    const double ca = std::cos(a.v), sa = std::sin(a.v);
+    const double cb = std::cos(b.v), sb = std::sin(b.v);
+    const Vec3 n(ca * sb, -sa, ca * cb);
+    const Vec3 n_s = a.d1 * Vec3(-sa * sb, -ca, -sa * cb) +
+                     b.d1 * Vec3(ca * cb, 0.0, -ca * sb);
+    const Vec3 e = p - Vec3(x.v, y.v, z.v);
+    const double g = n.dot(e);
+    const double g_s = n_s.dot(e) - n.dot(Vec3(x.d1, y.d1, z.d1));
     if (!(g_s < 0.0)) break;
     const double step = g / g_s;
     s -= step;
