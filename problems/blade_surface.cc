@@ -131,7 +131,11 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
   }
 
   tilted_ = shape.windio_major >= 2;
-  if (tilted_) SetTilt(shape, field);
+  if (tilted_) {
+    SetTilt(CurvePchip(shape.ref_x, field + ": reference_axis.x"),
+            CurvePchip(shape.ref_y, field + ": reference_axis.y"),
+            CurvePchip(shape.ref_z, field + ": reference_axis.z"), field);
+  }
 
   // Airfoils: at the knots, then blended by relative thickness with PCHIP
   // (WISDEM's convention for windIO 1.x).
@@ -229,108 +233,6 @@ BladeSurface::Frame BladeSurface::SpanFrame(double s) const {
     f.plane.r_ss.z() = f.ref_z.d2;
   }
   return f;
-}
-
-namespace {
-
-// R(a(s)) about the unit axis k and its s-derivatives (Rodrigues: R = I +
-// sin a K + (1 - cos a) K^2, K the cross-product matrix of k).
-struct RotationJet {
-  Mat3 r, r_s, r_ss;
-};
-RotationJet AxisRotation(const Vec3& k, const Sample1d& a) {
-  Mat3 kx;
-  kx << 0.0, -k.z(), k.y(), k.z(), 0.0, -k.x(), -k.y(), k.x(), 0.0;
-  const Mat3 k2 = kx * kx;
-  const double c = std::cos(a.v), s = std::sin(a.v);
-  const Mat3 da = c * kx + s * k2;    // dR/da
-  const Mat3 dda = -s * kx + c * k2;  // d2R/da2
-  RotationJet out;
-  out.r = Mat3::Identity() + s * kx + (1.0 - c) * k2;
-  out.r_s = a.d1 * da;
-  out.r_ss = a.d2 * da + a.d1 * a.d1 * dda;
-  return out;
-}
-
-}  // namespace
-
-void BladeSurface::SetTilt(const BladeOuterShape& shape,
-                           const std::string& field) {
-  // The tangent from the PCHIP derivatives of the reference axis at the
-  // stations; M = Ry(b) Rx(a) turns e_z into it; the roll Rz(g) about the
-  // section normal then takes out the turn about z that the two tilts add
-  // (M(0, 1) = 0: the section's y axis, the chord at zero twist, keeps no x
-  // component, as on a straight blade), windIO 2.x's twist correction.
-  const Pchip px = CurvePchip(shape.ref_x, field + ": reference_axis.x");
-  const Pchip py = CurvePchip(shape.ref_y, field + ": reference_axis.y");
-  const Pchip pz = CurvePchip(shape.ref_z, field + ": reference_axis.z");
-  const int J = kStations;
-  std::vector<double> a(J), b(J), g(J);
-  for (int j = 0; j < J; ++j) {
-    const double s = stations_[j];
-    Vec3 t(px.Slope(s), py.Slope(s), pz.Slope(s));
-    if (!(t.z() > 0.0) || !t.allFinite()) {
-      throw InputError(field + ": reference_axis.z",
-                       "must increase along the span");
-    }
-    t.normalize();
-    a[j] = -std::asin(std::clamp(t.y(), -1.0, 1.0));
-    b[j] = std::atan2(t.x(), t.z());
-    g[j] = std::atan2(std::sin(b[j]) * std::sin(a[j]), std::cos(b[j]));
-  }
-  tilt_x_ = NaturalSpline(stations_, a);
-  tilt_y_ = NaturalSpline(stations_, b);
-  roll_ = NaturalSpline(stations_, g);
-}
-
-BladeSurface::Plane BladeSurface::PlaneAt(double s) const {
-  Plane p;
-  const Sample1d z = ref_z_.Eval(s);
-  if (!tilted_) {
-    p.r.z() = z.v;
-    p.r_s.z() = z.d1;
-    p.r_ss.z() = z.d2;
-    return p;
-  }
-  const Sample1d x = ref_x_.Eval(s), y = ref_y_.Eval(s);
-  p.r << x.v, y.v, z.v;
-  p.r_s << x.d1, y.d1, z.d1;
-  p.r_ss << x.d2, y.d2, z.d2;
-  const RotationJet A = AxisRotation(Vec3::UnitY(), tilt_y_.Eval(s));
-  const RotationJet B = AxisRotation(Vec3::UnitX(), tilt_x_.Eval(s));
-  const RotationJet C = AxisRotation(Vec3::UnitZ(), roll_.Eval(s));
-  const Mat3 ab = A.r * B.r;
-  p.m = ab * C.r;
-  const Mat3 ab_s = A.r_s * B.r + A.r * B.r_s;
-  p.m_s = ab_s * C.r + ab * C.r_s;
-  const Mat3 ab_ss = A.r_ss * B.r + 2.0 * A.r_s * B.r_s + A.r * B.r_ss;
-  p.m_ss = ab_ss * C.r + 2.0 * ab_s * C.r_s + ab * C.r_ss;
-  return p;
-}
-
-double BladeSurface::SectionSpan(const Vec3& p) const {
-  double s = SpanAt(p.z());
-  if (!tilted_) return s;
-  // g(s) = n(s) . (p - r(s)), g' = n' . (p - r) - n . r' < 0 within the
-  // axis' radius of curvature.
-  // n = Ry(b) Rx(a) e_z in closed form (the roll leaves it).
-  for (int it = 0; it < 50; ++it) {
-    const Sample1d x = ref_x_.Eval(s), y = ref_y_.Eval(s), z = ref_z_.Eval(s);
-    const Sample1d a = tilt_x_.Eval(s), b = tilt_y_.Eval(s);
-    const double ca = std::cos(a.v), sa = std::sin(a.v);
-    const double cb = std::cos(b.v), sb = std::sin(b.v);
-    const Vec3 n(ca * sb, -sa, ca * cb);
-    const Vec3 n_s = a.d1 * Vec3(-sa * sb, -ca, -sa * cb) +
-                     b.d1 * Vec3(ca * cb, 0.0, -ca * sb);
-    const Vec3 e = p - Vec3(x.v, y.v, z.v);
-    const double g = n.dot(e);
-    const double g_s = n_s.dot(e) - n.dot(Vec3(x.d1, y.d1, z.d1));
-    if (!(g_s < 0.0)) break;
-    const double step = g / g_s;
-    s -= step;
-    if (std::abs(step) <= 1e-14 * (1.0 + std::abs(s))) break;
-  }
-  return s;
 }
 
 namespace {

@@ -112,7 +112,9 @@ class BladeSurface {
   static double KnotPhi(int k) { return 2.0 * M_PI * k / kKnots; }
 
  private:
-  void SetTilt(const BladeOuterShape& shape, const std::string& field);
+  // The tilt and roll splines from the reference axis' PCHIP interpolants.
+  void SetTilt(const Pchip& x, const Pchip& y, const Pchip& z,
+               const std::string& field);
 
   double ds_ = 0.0;
   std::vector<double> stations_;
