@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "problems/blade_loft.h"
 #include "problems/blade_solid.h"
@@ -59,32 +60,43 @@ TEST(BladeLoft, CircleBladeIsTheCylinder) {
   }
 }
 
-// The circle blade reproduces the cylinder's closed-form discrete optimum.
+// The circle blade reproduces the cylinder's closed-form discrete optimum,
+// and so does the same blade read as windIO 2.x on a tilted straight axis
+// (its sections normal to the axis: a tilted cylinder), in the axis frame.
 TEST(BladeLoft, CircleBladeReachesCylinderOptimumWithIpoptAndCeres) {
   const double radius = 0.95;
-  Problem problem;
-  problem.name = "circle-blade";
-  problem.solid = MakeBladeSolid(CircleBlade(radius, 4.0), 0.0, 1.0, "solid");
-  const double dtheta = -0.75 * M_PI, dz = 2.0, z0 = 0.8;
-  problem.start = Vec3(radius, 0.0, z0);
-  problem.goal =
-      Vec3(radius * std::cos(dtheta), radius * std::sin(dtheta), z0 + dz);
-  problem.num_waypoints = 30;
-  const double expected =
-      CylinderOptimalEnergy(radius, dtheta, dz, problem.num_waypoints);
-  for (Feasibility feasibility :
-       {Feasibility::kOutside, Feasibility::kOnSurface}) {
-    problem.feasibility = feasibility;
-    for (const std::string name : {"ipopt", "ceres"}) {
-      const std::unique_ptr<Solver> solver = MakeSolver(name);
-      const SolveRequest request = BuildRequest(problem, *solver, {});
-      const SolveResult r = solver->Solve(problem, request);
-      EXPECT_NEAR(r.metrics.energy, expected, 1e-8 * expected)
-          << name << " " << FeasibilityName(feasibility) << " "
-          << r.details.dump();
-      EXPECT_LE(r.metrics.max_penetration, 1e-9) << name;
-      if (feasibility == Feasibility::kOnSurface) {
-        EXPECT_LE(r.metrics.max_surface_gap, 1e-9) << name;
+  BladeOuterShape tilted = CircleBlade(radius, 4.0);
+  tilted.windio_major = 2;
+  tilted.ref_x = testing::Curve({0.0, 1.0}, {0.0, 0.6});
+  tilted.ref_y = testing::Curve({0.0, 1.0}, {0.0, -0.4});
+  const Mat3 m = BladeSurface(tilted, "blade").PlaneAt(0.5).m;
+  const std::pair<BladeOuterShape, Mat3> cases[] = {
+      {CircleBlade(radius, 4.0), Mat3::Identity()}, {tilted, m}};
+  for (const auto& [blade, frame] : cases) {
+    Problem problem;
+    problem.name = "circle-blade";
+    problem.solid = MakeBladeSolid(blade, 0.0, 1.0, "solid");
+    const double dtheta = -0.75 * M_PI, dz = 2.0, z0 = 0.8;
+    problem.start = frame * Vec3(radius, 0.0, z0);
+    problem.goal = frame * Vec3(radius * std::cos(dtheta),
+                                radius * std::sin(dtheta), z0 + dz);
+    problem.num_waypoints = 30;
+    const double expected =
+        CylinderOptimalEnergy(radius, dtheta, dz, problem.num_waypoints);
+    for (Feasibility feasibility :
+         {Feasibility::kOutside, Feasibility::kOnSurface}) {
+      problem.feasibility = feasibility;
+      for (const std::string name : {"ipopt", "ceres"}) {
+        const std::unique_ptr<Solver> solver = MakeSolver(name);
+        const SolveRequest request = BuildRequest(problem, *solver, {});
+        const SolveResult r = solver->Solve(problem, request);
+        EXPECT_NEAR(r.metrics.energy, expected, 1e-8 * expected)
+            << name << " " << FeasibilityName(feasibility) << " tilted "
+            << blade.windio_major << " " << r.details.dump();
+        EXPECT_LE(r.metrics.max_penetration, 1e-9) << name;
+        if (feasibility == Feasibility::kOnSurface) {
+          EXPECT_LE(r.metrics.max_surface_gap, 1e-9) << name;
+        }
       }
     }
   }
