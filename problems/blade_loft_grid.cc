@@ -14,8 +14,8 @@ namespace {
 using Vec2 = Eigen::Vector2d;
 
 // Knots every `stride`, sections whose axis points are evenly spaced in z;
-// each section's span
-// frame is made the first time one of its points is asked for.
+// each section's span frame is made the first time one of its points is
+// asked for.
 class LoftGrid final : public SurfaceGrid {
  public:
   LoftGrid(const BladeSurface& surface, int stride, int nv, double z0,

@@ -50,7 +50,8 @@ class BladeSurface {
   struct Section {
     Eigen::Vector2d p, p_f, p_ff, p_s, p_fs, p_ss;  // f: phi
   };
-  // Span quantities at s.
+  // Span quantities at s (ref_x and ref_y zero when tilted: the axis then
+  // enters through `plane`).
   struct Frame {
     double s = 0.0;
     Sample1d chord, twist, pitch_axis, ref_x, ref_y, ref_z, gap;
