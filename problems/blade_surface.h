@@ -121,7 +121,7 @@ class BladeSurface {
   std::vector<double> stations_;
   NaturalSpline chord_, twist_, pitch_axis_, ref_x_, ref_y_, ref_z_, gap_;
   // windIO 2.x: M = Ry(tilt_y) Rx(tilt_x) Rz(roll), angles splined.
-  bool tilted_ = false;
+  bool tilted_ = false, rolled_ = false;  // rolled_: some roll is not 0
   NaturalSpline tilt_x_, tilt_y_, roll_;
   // Per station j and knot k (index j * kKnots + k): yhat, its periodic
   // second derivative in phi, and the span second derivatives of both.

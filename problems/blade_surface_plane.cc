@@ -54,6 +54,7 @@ void BladeSurface::SetTilt(const Pchip& px, const Pchip& py, const Pchip& pz,
     b[j] = std::atan2(t.x(), t.z());
     g[j] = std::atan2(std::sin(b[j]) * std::sin(a[j]), std::cos(b[j]));
   }
+  rolled_ = std::any_of(g.begin(), g.end(), [](double v) { return v != 0.0; });
   tilt_x_ = NaturalSpline(stations_, a);
   tilt_y_ = NaturalSpline(stations_, b);
   roll_ = NaturalSpline(stations_, g);
@@ -72,15 +73,30 @@ BladeSurface::Plane BladeSurface::PlaneAt(double s) const {
   p.r << x.v, y.v, z.v;
   p.r_s << x.d1, y.d1, z.d1;
   p.r_ss << x.d2, y.d2, z.d2;
-  const RotationJet A = AxisRotation(Vec3::UnitY(), tilt_y_.Eval(s));
-  const RotationJet B = AxisRotation(Vec3::UnitX(), tilt_x_.Eval(s));
+  // Ry(b) Rx(a) and its a and b derivatives in closed form.
+  const Sample1d a = tilt_x_.Eval(s), b = tilt_y_.Eval(s);
+  const double ca = std::cos(a.v), sa = std::sin(a.v);
+  const double cb = std::cos(b.v), sb = std::sin(b.v);
+  Mat3 m, m_a, m_b, m_aa, m_ab, m_bb;
+  m << cb, sb * sa, sb * ca, 0.0, ca, -sa, -sb, cb * sa, cb * ca;
+  m_a << 0.0, sb * ca, -sb * sa, 0.0, -sa, -ca, 0.0, cb * ca, -cb * sa;
+  m_b << -sb, cb * sa, cb * ca, 0.0, 0.0, 0.0, -cb, -sb * sa, -sb * ca;
+  m_aa << 0.0, -sb * sa, -sb * ca, 0.0, -ca, sa, 0.0, -cb * sa, -cb * ca;
+  m_ab << 0.0, cb * ca, -cb * sa, 0.0, 0.0, 0.0, 0.0, -sb * ca, sb * sa;
+  m_bb << -cb, -sb * sa, -sb * ca, 0.0, 0.0, 0.0, sb, -cb * sa, -cb * ca;
+  const Mat3 ab_s = a.d1 * m_a + b.d1 * m_b;
+  const Mat3 ab_ss = a.d2 * m_a + b.d2 * m_b + (a.d1 * a.d1) * m_aa +
+                     (2.0 * a.d1 * b.d1) * m_ab + (b.d1 * b.d1) * m_bb;
+  if (!rolled_) {  // an axis curved in one plane: no roll
+    p.m = m;
+    p.m_s = ab_s;
+    p.m_ss = ab_ss;
+    return p;
+  }
   const RotationJet C = AxisRotation(Vec3::UnitZ(), roll_.Eval(s));
-  const Mat3 ab = A.r * B.r;
-  p.m = ab * C.r;
-  const Mat3 ab_s = A.r_s * B.r + A.r * B.r_s;
-  p.m_s = ab_s * C.r + ab * C.r_s;
-  const Mat3 ab_ss = A.r_ss * B.r + 2.0 * A.r_s * B.r_s + A.r * B.r_ss;
-  p.m_ss = ab_ss * C.r + 2.0 * ab_s * C.r_s + ab * C.r_ss;
+  p.m = m * C.r;
+  p.m_s = ab_s * C.r + m * C.r_s;
+  p.m_ss = ab_ss * C.r + 2.0 * ab_s * C.r_s + m * C.r_ss;
   return p;
 }
 

@@ -86,21 +86,26 @@ TEST(BladeTilt, SectionsLieNormalToTheAxisTangent) {
   EXPECT_LE(off_station, 2e-5);  // chord <= 3 m
 }
 
-// M is a rotation; its span derivatives and the axis' are those of PlaneAt's
-// own values.
+// M is a rotation; its span derivatives and the axis' are those of
+// PlaneAt's own values, with a roll (axis curved in x and y) and without
+// (prebend alone).
 TEST(BladeTilt, PlaneRotationAndDerivatives) {
-  const auto face = Loft(TiltedNacaBlade());
-  const BladeSurface& S = face->surface();
-  const double h = 1e-6;
-  for (double s : {0.0131, 0.2537, 0.5029, 0.7719, 0.9871}) {
-    const BladeSurface::Plane p = S.PlaneAt(s);
-    EXPECT_LE((p.m.transpose() * p.m - Mat3::Identity()).norm(), 1e-14);
-    EXPECT_NEAR(p.m.determinant(), 1.0, 1e-14);
-    const BladeSurface::Plane a = S.PlaneAt(s - h), b = S.PlaneAt(s + h);
-    EXPECT_LE((p.m_s - (b.m - a.m) / (2 * h)).norm(), 1e-8);
-    EXPECT_LE((p.m_ss - (b.m_s - a.m_s) / (2 * h)).norm(), 1e-6);
-    EXPECT_LE((p.r_s - (b.r - a.r) / (2 * h)).norm(), 1e-7);
-    EXPECT_LE((p.r_ss - (b.r_s - a.r_s) / (2 * h)).norm(), 1e-5);
+  BladeOuterShape prebent = TiltedNacaBlade();
+  prebent.ref_y = testing::Curve({0.0, 1.0}, {0.0, 0.0});
+  for (const BladeOuterShape& blade : {TiltedNacaBlade(), prebent}) {
+    const auto face = Loft(blade);
+    const BladeSurface& S = face->surface();
+    const double h = 1e-6;
+    for (double s : {0.0131, 0.2537, 0.5029, 0.7719, 0.9871}) {
+      const BladeSurface::Plane p = S.PlaneAt(s);
+      EXPECT_LE((p.m.transpose() * p.m - Mat3::Identity()).norm(), 1e-14);
+      EXPECT_NEAR(p.m.determinant(), 1.0, 1e-14);
+      const BladeSurface::Plane a = S.PlaneAt(s - h), b = S.PlaneAt(s + h);
+      EXPECT_LE((p.m_s - (b.m - a.m) / (2 * h)).norm(), 1e-8);
+      EXPECT_LE((p.m_ss - (b.m_s - a.m_s) / (2 * h)).norm(), 1e-6);
+      EXPECT_LE((p.r_s - (b.r - a.r) / (2 * h)).norm(), 1e-7);
+      EXPECT_LE((p.r_ss - (b.r_s - a.r_s) / (2 * h)).norm(), 1e-5);
+    }
   }
 }
 
