@@ -253,18 +253,23 @@ struct BruteForce {
     // The best sample of each patch and of each span row, refined.
     std::vector<Sample> best;
     Sample side{1e300, false, 0, 0}, strip{1e300, true, 0, 0};
-    Vec3 xa, xs;
     for (int j = 0; j <= 200; ++j) {
       const double s =
           surface.s_min() + (surface.s_max() - surface.s_min()) * j / 200;
+      // The samples: the section's points alone, placed in its plane.
+      const BladeSurface::Frame f = surface.SpanFrame(s);
       Sample row{1e300, false, 0, 0};
       for (int i = 0; i <= 1024; ++i) {
         const double a = kTwoPi * i / 1024;
-        const double d = (Point(false, a, s, &xa, &xs) - p).squaredNorm();
+        const Vec3 x = surface.Place(f, surface.EvalCurve(a, f).p);
+        const double d = (x - p).squaredNorm();
         if (d < row.d2) row = {d, false, a, s};
       }
+      const Vec2 ca = surface.EvalCurve(0.0, f).p;
+      const Vec2 cb = surface.EvalCurve(kTwoPi, f).p;
       for (int i = 0; i <= 16; ++i) {
-        const double d = (Point(true, i / 16.0, s, &xa, &xs) - p).squaredNorm();
+        const Vec3 x = surface.Place(f, cb + i / 16.0 * (ca - cb));
+        const double d = (x - p).squaredNorm();
         if (d < strip.d2) strip = {d, true, i / 16.0, s};
       }
       best.push_back(row);
