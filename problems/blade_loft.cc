@@ -42,23 +42,26 @@ BladeLoftFace::BladeLoftFace(std::string name,
   for (int j = 0; j < J; ++j) {
     const double s = double(j) / (J - 1);
     const BladeSurface::Frame f = surface_->SpanFrame(s);
-    const double z = f.ref_z.v;
-    grid_z_.push_back(z);
+    const size_t first = grid_.size();
     for (int k = 0; k <= K; k += 2) {
-      const Vec2 q = surface_->KnotPoint(f, k);
-      grid_.emplace_back(q.x(), q.y(), z);
+      grid_.push_back(surface_->Place(f, surface_->KnotPoint(f, k)));
     }
     const Vec2 a = surface_->KnotPoint(f, 0), b = surface_->KnotPoint(f, K);
     for (int i = 1; i <= 3; ++i) {
-      const Vec2 q = b + 0.25 * i * (a - b);
-      grid_.emplace_back(q.x(), q.y(), z);
+      grid_.push_back(surface_->Place(f, b + 0.25 * i * (a - b)));
     }
+    double lo = kInf, hi = -kInf;
+    for (size_t i = first; i < grid_.size(); ++i) {
+      lo = std::min(lo, grid_[i].z());
+      hi = std::max(hi, grid_[i].z());
+    }
+    grid_z_.emplace_back(lo, hi);
   }
 }
 
 Vec3 BladeLoftFace::SurfacePoint(double phi, double s) const {
-  const Vec2 q = surface_->Eval(phi, s).p;
-  return Vec3(q.x(), q.y(), surface_->Z(s).v);
+  const BladeSurface::Frame f = surface_->SpanFrame(s);
+  return surface_->Place(f, surface_->Eval(phi, f).p);
 }
 
 BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(const Vec2& q,
@@ -175,16 +178,12 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(
   return out;
 }
 
-BladeLoftFace::Jet BladeLoftFace::Compute(const Vec3& p) const {
+BladeLoftFace::PlaneJet BladeLoftFace::ComputeInPlane(
+    const Vec2& q, const BladeSurface::Frame& frame) const {
   const BladeSurface& S = *surface_;
-  const double s = S.SpanAt(p.z());
-  const Sample1d z = S.Z(s);
-  const double s1 = 1.0 / z.d1, s2 = -z.d2 / (z.d1 * z.d1 * z.d1);
-  const Vec2 q(p.x(), p.y());
-  const BladeSurface::Frame frame = S.SpanFrame(s);
   const InPlane hit = NearestInPlane(q, frame);
   const double o = S.orientation();
-  // F, dF/dq, dF/ds and the (q, s) Hessian, then chained through s(z).
+  // F, dF/dq, dF/ds and the (q, s) Hessian.
   double f = 0.0, f_s = 0.0, f_ss = 0.0;
   Vec2 f_q = Vec2::Zero(), f_qs = Vec2::Zero();
   Mat2 f_qq = Mat2::Zero();
@@ -252,13 +251,71 @@ BladeLoftFace::Jet BladeLoftFace::Compute(const Vec3& p) const {
       }
     }
   }
+  return PlaneJet{f, f_s, f_ss, f_q, f_qs, f_qq};
+}
+
+BladeLoftFace::Jet BladeLoftFace::Compute(const Vec3& p) const {
+  const BladeSurface& S = *surface_;
+  if (S.tilted()) return ComputeTilted(p);
+  // Sections in planes z = z(s): chained through s(z).
+  const double s = S.SpanAt(p.z());
+  const Sample1d z = S.Z(s);
+  const double s1 = 1.0 / z.d1, s2 = -z.d2 / (z.d1 * z.d1 * z.d1);
+  const BladeSurface::Frame frame = S.SpanFrame(s);
+  const PlaneJet d = ComputeInPlane(Vec2(p.x(), p.y()), frame);
   Jet jet;
-  jet.f = f;
-  jet.g << f_q, f_s * s1;
-  jet.h.topLeftCorner<2, 2>() = 0.5 * (f_qq + f_qq.transpose());
-  jet.h.block<2, 1>(0, 2) = f_qs * s1;
-  jet.h.block<1, 2>(2, 0) = (f_qs * s1).transpose();
-  jet.h(2, 2) = f_ss * s1 * s1 + f_s * s2;
+  jet.f = d.f;
+  jet.g << d.f_q, d.f_s * s1;
+  jet.h.topLeftCorner<2, 2>() = 0.5 * (d.f_qq + d.f_qq.transpose());
+  jet.h.block<2, 1>(0, 2) = d.f_qs * s1;
+  jet.h.block<1, 2>(2, 0) = (d.f_qs * s1).transpose();
+  jet.h(2, 2) = d.f_ss * s1 * s1 + d.f_s * s2;
+  return jet;
+}
+
+BladeLoftFace::Jet BladeLoftFace::ComputeTilted(const Vec3& p) const {
+  // F(p) = d(u(p), s(p)): s(p) the root of g = n(s) . (p - r(s)), u the
+  // in-plane coordinates m_i(s) . (p - r(s)) (m_i the columns of M). The
+  // derivatives of s by implicit differentiation of g = 0, those of u and
+  // F by the chain rule.
+  const BladeSurface& S = *surface_;
+  const double s = S.SectionSpan(p);
+  const BladeSurface::Frame frame = S.SpanFrame(s);
+  const BladeSurface::Plane& pl = frame.plane;
+  const Vec3 e = p - pl.r;
+  const Vec3 n = pl.m.col(2), n_s = pl.m_s.col(2), n_ss = pl.m_ss.col(2);
+  const double g_s = n_s.dot(e) - n.dot(pl.r_s);
+  const double g_ss = n_ss.dot(e) - 2.0 * n_s.dot(pl.r_s) - n.dot(pl.r_ss);
+  const Vec3 sp = -n / g_s;  // ds/dp
+  const Mat3 spp = -(g_ss * sp * sp.transpose() + n_s * sp.transpose() +
+                     sp * n_s.transpose()) /
+                   g_s;
+  Mat3 jac;  // rows du_0/dp, du_1/dp, ds/dp
+  Mat3 u_pp[2];
+  Vec2 u;
+  for (int i = 0; i < 2; ++i) {
+    const Vec3 m = pl.m.col(i), m_s = pl.m_s.col(i), m_ss = pl.m_ss.col(i);
+    u[i] = m.dot(e);
+    const double a = m_s.dot(e) - m.dot(pl.r_s);  // du_i/ds at fixed p
+    const double b = m_ss.dot(e) - 2.0 * m_s.dot(pl.r_s) - m.dot(pl.r_ss);
+    jac.row(i) = (m + a * sp).transpose();
+    u_pp[i] = m_s * sp.transpose() + sp * m_s.transpose() +
+              b * sp * sp.transpose() + a * spp;
+  }
+  jac.row(2) = sp.transpose();
+  const PlaneJet d = ComputeInPlane(u, frame);
+  Mat3 hd;
+  hd.topLeftCorner<2, 2>() = 0.5 * (d.f_qq + d.f_qq.transpose());
+  hd.block<2, 1>(0, 2) = d.f_qs;
+  hd.block<1, 2>(2, 0) = d.f_qs.transpose();
+  hd(2, 2) = d.f_ss;
+  const Vec3 gd(d.f_q.x(), d.f_q.y(), d.f_s);
+  Jet jet;
+  jet.f = d.f;
+  jet.g = jac.transpose() * gd;
+  const Mat3 h = jac.transpose() * hd * jac + d.f_q.x() * u_pp[0] +
+                 d.f_q.y() * u_pp[1] + d.f_s * spp;
+  jet.h = 0.5 * (h + h.transpose());
   return jet;
 }
 
@@ -295,196 +352,5 @@ const BladeLoftFace::Jet& BladeLoftFace::Evaluate(const Vec3& p) const {
 double BladeLoftFace::Value(const Vec3& p) const { return Evaluate(p).f; }
 Vec3 BladeLoftFace::Gradient(const Vec3& p) const { return Evaluate(p).g; }
 Mat3 BladeLoftFace::Hessian(const Vec3& p) const { return Evaluate(p).h; }
-
-namespace {
-
-// A patch point and its derivatives in the patch parameters (a, s).
-struct Patch {
-  Vec3 x, x_a, x_s, x_aa, x_as, x_ss;
-};
-
-}  // namespace
-
-BladeLoftFace::Candidate BladeLoftFace::Minimise(const Vec3& p,
-                                                 Candidate c) const {
-  const BladeSurface& S = *surface_;
-  auto eval = [&](double a, double s) {
-    Patch pt;
-    const Sample1d z = S.Z(s);
-    if (!c.strip) {
-      const BladeSurface::Frame frame = S.SpanFrame(s);
-      const BladeSurface::Section sec = S.Eval(a, frame);
-      pt.x << sec.p, z.v;
-      pt.x_a << sec.p_f, 0.0;
-      pt.x_s << sec.p_s, z.d1;
-      pt.x_aa << sec.p_ff, 0.0;
-      pt.x_as << sec.p_fs, 0.0;
-      pt.x_ss << sec.p_ss, z.d2;
-    } else {
-      const BladeSurface::Section ca = S.Eval(0.0, s), cb = S.Eval(kTwoPi, s);
-      pt.x << cb.p + a * (ca.p - cb.p), z.v;
-      pt.x_a << ca.p - cb.p, 0.0;
-      pt.x_s << cb.p_s + a * (ca.p_s - cb.p_s), z.d1;
-      pt.x_aa.setZero();
-      pt.x_as << ca.p_s - cb.p_s, 0.0;
-      pt.x_ss << cb.p_ss + a * (ca.p_ss - cb.p_ss), z.d2;
-    }
-    return pt;
-  };
-  const Vec2 lo(0.0, S.s_min());
-  const Vec2 hi(c.strip ? 1.0 : kTwoPi, S.s_max());
-  Vec2 x(std::clamp(c.a, lo[0], hi[0]), std::clamp(c.s, lo[1], hi[1]));
-  Patch pt = eval(x[0], x[1]);
-  double e = (pt.x - p).squaredNorm();
-  for (int it = 0; it < 100; ++it) {
-    const Vec3 r = pt.x - p;
-    const Vec2 g(2.0 * pt.x_a.dot(r), 2.0 * pt.x_s.dot(r));
-    Mat2 jtj;
-    jtj << pt.x_a.squaredNorm(), pt.x_a.dot(pt.x_s), pt.x_a.dot(pt.x_s),
-        pt.x_s.squaredNorm();
-    Mat2 hess = 2.0 * jtj;
-    hess(0, 0) += 2.0 * r.dot(pt.x_aa);
-    hess(0, 1) += 2.0 * r.dot(pt.x_as);
-    hess(1, 0) += 2.0 * r.dot(pt.x_as);
-    hess(1, 1) += 2.0 * r.dot(pt.x_ss);
-    // Variables held at a bound the gradient pushes against.
-    bool fixed[2];
-    for (int i = 0; i < 2; ++i) {
-      fixed[i] = (x[i] <= lo[i] && g[i] > 0.0) || (x[i] >= hi[i] && g[i] < 0.0);
-    }
-    Vec2 step = Vec2::Zero();
-    auto solve = [&](const Mat2& m) {
-      Vec2 st = Vec2::Zero();
-      if (!fixed[0] && !fixed[1]) {
-        Eigen::LDLT<Mat2> ldlt(m);
-        if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
-        st = -ldlt.solve(g);
-      } else {
-        for (int i = 0; i < 2; ++i) {
-          if (fixed[i]) continue;
-          if (!(m(i, i) > 0.0)) return false;
-          st[i] = -g[i] / m(i, i);
-        }
-      }
-      if (!st.allFinite()) return false;
-      step = st;
-      return true;
-    };
-    const bool convex = hess.determinant() > 0.0 && hess(0, 0) > 0.0;
-    if (!((convex || fixed[0] || fixed[1]) && solve(hess))) {
-      // Gauss-Newton, damped: always a descent direction.
-      const double lambda = 1e-12 * (jtj.trace() + 1e-300);
-      if (!solve(2.0 * jtj + lambda * Mat2::Identity())) break;
-    }
-    // Backtrack on e within the box.
-    double t = 1.0;
-    Vec2 next;
-    Patch next_pt;
-    double next_e = kInf;
-    for (int ls = 0; ls < 40; ++ls, t *= 0.5) {
-      next = (x + t * step).cwiseMax(lo).cwiseMin(hi);
-      next_pt = eval(next[0], next[1]);
-      next_e = (next_pt.x - p).squaredNorm();
-      if (next_e <= e) break;
-    }
-    if (!(next_e <= e)) break;
-    const double moved = (next_pt.x - pt.x).norm();
-    x = next;
-    pt = next_pt;
-    e = next_e;
-    if (moved <= 1e-15 * (1.0 + p.norm())) break;
-  }
-  c.a = x[0];
-  c.s = x[1];
-  c.dist2 = e;
-  return c;
-}
-
-std::vector<BladeLoftFace::Candidate> BladeLoftFace::Starts(
-    const Vec3& p) const {
-  const BladeSurface& S = *surface_;
-  std::vector<Candidate> starts;
-  double best = kInf;
-  // The in-plane nearest point of the section through p (clamped to the
-  // surface's span) is on the surface, so it bounds the distance.
-  const double sp = std::clamp(S.SpanAt(p.z()), S.s_min(), S.s_max());
-  const InPlane hit = NearestInPlane(Vec2(p.x(), p.y()), sp);
-  const bool strip = hit.kind == Kind::kSegment;
-  Candidate c{strip, hit.t, sp, 0.0};
-  if (hit.kind == Kind::kCornerSuction) c.a = 0.0;
-  if (hit.kind == Kind::kCornerPressure) c.a = kTwoPi;
-  best = (CandidatePoint(c) - p).norm();
-  starts.push_back(c);
-  if (hit.kind == Kind::kCornerSuction || hit.kind == Kind::kCornerPressure) {
-    starts.push_back({true, hit.kind == Kind::kCornerSuction ? 1.0 : 0.0, sp});
-  }
-  // Coarse grid: only stations within the bound in z can be nearer.
-  const int J = BladeSurface::kStations;
-  int best_index = -1;
-  double best2 = best * best;
-  const int j0 =
-      std::lower_bound(grid_z_.begin(), grid_z_.end(), p.z() - best) -
-      grid_z_.begin();
-  for (int j = std::max(0, j0 - 1); j < J; ++j) {
-    if (grid_z_[j] > p.z() + best && j > j0) break;
-    for (int i = 0; i < kGridPerStation; ++i) {
-      const int idx = j * kGridPerStation + i;
-      const double d2 = (grid_[idx] - p).squaredNorm();
-      if (d2 < best2) {
-        best2 = d2;
-        best_index = idx;
-      }
-    }
-  }
-  if (best_index >= 0) {
-    const int j = best_index / kGridPerStation,
-              i = best_index % kGridPerStation;
-    const double s = double(j) / (J - 1);
-    if (i < kGridSide) {
-      starts.push_back({false, BladeSurface::KnotPhi(2 * i), s});
-    } else {
-      starts.push_back({true, 0.25 * (i - kGridSide + 1), s});
-    }
-  }
-  return starts;
-}
-
-Vec3 BladeLoftFace::CandidatePoint(const Candidate& c) const {
-  if (!c.strip) return SurfacePoint(c.a, c.s);
-  const BladeSurface::Section ca = surface_->Eval(0.0, c.s);
-  const BladeSurface::Section cb = surface_->Eval(kTwoPi, c.s);
-  const Vec2 q = cb.p + c.a * (ca.p - cb.p);
-  return Vec3(q.x(), q.y(), surface_->Z(c.s).v);
-}
-
-bool BladeLoftFace::NearestSurfacePoint(const Vec3& p, Vec3* nearest) const {
-  Candidate best;
-  best.dist2 = kInf;
-  for (const Candidate& start : Starts(p)) {
-    const Candidate c = Minimise(p, start);
-    if (c.dist2 < best.dist2) best = c;
-  }
-  if (!std::isfinite(best.dist2)) return false;
-  *nearest = CandidatePoint(best);
-  return true;
-}
-
-std::vector<Vec3> BladeLoftFace::SurfaceStationaryPoints(const Vec3& p) const {
-  std::vector<Vec3> points;
-  Vec3 nearest;
-  if (NearestSurfacePoint(p, &nearest)) points.push_back(nearest);
-  // Local minima from the in-plane nearest points of the end sections.
-  for (double s : {surface_->s_min(), surface_->s_max()}) {
-    const InPlane hit = NearestInPlane(Vec2(p.x(), p.y()), s);
-    Candidate c{hit.kind == Kind::kSegment, hit.t, s, 0.0};
-    if (hit.kind == Kind::kCornerPressure) c.a = kTwoPi;
-    if (hit.kind == Kind::kCornerSuction) c.a = 0.0;
-    const Vec3 x = CandidatePoint(Minimise(p, c));
-    bool known = false;
-    for (const Vec3& y : points) known = known || (y - x).norm() < 1e-9;
-    if (!known) points.push_back(x);
-  }
-  return points;
-}
 
 }  // namespace bladepath

@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "problems/blade_surface.h"
@@ -10,12 +11,14 @@
 namespace bladepath {
 
 // The lofted blade surface as a face (docs/blades.md, "Lofted surface").
-// F(p) is the signed distance from (p_x, p_y) to the closed section curve in
-// the plane z = p_z (the section at s = s(p_z)): positive inside. Its zero
-// set is the lofted surface; F is smooth wherever the in-plane nearest point
-// is unique and not a trailing-edge corner (there it is C1), and its value,
-// gradient and Hessian are exact derivatives of that definition (implicit
-// differentiation of the in-plane nearest point, chained through s(z)).
+// F(p) is the signed distance from p to the closed section curve within the
+// section plane through p, s(p) (BladeSurface::SectionSpan: the plane z = p_z
+// for windIO 1.x, the plane normal to the reference axis for 2.x): positive
+// inside. Its zero set is the lofted surface; F is smooth wherever the
+// in-plane nearest point is unique and not a trailing-edge corner (there it
+// is C1), and its value, gradient and Hessian are exact derivatives of that
+// definition (implicit differentiation of the in-plane nearest point and of
+// s(p), chained through the in-plane coordinates).
 class BladeLoftFace final : public Face {
  public:
   BladeLoftFace(std::string name, std::shared_ptr<const BladeSurface> surface);
@@ -58,6 +61,16 @@ class BladeLoftFace final : public Face {
   };
   const Jet& Evaluate(const Vec3& p) const;
   Jet Compute(const Vec3& p) const;
+  Jet ComputeTilted(const Vec3& p) const;
+  // The in-plane signed distance d(q, s) and its (q, s) derivatives.
+  struct PlaneJet {
+    double f = 0.0, f_s = 0.0, f_ss = 0.0;
+    Eigen::Vector2d f_q = Eigen::Vector2d::Zero(),
+                    f_qs = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d f_qq = Eigen::Matrix2d::Zero();
+  };
+  PlaneJet ComputeInPlane(const Eigen::Vector2d& q,
+                          const BladeSurface::Frame& frame) const;
 
   struct Candidate {
     bool strip = false;  // the trailing-edge strip (a = tau) or side (a = phi)
@@ -77,7 +90,7 @@ class BladeLoftFace final : public Face {
   static constexpr int kGridSide = BladeSurface::kKnots / 2 + 1;
   static constexpr int kGridPerStation = kGridSide + 3;
   std::vector<Vec3> grid_;
-  std::vector<double> grid_z_;
+  std::vector<std::pair<double, double>> grid_z_;  // each station's z range
 };
 
 }  // namespace bladepath

@@ -130,6 +130,13 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
     }
   }
 
+  tilted_ = shape.windio_major >= 2;
+  if (tilted_) {
+    SetTilt(CurvePchip(shape.ref_x, field + ": reference_axis.x"),
+            CurvePchip(shape.ref_y, field + ": reference_axis.y"),
+            CurvePchip(shape.ref_z, field + ": reference_axis.z"), field);
+  }
+
   // Airfoils: at the knots, then blended by relative thickness with PCHIP
   // (WISDEM's convention for windIO 1.x).
   if (shape.airfoil_span.empty() ||
@@ -217,6 +224,14 @@ BladeSurface::Frame BladeSurface::SpanFrame(double s) const {
       std::clamp(static_cast<int>(std::floor(s / ds_)), 0, kStations - 2);
   f.cos_t = std::cos(f.twist.v);
   f.sin_t = std::sin(f.twist.v);
+  if (tilted_) {
+    f.plane = PlaneAt(s);
+    f.ref_x = f.ref_y = Sample1d{};  // the axis enters through the plane
+  } else {
+    f.plane.r.z() = f.ref_z.v;
+    f.plane.r_s.z() = f.ref_z.d1;
+    f.plane.r_ss.z() = f.ref_z.d2;
+  }
   return f;
 }
 
