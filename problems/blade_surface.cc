@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
+#include <sstream>
 #include <stdexcept>
+
+#include "problems/airfoil_blend.h"
 
 namespace bladepath {
 namespace {
@@ -66,6 +70,26 @@ std::vector<double> AirfoilAtKnots(const AirfoilShape& a,
   out[K] = a.y.back();
   for (int k = 1; k < K; ++k) out[k] = side(BladeSurface::KnotPhi(k));
   return out;
+}
+
+// windIO 2.x: the section blended at relative thickness r by arc length,
+// at the knots; its sides must not cross (knot k and kKnots - k share x).
+std::vector<double> BlendedAtKnots(const ArcBlend& blend, double r, double s,
+                                   const std::string& field) {
+  std::ostringstream where;
+  where << field << ": airfoils blended at span " << s
+        << " (relative thickness " << r << ")";
+  const std::vector<double> y =
+      AirfoilAtKnots(blend.Section(r, where.str()), where.str());
+  for (int k = 0; k < K / 2; ++k) {
+    if (!(y[k] - y[K - k] >= 0.0) || (k > 0 && !(y[k] > y[K - k]))) {
+      std::ostringstream at;
+      at << "the suction and pressure sides cross at x/c = "
+         << 0.5 * (1.0 + std::cos(BladeSurface::KnotPhi(k)));
+      throw InputError(where.str(), at.str());
+    }
+  }
+  return y;
 }
 
 std::vector<double> Column(const std::vector<double>& grid, int k,
@@ -131,7 +155,8 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
   }
 
   // Airfoils: at the knots, then blended by relative thickness with PCHIP
-  // (WISDEM's convention for windIO 1.x).
+  // (WISDEM's convention for windIO 1.x); windIO 2.x blends them by arc
+  // length instead (airfoil_blend.h), then takes the section to the knots.
   if (shape.airfoil_span.empty() ||
       shape.airfoil_span.size() != shape.airfoil_names.size()) {
     throw InputError(field + ": airfoil_position",
@@ -141,6 +166,7 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
   for (const AirfoilShape& a : shape.airfoils) library[a.name] = &a;
   std::vector<double> used_r;
   std::map<double, std::vector<double>> by_r;  // first airfoil of each t/c
+  std::map<double, const AirfoilShape*> first_of_r;
   for (size_t i = 0; i < shape.airfoil_names.size(); ++i) {
     const auto it = library.find(shape.airfoil_names[i]);
     const std::string af = field + ": airfoils[" + shape.airfoil_names[i] + "]";
@@ -150,7 +176,10 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
       throw InputError(af + ".relative_thickness", "must be positive");
     }
     used_r.push_back(r);
-    if (!by_r.count(r)) by_r[r] = AirfoilAtKnots(*it->second, af);
+    if (!by_r.count(r)) {
+      by_r[r] = AirfoilAtKnots(*it->second, af);
+      first_of_r[r] = it->second;
+    }
   }
   const Pchip r_of_s = shape.rthick.grid.empty()
                            ? CurvePchip({shape.airfoil_span, used_r},
@@ -164,6 +193,12 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
   }
   std::vector<Pchip> blend;
   for (int k = 0; k <= K; ++k) blend.emplace_back(r_knots, y_knots[k]);
+  std::unique_ptr<ArcBlend> arc;
+  if (shape.windio_major == 2) {
+    std::vector<const AirfoilShape*> airfoils;
+    for (const auto& entry : first_of_r) airfoils.push_back(entry.second);
+    arc = std::make_unique<ArcBlend>(r_knots, airfoils, field + ": airfoils");
+  }
 
   v_.assign(J * K, 0.0);
   m_.assign(J * K, 0.0);
@@ -172,7 +207,11 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
   for (int j = 0; j < J; ++j) {
     const double r = r_of_s(stations_[j]);
     std::vector<double> y(K + 1);
-    for (int k = 0; k <= K; ++k) y[k] = blend[k](r);
+    if (arc) {
+      y = BlendedAtKnots(*arc, r, stations_[j], field);
+    } else {
+      for (int k = 0; k <= K; ++k) y[k] = blend[k](r);
+    }
     gap[j] = y[0] - y[K];
     std::vector<double> yhat(K);
     for (int k = 0; k < K; ++k) yhat[k] = y[k] - gap[j] * (0.5 - double(k) / K);

@@ -1,0 +1,198 @@
+#include "problems/airfoil_blend.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "problems/types.h"
+
+namespace bladepath {
+namespace {
+
+constexpr int M = kArcIntervals;
+
+double Tau(int j) { return double(j) / M; }
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// Keeps, walking from each trailing-edge point to the leading edge (the
+// first least x), the points whose x is below every point kept before them:
+// both ends and the leading edge stay. Returns the largest fold dropped.
+double DropFolds(AirfoilShape& a, const std::string& field) {
+  const size_t n = a.x.size();
+  const size_t le = std::min_element(a.x.begin(), a.x.end()) - a.x.begin();
+  std::vector<bool> keep(n, true);
+  double fold = 0.0, fold_x = 0.0;
+  auto walk = [&](size_t from, int step) {
+    double last = a.x[from];
+    for (size_t i = from + step; i != le; i += step) {
+      if (a.x[i] < last) {
+        last = a.x[i];
+      } else {
+        keep[i] = false;
+        if (a.x[i] - last >= fold) {
+          fold = a.x[i] - last;
+          fold_x = a.x[i];
+        }
+      }
+    }
+  };
+  if (le > 0) walk(0, 1);
+  if (le + 1 < n) walk(n - 1, -1);
+  if (fold > kMaxFold) {
+    throw InputError(field, "a side folds back in x by " + Num(fold) +
+                                " chords at x/c = " + Num(fold_x) +
+                                " (more than " + Num(kMaxFold) + ")");
+  }
+  size_t m = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!keep[i]) continue;
+    a.x[m] = a.x[i];
+    a.y[m] = a.y[i];
+    ++m;
+  }
+  a.x.resize(m);
+  a.y.resize(m);
+  return fold;
+}
+
+}  // namespace
+
+std::vector<double> NormalisedArcLength(const AirfoilShape& a,
+                                        const std::string& field) {
+  const size_t n = a.x.size();
+  if (n < 5 || a.y.size() != n) {
+    throw InputError(field, "needs at least 5 points with as many x as y");
+  }
+  std::vector<double> t(n, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(a.x[i]) || !std::isfinite(a.y[i])) {
+      throw InputError(field, "coordinates must be finite numbers");
+    }
+    if (i > 0) {
+      t[i] = t[i - 1] + std::hypot(a.x[i] - a.x[i - 1], a.y[i] - a.y[i - 1]);
+    }
+  }
+  const double total = t.back();
+  if (!(total > 0.0) || !std::isfinite(total)) {
+    throw InputError(field, "the outline has no length");
+  }
+  for (double& v : t) v /= total;
+  t.back() = 1.0;
+  return t;
+}
+
+ArcCurve ArcLengthCurve(const AirfoilShape& a, const std::string& field) {
+  const std::vector<double> t = NormalisedArcLength(a, field);
+  std::vector<double> tau, x, y;
+  for (size_t i = 0; i < t.size(); ++i) {
+    // A repeated point has its predecessor's tau: PCHIP would take it as a
+    // step.
+    if (!tau.empty() && !(t[i] > tau.back())) continue;
+    tau.push_back(t[i]);
+    x.push_back(a.x[i]);
+    y.push_back(a.y[i]);
+  }
+  // NormalisedArcLength pinned the last tau to 1: keep the last point.
+  x.back() = a.x.back();
+  y.back() = a.y.back();
+  return {Pchip(tau, x), Pchip(tau, y)};
+}
+
+ArcBlend::ArcBlend(const std::vector<double>& r,
+                   const std::vector<const AirfoilShape*>& airfoils,
+                   const std::string& field)
+    : r_(r) {
+  if (r.empty() || r.size() != airfoils.size()) {
+    throw InputError(field, "needs one relative thickness per airfoil");
+  }
+  for (size_t i = 0; i < r.size(); ++i) {
+    if (!std::isfinite(r[i]) || (i > 0 && !(r[i] > r[i - 1]))) {
+      throw InputError(field, "relative thicknesses must increase");
+    }
+    const ArcCurve c = ArcLengthCurve(*airfoils[i], field);
+    x_of_tau_.push_back(c.x);
+    y_of_tau_.push_back(c.y);
+  }
+  std::vector<double> xs(r.size()), ys(r.size());
+  for (int j = 0; j <= M; ++j) {
+    for (size_t i = 0; i < r.size(); ++i) {
+      xs[i] = x_of_tau_[i](Tau(j));
+      ys[i] = y_of_tau_[i](Tau(j));
+    }
+    x_of_r_.emplace_back(r_, xs);
+    y_of_r_.emplace_back(r_, ys);
+  }
+}
+
+double ArcBlend::BlendAt(const std::vector<Pchip>& sides, double tau,
+                         double r) const {
+  std::vector<double> v(r_.size());
+  for (size_t i = 0; i < r_.size(); ++i) v[i] = sides[i](tau);
+  return Pchip(r_, v)(r);
+}
+
+AirfoilShape ArcBlend::Blend(double r) const {
+  AirfoilShape a;
+  a.name = "blend";
+  a.relative_thickness = r;
+  a.x.resize(M + 1);
+  a.y.resize(M + 1);
+  for (int j = 0; j <= M; ++j) {
+    a.x[j] = x_of_r_[j](r);
+    a.y[j] = y_of_r_[j](r);
+  }
+  return a;
+}
+
+AirfoilShape ArcBlend::Section(double r, const std::string& field,
+                               Stats* stats) const {
+  AirfoilShape a = Blend(r);
+  const int jm =
+      static_cast<int>(std::min_element(a.x.begin(), a.x.end()) - a.x.begin());
+  double nose = a.x[jm];
+  if (jm > 0 && jm < M) {
+    // Golden-section search of the blended x(tau) round the least grid
+    // point: the nose between grid points, so that the leading edge the
+    // loft puts at x = 0 is the blended curve's own.
+    const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+    double lo = Tau(jm - 1), hi = Tau(jm + 1);
+    double t1 = hi - g * (hi - lo), t2 = lo + g * (hi - lo);
+    double f1 = BlendAt(x_of_tau_, t1, r), f2 = BlendAt(x_of_tau_, t2, r);
+    while (hi - lo > 1e-15) {
+      if (f1 <= f2) {
+        hi = t2;
+        t2 = t1;
+        f2 = f1;
+        t1 = hi - g * (hi - lo);
+        f1 = BlendAt(x_of_tau_, t1, r);
+      } else {
+        lo = t1;
+        t1 = t2;
+        f1 = f2;
+        t2 = lo + g * (hi - lo);
+        f2 = BlendAt(x_of_tau_, t2, r);
+      }
+    }
+    const double t = 0.5 * (lo + hi);
+    const double xt = BlendAt(x_of_tau_, t, r);
+    // A nose within 1e-3 grid steps of the grid point is that point (to
+    // about 1e-12 chord); closer, the two would share one phi in the loft.
+    if (xt < nose && std::abs(t - Tau(jm)) > 1e-3 / M) {
+      const int at = t < Tau(jm) ? jm : jm + 1;
+      a.x.insert(a.x.begin() + at, xt);
+      a.y.insert(a.y.begin() + at, BlendAt(y_of_tau_, t, r));
+      nose = xt;
+    }
+  }
+  for (double& x : a.x) x = (x - nose) / (1.0 - nose);
+  const double fold = DropFolds(a, field);
+  if (stats) *stats = {nose, fold};
+  return a;
+}
+
+}  // namespace bladepath
