@@ -11,8 +11,6 @@ namespace {
 
 constexpr int M = kArcIntervals;
 
-double Tau(int j) { return double(j) / M; }
-
 std::string Num(double v) {
   std::ostringstream s;
   s << v;
@@ -62,6 +60,35 @@ double DropFolds(AirfoilShape& a, const std::string& field) {
 
 }  // namespace
 
+std::vector<double> CommonArcGrid(const std::vector<double>& nose_tau) {
+  const int m = kArcRefine, ends = 4, nose = 16;
+  std::vector<double> tau;
+  for (int j = 0; j < M; ++j) {
+    tau.push_back(double(j) / M);
+    if (j < ends || j >= M - ends) {
+      // x(tau) runs like tau^2 from a trailing edge and so does x_a(phi)
+      // from phi = 0: points quadratic in tau are about even in phi there.
+      const bool start = j < ends;
+      for (int i = 1; i < m; ++i) {
+        const double u = (start ? j + double(i) / m : M - j - double(i) / m);
+        const double q = double(ends) / M * (u / ends) * (u / ends);
+        tau.push_back(start ? q : 1.0 - q);
+      }
+      continue;
+    }
+    bool near_nose = false;
+    for (double t : nose_tau) {
+      near_nose = near_nose || std::abs(t * M - (j + 0.5)) <= nose + 0.5;
+    }
+    if (!near_nose) continue;
+    for (int i = 1; i < m; ++i) tau.push_back((j + double(i) / m) / M);
+  }
+  tau.push_back(1.0);
+  std::sort(tau.begin(), tau.end());
+  tau.erase(std::unique(tau.begin(), tau.end()), tau.end());
+  return tau;
+}
+
 std::vector<double> NormalisedArcLength(const AirfoilShape& a,
                                         const std::string& field) {
   const size_t n = a.x.size();
@@ -110,6 +137,7 @@ ArcBlend::ArcBlend(const std::vector<double>& r,
   if (r.empty() || r.size() != airfoils.size()) {
     throw InputError(field, "needs one relative thickness per airfoil");
   }
+  std::vector<double> noses;
   for (size_t i = 0; i < r.size(); ++i) {
     if (!std::isfinite(r[i]) || (i > 0 && !(r[i] > r[i - 1]))) {
       throw InputError(field, "relative thicknesses must increase");
@@ -117,12 +145,16 @@ ArcBlend::ArcBlend(const std::vector<double>& r,
     const ArcCurve c = ArcLengthCurve(*airfoils[i], field);
     x_of_tau_.push_back(c.x);
     y_of_tau_.push_back(c.y);
+    const std::vector<double> t = NormalisedArcLength(*airfoils[i], field);
+    const std::vector<double>& x = airfoils[i]->x;
+    noses.push_back(t[std::min_element(x.begin(), x.end()) - x.begin()]);
   }
+  tau_ = CommonArcGrid(noses);
   std::vector<double> xs(r.size()), ys(r.size());
-  for (int j = 0; j <= M; ++j) {
+  for (double t : tau_) {
     for (size_t i = 0; i < r.size(); ++i) {
-      xs[i] = x_of_tau_[i](Tau(j));
-      ys[i] = y_of_tau_[i](Tau(j));
+      xs[i] = x_of_tau_[i](t);
+      ys[i] = y_of_tau_[i](t);
     }
     x_of_r_.emplace_back(r_, xs);
     y_of_r_.emplace_back(r_, ys);
@@ -140,9 +172,9 @@ AirfoilShape ArcBlend::Blend(double r) const {
   AirfoilShape a;
   a.name = "blend";
   a.relative_thickness = r;
-  a.x.resize(M + 1);
-  a.y.resize(M + 1);
-  for (int j = 0; j <= M; ++j) {
+  a.x.resize(tau_.size());
+  a.y.resize(tau_.size());
+  for (size_t j = 0; j < tau_.size(); ++j) {
     a.x[j] = x_of_r_[j](r);
     a.y[j] = y_of_r_[j](r);
   }
@@ -152,18 +184,17 @@ AirfoilShape ArcBlend::Blend(double r) const {
 AirfoilShape ArcBlend::Section(double r, const std::string& field,
                                Stats* stats) const {
   AirfoilShape a = Blend(r);
-  const int jm =
-      static_cast<int>(std::min_element(a.x.begin(), a.x.end()) - a.x.begin());
+  const size_t jm = std::min_element(a.x.begin(), a.x.end()) - a.x.begin();
   double nose = a.x[jm];
-  if (jm > 0 && jm < M) {
+  if (jm > 0 && jm + 1 < tau_.size()) {
     // Golden-section search of the blended x(tau) round the least grid
     // point: the nose between grid points, so that the leading edge the
     // loft puts at x = 0 is the blended curve's own.
     const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-    double lo = Tau(jm - 1), hi = Tau(jm + 1);
+    double lo = tau_[jm - 1], hi = tau_[jm + 1];
     double t1 = hi - g * (hi - lo), t2 = lo + g * (hi - lo);
     double f1 = BlendAt(x_of_tau_, t1, r), f2 = BlendAt(x_of_tau_, t2, r);
-    while (hi - lo > 1e-15) {
+    for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
       if (f1 <= f2) {
         hi = t2;
         t2 = t1;
@@ -182,8 +213,10 @@ AirfoilShape ArcBlend::Section(double r, const std::string& field,
     const double xt = BlendAt(x_of_tau_, t, r);
     // A nose within 1e-3 grid steps of the grid point is that point (to
     // about 1e-12 chord); closer, the two would share one phi in the loft.
-    if (xt < nose && std::abs(t - Tau(jm)) > 1e-3 / M) {
-      const int at = t < Tau(jm) ? jm : jm + 1;
+    const double step =
+        std::min(tau_[jm] - tau_[jm - 1], tau_[jm + 1] - tau_[jm]);
+    if (xt < nose && std::abs(t - tau_[jm]) > 1e-3 * step) {
+      const size_t at = t < tau_[jm] ? jm : jm + 1;
       a.x.insert(a.x.begin() + at, xt);
       a.y.insert(a.y.begin() + at, BlendAt(y_of_tau_, t, r));
       nose = xt;

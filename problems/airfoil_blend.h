@@ -14,9 +14,14 @@ namespace bladepath {
 // section is blended point-wise at each tau across relative thickness with
 // PCHIP. Messages name `field`.
 
-// Intervals of the common grid tau_j = j / kArcIntervals (a multiple of the
-// loft's 256 knots; docs/blades.md says why so many).
+// The common grid: tau = j / kArcIntervals (a multiple of the loft's 256
+// knots), each interval split in kArcRefine where the loft's knots lie
+// densest in arc length: the first and last 4 intervals (split
+// quadratically towards the trailing edge) and the intervals within 16 of
+// any airfoil's nose (docs/blades.md says why).
 inline constexpr int kArcIntervals = 4096;
+inline constexpr int kArcRefine = 8;
+std::vector<double> CommonArcGrid(const std::vector<double>& nose_tau);
 
 // Largest fold in x (chords) a side of a blended section may make: the
 // loft's finest knot spacing in x, (1 - cos(2 pi / 256)) / 2, next to the
@@ -41,9 +46,10 @@ class ArcBlend {
   ArcBlend(const std::vector<double>& r,
            const std::vector<const AirfoilShape*>& airfoils,
            const std::string& field);
-  // The point sequence at tau_j, j = 0..kArcIntervals: x and y each PCHIP
-  // across the airfoils' r at their resampled points.
+  // The point sequence at the common grid's tau: x and y each PCHIP across
+  // the airfoils' r at their resampled points.
   AirfoilShape Blend(double r) const;
+  const std::vector<double>& tau() const { return tau_; }
   // Blend(r) as an outline the loft can take: its nose (the least x of the
   // blended curve, found between grid points too) inserted, x stretched
   // from [x_nose, 1] to [0, 1], and points that fold back in x on a side
@@ -59,7 +65,7 @@ class ArcBlend {
  private:
   double BlendAt(const std::vector<Pchip>& sides, double tau, double r) const;
 
-  std::vector<double> r_;
+  std::vector<double> r_, tau_;
   std::vector<Pchip> x_of_tau_, y_of_tau_;  // per airfoil
   std::vector<Pchip> x_of_r_, y_of_r_;      // per grid point
 };

@@ -1,6 +1,7 @@
 // A blade of circles is a cylinder: its lofted surface, curvatures and F
 // against the cylinder's closed forms, and Ipopt and Ceres reaching the
-// cylinder's closed-form optimum on it in both feasibility modes.
+// cylinder's closed-form optimum on it in both feasibility modes, with the
+// sections blended as windIO 1.x (chord-wise) and 2.x (by arc length) do.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -19,13 +20,21 @@
 namespace bladepath {
 namespace {
 
-using testing::CircleBlade;
 using testing::kTwoPi;
 using testing::Loft;
 
-TEST(BladeLoft, CircleBladeIsTheCylinder) {
+// The blade of circles as a windIO `major` file gives it.
+BladeOuterShape CircleBladeOf(int major, double radius, double length) {
+  BladeOuterShape b = testing::CircleBlade(radius, length);
+  b.windio_major = major;
+  return b;
+}
+
+class CircleBladeTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(CircleBladeTest, IsTheCylinder) {
   const double radius = 0.95;
-  const auto face = Loft(CircleBlade(radius, 4.0));
+  const auto face = Loft(CircleBladeOf(GetParam(), radius, 4.0));
   double worst = 0.0;
   for (int j = 0; j <= 20; ++j) {
     const double s = j / 20.0;
@@ -60,11 +69,12 @@ TEST(BladeLoft, CircleBladeIsTheCylinder) {
 }
 
 // The circle blade reproduces the cylinder's closed-form discrete optimum.
-TEST(BladeLoft, CircleBladeReachesCylinderOptimumWithIpoptAndCeres) {
+TEST_P(CircleBladeTest, ReachesCylinderOptimumWithIpoptAndCeres) {
   const double radius = 0.95;
   Problem problem;
   problem.name = "circle-blade";
-  problem.solid = MakeBladeSolid(CircleBlade(radius, 4.0), 0.0, 1.0, "solid");
+  problem.solid =
+      MakeBladeSolid(CircleBladeOf(GetParam(), radius, 4.0), 0.0, 1.0, "solid");
   const double dtheta = -0.75 * M_PI, dz = 2.0, z0 = 0.8;
   problem.start = Vec3(radius, 0.0, z0);
   problem.goal =
@@ -89,6 +99,12 @@ TEST(BladeLoft, CircleBladeReachesCylinderOptimumWithIpoptAndCeres) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(WindioVersions, CircleBladeTest,
+                         ::testing::Values(1, 2),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return "windio" + std::to_string(info.param);
+                         });
 
 }  // namespace
 }  // namespace bladepath
