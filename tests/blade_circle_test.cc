@@ -1,6 +1,7 @@
 // A blade of circles is a cylinder: its lofted surface, curvatures and F
 // against the cylinder's closed forms, and Ipopt and Ceres reaching the
-// cylinder's closed-form optimum on it in both feasibility modes.
+// cylinder's closed-form optimum on it in both feasibility modes, with the
+// sections blended as windIO 1.x (chord-wise) and 2.x (by arc length) do.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -9,6 +10,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "problems/blade_loft.h"
 #include "problems/blade_solid.h"
@@ -20,13 +22,21 @@
 namespace bladepath {
 namespace {
 
-using testing::CircleBlade;
 using testing::kTwoPi;
 using testing::Loft;
 
-TEST(BladeLoft, CircleBladeIsTheCylinder) {
+// The blade of circles as a windIO `major` file gives it.
+BladeOuterShape CircleBladeOf(int major, double radius, double length) {
+  BladeOuterShape b = testing::CircleBlade(radius, length);
+  b.windio_major = major;
+  return b;
+}
+
+class CircleBladeTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(CircleBladeTest, IsTheCylinder) {
   const double radius = 0.95;
-  const auto face = Loft(CircleBlade(radius, 4.0));
+  const auto face = Loft(CircleBladeOf(GetParam(), radius, 4.0));
   double worst = 0.0;
   for (int j = 0; j <= 20; ++j) {
     const double s = j / 20.0;
@@ -60,18 +70,20 @@ TEST(BladeLoft, CircleBladeIsTheCylinder) {
   }
 }
 
-// The circle blade reproduces the cylinder's closed-form discrete optimum,
-// and so does the same blade read as windIO 2.x on a tilted straight axis
-// (its sections normal to the axis: a tilted cylinder), in the axis frame.
-TEST(BladeLoft, CircleBladeReachesCylinderOptimumWithIpoptAndCeres) {
+// The circle blade reproduces the cylinder's closed-form discrete optimum;
+// read as windIO 2.x on a tilted straight axis (its sections normal to the
+// axis: a tilted cylinder) it does too, in the axis frame.
+TEST_P(CircleBladeTest, ReachesCylinderOptimumWithIpoptAndCeres) {
   const double radius = 0.95;
-  BladeOuterShape tilted = CircleBlade(radius, 4.0);
-  tilted.windio_major = 2;
-  tilted.ref_x = testing::Curve({0.0, 1.0}, {0.0, 0.6});
-  tilted.ref_y = testing::Curve({0.0, 1.0}, {0.0, -0.4});
-  const Mat3 m = BladeSurface(tilted, "blade").PlaneAt(0.5).m;
-  const std::pair<BladeOuterShape, Mat3> cases[] = {
-      {CircleBlade(radius, 4.0), Mat3::Identity()}, {tilted, m}};
+  std::vector<std::pair<BladeOuterShape, Mat3>> cases = {
+      {CircleBladeOf(GetParam(), radius, 4.0), Mat3::Identity()}};
+  if (GetParam() == 2) {
+    BladeOuterShape tilted = CircleBladeOf(2, radius, 4.0);
+    tilted.ref_x = testing::Curve({0.0, 1.0}, {0.0, 0.6});
+    tilted.ref_y = testing::Curve({0.0, 1.0}, {0.0, -0.4});
+    const Mat3 m = BladeSurface(tilted, "blade").PlaneAt(0.5).m;
+    cases.emplace_back(tilted, m);
+  }
   for (const auto& [blade, frame] : cases) {
     Problem problem;
     problem.name = "circle-blade";
@@ -83,6 +95,7 @@ TEST(BladeLoft, CircleBladeReachesCylinderOptimumWithIpoptAndCeres) {
     problem.num_waypoints = 30;
     const double expected =
         CylinderOptimalEnergy(radius, dtheta, dz, problem.num_waypoints);
+    const bool tilted = !frame.isIdentity();
     for (Feasibility feasibility :
          {Feasibility::kOutside, Feasibility::kOnSurface}) {
       problem.feasibility = feasibility;
@@ -91,8 +104,8 @@ TEST(BladeLoft, CircleBladeReachesCylinderOptimumWithIpoptAndCeres) {
         const SolveRequest request = BuildRequest(problem, *solver, {});
         const SolveResult r = solver->Solve(problem, request);
         EXPECT_NEAR(r.metrics.energy, expected, 1e-8 * expected)
-            << name << " " << FeasibilityName(feasibility) << " tilted "
-            << blade.windio_major << " " << r.details.dump();
+            << name << " " << FeasibilityName(feasibility)
+            << (tilted ? " tilted " : " ") << r.details.dump();
         EXPECT_LE(r.metrics.max_penetration, 1e-9) << name;
         if (feasibility == Feasibility::kOnSurface) {
           EXPECT_LE(r.metrics.max_surface_gap, 1e-9) << name;
@@ -101,6 +114,12 @@ TEST(BladeLoft, CircleBladeReachesCylinderOptimumWithIpoptAndCeres) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(WindioVersions, CircleBladeTest,
+                         ::testing::Values(1, 2),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return "windio" + std::to_string(info.param);
+                         });
 
 }  // namespace
 }  // namespace bladepath

@@ -1,0 +1,73 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "problems/blade_interp.h"
+#include "problems/blade_shape.h"
+
+namespace bladepath {
+
+// windIO 2.x's section shapes (docs/blades.md, "Sections"): each airfoil is
+// resampled on one common grid of normalised arc length tau (0 at the
+// suction side's trailing-edge point, 1 at the pressure side's), and a
+// section is blended point-wise at each tau across relative thickness with
+// PCHIP. Messages name `field`.
+
+// The common grid: tau = j / kArcIntervals (a multiple of the loft's 256
+// knots), each interval split in kArcRefine where the loft's knots lie
+// densest in arc length: the first and last 4 intervals (split
+// quadratically towards the trailing edge) and the intervals within 16 of
+// any airfoil's nose (docs/blades.md says why).
+inline constexpr int kArcIntervals = 4096;
+inline constexpr int kArcRefine = 8;
+std::vector<double> CommonArcGrid(const std::vector<double>& nose_tau);
+
+// Largest fold in x (chords) a side of a blended section may make: the
+// loft's finest knot spacing in x, (1 - cos(2 pi / 256)) / 2, next to the
+// leading and trailing edges; narrower folds are below what its sections
+// resolve.
+inline constexpr double kMaxFold = 1.5e-4;
+
+// Each point's polyline arc length from the first point over the total.
+std::vector<double> NormalisedArcLength(const AirfoilShape& a,
+                                        const std::string& field);
+
+// x(tau) and y(tau) of an outline: PCHIP through its points at their
+// normalised arc length (exact repeats of a point dropped).
+struct ArcCurve {
+  Pchip x, y;
+};
+ArcCurve ArcLengthCurve(const AirfoilShape& a, const std::string& field);
+
+// Airfoils of strictly increasing relative thickness r, blended at any r.
+class ArcBlend {
+ public:
+  ArcBlend(const std::vector<double>& r,
+           const std::vector<const AirfoilShape*>& airfoils,
+           const std::string& field);
+  // The point sequence at the common grid's tau: x and y each PCHIP across
+  // the airfoils' r at their resampled points.
+  AirfoilShape Blend(double r) const;
+  const std::vector<double>& tau() const { return tau_; }
+  // Blend(r) as an outline the loft can take: its nose (the least x of the
+  // blended curve, found between grid points too) inserted, x stretched
+  // from [x_nose, 1] to [0, 1], and points that fold back in x on a side
+  // dropped (each side must be a graph over x). Throws InputError naming
+  // `field` if a fold exceeds kMaxFold.
+  struct Stats {
+    double x_nose = 0.0;  // before stretching, chords
+    double fold = 0.0;    // largest fold dropped, chords
+  };
+  AirfoilShape Section(double r, const std::string& field,
+                       Stats* stats = nullptr) const;
+
+ private:
+  double BlendAt(const std::vector<Pchip>& sides, double tau, double r) const;
+
+  std::vector<double> r_, tau_;
+  std::vector<Pchip> x_of_tau_, y_of_tau_;  // per airfoil
+  std::vector<Pchip> x_of_r_, y_of_r_;      // per grid point
+};
+
+}  // namespace bladepath
