@@ -48,7 +48,11 @@ struct BladeOuterShape {
   SpanCurve twist;       // rad (1.x gives radians, 2.0 degrees: converted)
   SpanCurve pitch_axis;  // chord fraction of the pitch axis from the
                          // leading edge (2.x: section_offset_y / chord)
-  SpanCurve rthick;      // relative thickness t/c; empty if the file has none
+  // Chord-normal offset of the section from the reference axis as a chord
+  // fraction, towards the suction side (2.x: section_offset_x / chord);
+  // empty if the file has none (1.x never has).
+  SpanCurve normal_offset;
+  SpanCurve rthick;  // relative thickness t/c; empty if the file has none
   SpanCurve ref_x, ref_y, ref_z;  // reference axis, m (prebend, sweep, span)
 };
 

@@ -134,6 +134,10 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
   twist_ = NaturalSpline(stations_, spline_of(shape.twist, "twist"));
   pitch_axis_ =
       NaturalSpline(stations_, spline_of(shape.pitch_axis, "pitch_axis"));
+  normal_offset_ = NaturalSpline(
+      stations_, shape.normal_offset.grid.empty()
+                     ? std::vector<double>(J, 0.0)
+                     : spline_of(shape.normal_offset, "section_offset_x"));
   ref_x_ = NaturalSpline(stations_, spline_of(shape.ref_x, "reference_axis.x"));
   ref_y_ = NaturalSpline(stations_, spline_of(shape.ref_y, "reference_axis.y"));
   ref_z_ = NaturalSpline(stations_, rz);
@@ -255,6 +259,7 @@ BladeSurface::Frame BladeSurface::SpanFrame(double s) const {
   f.chord = chord_.Eval(s);
   f.twist = twist_.Eval(s);
   f.pitch_axis = pitch_axis_.Eval(s);
+  f.normal_offset = normal_offset_.Eval(s);
   f.ref_x = ref_x_.Eval(s);
   f.ref_y = ref_y_.Eval(s);
   f.ref_z = ref_z_.Eval(s);
@@ -313,7 +318,7 @@ Eigen::Vector2d BladeSurface::KnotPoint(const Frame& f, int k) const {
   const int kk = k % K;
   const double v = SpanValue(v_, v_ss_, f.station, kk, ds_, f.s);
   const double ya = v + f.gap.v * (0.5 - double(k) / K);
-  const Eigen::Vector2d w(ya, knot_x_[k] - f.pitch_axis.v);
+  const Eigen::Vector2d w(ya + f.normal_offset.v, knot_x_[k] - f.pitch_axis.v);
   return Eigen::Vector2d(f.ref_x.v, f.ref_y.v) +
          f.chord.v * Rot(f.cos_t, f.sin_t, w);
 }
@@ -335,12 +340,13 @@ void BladeSurface::KnotPoints(const Frame& f, int stride,
   const double b = (s - j * ds_) / ds_, a = 1.0 - b;
   const double ca = a * a * a - a, cb = b * b * b - b;
   const double gap = f.gap.v, pitch = f.pitch_axis.v, chord = f.chord.v;
+  const double normal = f.normal_offset.v;
   const double ct = f.cos_t, st = f.sin_t, rx = f.ref_x.v, ry = f.ref_y.v;
   for (int k = 0, i = 0; k <= K; k += stride, ++i) {
     const int kk = k % K;
     const double v =
         a * v0[kk] + b * v1[kk] + (ca * m0[kk] + cb * m1[kk]) * ds_ * ds_ / 6.0;
-    const double w0 = v + gap * (0.5 - double(k) / K);
+    const double w0 = v + gap * (0.5 - double(k) / K) + normal;
     const double w1 = knot_x_[k] - pitch;
     out[i] = Eigen::Vector2d(rx + chord * (ct * w0 + st * w1),
                              ry + chord * (-st * w0 + ct * w1));
@@ -374,8 +380,11 @@ BladeSurface::Section BladeSurface::Eval(double phi, const Frame& f) const {
   const double xa_f = -0.5 * std::sin(phi), xa_ff = -0.5 * std::cos(phi);
   const double pa = f.pitch_axis.v, pa_s = f.pitch_axis.d1,
                pa_ss = f.pitch_axis.d2;
-  const Eigen::Vector2d w(ya, xa - pa), w_f(ya_f, xa_f), w_ff(ya_ff, xa_ff);
-  const Eigen::Vector2d w_s(ya_s, -pa_s), w_fs(ya_fs, 0.0), w_ss(ya_ss, -pa_ss);
+  const Sample1d& q = f.normal_offset;
+  const Eigen::Vector2d w(ya + q.v, xa - pa), w_f(ya_f, xa_f),
+      w_ff(ya_ff, xa_ff);
+  const Eigen::Vector2d w_s(ya_s + q.d1, -pa_s), w_fs(ya_fs, 0.0),
+      w_ss(ya_ss + q.d2, -pa_ss);
   const double c = f.chord.v, c1 = f.chord.d1, c2 = f.chord.d2;
   const double t1 = f.twist.d1, t2 = f.twist.d2;
   const double ct = f.cos_t, st = f.sin_t;
@@ -410,8 +419,8 @@ BladeSurface::Curve BladeSurface::EvalCurve(double phi, const Frame& f) const {
   const double ya_f = y.d1 - f.gap.v / (2.0 * M_PI);
   const double xa = 0.5 * (1.0 + std::cos(phi));
   const double xa_f = -0.5 * std::sin(phi), xa_ff = -0.5 * std::cos(phi);
-  const Eigen::Vector2d w(ya, xa - f.pitch_axis.v), w_f(ya_f, xa_f),
-      w_ff(y.d2, xa_ff);
+  const Eigen::Vector2d w(ya + f.normal_offset.v, xa - f.pitch_axis.v),
+      w_f(ya_f, xa_f), w_ff(y.d2, xa_ff);
   const double c = f.chord.v, ct = f.cos_t, st = f.sin_t;
   Curve out;
   out.p = Eigen::Vector2d(f.ref_x.v, f.ref_y.v) + c * Rot(ct, st, w);

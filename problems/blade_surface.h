@@ -12,20 +12,20 @@ namespace bladepath {
 // The lofted outer surface of a blade (docs/blades.md, "Lofted surface"), in
 // the blade root frame: x towards the suction side, y towards the trailing
 // edge, z along the pitch axis. A section's in-plane point is
-//   q = c(s) R(theta(s)) (y_a, x_a - p(s)),
+//   q = c(s) R(theta(s)) (y_a + o(s), x_a - p(s)),
 //   R(theta) = [cos theta, sin theta; -sin theta, cos theta],
-// with the normalised airfoil x_a(phi) = (1 + cos phi) / 2 (phi in [0, 2 pi]:
-// trailing edge over the suction side to the leading edge at phi = pi and
-// back over the pressure side) and y_a(phi, s) = yhat(phi, s) + g(s) (1/2 -
-// phi / 2 pi): g is the trailing-edge gap, yhat a periodic cubic spline in
-// phi. Every span quantity is a natural cubic spline over the stations, so
-// the surface is C2 in (phi, s); a straight segment closes each section's
-// blunt trailing edge.
-// The section's plane (Plane) places q in the blade frame: windIO 1.x (and
-// shapes of no version) as WISDEM does, in the plane z = z(s) at (x, y) =
-// q + (r_x(s), r_y(s)), which Eval's points include; windIO 2.x at
-// r(s) + M(s) (q, 0), M turning e_z into the reference axis' tangent
-// (windIO 2.x's step 5), Eval's points then being the in-plane q alone.
+// with o the chord-normal offset (a chord fraction), the normalised airfoil
+// x_a(phi) = (1 + cos phi) / 2 (phi in [0, 2 pi]: trailing edge over the
+// suction side to the leading edge at phi = pi and back over the pressure side)
+// and y_a(phi, s) = yhat(phi, s) + g(s) (1/2 - phi / 2 pi): g is the
+// trailing-edge gap, yhat a periodic cubic spline in phi. Every span quantity
+// is a natural cubic spline over the stations, so the surface is C2 in (phi,
+// s); a straight segment closes each section's blunt trailing edge. The
+// section's plane (Plane) places q in the blade frame: windIO 1.x (and shapes
+// of no version) as WISDEM does, in the plane z = z(s) at (x, y) = q + (r_x(s),
+// r_y(s)), which Eval's points include; windIO 2.x at r(s) + M(s) (q, 0), M
+// turning e_z into the reference axis' tangent (windIO 2.x's step 5), Eval's
+// points then being the in-plane q alone.
 class BladeSurface {
  public:
   static constexpr int kKnots = 256;     // phi knots per section
@@ -54,7 +54,7 @@ class BladeSurface {
   // enters through `plane`).
   struct Frame {
     double s = 0.0;
-    Sample1d chord, twist, pitch_axis, ref_x, ref_y, ref_z, gap;
+    Sample1d chord, twist, pitch_axis, normal_offset, ref_x, ref_y, ref_z, gap;
     int station = 0;  // span interval
     double cos_t = 1.0, sin_t = 0.0;
     Plane plane;
@@ -119,7 +119,8 @@ class BladeSurface {
 
   double ds_ = 0.0;
   std::vector<double> stations_;
-  NaturalSpline chord_, twist_, pitch_axis_, ref_x_, ref_y_, ref_z_, gap_;
+  NaturalSpline chord_, twist_, pitch_axis_, normal_offset_, ref_x_, ref_y_,
+      ref_z_, gap_;
   // windIO 2.x: M = Ry(tilt_y) Rx(tilt_x) Rz(roll), angles splined.
   bool tilted_ = false, rolled_ = false;  // rolled_: some roll is not 0
   NaturalSpline tilt_x_, tilt_y_, roll_;

@@ -353,16 +353,9 @@ void ReadVersion2(const YAML::Node& root, const YAML::Node& blade,
   for (double& v : b.twist.values) v *= kPi / 180.0;
   const SpanCurve offset = ReadCurve(shape, "section_offset_y", f);
   b.pitch_axis = OffsetOverChord(offset, b.chord);
-  // The blade shape has no chord-normal offset: refuse one rather than drop
-  // it.
   if (Has(shape, "section_offset_x")) {
-    const SpanCurve normal = ReadCurve(shape, "section_offset_x", f);
-    for (size_t i = 0; i < normal.values.size(); ++i) {
-      if (normal.values[i] != 0.0) {
-        throw InputError(Index(f + ".section_offset_x.values", i),
-                         "non-zero chord-normal offsets are not supported");
-      }
-    }
+    b.normal_offset =
+        OffsetOverChord(ReadCurve(shape, "section_offset_x", f), b.chord);
   }
   b.rthick = ReadCurve(shape, "rthick", f);
   CheckRange(b.rthick, f + ".rthick", 0.0, 1.0,

@@ -176,7 +176,7 @@ TEST(Outputs, KilledCompareResumesToTheSameTable) {
       << "the run finished before it was killed";
   for (const auto& entry : fs::directory_iterator(dir + "/runs")) {
     if (entry.path().extension() != ".json") continue;
-    EXPECT_NO_THROW(nlohmann::json::parse(Slurp(entry.path().string())))
+    EXPECT_NO_THROW((void)nlohmann::json::parse(Slurp(entry.path().string())))
         << entry.path();
   }
   ASSERT_EQ(Cli("compare " + suite + " --out " + dir + " --resume --jobs 2"),

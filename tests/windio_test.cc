@@ -434,10 +434,10 @@ const Fault kFaults[] = {
     {"missing_section_offset", 2, "section_offset_y:", "section_offset_z:",
      "components.blade.outer_shape.section_offset_y: missing key"},
     {"section_offset_x", 2, "      rthick:\n",
-     "      section_offset_x:\n        grid: [0.0, 1.0]\n        values: [0.0, "
-     "0.1]\n      rthick:\n",
-     "components.blade.outer_shape.section_offset_x.values[1]: non-zero "
-     "chord-normal offsets are not supported"},
+     "      section_offset_x:\n        grid: [0.0, 1.0]\n        values: "
+     "[0.1]\n      rthick:\n",
+     "components.blade.outer_shape.section_offset_x.values: 1 values for a "
+     "grid of 2"},
     {"missing_airfoil_rthick", 2, "    rthick: 0.18\n", "",
      "airfoils[2].rthick: missing key"},
     {"no_airfoil_library", 2,
