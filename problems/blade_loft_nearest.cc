@@ -58,20 +58,8 @@ BladeLoftFace::Candidate BladeLoftFace::Minimise(const Vec3& p,
   const BladeSurface& S = *surface_;
   auto eval = [&](double a, double s) {
     const BladeSurface::Frame frame = S.SpanFrame(s);
-    BladeSurface::Section sec;  // the in-plane patch point, a for phi
-    if (!c.strip) {
-      sec = S.Eval(a, frame);
-    } else {
-      const BladeSurface::Section ca = S.Eval(0.0, frame);
-      const BladeSurface::Section cb = S.Eval(kTwoPi, frame);
-      sec.p = cb.p + a * (ca.p - cb.p);
-      sec.p_f = ca.p - cb.p;
-      sec.p_s = cb.p_s + a * (ca.p_s - cb.p_s);
-      sec.p_ff.setZero();
-      sec.p_fs = ca.p_s - cb.p_s;
-      sec.p_ss = cb.p_ss + a * (ca.p_ss - cb.p_ss);
-    }
-    return Lift(S, frame, sec);
+    // The in-plane patch point, a for phi.
+    return Lift(S, frame, c.strip ? S.EvalSegment(a, frame) : S.Eval(a, frame));
   };
   const Vec2 lo(0.0, S.s_min());
   const Vec2 hi(c.strip ? 1.0 : kTwoPi, S.s_max());
@@ -194,9 +182,7 @@ std::vector<BladeLoftFace::Candidate> BladeLoftFace::Starts(
 Vec3 BladeLoftFace::CandidatePoint(const Candidate& c) const {
   if (!c.strip) return SurfacePoint(c.a, c.s);
   const BladeSurface::Frame f = surface_->SpanFrame(c.s);
-  const BladeSurface::Section ca = surface_->Eval(0.0, f);
-  const BladeSurface::Section cb = surface_->Eval(kTwoPi, f);
-  return surface_->Place(f, cb.p + c.a * (ca.p - cb.p));
+  return surface_->Place(f, surface_->EvalSegment(c.a, f).p);
 }
 
 bool BladeLoftFace::NearestSurfacePoint(const Vec3& p, Vec3* nearest) const {

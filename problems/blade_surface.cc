@@ -403,6 +403,19 @@ BladeSurface::Section BladeSurface::Eval(double phi, const Frame& f) const {
   return out;
 }
 
+BladeSurface::Section BladeSurface::EvalSegment(double tau,
+                                                const Frame& f) const {
+  const Section a = Eval(0.0, f), b = Eval(2.0 * M_PI, f);
+  Section out;
+  out.p = b.p + tau * (a.p - b.p);
+  out.p_f = a.p - b.p;
+  out.p_ff.setZero();
+  out.p_s = b.p_s + tau * (a.p_s - b.p_s);
+  out.p_fs = a.p_s - b.p_s;
+  out.p_ss = b.p_ss + tau * (a.p_ss - b.p_ss);
+  return out;
+}
+
 BladeSurface::Curve BladeSurface::EvalCurve(double phi, const Frame& f) const {
   const double s = f.s;
   const double h = 2.0 * M_PI / K;

@@ -88,6 +88,10 @@ class BladeSurface {
 
   Section Eval(double phi, double s) const { return Eval(phi, SpanFrame(s)); }
   Section Eval(double phi, const Frame& frame) const;
+  // The trailing-edge segment's point at tau in [0, 1] (0 the pressure
+  // side's trailing-edge point, 1 the suction side's) and its derivatives,
+  // tau standing for phi (p_ff is 0).
+  Section EvalSegment(double tau, const Frame& frame) const;
   // The point and its phi derivatives alone, for searches within a section:
   // the same numbers as Eval's p, p_f and p_ff, without the span derivatives.
   struct Curve {

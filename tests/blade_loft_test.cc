@@ -164,19 +164,8 @@ struct BruteForce {
   static Vec3 L(const Vec2& v) { return Vec3(v.x(), v.y(), 0.0); }
   Lifted Lift(bool strip, double a, double s) const {
     const BladeSurface::Frame f = surface.SpanFrame(s);
-    BladeSurface::Section c;
-    if (!strip) {
-      c = surface.Eval(a, f);
-    } else {
-      const BladeSurface::Section ca = surface.Eval(0.0, f);
-      const BladeSurface::Section cb = surface.Eval(kTwoPi, f);
-      c.p = cb.p + a * (ca.p - cb.p);
-      c.p_f = ca.p - cb.p;
-      c.p_ff.setZero();
-      c.p_s = cb.p_s + a * (ca.p_s - cb.p_s);
-      c.p_fs = ca.p_s - cb.p_s;
-      c.p_ss = cb.p_ss + a * (ca.p_ss - cb.p_ss);
-    }
+    const BladeSurface::Section c =
+        strip ? surface.EvalSegment(a, f) : surface.Eval(a, f);
     const BladeSurface::Plane& m = f.plane;
     Lifted out;
     out.x = m.r + m.m * L(c.p);
