@@ -124,5 +124,22 @@ TEST(CeresProjectedChallenger, ReachesTheChordsWindingAfterAMultistart) {
   EXPECT_LE(ceres.metrics.max_surface_gap, 1e-9);
 }
 
+// problems/bench/cambered-s7-18-N30.json (issue 15's hard case): the
+// face-boundary shifts accept two moves, and the full continuation from
+// their assignment crawls to its per-run cap. Polished, it settles, the
+// searches run and it reaches Ipopt's optimum (it stopped 0.27 % above).
+TEST(CeresPolish, SettlesAContinuationThatCrawlsAfterTheShifts) {
+  const Problem problem = LoadProblem(
+      testing::SourcePath("problems/bench/cambered-s7-18-N30.json"));
+  const SolveResult ceres = testing::SolveWith("ceres", problem);
+  const SolveResult ipopt = testing::SolveWith("ipopt", problem);
+  ASSERT_EQ(ceres.status, SolveStatus::kConverged) << ceres.details.dump();
+  ASSERT_EQ(ipopt.status, SolveStatus::kConverged);
+  EXPECT_GT(ceres.details.at("boundary_shifts").get<int>(), 0);
+  EXPECT_LE(ceres.metrics.max_penetration, 1e-9);
+  EXPECT_NEAR(ceres.metrics.energy, ipopt.metrics.energy,
+              1e-8 * ipopt.metrics.energy);
+}
+
 }  // namespace
 }  // namespace bladepath

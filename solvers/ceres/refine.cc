@@ -55,7 +55,11 @@ Refined RefineAtN(const Problem& problem, const Settings& s, Budget* budget,
     return *known;
   }
   r.flips = shifts.flips;
-  if (s.polish && crawled && !budget->Exhausted()) {
+  // The shifts end with a full continuation from the assignment they
+  // accepted, which can crawl too.
+  const bool crawled_after_shifts =
+      crawled || r.c.status == SolveStatus::kIterationLimit;
+  if (s.polish && crawled_after_shifts && !budget->Exhausted()) {
     r.polish = PolishOnFaces(problem, r.c.state, s, budget, &r.path);
   }
   if (need_energy || settled != nullptr) {
