@@ -163,17 +163,19 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   // fixed face assignment can settle with its waypoints bunched on one
   // face, a count the local solver cannot change, so each detour's result
   // may also be re-solved evenly spaced (docs/cut_search.md §3).
-  // Where the discrete program cannot sample the boundary (faces that are
-  // not quadrics, e.g. a lofted blade), the detours stand in for its
-  // second opinion on which way round the part the path goes, if that is
-  // a question: the chord from start to goal cuts deep through the solid.
-  // A start from the surface path has already answered that question.
-  const bool unsampled = settings.discrete_start && settings.detour_start &&
-                         out.discrete.samples == 0 &&
-                         !settings.started_on_surface_path &&
-                         ChordCutsDeep(problem);
+  // Which way round the part the path goes is a question whenever the
+  // chord from start to goal cuts deep through the solid. The discrete
+  // program's coarse answer misses the better way round on cambered parts
+  // (docs/cut_search.md §3), and it has no answer where it cannot sample
+  // the boundary (faces that are not quadrics), so the detours always give
+  // a second opinion then, unless the start has already answered the
+  // question (the surface path, a warm start).
+  const bool which_way_round = settings.discrete_start &&
+                               settings.detour_start &&
+                               !settings.way_round_given &&
+                               ChordCutsDeep(problem);
   const bool split_found = split || (settings.recheck_split && splits(best));
-  if (split_found || unsampled) {
+  if (split_found || which_way_round) {
     const double incumbent_energy = best.energy;
     for (Path& start : DetourPaths(problem, n)) {
       if (budget.Exhausted()) break;

@@ -34,10 +34,11 @@ struct SearchPhaseSettings {
   // The re-solves a discrete program's path must lie away from, to be
   // worth a re-solve, are taken on the boundary (else as held).
   bool solved_on_boundary = true;
-  // The first stage began from the surface grid's shortest path
-  // (surface_path.h), a global opinion on which way round the part the path
-  // goes: the detours do not stand in for the discrete program then.
-  bool started_on_surface_path = false;
+  // The first stage began from a start that already says which way round
+  // the part the path goes: the surface grid's shortest path
+  // (surface_path.h, a global opinion) or the caller's warm start (the
+  // caller's choice). The detours do not give their second opinion then.
+  bool way_round_given = false;
   // The first stage picked its start by screening several at a coarse
   // count (a multistart), which can settle in another basin than the
   // straight line's own: the projected start (ProjectedStart) at N is
