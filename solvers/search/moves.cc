@@ -176,9 +176,9 @@ std::vector<OptionSpec> SharedSearchOptionSpecs() {
        T::kBool,
        true,
        {},
-       "if the solved path jumps through the solid, re-solve from four "
-       "detours round the part, each also evenly spaced "
-       "(docs/cut_search.md)"},
+       "re-solve from four detours round the part where the solved path "
+       "jumps through the solid (each also evenly spaced) or the chord "
+       "from start to goal cuts deep (docs/cut_search.md)"},
       {"reuse_settled",
        T::kBool,
        true,
