@@ -191,7 +191,7 @@ SolveResult SolveFeasibility(const Problem& problem,
   // every backend.
   search::SearchPhaseSettings phase =
       search::ReadSearchPhaseSettings(request.options);
-  phase.way_round_given = init == "surface_path" || init == "warm_start";
+  phase.way_round_given = search::WayRoundGiven(init);
   phase.projected_challenger = chose_push_out;
   SearchLocal local(problem, s, budget, reuse, known_results);
   const search::SearchPhaseResult searched = search::RunSearchPhase(

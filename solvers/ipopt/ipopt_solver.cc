@@ -208,7 +208,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   // change of face, and which basin the path is in: the shared search
   // phase over this backend's local solve.
   search::SearchPhaseSettings phase = search::ReadSearchPhaseSettings(options);
-  phase.way_round_given = init == "surface_path" || init == "warm_start";
+  phase.way_round_given = search::WayRoundGiven(init);
   ipopt::SearchLocal local(*app, problem, s, &budget, &total_rounds);
   search::LocalResult incumbent =
       local.Incumbent(path, faces, status, last, stable);

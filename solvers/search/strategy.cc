@@ -39,6 +39,10 @@ bool ChordCutsDeep(const Problem& problem) {
 
 SearchPhaseSettings DefaultSearchPhaseSettings() { return {}; }
 
+bool WayRoundGiven(std::string_view init) {
+  return init == "surface_path" || init == "warm_start";
+}
+
 namespace {
 
 // The discrete structure of a path: each waypoint's nearest face, then
@@ -170,10 +174,9 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   // the boundary (faces that are not quadrics), so the detours always give
   // a second opinion then, unless the start has already answered the
   // question (the surface path, a warm start).
-  const bool which_way_round = settings.discrete_start &&
-                               settings.detour_start &&
-                               !settings.way_round_given &&
-                               ChordCutsDeep(problem);
+  const bool which_way_round =
+      settings.discrete_start && settings.detour_start &&
+      !settings.way_round_given && ChordCutsDeep(problem);
   const bool split_found = split || (settings.recheck_split && splits(best));
   if (split_found || which_way_round) {
     const double incumbent_energy = best.energy;

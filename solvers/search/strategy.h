@@ -6,6 +6,7 @@
 // detours round the part and their evenly spaced re-solves.
 
 #include <nlohmann/json.hpp>
+#include <string_view>
 
 #include "problems/problem.h"
 #include "solvers/search/budget.h"
@@ -49,6 +50,10 @@ struct SearchPhaseSettings {
 
 // The settings every backend runs the phase with unless it says otherwise.
 SearchPhaseSettings DefaultSearchPhaseSettings();
+
+// SearchPhaseSettings::way_round_given for a first stage begun from the
+// start its backend's details name `init`.
+bool WayRoundGiven(std::string_view init);
 
 struct SearchPhaseResult {
   bool ran = false;      // false: the incumbent came back untouched
