@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "problems/metrics.h"
+#include "solvers/search/way_round.h"
 
 namespace bladepath::search {
 
@@ -174,9 +175,13 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   // the boundary (faces that are not quadrics), so the detours always give
   // a second opinion then, unless the start has already answered the
   // question (the surface path, a warm start).
+  // No question, though, where no path round the other side can be
+  // lower than the incumbent (way_round.h).
   const bool which_way_round =
       settings.discrete_start && settings.detour_start &&
-      !settings.way_round_given && ChordCutsDeep(problem);
+      !settings.way_round_given && ChordCutsDeep(problem) &&
+      (!settings.way_round_certificate ||
+       OtherSideWithin(problem, solver.OnBoundary(best), best.energy));
   const bool split_found = split || (settings.recheck_split && splits(best));
   if (split_found || which_way_round) {
     const double incumbent_energy = best.energy;

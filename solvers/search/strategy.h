@@ -40,6 +40,9 @@ struct SearchPhaseSettings {
   // (surface_path.h, a global opinion) or the caller's warm start (the
   // caller's choice). The detours do not give their second opinion then.
   bool way_round_given = false;
+  // Where the chord cuts deep, the detours run only if some path round the
+  // other side could be lower than the incumbent (OtherSideWithin).
+  bool way_round_certificate = true;
   // The first stage picked its start by screening several at a coarse
   // count (a multistart), which can settle in another basin than the
   // straight line's own: the projected start (ProjectedStart) at N is
