@@ -80,9 +80,13 @@ TEST(IpoptOptions, CommonToleranceAndIpoptTolReachIpopt) {
   EXPECT_EQ(SolveIpopt(p, {{"tolerance", "1e-7"}, {"ipopt.tol", "1e-9"}})
                 .details.at("tol"),
             1e-9);
-  // A loose tolerance is visibly looser: fewer iterations than the default.
-  EXPECT_LT(SolveIpopt(p, {{"tolerance", "1e-1"}}).iterations,
-            SolveIpopt(p).iterations);
+  // A loose tolerance is visibly looser: on a long path it stops earlier,
+  // further from the optimum.
+  const Problem long_path = Cylinder(0.9 * kPi, 400);
+  const SolveResult loose = SolveIpopt(long_path, {{"tolerance", "1e-1"}});
+  const SolveResult tight = SolveIpopt(long_path);
+  EXPECT_LT(loose.iterations, tight.iterations);
+  EXPECT_GT(loose.metrics.energy, tight.metrics.energy * (1.0 + 1e-7));
 }
 
 TEST(IpoptStatus, LimitsComeBackAsLimitStatuses) {
