@@ -248,19 +248,17 @@ TEST(IpoptTwoFaces, MiddlePartSameOptimumFromEveryStart) {
 
 // At N = 60 the middle path runs suction -> trailing edge -> pressure, and how
 // many waypoints sit on the narrow trailing-edge plane is a discrete choice
-// with several local optima. The crossing search must find a strictly lower
-// one than the smooth NLP alone, and the result must still be a KKT point.
-TEST(IpoptTwoFaces, CrossingSearchLowersTheMiddlePathAtN60) {
+// with several local optima. The shared cut search's corner moves must find a
+// strictly lower one than the smooth NLP alone, and the result must still be
+// a KKT point.
+TEST(IpoptTwoFaces, CornerMovesLowerTheMiddlePathAtN60) {
   for (const std::string feasibility : {"outside", "on_surface"}) {
     SCOPED_TRACE(feasibility);
     Problem p = LoadPart("middle", feasibility);
     p.num_waypoints = 60;
-    const std::map<std::string, std::string> no_cuts = {
-        {"ipopt.cut_search", "false"}, {"ipopt.discrete_start", "false"}};
-    const SolveResult with = SolveIpopt(p, no_cuts);
-    std::map<std::string, std::string> neither = no_cuts;
-    neither["ipopt.edge_search"] = "false";
-    const SolveResult without = SolveIpopt(p, neither);
+    const SolveResult with = SolveIpopt(p, {{"ipopt.discrete_start", "false"}});
+    const SolveResult without = SolveIpopt(
+        p, {{"ipopt.cut_search", "false"}, {"ipopt.discrete_start", "false"}});
     EXPECT_EQ(with.status, SolveStatus::kConverged);
     EXPECT_GT(
         with.details.at("waypoints_per_face").at("trailing_edge").get<int>(),
@@ -268,11 +266,6 @@ TEST(IpoptTwoFaces, CrossingSearchLowersTheMiddlePathAtN60) {
     EXPECT_LT(with.metrics.energy, without.metrics.energy * (1 - 1e-6));
     EXPECT_LE(with.metrics.max_penetration, 1e-9);
     ExpectKkt(p, with.waypoints);
-    // The shared cut search (corners are breaks too) gets there on its own,
-    // and the defaults are no worse.
-    const SolveResult cuts_only = SolveIpopt(
-        p, {{"ipopt.edge_search", "false"}, {"ipopt.discrete_start", "false"}});
-    EXPECT_LT(cuts_only.metrics.energy, without.metrics.energy * (1 - 1e-6));
     const SolveResult defaults = SolveIpopt(p);
     EXPECT_LE(defaults.metrics.energy, with.metrics.energy * (1 + 1e-9));
   }

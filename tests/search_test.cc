@@ -425,7 +425,6 @@ TEST(SearchStrategyNone, LocalSolverAloneFromTheStraightLine) {
   const SolveResult ipopt =
       SolveWith(problem, "ipopt", {{"search.strategy", "none"}});
   EXPECT_EQ(ipopt.details.at("starts"), 1);
-  EXPECT_TRUE(ipopt.details.at("crossing_trials").empty());
 }
 
 TEST(SearchStrategyNone, OptionIsCheckedForEverySolver) {

@@ -245,21 +245,6 @@ int ImproveAcrossEdges(const Solid& solid, Feasibility feasibility, Path* path,
   return moves;
 }
 
-bool MoveToFace(const Solid& solid, Feasibility feasibility, int i, int face,
-                Path* path, FaceAssignment* assignment) {
-  const Vec3 p = path->row(i).transpose();
-  Vec3 q;
-  if (!solid.face(face).NearestSurfacePoint(p, &q)) return false;
-  if (solid.BoundaryDistance(q) >
-      kOnSurface * solid.bounding_box().Diagonal()) {
-    return false;
-  }
-  path->row(i) = q.transpose();
-  (*assignment)[i].face = face;
-  (*assignment)[i].held = feasibility == Feasibility::kOutside;
-  return true;
-}
-
 Path RefinePath(const Solid& solid, Feasibility feasibility,
                 const Eigen::Ref<const Path>& coarse,
                 const FaceAssignment& coarse_faces, int n_fine,

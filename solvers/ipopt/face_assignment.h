@@ -55,12 +55,6 @@ int UpdateAssignment(const Solid& solid, Feasibility feasibility,
 int ImproveAcrossEdges(const Solid& solid, Feasibility feasibility, Path* path,
                        FaceAssignment* assignment);
 
-// Reassigns waypoint i to `face` and moves it to the nearest point of that
-// face's surface (held there in "outside" mode). False if the face has no
-// nearest point or it does not bound the solid.
-bool MoveToFace(const Solid& solid, Feasibility feasibility, int i, int face,
-                Path* path, FaceAssignment* assignment);
-
 // Coarse-to-fine: the coarse path resampled to n_fine waypoints (uniform in
 // index), each new waypoint projected onto the face its coarse neighbours
 // share; fills the fine assignment.

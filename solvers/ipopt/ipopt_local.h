@@ -24,8 +24,6 @@ using Clock = std::chrono::steady_clock;
 inline constexpr double kDefaultTol = 1e-10;
 // RunOutcome::code before any Ipopt run (a limit hit first).
 inline constexpr int kNotRun = 1000;
-// Re-solves the search over face changes may spend.
-inline constexpr int kMaxCrossingTrials = 12;
 // Ipopt iterations allowed to each exploratory re-solve (the searches'
 // trials).
 inline constexpr int kTrialCap = 60;
@@ -61,7 +59,6 @@ struct SolveSettings {
   int max_rounds = 20;           // face re-assignments per level
   bool polish = true;            // onto the faces after the last solve
   bool multi_start = true;       // first-level detours
-  bool edge_search = true;       // one-waypoint face shifts
   search::SharedOptions shared;
   nlohmann::json ipopt = nlohmann::json::object();  // typed Ipopt options
   double tol = kDefaultTol;

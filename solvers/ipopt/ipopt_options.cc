@@ -183,7 +183,7 @@ nlohmann::json TypeIpoptOption(const std::string& key, const std::string& raw,
         field,
         "unknown option; expected one of init, coarse_waypoints, "
         "refine_ratio, max_rounds, polish, multi_start, "
-        "edge_search, reuse_settled, detour_start, "
+        "reuse_settled, detour_start, "
         "search.strategy, cut_search, discrete_start, surface_path or an Ipopt "
         "3.11 option");
   }
@@ -292,12 +292,6 @@ std::vector<OptionSpec> IpoptSolver::option_specs() const {
        {},
        "if the projected straight line jumps across the solid, also start "
        "from four detours round it and keep the best"},
-      {"edge_search",
-       T::kBool,
-       true,
-       {},
-       "shift each change of face by one waypoint either way while that "
-       "lowers the energy"},
   };
   for (OptionSpec& spec : search::SharedSearchOptionSpecs()) {
     specs.push_back(std::move(spec));

@@ -34,8 +34,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   }
   ipopt::SolveSettings s;
   // The local solver alone (search.strategy none): the straight start at N
-  // (no coarse levels), no multi-start, crossing trials, searches or
-  // detours.
+  // (no coarse levels), no multi-start, searches or detours.
   const bool alone = search::LocalSolverAlone(options);
   s.init = alone ? "straight" : options.at("init").get<std::string>();
   s.coarse_waypoints = options.at("coarse_waypoints").get<int>();
@@ -43,7 +42,6 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   s.max_rounds = options.at("max_rounds").get<int>();
   s.polish = options.at("polish").get<bool>();
   s.multi_start = search::SearchOptionOn(options, "multi_start");
-  s.edge_search = search::SearchOptionOn(options, "edge_search");
   s.shared = search::ReadSharedOptions(options);
   for (auto it = options.begin(); it != options.end(); ++it) {
     if (!ipopt::IsOwnKey(it.key())) s.ipopt[it.key()] = it.value();
@@ -142,67 +140,6 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
     last = outcome.last;
     stable = outcome.stable;
   }
-  // Where the path changes face is a discrete choice the smooth NLP cannot
-  // make: shift each change by one waypoint either way and keep a shift that
-  // lowers the (polished) energy, until none does.
-  nlohmann::json crossing_log = nlohmann::json::array();
-  // Only for paths over three or more face runs: a short run on an
-  // intermediate face (a trailing edge between suction and pressure) is
-  // where the count matters; a single change is left to ImproveAcrossEdges
-  // and the multiplier tests, which keeps the default parts cheap.
-  // (A run stopped at a coarse level has fewer entries: nothing to search.)
-  int changes_of_face = 0;
-  for (size_t i = 1; i + 2 < faces.size(); ++i) {
-    changes_of_face += faces[i].face != faces[i + 1].face;
-  }
-  if (!stop && IsSuccess(status) && s.edge_search && path.rows() == n &&
-      changes_of_face >= 2) {
-    Path polished = path;
-    ipopt::PolishPath(solid, feasibility, faces, &polished);
-    double energy = PathEnergy(polished);
-    int trials = 0;
-    bool improved = true;
-    while (improved && trials < ipopt::kMaxCrossingTrials) {
-      improved = false;
-      for (int i = 1; i + 2 < n && !improved; ++i) {
-        if (faces[i].face == faces[i + 1].face) continue;
-        // Waypoint i takes its successor's face, or i+1 its predecessor's.
-        for (const auto& [w, face] :
-             {std::pair<int, int>{i, faces[i + 1].face},
-              std::pair<int, int>{i + 1, faces[i].face}}) {
-          if (trials >= ipopt::kMaxCrossingTrials) break;
-          Path trial = path;
-          ipopt::FaceAssignment trial_faces = faces;
-          if (!ipopt::MoveToFace(solid, feasibility, w, face, &trial,
-                                 &trial_faces)) {
-            continue;
-          }
-          ++trials;
-          const ipopt::LevelOutcome o =
-              ipopt::SolveLevel(*app, problem, s, &budget, &trial, &trial_faces,
-                                ipopt::kTrialCap);
-          total_rounds += o.rounds;
-          Path trial_polished = trial;
-          ipopt::PolishPath(solid, feasibility, trial_faces, &trial_polished);
-          const double e = PathEnergy(trial_polished);
-          crossing_log.push_back({{"waypoint", w},
-                                  {"face", solid.face(face).name()},
-                                  {"energy", e},
-                                  {"status", StatusName(o.status)}});
-          if (IsSuccess(o.status) && e < energy * (1 - 1e-12)) {
-            energy = e;
-            path = std::move(trial);
-            faces = std::move(trial_faces);
-            last = o.last;
-            stable = o.stable;
-            improved = true;
-            break;
-          }
-          if (budget_spent()) trials = ipopt::kMaxCrossingTrials;
-        }
-      }
-    }
-  }
   // Two discrete choices the smooth NLP cannot make (docs/cut_search.md):
   // how many waypoints lie on each side of a jump through the solid or a
   // change of face, and which basin the path is in: the shared search
@@ -257,7 +194,6 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       {"assignment_stable", stable},
       {"levels", level_log},
       {"starts", start_log.size()},
-      {"crossing_trials", crossing_log},
       {"start_log", start_log},
       {"init", init},
       {"tol",
