@@ -33,9 +33,9 @@ class Certificate : public ::testing::TestWithParam<double> {};
 class CertificateSoundness : public ::testing::TestWithParam<double> {};
 
 // Below the energy of the way round the other side, no path round that
-// side is within the bound: the certificate holds (up to a turn of 0.8 pi;
-// nearer half a turn the half-ball reaches the cylinder beside the chord's
-// ends, docs/cut_search.md §3).
+// side is within the bound: the certificate holds (on this cylinder up to a
+// turn of 0.95 pi; nearer half a turn the two ways round differ too little
+// for its bound, docs/cut_search.md §3).
 TEST_P(Certificate, HoldsBelowTheOtherWayRound) {
   const double turn = GetParam() * M_PI;
   const Problem problem = ParseProblem(
@@ -58,7 +58,8 @@ TEST_P(CertificateSoundness, FailsOnceTheOtherWayRoundIsWithinTheBound) {
       search::OtherSideWithin(problem, Helix(turn), e_long * (1.0 + 1e-9)));
 }
 
-INSTANTIATE_TEST_SUITE_P(Turns, Certificate, ::testing::Values(0.5, 0.75, 0.8));
+INSTANTIATE_TEST_SUITE_P(Turns, Certificate,
+                         ::testing::Values(0.5, 0.75, 0.9, 0.95));
 INSTANTIATE_TEST_SUITE_P(Turns, CertificateSoundness,
                          ::testing::Values(0.25, 0.5, 0.75, 0.9, 0.99));
 

@@ -1,5 +1,6 @@
 #include "solvers/search/way_round.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace bladepath::search {
@@ -8,29 +9,59 @@ namespace {
 
 constexpr int kMaxDepth = 6;  // cells down to 1/64 of the ball's radius
 
-struct HalfBall {
-  Vec3 centre;
-  double radius;
-  Vec3 away;  // unit, perpendicular to the chord: the other side
+// The lower bound on the energy of a path whose middle waypoint lies in a
+// cell, and the side of the chord that counts as the other side.
+struct MiddleBound {
+  const Solid* solid;
+  Vec3 start, goal;
+  int m, n;      // the middle waypoint's index, the segments
+  Vec3 centre;   // the chord's point at index m
+  Vec3 away;     // unit, perpendicular to the chord: the other side
+  double bound;  // the incumbent's energy
+
+  // A k-segment sub-path from x to y has energy >= |y - x|^2 / k, and its
+  // waypoint at j = k / 2 lies outside the solid: the least of that sum
+  // over points outside is the straight bound plus (1/j + 1/(k - j)) d^2,
+  // d the depth of the straight line's point w = x + (j/k)(y - x). Over a
+  // cell about y of half-diagonal h, |y - x| and w move by at most h and
+  // (j/k) h, and the depth is 1-Lipschitz.
+  double SubPath(const Vec3& x, const Vec3& y, int k, double h) const {
+    const double length = std::max(0.0, (y - x).norm() - h);
+    double e = length * length / k;
+    const int j = k / 2;
+    if (j >= 1 && k - j >= 1) {
+      const Vec3 w = x + (static_cast<double>(j) / k) * (y - x);
+      const double depth =
+          std::max(0.0, solid->Penetration(w) - static_cast<double>(j) / k * h);
+      e += (1.0 / j + 1.0 / (k - j)) * depth * depth;
+    }
+    return e;
+  }
+  // A lower bound on the energy of every path whose middle waypoint lies
+  // in the cube about p with half-diagonal h.
+  double Energy(const Vec3& p, double h) const {
+    return SubPath(start, p, m, h) + SubPath(goal, p, n - m, h);
+  }
 };
 
-// Whether the cube about `p` with half-side `h` may hold a feasible point
-// of the half-ball.
-bool MayHoldFeasible(const Solid& solid, const HalfBall& b, const Vec3& p,
-                     double h, int depth) {
+// Whether the cube about `p` with half-side `h` may hold a feasible middle
+// waypoint, on the other side, of a path within the bound.
+bool MayHoldFeasible(const MiddleBound& b, const Vec3& p, double h, int depth) {
   const double half_diagonal = std::sqrt(3.0) * h;
   const Vec3 d = p - b.centre;
-  if (d.norm() > b.radius + half_diagonal) return false;
   if (d.dot(b.away) < -half_diagonal) return false;
-  const bool in_region = d.norm() <= b.radius && d.dot(b.away) >= 0.0;
-  if (in_region && !solid.Inside(p)) return true;
-  if (solid.Penetration(p) > half_diagonal) return false;
+  if (b.Energy(p, half_diagonal) > b.bound) return false;
+  if (b.solid->Penetration(p) > half_diagonal) return false;
+  if (d.dot(b.away) >= 0.0 && !b.solid->Inside(p) &&
+      b.Energy(p, 0.0) <= b.bound) {
+    return true;
+  }
   if (depth == kMaxDepth) return true;
   for (int k = 0; k < 8; ++k) {
     const Vec3 q = p + 0.5 * h *
                            Vec3((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0,
                                 (k & 4) ? 1.0 : -1.0);
-    if (MayHoldFeasible(solid, b, q, 0.5 * h, depth + 1)) return true;
+    if (MayHoldFeasible(b, q, 0.5 * h, depth + 1)) return true;
   }
   return false;
 }
@@ -46,14 +77,17 @@ bool OtherSideWithin(const Problem& problem, const Eigen::Ref<const Path>& path,
   const Vec3 centre = problem.start + (static_cast<double>(m) / n) * chord;
   const double excess = bound - chord.squaredNorm() / n;
   if (!(excess > 0.0)) return true;
+  // The straight bound alone confines the middle waypoint to this ball.
   const double radius = std::sqrt(excess * m * (n - m) / n);
   // The side the path passes on, seen across the chord.
   const Vec3 axis = chord.normalized();
   Vec3 side = path.row(m).transpose() - centre;
   side -= side.dot(axis) * axis;
   if (!(side.norm() > 1e-6 * problem.Size())) return true;
-  const HalfBall ball{centre, radius, Vec3(-side.normalized())};
-  return MayHoldFeasible(*problem.solid, ball, centre, radius, 0);
+  const MiddleBound b{
+      problem.solid.get(),      problem.start, problem.goal, m, n, centre,
+      Vec3(-side.normalized()), bound};
+  return MayHoldFeasible(b, centre, radius, 0);
 }
 
 }  // namespace bladepath::search
