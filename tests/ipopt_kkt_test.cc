@@ -181,7 +181,6 @@ TEST(IpoptTwoFaces, LensPathWrapsOverTheEdgeAndIsStationary) {
     if (feasibility == "on_surface") {
       EXPECT_LE(r.metrics.max_surface_gap, 1e-9);
     }
-    EXPECT_GT(r.details.at("starts").get<int>(), 1);
     // Waypoints on both curved faces: the path crossed the edge.
     const nlohmann::json& per_face = r.details.at("waypoints_per_face");
     EXPECT_GT(per_face.at("a").get<int>(), 0);
@@ -278,13 +277,13 @@ TEST(IpoptTwoFaces, CornerMovesLowerTheMiddlePathAtN60) {
 TEST(IpoptTwoFaces, FarDetourSettlesInTheLowerBasin) {
   const Problem p = LoadPart("extra/middle-detour", "outside");
   const SolveResult r = SolveIpopt(p);
-  const SolveResult one_start = SolveIpopt(
-      p, {{"ipopt.multi_start", "false"}, {"ipopt.detour_start", "false"}});
+  const SolveResult one_start =
+      SolveIpopt(p, {{"ipopt.detour_start", "false"}});
   const std::unique_ptr<Solver> ceres = MakeSolver("ceres");
   const SolveResult reference = ceres->Solve(p, BuildRequest(p, *ceres, {}));
   ASSERT_EQ(r.status, SolveStatus::kConverged);
   ASSERT_EQ(reference.status, SolveStatus::kConverged);
-  EXPECT_EQ(r.details.at("starts").get<int>(), 5);
+  EXPECT_TRUE(r.details.at("detour_start").at("won").get<bool>());
   EXPECT_LE(r.metrics.max_penetration, 1e-9);
   EXPECT_LT(r.metrics.energy, 0.8 * one_start.metrics.energy);
   EXPECT_NEAR(r.metrics.energy, reference.metrics.energy,

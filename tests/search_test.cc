@@ -422,9 +422,6 @@ TEST(SearchStrategyNone, LocalSolverAloneFromTheStraightLine) {
       SolveWith(problem, "ceres", {{"search.strategy", "none"}});
   EXPECT_EQ(ceres.details.at("boundary_shifts"), 0);
   EXPECT_FALSE(ceres.details.contains("multistart"));
-  const SolveResult ipopt =
-      SolveWith(problem, "ipopt", {{"search.strategy", "none"}});
-  EXPECT_EQ(ipopt.details.at("starts"), 1);
 }
 
 TEST(SearchStrategyNone, OptionIsCheckedForEverySolver) {

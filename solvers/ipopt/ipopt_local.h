@@ -27,9 +27,9 @@ inline constexpr int kNotRun = 1000;
 // Ipopt iterations allowed to each exploratory re-solve (the searches'
 // trials).
 inline constexpr int kTrialCap = 60;
-// ... and to each first-level detour start. A detour that goes round the far
-// side can need many assignment rounds before it settles in its basin
-// (docs/ipopt.md has a case).
+// ... and to each detour start (search::Effort::kDetour). A detour that goes
+// round the far side can need many assignment rounds before it settles in
+// its basin (docs/ipopt.md has a case).
 inline constexpr int kDetourStartCap = 500;
 
 // Ipopt's tol is absolute. Below about sqrt(eps E) the energy cannot resolve
@@ -58,7 +58,6 @@ struct SolveSettings {
   int refine_ratio = 8;          // waypoints, level to level
   int max_rounds = 20;           // face re-assignments per level
   bool polish = true;            // onto the faces after the last solve
-  bool multi_start = true;       // first-level detours
   search::SharedOptions shared;
   nlohmann::json ipopt = nlohmann::json::object();  // typed Ipopt options
   double tol = kDefaultTol;

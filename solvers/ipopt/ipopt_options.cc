@@ -182,7 +182,7 @@ nlohmann::json TypeIpoptOption(const std::string& key, const std::string& raw,
     throw InputError(
         field,
         "unknown option; expected one of init, coarse_waypoints, "
-        "refine_ratio, max_rounds, polish, multi_start, "
+        "refine_ratio, max_rounds, polish, "
         "reuse_settled, detour_start, "
         "search.strategy, cut_search, discrete_start, surface_path or an Ipopt "
         "3.11 option");
@@ -286,12 +286,6 @@ std::vector<OptionSpec> IpoptSolver::option_specs() const {
        true,
        {},
        "project waypoints onto their faces after the last solve"},
-      {"multi_start",
-       T::kBool,
-       true,
-       {},
-       "if the projected straight line jumps across the solid, also start "
-       "from four detours round it and keep the best"},
   };
   for (OptionSpec& spec : search::SharedSearchOptionSpecs()) {
     specs.push_back(std::move(spec));

@@ -1,12 +1,14 @@
-// The ipopt backend's solve: starts, coarse-to-fine levels, the crossing
-// trials and the shared searches over its local solve (docs/ipopt.md).
+// The ipopt backend's solve: its start, coarse-to-fine levels and the shared
+// search phase over its local solve (docs/ipopt.md).
 
 #include "solvers/ipopt/ipopt_solver.h"
 
-#include <algorithm>
+#include <any>
 #include <chrono>
-#include <cmath>
-#include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "problems/metrics.h"
 #include "solvers/ipopt/ipopt_local.h"
@@ -34,14 +36,13 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
   }
   ipopt::SolveSettings s;
   // The local solver alone (search.strategy none): the straight start at N
-  // (no coarse levels), no multi-start, searches or detours.
+  // (no coarse levels), no searches or detours.
   const bool alone = search::LocalSolverAlone(options);
   s.init = alone ? "straight" : options.at("init").get<std::string>();
   s.coarse_waypoints = options.at("coarse_waypoints").get<int>();
   s.refine_ratio = options.at("refine_ratio").get<int>();
   s.max_rounds = options.at("max_rounds").get<int>();
   s.polish = options.at("polish").get<bool>();
-  s.multi_start = search::SearchOptionOn(options, "multi_start");
   s.shared = search::ReadSharedOptions(options);
   for (auto it = options.begin(); it != options.end(); ++it) {
     if (!ipopt::IsOwnKey(it.key())) s.ipopt[it.key()] = it.value();
@@ -50,77 +51,47 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
                                        : ipopt::DefaultTol(problem);
   search::Budget budget(request.common, t0);
 
-  // Initial path(s) and the waypoint counts to solve at.
+  // The start and the waypoint counts to solve at.
   const int n = problem.num_waypoints;
   std::vector<int> levels = {n};
-  std::vector<Path> starts;
+  Path path;
   std::string init;
   // On a lofted blade the surface grid's shortest path stands in for the
   // projected start and its coarse levels: it is at N and in the shortest
   // geodesic's basin, which a projected chord need not be.
   search::SurfacePath surface_path;
   if (request.initial_path) {
-    starts.push_back(*request.initial_path);
+    path = *request.initial_path;
     init = "warm_start";
   } else if (s.init == "straight") {
-    starts.push_back(StraightLinePath(problem));
+    path = StraightLinePath(problem);
     init = "straight";
   } else if (s.shared.surface_path &&
              (surface_path = search::ShortestSurfacePath(problem)).run) {
-    starts.push_back(std::move(surface_path.path));
+    path = std::move(surface_path.path);
     init = "surface_path";
   } else {
     levels = ipopt::Levels(n, s.coarse_waypoints, s.refine_ratio);
-    starts.push_back(search::ProjectedStart(problem, levels.front()));
+    path = search::ProjectedStart(problem, levels.front());
     init = "surface";
   }
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = ipopt::MakeApplication(s);
 
-  // First level: every start; the lowest polished energy wins.
-  int total_rounds = 0;
-  // The user's iteration or time budget is spent (checked between solves).
-  const auto budget_spent = [&] { return budget.Exhausted(); };
+  // First level. Other basins (a path that jumps through the solid, the
+  // other way round) are the shared search phase's to try.
   nlohmann::json level_log = nlohmann::json::array();
-  nlohmann::json start_log = nlohmann::json::array();
-  Path path;
-  ipopt::FaceAssignment faces;
-  ipopt::LevelOutcome outcome;
-  double best_energy = std::numeric_limits<double>::infinity();
-  for (size_t k = 0; k < starts.size(); ++k) {
-    Path candidate = starts[k];
-    ipopt::FaceAssignment candidate_faces =
-        ipopt::AssignFromPath(solid, candidate, feasibility);
-    const ipopt::LevelOutcome o = ipopt::SolveLevel(
-        *app, problem, s, &budget, &candidate, &candidate_faces,
-        k == 0 ? -1 : ipopt::kDetourStartCap);
-    total_rounds += o.rounds;
-    Path polished = candidate;
-    ipopt::PolishPath(solid, feasibility, candidate_faces, &polished);
-    const double energy = PathEnergy(polished);
-    start_log.push_back({{"energy", energy},
-                         {"rounds", o.rounds},
-                         {"iterations", o.iterations},
-                         {"status", StatusName(o.status)}});
-    // A failed start only wins if nothing better exists.
-    const bool better =
-        k == 0 || (IsSuccess(o.status) &&
-                   (!IsSuccess(outcome.status) || energy < best_energy));
-    if (better) {
-      best_energy = energy;
-      path = std::move(candidate);
-      faces = std::move(candidate_faces);
-      outcome = o;
-    }
-    if (budget_spent()) break;
-    // The projected start's solution still cuts deep through the solid: the
-    // projection split it (start and goal nearly "antipodal"). Also try
-    // going round each side.
-    if (k == 0 && init == "surface" && s.multi_start &&
-        search::HasSplit(solid, path)) {
-      for (Path& p : search::DetourPaths(problem, levels.front())) {
-        starts.push_back(std::move(p));
-      }
-    }
+  ipopt::FaceAssignment faces = ipopt::AssignFromPath(solid, path, feasibility);
+  ipopt::LevelOutcome outcome =
+      ipopt::SolveLevel(*app, problem, s, &budget, &path, &faces);
+  int total_rounds = outcome.rounds;
+  nlohmann::json first_start;
+  {
+    Path polished = path;
+    ipopt::PolishPath(solid, feasibility, faces, &polished);
+    first_start = {{"energy", PathEnergy(polished)},
+                   {"rounds", outcome.rounds},
+                   {"iterations", outcome.iterations},
+                   {"status", StatusName(outcome.status)}};
   }
   level_log.push_back(ipopt::LevelLog(levels.front(), outcome));
   SolveStatus status = outcome.status;
@@ -157,6 +128,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
         std::any_cast<const ipopt::SearchState&>(searched.best.state);
     path = std::move(searched.best.path);
     faces = state.faces;
+    status = state.status;
     last = state.last;
     stable = state.stable;
   }
@@ -193,8 +165,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
       {"assignment_rounds", total_rounds},
       {"assignment_stable", stable},
       {"levels", level_log},
-      {"starts", start_log.size()},
-      {"start_log", start_log},
+      {"first_start", first_start},
       {"init", init},
       {"tol",
        s.ipopt.contains("tol") ? s.ipopt.at("tol").get<double>() : s.tol},

@@ -32,7 +32,7 @@ search::LocalResult SearchLocal::Incumbent(const Path& path,
   outcome.last = last;
   outcome.stable = stable;
   known_.Add(faces, path, {faces, path, outcome});
-  SearchState state{faces, last, stable, Polished(path, faces)};
+  SearchState state{faces, status, last, stable, Polished(path, faces)};
   search::LocalResult r;
   r.path = path;
   r.energy = PathEnergy(state.polished);
@@ -52,6 +52,7 @@ search::LocalResult SearchLocal::Resolve(const Path& start,
       SolveLevel(app_, problem_, settings_, budget_, &r.path, &state.faces, cap,
                  settings_.shared.reuse_settled ? &known_ : nullptr);
   *total_rounds_ += o.rounds;
+  state.status = o.status;
   state.last = o.last;
   state.stable = o.stable;
   r.settled = IsSuccess(o.status) && o.stable;

@@ -16,6 +16,7 @@ namespace bladepath::ipopt {
 // What a search::LocalResult of this backend carries.
 struct SearchState {
   FaceAssignment faces;
+  SolveStatus status = SolveStatus::kNumericalError;  // of the solve
   RunOutcome last;
   bool stable = false;
   Path polished;  // the path polished on `faces` (OnBoundary)
