@@ -52,7 +52,10 @@ TEST(CeresSettledReuse, SameOptimumFewerIterations) {
 // nothing but the iterations.
 TEST(CeresMergeFinalists, TheStoppedRunnerUpEndsInTheFirstsBasin) {
   int merges = 0;
-  for (const char* file : {"problems/root.json", "problems/tip.json"}) {
+  // (The root part at its own N skips the multi-start: its way round is
+  // settled at the projected start. At N = 1000 it screens.)
+  for (const char* file :
+       {"problems/extra/root-N1000.json", "problems/tip.json"}) {
     SCOPED_TRACE(file);
     const auto [merged, full] =
         SolveWithAndWithout(file, "ceres.merge_finalists");

@@ -59,21 +59,27 @@ TEST_P(CertificateSoundness, FailsOnceTheOtherWayRoundIsWithinTheBound) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Turns, Certificate,
-                         ::testing::Values(0.5, 0.75, 0.9, 0.95));
+                         ::testing::Values(0.5, 0.75, 0.9, 0.93, 0.95));
 INSTANTIATE_TEST_SUITE_P(Turns, CertificateSoundness,
                          ::testing::Values(0.25, 0.5, 0.75, 0.9, 0.99));
 
 // On the root part (a turn of 0.75 pi) the certificate settles the way
-// round: the detours do not run, and the optimum is the closed form's.
+// round and the path nowhere cuts through the solid, so its basin is clear:
+// neither the detours nor the discrete program run, Ceres stops at its
+// projected start, and the optimum is the closed form's.
 class RootWayRound : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(RootWayRound, NeedsNoDetours) {
+TEST_P(RootWayRound, BasinIsClear) {
   const Problem problem =
       LoadProblem(testing::SourcePath("problems/root.json"));
   const SolveResult r = testing::SolveWith(GetParam(), problem);
   double closed_form = 0.0;
   ASSERT_TRUE(ClosedFormOptimalEnergy(problem, &closed_form));
   EXPECT_TRUE(r.details.at("detour_start").at("energies").empty());
+  EXPECT_EQ(r.details.at("discrete_start").at("samples"), 0);  // not run
+  if (GetParam() == "ceres") {
+    EXPECT_EQ(r.details.at("init"), "projected");
+  }
   EXPECT_NEAR(r.metrics.energy, closed_form, 1e-9 * closed_form);
 }
 

@@ -15,6 +15,7 @@
 #include "solvers/search/starts.h"
 #include "solvers/search/strategy.h"
 #include "solvers/search/surface_path.h"
+#include "solvers/search/way_round.h"
 
 namespace bladepath {
 namespace ceres_backend {
@@ -56,8 +57,49 @@ SolveResult SolveFeasibility(const Problem& problem,
     init = "surface_path";
     details["surface_path"] = search::SurfacePathDetails(surface_path);
   }
+  // Only the searches re-solve, so only where they run is there anything
+  // to reuse.
+  SettledResults known_results(problem);
+  SettledResults* const reuse =
+      s.shared.reuse_settled && n <= search::CutSearchSettings{}.max_waypoints
+          ? &known_results
+          : nullptr;
+  // The projected start first, where it already settles which way round
+  // (search::WayRoundSettled at its own energy, a looser bound than the
+  // optimum's): if its refinement still does, the multi-start has nothing
+  // to choose; otherwise it competes with the finalists. (Only up to the
+  // searches' waypoint limit: above it the search phase does not run, and
+  // the certificate's checks along the path cost more than they save.)
+  Refined projected;
+  bool try_projected = false;
+  if (init == "multistart" && !search::LocalSolverAlone(request.options) &&
+      n <= search::CutSearchSettings{}.max_waypoints) {
+    const Path start = search::ProjectedStart(problem, n);
+    try_projected = search::WayRoundSettled(problem, start, PathEnergy(start));
+  }
+  if (try_projected) {
+    // Tightened at the multi-start's level first, as its finalists are: at
+    // a large N a continuation from the projected line crawls.
+    Path start = search::ProjectedStart(problem, nc);
+    if (nc < n) {
+      Continue(problem, &start, CoarseSettings(s),
+               kCoarseTolFactor * problem.Size(), kCoarseStages, budget,
+               s.initial_weight);
+      start = search::ResampleByIndex(start, n);
+    }
+    projected = RefineAtN(problem, s, budget, start, true, reuse);
+    Path on_boundary = projected.path;
+    int moved = 0;
+    ProjectPath(problem, &on_boundary, &moved);
+    if (Settled(projected) &&
+        search::WayRoundSettled(problem, on_boundary, projected.energy)) {
+      init = "projected";
+    }
+  }
   details["init"] = init;
-  if (init == "warm_start") {
+  if (init == "projected") {
+    path = projected.path;
+  } else if (init == "warm_start") {
     path = WarmStart(problem, *request.initial_path);
   } else if (init == "straight") {
     path = StraightLinePath(problem);
@@ -161,15 +203,12 @@ SolveResult SolveFeasibility(const Problem& problem,
   }
   const int coarse_iterations = budget->used();
   also_refine.insert(also_refine.begin(), path);
-  // Only the searches re-solve, so only where they run is there anything
-  // to reuse.
-  SettledResults known_results(problem);
-  SettledResults* const reuse =
-      s.shared.reuse_settled && n <= search::CutSearchSettings{}.max_waypoints
-          ? &known_results
-          : nullptr;
   Refined best;
   json refined = json::array();
+  if (init == "projected") {
+    best = std::move(projected);
+    also_refine.clear();
+  }
   for (size_t k = 0; k < also_refine.size(); ++k) {
     if (k > 0 && budget->Exhausted()) break;
     Refined r = RefineAtN(problem, s, budget, also_refine[k],
@@ -181,8 +220,15 @@ SolveResult SolveFeasibility(const Problem& problem,
       best = std::move(r);
     }
   }
+  // The projected start, refined already, competes with the finalists.
+  const bool projected_won = try_projected && init != "projected" &&
+                             Settled(projected) &&
+                             (best.c.status == SolveStatus::kNumericalError ||
+                              projected.energy < best.energy);
+  if (projected_won) best = std::move(projected);
   if (details.contains("multistart")) {
     details["multistart"]["refined_energies"] = refined;
+    details["multistart"]["projected_won"] = projected_won;
   }
   // Two discrete choices the continuation cannot make (docs/cut_search.md):
   // how many waypoints lie on each side of a jump through the solid or a
@@ -192,6 +238,7 @@ SolveResult SolveFeasibility(const Problem& problem,
   search::SearchPhaseSettings phase =
       search::ReadSearchPhaseSettings(request.options);
   phase.way_round_given = search::WayRoundGiven(init);
+  phase.way_round_settled = init == "projected";
   phase.projected_challenger = chose_push_out;
   SearchLocal local(problem, s, budget, reuse, known_results);
   const search::SearchPhaseResult searched = search::RunSearchPhase(

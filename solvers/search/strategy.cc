@@ -19,23 +19,6 @@ namespace {
 // to the incumbent's optimum.
 constexpr double kSameOptimum = 1e-9;
 
-// The straight line from start to goal dips into the solid by more than
-// this x its length: the path has to bend round the part, and which way is
-// a discrete choice. (A chord along one convex face dips by its sagitta, a
-// fraction of a per cent on a blade's side.)
-constexpr double kChordDepthRatio = 0.05;
-
-bool ChordCutsDeep(const Problem& problem) {
-  const Vec3 chord = problem.goal - problem.start;
-  for (const double t : {0.25, 0.5, 0.75}) {
-    const Vec3 x = problem.start + t * chord;
-    if (problem.solid->Penetration(x) > kChordDepthRatio * chord.norm()) {
-      return true;
-    }
-  }
-  return false;
-}
-
 }  // namespace
 
 SearchPhaseSettings DefaultSearchPhaseSettings() { return {}; }
@@ -133,10 +116,31 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   };
 
   best.energy = PathEnergy(solver.OnBoundary(best));
+  // Whether no path round the other side can beat an incumbent of energy
+  // `energy` (way_round.h); only a lower incumbent can change the answer.
+  double certified_at = std::numeric_limits<double>::infinity();
+  bool certified = false;
+  const auto round_settled = [&] {
+    if (!settings.way_round_certificate || !ChordCutsDeep(problem)) {
+      return false;
+    }
+    if (settings.way_round_settled) return true;
+    if (best.energy < certified_at && !certified) {
+      certified_at = best.energy;
+      certified =
+          !OtherSideWithin(problem, solver.OnBoundary(best), best.energy);
+    }
+    return certified;
+  };
+  // Then the detours have nothing to find, and where the incumbent nowhere
+  // cuts through the solid its basin is clear: neither has the discrete
+  // program.
+  const bool basin_clear =
+      round_settled() && CutSegments(problem, solver.OnBoundary(best)).empty();
   // Checked before the cut search moves the jump.
   const bool split = splits(best);
   search(&best);
-  if (settings.discrete_start && !budget.Exhausted()) {
+  if (settings.discrete_start && !basin_clear && !budget.Exhausted()) {
     const Path incumbent_path = solver.OnBoundary(best);
     const std::vector<DiscreteStart> found =
         DiscretePaths(problem, DiscreteStartSettings{}, best.energy);
@@ -179,9 +183,7 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   // lower than the incumbent (way_round.h).
   const bool which_way_round =
       settings.discrete_start && settings.detour_start &&
-      !settings.way_round_given && ChordCutsDeep(problem) &&
-      (!settings.way_round_certificate ||
-       OtherSideWithin(problem, solver.OnBoundary(best), best.energy));
+      !settings.way_round_given && ChordCutsDeep(problem) && !round_settled();
   const bool split_found = split || (settings.recheck_split && splits(best));
   if (split_found || which_way_round) {
     const double incumbent_energy = best.energy;

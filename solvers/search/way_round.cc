@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solvers/search/moves.h"
+
 namespace bladepath::search {
 
 namespace {
@@ -25,11 +27,12 @@ struct MiddleBound {
   // d the depth of the straight line's point w = x + (j/k)(y - x). Over a
   // cell about y of half-diagonal h, |y - x| and w move by at most h and
   // (j/k) h, and the depth is 1-Lipschitz.
-  double SubPath(const Vec3& x, const Vec3& y, int k, double h) const {
+  double SubPath(const Vec3& x, const Vec3& y, int k, double h,
+                 bool deep) const {
     const double length = std::max(0.0, (y - x).norm() - h);
     double e = length * length / k;
     const int j = k / 2;
-    if (j >= 1 && k - j >= 1) {
+    if (deep && j >= 1 && k - j >= 1) {
       const Vec3 w = x + (static_cast<double>(j) / k) * (y - x);
       const double depth =
           std::max(0.0, solid->Penetration(w) - static_cast<double>(j) / k * h);
@@ -38,9 +41,10 @@ struct MiddleBound {
     return e;
   }
   // A lower bound on the energy of every path whose middle waypoint lies
-  // in the cube about p with half-diagonal h.
-  double Energy(const Vec3& p, double h) const {
-    return SubPath(start, p, m, h) + SubPath(goal, p, n - m, h);
+  // in the cube about p with half-diagonal h; without the depth terms (the
+  // straight bound, which needs no nearest-point solve) if not `deep`.
+  double Energy(const Vec3& p, double h, bool deep = true) const {
+    return SubPath(start, p, m, h, deep) + SubPath(goal, p, n - m, h, deep);
   }
 };
 
@@ -50,8 +54,9 @@ bool MayHoldFeasible(const MiddleBound& b, const Vec3& p, double h, int depth) {
   const double half_diagonal = std::sqrt(3.0) * h;
   const Vec3 d = p - b.centre;
   if (d.dot(b.away) < -half_diagonal) return false;
-  if (b.Energy(p, half_diagonal) > b.bound) return false;
+  if (b.Energy(p, half_diagonal, false) > b.bound) return false;
   if (b.solid->Penetration(p) > half_diagonal) return false;
+  if (b.Energy(p, half_diagonal) > b.bound) return false;
   if (d.dot(b.away) >= 0.0 && !b.solid->Inside(p) &&
       b.Energy(p, 0.0) <= b.bound) {
     return true;
@@ -88,6 +93,23 @@ bool OtherSideWithin(const Problem& problem, const Eigen::Ref<const Path>& path,
       problem.solid.get(),      problem.start, problem.goal, m, n, centre,
       Vec3(-side.normalized()), bound};
   return MayHoldFeasible(b, centre, radius, 0);
+}
+
+bool ChordCutsDeep(const Problem& problem) {
+  const Vec3 chord = problem.goal - problem.start;
+  for (const double t : {0.25, 0.5, 0.75}) {
+    const Vec3 x = problem.start + t * chord;
+    if (problem.solid->Penetration(x) > kChordDepthRatio * chord.norm()) {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool WayRoundSettled(const Problem& problem,
+                     const Eigen::Ref<const Path>& on_boundary, double energy) {
+  return ChordCutsDeep(problem) && CutSegments(problem, on_boundary).empty() &&
+         !OtherSideWithin(problem, on_boundary, energy);
 }
 
 }  // namespace bladepath::search

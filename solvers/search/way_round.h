@@ -26,4 +26,19 @@ namespace bladepath::search {
 bool OtherSideWithin(const Problem& problem, const Eigen::Ref<const Path>& path,
                      double bound);
 
+// The straight line from start to goal dips into the solid by more than
+// this x its length (sampled at a quarter, a half and three quarters): the
+// path has to bend round the part, and which way is a discrete choice. (A
+// chord along one convex face dips by its sagitta, a fraction of a per cent
+// on a blade's side.)
+inline constexpr double kChordDepthRatio = 0.05;
+bool ChordCutsDeep(const Problem& problem);
+
+// A settled result's basin needs no search for another way round: the chord
+// cuts deep, the path on the boundary (`on_boundary`, energy `energy`)
+// nowhere cuts through the solid (CutSegments), and no path round the other
+// side can be lower (OtherSideWithin). A first stage may then stop at it.
+bool WayRoundSettled(const Problem& problem,
+                     const Eigen::Ref<const Path>& on_boundary, double energy);
+
 }  // namespace bladepath::search
