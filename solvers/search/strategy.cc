@@ -116,14 +116,13 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   };
 
   best.energy = PathEnergy(solver.OnBoundary(best));
-  // Whether no path round the other side can beat an incumbent of energy
-  // `energy` (way_round.h); only a lower incumbent can change the answer.
+  // Whether no path round the other side can beat the incumbent
+  // (way_round.h), where the chord cuts deep; only a lower incumbent can
+  // turn a "no" into a "yes", so only then is it checked again.
   double certified_at = std::numeric_limits<double>::infinity();
   bool certified = false;
   const auto round_settled = [&] {
-    if (!settings.way_round_certificate || !ChordCutsDeep(problem)) {
-      return false;
-    }
+    if (!ChordCutsDeep(problem)) return false;
     if (settings.way_round_settled) return true;
     if (best.energy < certified_at && !certified) {
       certified_at = best.energy;

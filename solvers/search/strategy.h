@@ -40,13 +40,9 @@ struct SearchPhaseSettings {
   // (surface_path.h, a global opinion) or the caller's warm start (the
   // caller's choice). The detours do not give their second opinion then.
   bool way_round_given = false;
-  // Where the chord cuts deep, the detours run only if some path round the
-  // other side could be lower than the incumbent (OtherSideWithin), and the
-  // discrete program only if that could be so or the incumbent cuts through
-  // the solid (WayRoundSettled: its basin is clear).
-  bool way_round_certificate = true;
-  // The first stage has shown WayRoundSettled for the incumbent it hands
-  // over (Ceres stops at its projected start then).
+  // The first stage has shown WayRoundSettled (way_round.h) for the
+  // incumbent it hands over (Ceres stops at its projected start then), so
+  // the phase need not check it again.
   bool way_round_settled = false;
   // The first stage picked its start by screening several at a coarse
   // count (a multistart), which can settle in another basin than the
