@@ -133,9 +133,11 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   };
   // Then the detours have nothing to find, and where the incumbent nowhere
   // cuts through the solid its basin is clear: neither has the discrete
-  // program.
+  // program. (Not asked where the start has answered the way round: the
+  // surface path's faces have no sample, and a warm start is the caller's.)
   const bool basin_clear =
-      round_settled() && CutSegments(problem, solver.OnBoundary(best)).empty();
+      !settings.way_round_given && round_settled() &&
+      CutSegments(problem, solver.OnBoundary(best)).empty();
   // Checked before the cut search moves the jump.
   const bool split = splits(best);
   search(&best);
