@@ -74,8 +74,8 @@ SolveResult SolveFeasibility(const Problem& problem,
   bool try_projected = false;
   if (init == "multistart" && !search::LocalSolverAlone(request.options) &&
       n <= search::CutSearchSettings{}.max_waypoints) {
-    const Path start = search::ProjectedStart(problem, n);
-    try_projected = search::WayRoundSettled(problem, start, PathEnergy(start));
+    const Path at_n = search::ProjectedStart(problem, n);
+    try_projected = search::WayRoundSettled(problem, at_n, PathEnergy(at_n));
   }
   if (try_projected) {
     // Tightened at the multi-start's level first, as its finalists are: at
@@ -88,17 +88,15 @@ SolveResult SolveFeasibility(const Problem& problem,
       start = search::ResampleByIndex(start, n);
     }
     projected = RefineAtN(problem, s, budget, start, true, reuse);
-    Path on_boundary = projected.path;
-    int moved = 0;
-    ProjectPath(problem, &on_boundary, &moved);
     if (Settled(projected) &&
-        search::WayRoundSettled(problem, on_boundary, projected.energy)) {
+        search::WayRoundSettled(problem, ProjectedPath(problem, projected.path),
+                                projected.energy)) {
       init = "projected";
     }
   }
   details["init"] = init;
   if (init == "projected") {
-    path = projected.path;
+    // Refined at N already: nothing to choose or refine below.
   } else if (init == "warm_start") {
     path = WarmStart(problem, *request.initial_path);
   } else if (init == "straight") {
@@ -202,12 +200,12 @@ SolveResult SolveFeasibility(const Problem& problem,
     }
   }
   const int coarse_iterations = budget->used();
-  also_refine.insert(also_refine.begin(), path);
   Refined best;
   json refined = json::array();
   if (init == "projected") {
     best = std::move(projected);
-    also_refine.clear();
+  } else {
+    also_refine.insert(also_refine.begin(), path);
   }
   for (size_t k = 0; k < also_refine.size(); ++k) {
     if (k > 0 && budget->Exhausted()) break;

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "solvers/ceres/local_solve.h"
 
@@ -131,10 +132,14 @@ double ProjectPath(const Problem& problem, Path* path, int* moved) {
   return largest;
 }
 
-double ProjectedEnergy(const Problem& problem, Path path) {
+Path ProjectedPath(const Problem& problem, Path path) {
   int moved = 0;
   ProjectPath(problem, &path, &moved);
-  return PathEnergy(path);
+  return path;
+}
+
+double ProjectedEnergy(const Problem& problem, Path path) {
+  return PathEnergy(ProjectedPath(problem, std::move(path)));
 }
 
 ShiftOutcome ShiftFaceBoundaries(

@@ -293,6 +293,8 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
 // The exact last step: inside waypoints (outside mode) or all waypoints
 // (on_surface) onto the nearest boundary point. Returns the largest move.
 double ProjectPath(const Problem& problem, Path* path, int* moved);
+// `path` after ProjectPath; ProjectedEnergy is its energy.
+Path ProjectedPath(const Problem& problem, Path path);
 double ProjectedEnergy(const Problem& problem, Path path);
 
 // Face assignment is a combinatorial choice the continuation only improves

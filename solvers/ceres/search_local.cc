@@ -28,10 +28,7 @@ search::LocalResult SearchLocal::Resolve(const Path& start, search::Effort) {
 }
 
 Path SearchLocal::OnBoundary(const search::LocalResult& result) const {
-  Path path = result.path;
-  int moved = 0;
-  ProjectPath(problem_, &path, &moved);
-  return path;
+  return ProjectedPath(problem_, result.path);
 }
 
 }  // namespace bladepath::ceres_backend

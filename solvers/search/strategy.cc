@@ -115,29 +115,25 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
                     settings.split_depth_ratio);
   };
 
-  best.energy = PathEnergy(solver.OnBoundary(best));
-  // Whether no path round the other side can beat the incumbent
-  // (way_round.h), where the chord cuts deep; only a lower incumbent can
-  // turn a "no" into a "yes", so only then is it checked again.
-  double certified_at = std::numeric_limits<double>::infinity();
-  bool certified = false;
-  const auto round_settled = [&] {
-    if (!ChordCutsDeep(problem)) return false;
-    if (settings.way_round_settled) return true;
-    if (best.energy < certified_at && !certified) {
-      certified_at = best.energy;
-      certified =
-          !OtherSideWithin(problem, solver.OnBoundary(best), best.energy);
-    }
-    return certified;
-  };
+  const Path on_boundary = solver.OnBoundary(best);
+  best.energy = PathEnergy(on_boundary);
+  // Which way round the part the path goes is a question where the chord
+  // cuts deep, unless the start has answered it (the surface path, whose
+  // faces have no sample; a warm start, the caller's choice).
+  const bool way_round_asked =
+      !settings.way_round_given && ChordCutsDeep(problem);
+  // No path round the other side can beat the incumbent (way_round.h).
+  // Only a lower incumbent can turn a "no" into a "yes": checked again
+  // only then.
+  const double checked_at = best.energy;
+  bool certified =
+      way_round_asked && (settings.way_round_settled ||
+                          !OtherSideWithin(problem, on_boundary, best.energy));
   // Then the detours have nothing to find, and where the incumbent nowhere
-  // cuts through the solid its basin is clear: neither has the discrete
-  // program. (Not asked where the start has answered the way round: the
-  // surface path's faces have no sample, and a warm start is the caller's.)
+  // cuts through the solid its basin is clear (WayRoundSettled): neither
+  // has the discrete program.
   const bool basin_clear =
-      !settings.way_round_given && round_settled() &&
-      CutSegments(problem, solver.OnBoundary(best)).empty();
+      certified && CutSegments(problem, on_boundary).empty();
   // Checked before the cut search moves the jump.
   const bool split = splits(best);
   search(&best);
@@ -181,10 +177,12 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   // a second opinion then, unless the start has already answered the
   // question (the surface path, a warm start).
   // No question, though, where no path round the other side can be
-  // lower than the incumbent (way_round.h).
-  const bool which_way_round =
-      settings.discrete_start && settings.detour_start &&
-      !settings.way_round_given && ChordCutsDeep(problem) && !round_settled();
+  // lower than the incumbent.
+  const bool detours_on = settings.discrete_start && settings.detour_start;
+  if (detours_on && way_round_asked && !certified && best.energy < checked_at) {
+    certified = !OtherSideWithin(problem, solver.OnBoundary(best), best.energy);
+  }
+  const bool which_way_round = detours_on && way_round_asked && !certified;
   const bool split_found = split || (settings.recheck_split && splits(best));
   if (split_found || which_way_round) {
     const double incumbent_energy = best.energy;

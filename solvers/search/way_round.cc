@@ -55,9 +55,11 @@ bool MayHoldFeasible(const MiddleBound& b, const Vec3& p, double h, int depth) {
   const Vec3 d = p - b.centre;
   if (d.dot(b.away) < -half_diagonal) return false;
   if (b.Energy(p, half_diagonal, false) > b.bound) return false;
-  if (b.solid->Penetration(p) > half_diagonal) return false;
+  // Zero outside the solid (Solid::Penetration), so no Inside test.
+  const double depth_here = b.solid->Penetration(p);
+  if (depth_here > half_diagonal) return false;
   if (b.Energy(p, half_diagonal) > b.bound) return false;
-  if (d.dot(b.away) >= 0.0 && !b.solid->Inside(p) &&
+  if (d.dot(b.away) >= 0.0 && depth_here == 0.0 &&
       b.Energy(p, 0.0) <= b.bound) {
     return true;
   }
