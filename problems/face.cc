@@ -44,27 +44,47 @@ struct Secular {
   }
 };
 
-// Root of g in (a, b) given g(a) > 0 > g(b) or g(a) < 0 < g(b):
-// Newton safeguarded by bisection, to full double precision.
-double SolveBracketed(const Secular& s, double a, double b, double ga) {
-  double mu = 0.5 * (a + b);
+// Root of g in (a, b) given g(a) = ga and g(b) = gb of opposite signs:
+// Newton, safeguarded by the bracket. A Newton step that leaves the bracket
+// (g's poles make that common from its middle) is replaced by the
+// Illinois false-position step, and a stalled one by bisection, so the
+// bracket shrinks superlinearly either way. It stops where Newton's
+// correction is below round-off: that is full double precision.
+double SolveBracketed(const Secular& s, double a, double b, double ga,
+                      double gb) {
+  if (ga == 0.0) return a;
+  if (gb == 0.0) return b;
+  // mu's own scale: x(mu) moves by a relative eps where mu * lambda does.
+  const double scale = 1.0 / s.lambda.cwiseAbs().maxCoeff();
+  int same_end = 0;  // > 0: a moved that many times in a row; < 0: b
+  double mu = a - ga * (b - a) / (gb - ga);
+  if (!(mu > std::min(a, b) && mu < std::max(a, b))) mu = 0.5 * (a + b);
   for (int it = 0; it < 400; ++it) {
     const double g = s.Value(mu);
     if (g == 0.0) return mu;
     if ((g > 0) == (ga > 0)) {
       a = mu;
       ga = g;
+      if (same_end < 0) same_end = 0;
+      if (++same_end >= 2) gb *= 0.5;  // Illinois: move the stuck end
     } else {
       b = mu;
+      gb = g;
+      if (same_end > 0) same_end = 0;
+      if (--same_end <= -2) ga *= 0.5;
     }
-    const double d = s.Derivative(mu);
-    double next = (d != 0.0) ? mu - g / d : 0.5 * (a + b);
     const double lo = std::min(a, b), hi = std::max(a, b);
-    if (!(next > lo && next < hi)) next = 0.5 * (a + b);
-    if (next == mu || hi - lo <= 4.0 * std::numeric_limits<double>::epsilon() *
-                                     std::max(std::abs(lo), std::abs(hi))) {
-      return next;
-    }
+    const double resolution = 4.0 * std::numeric_limits<double>::epsilon() *
+                              std::max(std::abs(mu), scale);
+    if (hi - lo <= resolution) return mu;
+    const double d = s.Derivative(mu);
+    const double step = (d != 0.0) ? g / d : kInf;
+    // Newton's correction is below round-off: mu is the root.
+    if (std::abs(step) <= resolution) return mu;
+    double next = mu - step;
+    if (!(next > lo && next < hi)) next = a - ga * (b - a) / (gb - ga);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (next == mu) return next;
     mu = next;
   }
   return mu;
@@ -73,7 +93,7 @@ double SolveBracketed(const Secular& s, double a, double b, double ga) {
 // Searches from mu = 0 towards `bound` (finite pole or +-inf) for a sign
 // change of g; returns false if g keeps its sign (hard case or no root).
 bool Bracket(const Secular& s, double g0, double bound, double* a, double* b,
-             double* ga) {
+             double* ga, double* gb) {
   const double d0 = s.Derivative(0.0);
   double scale = (d0 != 0.0) ? std::abs(g0 / d0) : 1.0;
   if (!(scale > 0.0) || !std::isfinite(scale)) scale = 1.0;
@@ -96,6 +116,7 @@ bool Bracket(const Secular& s, double g0, double bound, double* a, double* b,
       *a = prev;
       *b = mu;
       *ga = gprev;
+      *gb = g;
       return true;
     }
     prev = mu;
@@ -157,9 +178,9 @@ bool QuadricFace::NearestSurfacePoint(const Vec3& p, Vec3* nearest) const {
     if (eigvals_[j] < 0) hi = std::min(hi, -1.0 / eigvals_[j]);
   }
   const double bound = f > 0 ? hi : lo;
-  double a, b, ga;
-  if (Bracket(s, f, bound, &a, &b, &ga)) {
-    const double mu = SolveBracketed(s, a, b, ga);
+  double a, b, ga, gb;
+  if (Bracket(s, f, bound, &a, &b, &ga, &gb)) {
+    const double mu = SolveBracketed(s, a, b, ga, gb);
     *nearest = eigvecs_ * s.Point(mu);
     return true;
   }
@@ -236,7 +257,7 @@ std::vector<Vec3> QuadricFace::SurfaceStationaryPoints(const Vec3& p) const {
       const double g = s.Value(mu);
       if (std::isfinite(g) && std::isfinite(prev_g) &&
           (g > 0) != (prev_g > 0)) {
-        const double root = SolveBracketed(s, prev_mu, mu, prev_g);
+        const double root = SolveBracketed(s, prev_mu, mu, prev_g, g);
         points.push_back(eigvecs_ * s.Point(root));
       }
       prev_mu = mu;

@@ -163,6 +163,41 @@ TEST(Projection, NearestPointIsOnSurfaceAndNormal) {
   }
 }
 
+// The secular equation's root to full precision at every distance, from
+// round-off off the surface to far away, against the closed forms of a
+// cylinder and an off-centre sphere.
+TEST(Projection, NearestPointMatchesClosedFormsAtEveryDistance) {
+  const double r = 0.7;
+  const Vec3 centre(0.3, -0.2, 0.5);
+  QuadricCoefficients cyl;
+  cyl.A.diagonal() << 1.0, 1.0, 0.0;
+  cyl.c = -r * r;
+  QuadricCoefficients sph;
+  sph.A = Mat3::Identity();
+  sph.b = -2.0 * centre;
+  sph.c = centre.squaredNorm() - r * r;
+  const QuadricFace cylinder("cylinder", cyl, "cylinder");
+  const QuadricFace sphere("sphere", sph, "sphere");
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
+  for (int k = 1; k <= 15; ++k) {
+    for (const double side : {-1.0, 1.0}) {
+      const double t = angle(rng), s = angle(rng);
+      const double rho = r * (1.0 + side * std::pow(10.0, -k));
+      const Vec3 dir(std::cos(t) * std::sin(s), std::sin(t) * std::sin(s),
+                     std::cos(s));
+      Vec3 q;
+      const Vec3 p_cyl(rho * std::cos(t), rho * std::sin(t), 2.0 * s);
+      ASSERT_TRUE(cylinder.NearestSurfacePoint(p_cyl, &q));
+      const Vec3 on_cyl(r * std::cos(t), r * std::sin(t), 2.0 * s);
+      EXPECT_LE((q - on_cyl).norm(), 4e-16 * r) << "cylinder, 1e-" << k;
+      ASSERT_TRUE(sphere.NearestSurfacePoint(centre + rho * dir, &q));
+      EXPECT_LE((q - (centre + r * dir)).norm(), 4e-16 * (r + centre.norm()))
+          << "sphere, 1e-" << k;
+    }
+  }
+}
+
 TEST(Projection, CylinderAxisIsTheHardCase) {
   const Problem problem = LoadPart("root");
   const double r = problem.solid->parameters()["radius"];
