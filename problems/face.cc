@@ -84,7 +84,6 @@ double SolveBracketed(const Secular& s, double a, double b, double ga,
     double next = mu - step;
     if (!(next > lo && next < hi)) next = a - ga * (b - a) / (gb - ga);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (next == mu) return next;
     mu = next;
   }
   return mu;

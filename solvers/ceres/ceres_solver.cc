@@ -72,16 +72,17 @@ SolveResult SolveFeasibility(const Problem& problem,
   // the certificate's checks along the path cost more than they save.)
   Refined projected;
   bool try_projected = false;
+  Path start;  // the projected start at N
   if (init == "multistart" && !search::LocalSolverAlone(request.options) &&
       n <= search::CutSearchSettings{}.max_waypoints) {
-    const Path at_n = search::ProjectedStart(problem, n);
-    try_projected = search::WayRoundSettled(problem, at_n, PathEnergy(at_n));
+    start = search::ProjectedStart(problem, n);
+    try_projected = search::WayRoundSettled(problem, start, PathEnergy(start));
   }
   if (try_projected) {
     // Tightened at the multi-start's level first, as its finalists are: at
     // a large N a continuation from the projected line crawls.
-    Path start = search::ProjectedStart(problem, nc);
     if (nc < n) {
+      start = search::ProjectedStart(problem, nc);
       Continue(problem, &start, CoarseSettings(s),
                kCoarseTolFactor * problem.Size(), kCoarseStages, budget,
                s.initial_weight);
