@@ -20,7 +20,7 @@ struct Entry {
 const Entry kSolvers[] = {
     {"ceres", MakeCeresSolver},       {"ceres_energy", MakeCeresEnergySolver},
     {"ipopt", MakeIpoptSolver},       {"nn_sa", MakeNnSaSolver},
-    {"straight", MakeStraightSolver},
+    {"straight", MakeStraightSolver}, {"tiny", MakeTinySolver},
 };
 
 class FunctionSolver final : public Solver {

@@ -40,5 +40,6 @@ std::unique_ptr<Solver> MakeNnSaSolver();
 std::unique_ptr<Solver> MakeIpoptSolver();
 std::unique_ptr<Solver> MakeCeresSolver();
 std::unique_ptr<Solver> MakeCeresEnergySolver();
+std::unique_ptr<Solver> MakeTinySolver();
 
 }  // namespace bladepath

@@ -1,0 +1,330 @@
+#include "solvers/tiny/tiny_local.h"
+
+#include <ceres/tiny_solver.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "problems/metrics.h"
+
+namespace bladepath::tiny {
+namespace {
+
+using Tangent = Eigen::Matrix<double, 3, 2>;
+
+// Newton on the height along the base normal: a handful of steps from the
+// tangent plane; the graph is steep (no graph) below kMinSlope.
+constexpr int kNewtonSteps = 30;
+constexpr double kMinSlope = 1e-3;
+// A residual that marks a trial point off the face's graph: its cost is
+// far above any path's, so TinySolver rejects the step.
+constexpr double kFailedResidual = 1e100;
+// Tolerances of one run (x the part's size where they are lengths).
+constexpr double kGradientTolerance = 1e-13;
+constexpr double kParameterTolerance = 1e-14;
+constexpr double kFunctionTolerance = 1e-16;  // x the start's cost
+// A released waypoint deeper than this (x size) is held again; a held one
+// is released where moving off its face lowers the energy (cosine between
+// the energy's gradient and the face's above kReleaseCosine) or where it
+// lies beyond another face (outside the solid whatever its own face says).
+constexpr double kHoldDepth = 1e-12;
+constexpr double kReleaseCosine = 1e-7;
+constexpr double kBeyondOtherFace = 1e-9;
+// A start's waypoint this close (x size) to the boundary starts held.
+constexpr double kOnBoundary = 1e-9;
+
+// q moved along the unit normal n onto F = 0 (the face as a graph over the
+// tangent plane through q's base point); false if F's gradient turns away
+// from n or the height outgrows the tangent offset `reach`.
+bool OntoFace(const Face& face, const Vec3& q, const Vec3& n, double reach,
+              Vec3* p, Vec3* grad) {
+  double h = 0.0;
+  for (int k = 0; k < kNewtonSteps; ++k) {
+    const Vec3 x = q + h * n;
+    const double v = face.Value(x);
+    const Vec3 g = face.Gradient(x);
+    const double slope = g.dot(n);
+    if (!(std::abs(slope) > kMinSlope * g.norm())) return false;
+    const double step = v / slope;
+    h -= step;
+    if (!(std::abs(h) <= reach)) return false;
+    if (std::abs(step) <= 1e-16 * (1.0 + std::abs(h))) break;
+  }
+  *p = q + h * n;
+  *grad = face.Gradient(*p);
+  return p->allFinite() && grad->allFinite();
+}
+
+Tangent TangentBasis(const Vec3& n) {
+  int axis = 0;
+  n.cwiseAbs().minCoeff(&axis);
+  const Vec3 t1 = n.cross(Vec3::Unit(axis)).normalized();
+  Tangent t;
+  t.col(0) = t1;
+  t.col(1) = n.cross(t1);
+  return t;
+}
+
+// The parameters of one free waypoint: a held one has two (its offset in
+// the tangent plane at its base point), a released one its position.
+struct Block {
+  int waypoint = 0;
+  int offset = 0;
+  const Face* face = nullptr;  // null: released
+  Vec3 base = Vec3::Zero();
+  Vec3 normal = Vec3::Zero();
+  Tangent tangent = Tangent::Zero();
+};
+
+// The energy sum |P_{i+1} - P_i|^2 as residuals r_i = P_{i+1} - P_i of the
+// free waypoints' parameters, with the exact Jacobian: on a face, P(u) =
+// base + T u + h(u) n with F(P) = 0, so dP/du = T - n (g^T T) / (g^T n).
+class PathResiduals {
+ public:
+  using Scalar = double;
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = Eigen::Dynamic };
+
+  PathResiduals(const Solid& solid, const search::FaceAssignment& faces,
+                const Path& path)
+      : path_(path) {
+    const int n = static_cast<int>(path.rows());
+    for (int i = 1; i + 1 < n; ++i) {
+      Block b;
+      b.waypoint = i;
+      b.offset = num_parameters_;
+      b.base = path.row(i).transpose();
+      if (faces[i].held) {
+        b.face = &solid.face(faces[i].face);
+        b.normal = b.face->Gradient(b.base).normalized();
+        b.tangent = TangentBasis(b.normal);
+      }
+      num_parameters_ += b.face != nullptr ? 2 : 3;
+      blocks_.push_back(b);
+    }
+    derivatives_.resize(blocks_.size());
+  }
+
+  int NumResiduals() const { return 3 * (static_cast<int>(path_.rows()) - 1); }
+  int NumParameters() const { return num_parameters_; }
+
+  // Zero for held waypoints (their base points), positions for released.
+  Eigen::VectorXd Start() const {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(num_parameters_);
+    for (const Block& b : blocks_) {
+      if (b.face == nullptr) x.segment<3>(b.offset) = b.base;
+    }
+    return x;
+  }
+
+  // The waypoints at parameters x into path_; false if some held one has
+  // left its face's graph.
+  bool Positions(const double* x) const {
+    for (size_t k = 0; k < blocks_.size(); ++k) {
+      const Block& b = blocks_[k];
+      Eigen::Matrix3d& d = derivatives_[k];
+      if (b.face == nullptr) {
+        path_.row(b.waypoint) = Eigen::Map<const Vec3>(x + b.offset);
+        d.setIdentity();
+        continue;
+      }
+      const Eigen::Vector2d u(x[b.offset], x[b.offset + 1]);
+      const Vec3 q = b.base + b.tangent * u;
+      Vec3 p, g;
+      if (!OntoFace(*b.face, q, b.normal, u.norm() + 1e-12, &p, &g)) {
+        return false;
+      }
+      path_.row(b.waypoint) = p.transpose();
+      const double slope = g.dot(b.normal);
+      d.leftCols<2>() =
+          b.tangent - b.normal * (g.transpose() * b.tangent) / slope;
+    }
+    return true;
+  }
+
+  bool operator()(const double* x, double* residuals, double* jacobian) const {
+    const int nr = NumResiduals();
+    Eigen::Map<Eigen::VectorXd> r(residuals, nr);
+    if (!Positions(x)) {
+      r.setConstant(kFailedResidual);
+      return false;
+    }
+    for (int i = 0; i + 1 < path_.rows(); ++i) {
+      r.segment<3>(3 * i) = (path_.row(i + 1) - path_.row(i)).transpose();
+    }
+    if (jacobian == nullptr) return true;
+    Eigen::Map<Eigen::MatrixXd> j(jacobian, nr, num_parameters_);
+    j.setZero();
+    for (size_t k = 0; k < blocks_.size(); ++k) {
+      const Block& b = blocks_[k];
+      const int cols = b.face != nullptr ? 2 : 3;
+      const int i = b.waypoint;
+      // Segment i - 1 ends at P_i, segment i starts there.
+      j.block(3 * (i - 1), b.offset, 3, cols) = derivatives_[k].leftCols(cols);
+      j.block(3 * i, b.offset, 3, cols) = -derivatives_[k].leftCols(cols);
+    }
+    return true;
+  }
+
+  const Path& path() const { return path_; }
+
+ private:
+  mutable Path path_;  // ends fixed; free rows written by Positions
+  std::vector<Block> blocks_;
+  mutable std::vector<Eigen::Matrix3d> derivatives_;
+  int num_parameters_ = 0;
+};
+
+const char* TerminationName(int status) {
+  using S = ceres::TinySolver<PathResiduals>;
+  switch (status) {
+    case S::GRADIENT_TOO_SMALL:
+      return "gradient_too_small";
+    case S::RELATIVE_STEP_SIZE_TOO_SMALL:
+      return "relative_step_size_too_small";
+    case S::COST_TOO_SMALL:
+      return "cost_too_small";
+    case S::HIT_MAX_ITERATIONS:
+      return "hit_max_iterations";
+    case S::COST_CHANGE_TOO_SMALL:
+      return "cost_change_too_small";
+  }
+  return "unknown";
+}
+
+// TinySolver runs with the holds fixed until one meets its tolerances
+// (each run restarts from the tangent planes at the waypoints reached).
+// Returns whether one did.
+bool RunToTolerance(const Problem& problem, const LocalSettings& s,
+                    search::Budget* budget, LocalRun* run) {
+  const double size = problem.Size();
+  for (;;) {
+    const int cap = std::min(s.run_iterations, budget->RunCap());
+    if (budget->Exhausted() || cap <= 0) return false;
+    const PathResiduals residuals(*problem.solid, run->faces, run->path);
+    if (residuals.NumParameters() == 0) return true;
+    ceres::TinySolver<PathResiduals> solver;
+    solver.options.max_num_iterations = cap + 1;  // the first is the start
+    solver.options.gradient_tolerance = kGradientTolerance * size;
+    solver.options.parameter_tolerance = kParameterTolerance;
+    solver.options.function_tolerance =
+        kFunctionTolerance * 0.5 * PathEnergy(run->path);
+    Eigen::VectorXd x = residuals.Start();
+    const auto& summary = solver.Solve(residuals, &x);
+    const bool capped =
+        summary.status == ceres::TinySolver<PathResiduals>::HIT_MAX_ITERATIONS;
+    budget->Add(capped ? std::max(0, summary.iterations - 1)
+                       : summary.iterations);
+    ++run->runs;
+    run->termination = TerminationName(summary.status);
+    // x is the last accepted point, on every face's graph.
+    if (!residuals.Positions(x.data())) return false;
+    run->path = residuals.path();
+    if (!capped) return true;
+  }
+}
+
+// A held waypoint on face `m`: its nearest point of that face's surface.
+void Hold(const Solid& solid, int i, int m, LocalRun* run) {
+  run->faces[i] = {m, true};
+  Vec3 nearest;
+  if (solid.face(m).NearestSurfacePoint(run->path.row(i).transpose(),
+                                        &nearest)) {
+    run->path.row(i) = nearest.transpose();
+  }
+}
+
+// One active-set round's changes: released waypoints that ended inside are
+// held on their nearest face; held ones are released where the energy
+// pulls them off their face or they lie beyond another face.
+int UpdateHolds(const Problem& problem, LocalRun* run) {
+  const Solid& solid = *problem.solid;
+  const double size = problem.Size();
+  int changes = 0;
+  for (int i = 1; i + 1 < run->path.rows(); ++i) {
+    const Vec3 p = run->path.row(i).transpose();
+    search::WaypointFace& f = run->faces[i];
+    if (!f.held) {
+      if (solid.Penetration(p) > kHoldDepth * size) {
+        Hold(solid, i, solid.NearestFace(p), run);
+        ++changes;
+      }
+      continue;
+    }
+    const Vec3 g = 2.0 * (2.0 * p - run->path.row(i - 1).transpose() -
+                          run->path.row(i + 1).transpose());
+    const Vec3 grad = solid.face(f.face).Gradient(p);
+    bool release = g.dot(grad) > kReleaseCosine * g.norm() * grad.norm();
+    for (int m = 0; m < solid.num_faces() && !release; ++m) {
+      release = m != f.face && SignedDistanceEstimate(solid.face(m), p) <
+                                   -kBeyondOtherFace * size;
+    }
+    if (release) {
+      f.held = false;
+      ++changes;
+    }
+  }
+  return changes;
+}
+
+}  // namespace
+
+LocalRun SolveLocal(const Problem& problem, const LocalSettings& s,
+                    search::Budget* budget, const Path& start) {
+  const Solid& solid = *problem.solid;
+  const int n = problem.num_waypoints;
+  LocalRun run;
+  run.path = start;
+  run.path.row(0) = problem.start.transpose();
+  run.path.row(n - 1) = problem.goal.transpose();
+  run.faces.assign(n, {0, false});
+  for (int i = 1; i + 1 < n; ++i) {
+    const Vec3 p = run.path.row(i).transpose();
+    if (solid.Inside(p) ||
+        solid.BoundaryDistance(p) <= kOnBoundary * problem.Size()) {
+      Hold(solid, i, solid.NearestFace(p), &run);
+    }
+  }
+  bool met = false;
+  for (run.rounds = 0; run.rounds < s.max_rounds;) {
+    met = RunToTolerance(problem, s, budget, &run);
+    ++run.rounds;
+    if (!met) break;
+    if (UpdateHolds(problem, &run) == 0) {
+      run.settled = true;
+      break;
+    }
+  }
+  // Whatever stopped the rounds, nothing is left inside.
+  for (int i = 1; i + 1 < n; ++i) {
+    const Vec3 p = run.path.row(i).transpose();
+    if (solid.Inside(p)) run.path.row(i) = solid.ProjectOutside(p).transpose();
+  }
+  if (!run.path.allFinite()) {
+    run.status = SolveStatus::kNumericalError;
+  } else if (run.settled) {
+    run.status = SolveStatus::kConverged;
+  } else if (budget->TimeExhausted()) {
+    run.status = SolveStatus::kTimeLimit;
+  } else {
+    // The iteration budget, or the rounds cap (tiny.max_rounds).
+    run.status = SolveStatus::kIterationLimit;
+  }
+  return run;
+}
+
+search::LocalResult SearchLocal::ToResult(LocalRun run) {
+  search::LocalResult out;
+  out.path = run.path;
+  out.settled = run.settled;
+  if (out.settled) out.energy = PathEnergy(run.path);
+  out.state = std::move(run);
+  return out;
+}
+
+search::LocalResult SearchLocal::Resolve(const Path& start, search::Effort) {
+  return ToResult(SolveLocal(problem_, s_, budget_, start));
+}
+
+}  // namespace bladepath::tiny

@@ -1,0 +1,64 @@
+#pragma once
+
+// The tiny backend's local solve (docs/tiny.md): for a fixed set of held
+// waypoints, the path energy as one small dense least-squares problem on
+// ceres::TinySolver, each held waypoint moving on its face as a graph over
+// its tangent plane (no penalty, so no weight to continue); active-set
+// rounds then hold waypoints that end inside and release those the path
+// pulls off their face. It is the search phase's LocalSolver as well.
+
+#include <string>
+
+#include "problems/problem.h"
+#include "problems/solver.h"
+#include "solvers/search/budget.h"
+#include "solvers/search/face_assignment.h"
+#include "solvers/search/local_solver.h"
+
+namespace bladepath::tiny {
+
+struct LocalSettings {
+  int run_iterations = 50;  // TinySolver iterations per run
+  int max_rounds = 20;      // active-set rounds per local solve
+};
+
+// One local solve as it ended; the state each search::LocalResult carries.
+struct LocalRun {
+  Path path;  // feasible: held waypoints on their faces, none inside
+  search::FaceAssignment faces;
+  SolveStatus status = SolveStatus::kNumericalError;
+  // The last round changed no hold after a run that met its tolerances.
+  bool settled = false;
+  int rounds = 0;
+  int runs = 0;             // TinySolver solves
+  std::string termination;  // of the last run
+};
+
+// From `start` (N x 3 with the problem's ends): waypoints inside the solid
+// or on its boundary start held on their nearest face. Draws on `budget`.
+LocalRun SolveLocal(const Problem& problem, const LocalSettings& s,
+                    search::Budget* budget, const Path& start);
+
+class SearchLocal final : public search::LocalSolver {
+ public:
+  SearchLocal(const Problem& problem, const LocalSettings& s,
+              search::Budget* budget)
+      : problem_(problem), s_(s), budget_(budget) {}
+
+  static search::LocalResult ToResult(LocalRun run);
+
+  search::LocalResult Resolve(const Path& start,
+                              search::Effort effort) override;
+  // The path is kept on the boundary (held) or outside (released) already.
+  Path OnBoundary(const search::LocalResult& result) const override {
+    return result.path;
+  }
+  int settled_reuses() const override { return 0; }
+
+ private:
+  const Problem& problem_;
+  LocalSettings s_;
+  search::Budget* budget_;
+};
+
+}  // namespace bladepath::tiny
