@@ -36,7 +36,7 @@ inline std::optional<Role> RoleOf(const std::string& backend) {
   static const std::map<std::string, Role> kRoles = {
       {"ceres", Role::kOptimiser},      {"ipopt", Role::kOptimiser},
       {"ceres_energy", Role::kPenalty}, {"nn_sa", Role::kHeuristic},
-      {"straight", Role::kBaseline},
+      {"straight", Role::kBaseline},    {"tiny", Role::kOptimiser},
   };
   const auto it = kRoles.find(backend);
   if (it == kRoles.end()) return std::nullopt;

@@ -24,7 +24,7 @@ constexpr double kFailedResidual = 1e100;
 // Tolerances of one run (x the part's size where they are lengths).
 constexpr double kGradientTolerance = 1e-13;
 constexpr double kParameterTolerance = 1e-14;
-constexpr double kFunctionTolerance = 1e-16;  // x the start's cost
+constexpr double kFunctionTolerance = 1e-14;  // x the start's cost
 // A released waypoint deeper than this (x size) is held again; a held one
 // is released where moving off its face lowers the energy (cosine between
 // the energy's gradient and the face's above kReleaseCosine) or where it
@@ -32,6 +32,10 @@ constexpr double kFunctionTolerance = 1e-16;  // x the start's cost
 constexpr double kHoldDepth = 1e-12;
 constexpr double kReleaseCosine = 1e-7;
 constexpr double kBeyondOtherFace = 1e-9;
+// Boundary shifts: passes over the path, and the relative energy drop a
+// shift must bring.
+constexpr int kShiftPasses = 20;
+constexpr double kShiftGain = 1e-10;
 // A start's waypoint this close (x size) to the boundary starts held.
 constexpr double kOnBoundary = 1e-9;
 
@@ -268,10 +272,61 @@ int UpdateHolds(const Problem& problem, LocalRun* run) {
   return changes;
 }
 
+// Active-set rounds from the run's holds until a round changes none.
+void RunRounds(const Problem& problem, const LocalSettings& s,
+               search::Budget* budget, LocalRun* run) {
+  run->settled = false;
+  for (int round = 0; round < s.max_rounds; ++round) {
+    const bool met = RunToTolerance(problem, s, budget, run);
+    ++run->rounds;
+    if (!met) return;
+    if (UpdateHolds(problem, run) == 0) {
+      run->settled = true;
+      return;
+    }
+  }
+}
+
+// Which of two consecutive held waypoints on different faces takes which
+// face is a discrete choice the rounds never revisit: each boundary is
+// moved by one waypoint either way, and a move kept (first improvement)
+// if the settled result's energy is lower.
+void ShiftBoundaries(const Problem& problem, const LocalSettings& s,
+                     search::Budget* budget, LocalRun* run) {
+  const int n = static_cast<int>(run->path.rows());
+  double best = PathEnergy(run->path);
+  for (int pass = 0; pass < kShiftPasses && run->settled; ++pass) {
+    bool improved = false;
+    for (int i = 1; i + 2 < n && !improved; ++i) {
+      const search::WaypointFace a = run->faces[i], b = run->faces[i + 1];
+      if (!a.held || !b.held || a.face == b.face) continue;
+      for (int side = 0; side < 2 && !improved; ++side) {
+        if (budget->Exhausted()) return;
+        LocalRun trial = *run;
+        if (side == 0) {
+          Hold(*problem.solid, i, b.face, &trial);
+        } else {
+          Hold(*problem.solid, i + 1, a.face, &trial);
+        }
+        RunRounds(problem, s, budget, &trial);
+        const double e = PathEnergy(trial.path);
+        if (trial.settled && e < best * (1.0 - kShiftGain)) {
+          ++trial.shifts;
+          *run = std::move(trial);
+          best = e;
+          improved = true;
+        }
+      }
+    }
+    if (!improved) return;
+  }
+}
+
 }  // namespace
 
 LocalRun SolveLocal(const Problem& problem, const LocalSettings& s,
-                    search::Budget* budget, const Path& start) {
+                    search::Budget* budget, const Path& start,
+                    bool hold_outside) {
   const Solid& solid = *problem.solid;
   const int n = problem.num_waypoints;
   LocalRun run;
@@ -281,21 +336,13 @@ LocalRun SolveLocal(const Problem& problem, const LocalSettings& s,
   run.faces.assign(n, {0, false});
   for (int i = 1; i + 1 < n; ++i) {
     const Vec3 p = run.path.row(i).transpose();
-    if (solid.Inside(p) ||
+    if (hold_outside || solid.Inside(p) ||
         solid.BoundaryDistance(p) <= kOnBoundary * problem.Size()) {
       Hold(solid, i, solid.NearestFace(p), &run);
     }
   }
-  bool met = false;
-  for (run.rounds = 0; run.rounds < s.max_rounds;) {
-    met = RunToTolerance(problem, s, budget, &run);
-    ++run.rounds;
-    if (!met) break;
-    if (UpdateHolds(problem, &run) == 0) {
-      run.settled = true;
-      break;
-    }
-  }
+  RunRounds(problem, s, budget, &run);
+  if (s.shift_boundaries) ShiftBoundaries(problem, s, budget, &run);
   // Whatever stopped the rounds, nothing is left inside.
   for (int i = 1; i + 1 < n; ++i) {
     const Vec3 p = run.path.row(i).transpose();
@@ -323,8 +370,10 @@ search::LocalResult SearchLocal::ToResult(LocalRun run) {
   return out;
 }
 
-search::LocalResult SearchLocal::Resolve(const Path& start, search::Effort) {
-  return ToResult(SolveLocal(problem_, s_, budget_, start));
+search::LocalResult SearchLocal::Resolve(const Path& start,
+                                         search::Effort effort) {
+  return ToResult(SolveLocal(problem_, s_, budget_, start,
+                             effort == search::Effort::kDetour));
 }
 
 }  // namespace bladepath::tiny

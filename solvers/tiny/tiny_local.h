@@ -20,6 +20,10 @@ namespace bladepath::tiny {
 struct LocalSettings {
   int run_iterations = 50;  // TinySolver iterations per run
   int max_rounds = 20;      // active-set rounds per local solve
+  // Move each boundary between consecutive held waypoints on different
+  // faces by one waypoint either way after the rounds (a search move: off
+  // when the local solver runs alone).
+  bool shift_boundaries = true;
 };
 
 // One local solve as it ended; the state each search::LocalResult carries.
@@ -31,13 +35,16 @@ struct LocalRun {
   bool settled = false;
   int rounds = 0;
   int runs = 0;             // TinySolver solves
+  int shifts = 0;           // boundary shifts kept
   std::string termination;  // of the last run
 };
 
 // From `start` (N x 3 with the problem's ends): waypoints inside the solid
-// or on its boundary start held on their nearest face. Draws on `budget`.
+// or on its boundary (every waypoint if `hold_outside`) start held on their
+// nearest face. Draws on `budget`.
 LocalRun SolveLocal(const Problem& problem, const LocalSettings& s,
-                    search::Budget* budget, const Path& start);
+                    search::Budget* budget, const Path& start,
+                    bool hold_outside);
 
 class SearchLocal final : public search::LocalSolver {
  public:

@@ -65,6 +65,7 @@ SolveResult SolveTiny(const Problem& problem, const SolveRequest& request) {
   s.run_iterations = IntAtLeast(o, "run_iterations", 1);
   s.max_rounds = IntAtLeast(o, "max_rounds", 1);
   const int max_waypoints = IntAtLeast(o, "max_waypoints", 3);
+  s.shift_boundaries = !search::LocalSolverAlone(o);
   const int n = problem.num_waypoints;
   if (n > max_waypoints) {
     throw InputError("waypoints", "tiny solves at most tiny.max_waypoints = " +
@@ -91,7 +92,7 @@ SolveResult SolveTiny(const Problem& problem, const SolveRequest& request) {
   search::Budget budget(request.common);
   SearchLocal local(problem, s, &budget);
   const search::LocalResult first =
-      SearchLocal::ToResult(SolveLocal(problem, s, &budget, start));
+      SearchLocal::ToResult(SolveLocal(problem, s, &budget, start, false));
   search::SearchPhaseSettings phase = search::ReadSearchPhaseSettings(o);
   phase.way_round_given = search::WayRoundGiven(init);
   const search::SearchPhaseResult searched =
@@ -107,6 +108,7 @@ SolveResult SolveTiny(const Problem& problem, const SolveRequest& request) {
   details["settled"] = best.settled;
   details["rounds"] = best.rounds;
   details["runs"] = best.runs;
+  details["boundary_shifts"] = best.shifts;
   details["held_waypoints"] = held;
   details["termination"] = best.termination;
   result.waypoints = best.path;
