@@ -27,8 +27,8 @@ constexpr double kParameterTolerance = 1e-14;
 constexpr double kFunctionTolerance = 1e-14;  // x the start's cost
 // A released waypoint deeper than this (x size) is held again; a held one
 // is released where moving off its face lowers the energy (cosine between
-// the energy's gradient and the face's above kReleaseCosine) or where it
-// lies beyond another face (outside the solid whatever its own face says).
+// the energy's gradient and the face's above kReleaseCosine), and moves to
+// another face it lies beyond by more than kBeyondOtherFace (x size).
 constexpr double kHoldDepth = 1e-12;
 constexpr double kReleaseCosine = 1e-7;
 constexpr double kBeyondOtherFace = 1e-9;
@@ -259,12 +259,21 @@ int UpdateHolds(const Problem& problem, LocalRun* run) {
     const Vec3 g = 2.0 * (2.0 * p - run->path.row(i - 1).transpose() -
                           run->path.row(i + 1).transpose());
     const Vec3 grad = solid.face(f.face).Gradient(p);
-    bool release = g.dot(grad) > kReleaseCosine * g.norm() * grad.norm();
-    for (int m = 0; m < solid.num_faces() && !release; ++m) {
-      release = m != f.face && SignedDistanceEstimate(solid.face(m), p) <
-                                   -kBeyondOtherFace * size;
+    // Beyond another face the waypoint has slid off its own face's part of
+    // the boundary: it moves to the face it lies furthest beyond.
+    int beyond = -1;
+    double deepest = -kBeyondOtherFace * size;
+    for (int m = 0; m < solid.num_faces(); ++m) {
+      const double d = SignedDistanceEstimate(solid.face(m), p);
+      if (m != f.face && d < deepest) {
+        deepest = d;
+        beyond = m;
+      }
     }
-    if (release) {
+    if (beyond >= 0) {
+      Hold(solid, i, beyond, run);
+      ++changes;
+    } else if (g.dot(grad) > kReleaseCosine * g.norm() * grad.norm()) {
       f.held = false;
       ++changes;
     }
