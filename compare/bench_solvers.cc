@@ -174,6 +174,26 @@ void RegisterAll() {
                kGap);
     }
   }
+  // tiny (docs/tiny.md): its local solver alone on each part, on the bench
+  // cylinder, and the cylinder and cone at N = 10 and 100 (its dense solve
+  // refuses N > 200).
+  for (const char* part : {"root", "middle", "tip"}) {
+    Register("parts/tiny_alone/" + std::string(part), "tiny",
+             std::string(part) + ".json", {{"search.strategy", "none"}}, kGap);
+  }
+  Register("wrap/tiny/cylinder-N25", "tiny", "bench/cylinder-N25.json", {},
+           kGap);
+  Register("wrap/tiny_alone/cylinder-N25", "tiny", "bench/cylinder-N25.json",
+           {{"search.strategy", "none"}}, kGap);
+  for (const char* part : {"root", "tip"}) {
+    for (int n : {10, 100}) {
+      const std::string tail = std::string(part) + "/N" + std::to_string(n);
+      Register(
+          "scaling/tiny/" + tail, "tiny",
+          "extra/" + std::string(part) + "-N" + std::to_string(n) + ".json", {},
+          kGap);
+    }
+  }
   Register("parts/nn_sa_rk4_stability_alpha0.3/middle", "nn_sa", "middle.json",
            {{"nn_sa.reading", "rk4-stability"}, {"nn_sa.alpha", "0.3"}},
            kNnSaGap);

@@ -43,12 +43,16 @@ constexpr double kOnBoundary = 1e-9;
 // tangent plane through q's base point); false if F's gradient turns away
 // from n or the height outgrows the tangent offset `reach`.
 bool OntoFace(const Face& face, const Vec3& q, const Vec3& n, double reach,
-              Vec3* p, Vec3* grad) {
+              Vec3* p, Vec3* grad, bool* non_finite) {
   double h = 0.0;
   for (int k = 0; k < kNewtonSteps; ++k) {
     const Vec3 x = q + h * n;
     const double v = face.Value(x);
     const Vec3 g = face.Gradient(x);
+    if (!std::isfinite(v) || !g.allFinite()) {
+      *non_finite = true;
+      return false;
+    }
     const double slope = g.dot(n);
     if (!(std::abs(slope) > kMinSlope * g.norm())) return false;
     const double step = v / slope;
@@ -136,7 +140,8 @@ class PathResiduals {
       const Eigen::Vector2d u(x[b.offset], x[b.offset + 1]);
       const Vec3 q = b.base + b.tangent * u;
       Vec3 p, g;
-      if (!OntoFace(*b.face, q, b.normal, u.norm() + 1e-12, &p, &g)) {
+      if (!OntoFace(*b.face, q, b.normal, u.norm() + 1e-12, &p, &g,
+                    &non_finite_)) {
         return false;
       }
       path_.row(b.waypoint) = p.transpose();
@@ -172,8 +177,11 @@ class PathResiduals {
   }
 
   const Path& path() const { return path_; }
+  // Some face answered NaN or inf at a point this problem evaluated.
+  bool non_finite() const { return non_finite_; }
 
  private:
+  mutable bool non_finite_ = false;
   mutable Path path_;  // ends fixed; free rows written by Positions
   std::vector<Block> blocks_;
   mutable std::vector<Eigen::Matrix3d> derivatives_;
@@ -222,6 +230,10 @@ bool RunToTolerance(const Problem& problem, const LocalSettings& s,
                        : summary.iterations);
     ++run->runs;
     run->termination = TerminationName(summary.status);
+    if (residuals.non_finite()) {
+      run->non_finite = true;
+      return false;
+    }
     // x is the last accepted point, on every face's graph.
     if (!residuals.Positions(x.data())) return false;
     run->path = residuals.path();
@@ -259,12 +271,14 @@ int UpdateHolds(const Problem& problem, LocalRun* run) {
     const Vec3 g = 2.0 * (2.0 * p - run->path.row(i - 1).transpose() -
                           run->path.row(i + 1).transpose());
     const Vec3 grad = solid.face(f.face).Gradient(p);
+    if (!grad.allFinite()) run->non_finite = true;
     // Beyond another face the waypoint has slid off its own face's part of
     // the boundary: it moves to the face it lies furthest beyond.
     int beyond = -1;
     double deepest = -kBeyondOtherFace * size;
     for (int m = 0; m < solid.num_faces(); ++m) {
       const double d = SignedDistanceEstimate(solid.face(m), p);
+      if (!std::isfinite(d)) run->non_finite = true;
       if (m != f.face && d < deepest) {
         deepest = d;
         beyond = m;
@@ -318,6 +332,7 @@ void ShiftBoundaries(const Problem& problem, const LocalSettings& s,
           Hold(*problem.solid, i + 1, a.face, &trial);
         }
         RunRounds(problem, s, budget, &trial);
+        run->non_finite = run->non_finite || trial.non_finite;
         const double e = PathEnergy(trial.path);
         if (trial.settled && e < best * (1.0 - kShiftGain)) {
           ++trial.shifts;
@@ -357,7 +372,8 @@ LocalRun SolveLocal(const Problem& problem, const LocalSettings& s,
     const Vec3 p = run.path.row(i).transpose();
     if (solid.Inside(p)) run.path.row(i) = solid.ProjectOutside(p).transpose();
   }
-  if (!run.path.allFinite()) {
+  if (run.non_finite || !run.path.allFinite()) {
+    run.settled = false;
     run.status = SolveStatus::kNumericalError;
   } else if (run.settled) {
     run.status = SolveStatus::kConverged;
@@ -381,8 +397,10 @@ search::LocalResult SearchLocal::ToResult(LocalRun run) {
 
 search::LocalResult SearchLocal::Resolve(const Path& start,
                                          search::Effort effort) {
-  return ToResult(SolveLocal(problem_, s_, budget_, start,
-                             effort == search::Effort::kDetour));
+  LocalRun run = SolveLocal(problem_, s_, budget_, start,
+                            effort == search::Effort::kDetour);
+  non_finite_ = non_finite_ || run.non_finite;
+  return ToResult(std::move(run));
 }
 
 }  // namespace bladepath::tiny

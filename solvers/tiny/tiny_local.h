@@ -33,6 +33,8 @@ struct LocalRun {
   SolveStatus status = SolveStatus::kNumericalError;
   // The last round changed no hold after a run that met its tolerances.
   bool settled = false;
+  // A face answered NaN or inf where the solve asked it: numerical_error.
+  bool non_finite = false;
   int rounds = 0;
   int runs = 0;             // TinySolver solves
   int shifts = 0;           // boundary shifts kept
@@ -61,11 +63,14 @@ class SearchLocal final : public search::LocalSolver {
     return result.path;
   }
   int settled_reuses() const override { return 0; }
+  // Some re-solve met a face answering NaN or inf.
+  bool non_finite() const { return non_finite_; }
 
  private:
   const Problem& problem_;
   LocalSettings s_;
   search::Budget* budget_;
+  bool non_finite_ = false;
 };
 
 }  // namespace bladepath::tiny

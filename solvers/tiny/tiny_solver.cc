@@ -92,7 +92,7 @@ SolveResult SolveTiny(const Problem& problem, const SolveRequest& request) {
   search::Budget budget(request.common);
   SearchLocal local(problem, s, &budget);
   const search::LocalResult first =
-      SearchLocal::ToResult(SolveLocal(problem, s, &budget, start, false));
+      local.Resolve(start, search::Effort::kTrial);
   search::SearchPhaseSettings phase = search::ReadSearchPhaseSettings(o);
   phase.way_round_given = search::WayRoundGiven(init);
   const search::SearchPhaseResult searched =
@@ -112,7 +112,11 @@ SolveResult SolveTiny(const Problem& problem, const SolveRequest& request) {
   details["held_waypoints"] = held;
   details["termination"] = best.termination;
   result.waypoints = best.path;
-  result.status = best.status;
+  // A face that answered NaN or inf anywhere in the solve: the search may
+  // have settled round it, not at the optimum.
+  result.status =
+      local.non_finite() ? SolveStatus::kNumericalError : best.status;
+  details["non_finite_face"] = local.non_finite();
   result.iterations = budget.used();
   result.options = o;
   return result;
