@@ -39,14 +39,28 @@ constexpr double kShiftGain = 1e-10;
 // A start's waypoint this close (x size) to the boundary starts held.
 constexpr double kOnBoundary = 1e-9;
 
-// q moved along the unit normal n onto F = 0 (the face as a graph over the
-// tangent plane through q's base point); false if F's gradient turns away
-// from n or the height outgrows the tangent offset `reach`.
-bool OntoFace(const Face& face, const Vec3& q, const Vec3& n, double reach,
-              Vec3* p, Vec3* grad, bool* non_finite) {
-  double h = 0.0;
+// On a quadric F(q + h n) = alpha h^2 + beta h + gamma: its root nearest
+// h = 0 in the stable form, exactly; false if the line misses the surface.
+bool QuadricHeight(const QuadricCoefficients& f, const Vec3& q, const Vec3& n,
+                   double* h) {
+  const Vec3 an = f.A * n;
+  const double alpha = n.dot(an);
+  const double beta = 2.0 * q.dot(an) + f.b.dot(n);
+  const double gamma = q.dot(f.A * q) + f.b.dot(q) + f.c;
+  const double disc = beta * beta - 4.0 * alpha * gamma;
+  if (!(disc >= 0.0)) return false;
+  const double denom = beta + std::copysign(std::sqrt(disc), beta);
+  if (denom == 0.0) return false;
+  *h = -2.0 * gamma / denom;
+  return true;
+}
+
+// Any face: Newton on h from the tangent plane.
+bool NewtonHeight(const Face& face, const Vec3& q, const Vec3& n, double reach,
+                  double* h, bool* non_finite) {
+  *h = 0.0;
   for (int k = 0; k < kNewtonSteps; ++k) {
-    const Vec3 x = q + h * n;
+    const Vec3 x = q + *h * n;
     const double v = face.Value(x);
     const Vec3 g = face.Gradient(x);
     if (!std::isfinite(v) || !g.allFinite()) {
@@ -56,13 +70,33 @@ bool OntoFace(const Face& face, const Vec3& q, const Vec3& n, double reach,
     const double slope = g.dot(n);
     if (!(std::abs(slope) > kMinSlope * g.norm())) return false;
     const double step = v / slope;
-    h -= step;
-    if (!(std::abs(h) <= reach)) return false;
-    if (std::abs(step) <= 1e-16 * (1.0 + std::abs(h))) break;
+    *h -= step;
+    if (!(std::abs(*h) <= reach)) return false;
+    if (std::abs(step) <= 1e-16 * (1.0 + std::abs(*h))) break;
   }
+  return true;
+}
+
+// q moved along the unit normal n onto F = 0 (the face as a graph over the
+// tangent plane through q's base point); false if F's gradient there turns
+// away from n or the height outgrows the tangent offset `reach`.
+bool OntoFace(const Face& face, const Vec3& q, const Vec3& n, double reach,
+              Vec3* p, Vec3* grad, bool* non_finite) {
+  double h = 0.0;
+  const QuadricCoefficients* quadric = face.quadric();
+  if (quadric != nullptr ? !QuadricHeight(*quadric, q, n, &h)
+                         : !NewtonHeight(face, q, n, reach, &h, non_finite)) {
+    return false;
+  }
+  if (!(std::abs(h) <= reach)) return false;
   *p = q + h * n;
-  *grad = face.Gradient(*p);
-  return p->allFinite() && grad->allFinite();
+  *grad = quadric != nullptr ? Vec3(2.0 * quadric->A * *p + quadric->b)
+                             : face.Gradient(*p);
+  if (!p->allFinite() || !grad->allFinite()) {
+    *non_finite = true;
+    return false;
+  }
+  return std::abs(grad->dot(n)) > kMinSlope * grad->norm();
 }
 
 Tangent TangentBasis(const Vec3& n) {
@@ -188,8 +222,12 @@ class PathResiduals {
   int num_parameters_ = 0;
 };
 
+// J^T J plus the LM diagonal is positive definite: Cholesky, unpivoted.
+using LeastSquares =
+    ceres::TinySolver<PathResiduals, Eigen::LLT<Eigen::MatrixXd>>;
+
 const char* TerminationName(int status) {
-  using S = ceres::TinySolver<PathResiduals>;
+  using S = LeastSquares;
   switch (status) {
     case S::GRADIENT_TOO_SMALL:
       return "gradient_too_small";
@@ -216,7 +254,7 @@ bool RunToTolerance(const Problem& problem, const LocalSettings& s,
     if (budget->Exhausted() || cap <= 0) return false;
     const PathResiduals residuals(*problem.solid, run->faces, run->path);
     if (residuals.NumParameters() == 0) return true;
-    ceres::TinySolver<PathResiduals> solver;
+    LeastSquares solver;
     solver.options.max_num_iterations = cap + 1;  // the first is the start
     solver.options.gradient_tolerance = kGradientTolerance * size;
     solver.options.parameter_tolerance = kParameterTolerance;
@@ -224,8 +262,7 @@ bool RunToTolerance(const Problem& problem, const LocalSettings& s,
         kFunctionTolerance * 0.5 * PathEnergy(run->path);
     Eigen::VectorXd x = residuals.Start();
     const auto& summary = solver.Solve(residuals, &x);
-    const bool capped =
-        summary.status == ceres::TinySolver<PathResiduals>::HIT_MAX_ITERATIONS;
+    const bool capped = summary.status == LeastSquares::HIT_MAX_ITERATIONS;
     budget->Add(capped ? std::max(0, summary.iterations - 1)
                        : summary.iterations);
     ++run->runs;
