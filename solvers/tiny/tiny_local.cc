@@ -24,7 +24,7 @@ constexpr double kFailedResidual = 1e100;
 // Tolerances of one run (x the part's size where they are lengths).
 constexpr double kGradientTolerance = 1e-13;
 constexpr double kParameterTolerance = 1e-14;
-constexpr double kFunctionTolerance = 1e-14;  // x the start's cost
+constexpr double kFunctionTolerance = 1e-12;  // x the start's cost
 // A released waypoint deeper than this (x size) is held again; a held one
 // is released where moving off its face lowers the energy (cosine between
 // the energy's gradient and the face's above kReleaseCosine), and moves to
