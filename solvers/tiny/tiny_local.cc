@@ -226,22 +226,11 @@ class PathResiduals {
 using LeastSquares =
     ceres::TinySolver<PathResiduals, Eigen::LLT<Eigen::MatrixXd>>;
 
-const char* TerminationName(int status) {
-  using S = LeastSquares;
-  switch (status) {
-    case S::GRADIENT_TOO_SMALL:
-      return "gradient_too_small";
-    case S::RELATIVE_STEP_SIZE_TOO_SMALL:
-      return "relative_step_size_too_small";
-    case S::COST_TOO_SMALL:
-      return "cost_too_small";
-    case S::HIT_MAX_ITERATIONS:
-      return "hit_max_iterations";
-    case S::COST_CHANGE_TOO_SMALL:
-      return "cost_change_too_small";
-  }
-  return "unknown";
-}
+// TinySolver's Status values, in their order.
+constexpr const char* kTerminations[] = {
+    "gradient_too_small", "relative_step_size_too_small", "cost_too_small",
+    "hit_max_iterations", "cost_change_too_small"};
+static_assert(LeastSquares::COST_CHANGE_TOO_SMALL == 4);
 
 // TinySolver runs with the holds fixed until one meets its tolerances
 // (each run restarts from the tangent planes at the waypoints reached).
@@ -266,7 +255,7 @@ bool RunToTolerance(const Problem& problem, const LocalSettings& s,
     budget->Add(capped ? std::max(0, summary.iterations - 1)
                        : summary.iterations);
     ++run->runs;
-    run->termination = TerminationName(summary.status);
+    run->termination = kTerminations[summary.status];
     if (residuals.non_finite()) {
       run->non_finite = true;
       return false;
