@@ -38,6 +38,10 @@ constexpr int kShiftPasses = 20;
 constexpr double kShiftGain = 1e-10;
 // A start's waypoint this close (x size) to the boundary starts held.
 constexpr double kOnBoundary = 1e-9;
+// A held waypoint's height over its tangent plane may exceed its tangent
+// offset by this (x size): a base point from a face's own nearest-point
+// search lies on it only to that search's tolerance.
+constexpr double kReachSlack = 1e-6;
 
 // On a quadric F(q + h n) = alpha h^2 + beta h + gamma: its root nearest
 // h = 0 in the stable form, exactly; false if the line misses the surface.
@@ -129,8 +133,8 @@ class PathResiduals {
   enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = Eigen::Dynamic };
 
   PathResiduals(const Solid& solid, const search::FaceAssignment& faces,
-                const Path& path)
-      : path_(path) {
+                const Path& path, double size)
+      : slack_(kReachSlack * size), path_(path) {
     const int n = static_cast<int>(path.rows());
     for (int i = 1; i + 1 < n; ++i) {
       Block b;
@@ -174,7 +178,7 @@ class PathResiduals {
       const Eigen::Vector2d u(x[b.offset], x[b.offset + 1]);
       const Vec3 q = b.base + b.tangent * u;
       Vec3 p, g;
-      if (!OntoFace(*b.face, q, b.normal, u.norm() + 1e-12, &p, &g,
+      if (!OntoFace(*b.face, q, b.normal, u.norm() + slack_, &p, &g,
                     &non_finite_)) {
         return false;
       }
@@ -215,6 +219,7 @@ class PathResiduals {
   bool non_finite() const { return non_finite_; }
 
  private:
+  double slack_;
   mutable bool non_finite_ = false;
   mutable Path path_;  // ends fixed; free rows written by Positions
   std::vector<Block> blocks_;
@@ -241,15 +246,20 @@ bool RunToTolerance(const Problem& problem, const LocalSettings& s,
   for (;;) {
     const int cap = std::min(s.run_iterations, budget->RunCap());
     if (budget->Exhausted() || cap <= 0) return false;
-    const PathResiduals residuals(*problem.solid, run->faces, run->path);
+    const PathResiduals residuals(*problem.solid, run->faces, run->path, size);
     if (residuals.NumParameters() == 0) return true;
+    Eigen::VectorXd x = residuals.Start();
+    // TinySolver does not check its first evaluation.
+    if (!residuals.Positions(x.data())) {
+      run->non_finite = run->non_finite || residuals.non_finite();
+      return false;
+    }
     LeastSquares solver;
     solver.options.max_num_iterations = cap + 1;  // the first is the start
     solver.options.gradient_tolerance = kGradientTolerance * size;
     solver.options.parameter_tolerance = kParameterTolerance;
     solver.options.function_tolerance =
         kFunctionTolerance * 0.5 * PathEnergy(run->path);
-    Eigen::VectorXd x = residuals.Start();
     const auto& summary = solver.Solve(residuals, &x);
     const bool capped = summary.status == LeastSquares::HIT_MAX_ITERATIONS;
     budget->Add(capped ? std::max(0, summary.iterations - 1)
@@ -278,8 +288,8 @@ void Hold(const Solid& solid, int i, int m, LocalRun* run) {
 }
 
 // One active-set round's changes: released waypoints that ended inside are
-// held on their nearest face; held ones are released where the energy
-// pulls them off their face or they lie beyond another face.
+// held on their nearest face; held ones move to another face they lie
+// beyond, or are released where the energy pulls them off their face.
 int UpdateHolds(const Problem& problem, LocalRun* run) {
   const Solid& solid = *problem.solid;
   const double size = problem.Size();
