@@ -169,9 +169,10 @@ void RegisterAll() {
   for (const char* part : {"root", "middle", "tip"}) {
     const std::string file = std::string(part) + ".json";
     for (const std::string s : {"ipopt", "ceres"}) {
-      Register("parts/" + s + "_no_search/" + part, s, file,
-               {{s + ".cut_search", "false"}, {s + ".discrete_start", "false"}},
-               kGap);
+      Register(
+          "parts/" + s + "_no_search/" + part, s, file,
+          {{"search.cut_search", "false"}, {"search.discrete_start", "false"}},
+          kGap);
     }
   }
   Register("parts/nn_sa_rk4_stability_alpha0.3/middle", "nn_sa", "middle.json",

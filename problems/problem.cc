@@ -11,9 +11,10 @@
 namespace bladepath {
 namespace {
 
-// Solvers whose settings a problem file may carry under "options".
+// Solvers whose settings a problem file may carry under "options", and
+// "search", the shared search options of every solver that runs it.
 const std::set<std::string> kSolverSections = {"straight", "nn_sa", "ipopt",
-                                               "ceres"};
+                                               "ceres", "search"};
 
 void CheckOnBoundary(const Problem& problem, const Vec3& p,
                      const std::string& key) {
@@ -91,8 +92,8 @@ Problem ParseProblem(const nlohmann::json& j, const std::string& base_dir) {
     for (auto it = options.begin(); it != options.end(); ++it) {
       if (!kSolverSections.count(it.key())) {
         throw InputError("options." + it.key(),
-                         "unknown solver (expected straight, nn_sa, ipopt or "
-                         "ceres)");
+                         "unknown section (expected straight, nn_sa, ipopt, "
+                         "ceres or search)");
       }
       RequireObject(it.value(), "options." + it.key());
       for (auto kv = it.value().begin(); kv != it.value().end(); ++kv) {

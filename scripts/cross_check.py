@@ -71,7 +71,7 @@ for family in (cone, middle):
                          if kv.startswith(s + ".") for a in ("--set", kv)]
                 if OFF:
                     for key in ("cut_search", "discrete_start"):
-                        extra += ["--set", f"{s}.{key}=false"]
+                        extra += ["--set", f"search.{key}=false"]
                 out = subprocess.run([XC_BIN, "solve", path, "--solver", s] + extra,
                                      capture_output=True, text=True)
                 try:

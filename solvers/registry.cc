@@ -7,6 +7,7 @@
 
 #include "problems/json_fields.h"
 #include "solvers/search/global_strategy.h"
+#include "solvers/search/moves.h"
 
 namespace bladepath {
 namespace {
@@ -101,11 +102,29 @@ std::map<std::string, std::string> ParseSetPairs(
 
 SolveRequest BuildRequest(const Problem& problem, const Solver& solver,
                           const std::map<std::string, std::string>& set) {
+  const std::vector<OptionSpec> shared = search::SharedSearchOptionSpecs();
+  const auto is_shared = [&shared](const std::string& key) {
+    return std::any_of(shared.begin(), shared.end(),
+                       [&key](const OptionSpec& s) { return s.key == key; });
+  };
+  const std::vector<OptionSpec> specs = solver.option_specs();
+  const bool searches = std::any_of(
+      specs.begin(), specs.end(),
+      [](const OptionSpec& spec) { return spec.key == "search.strategy"; });
   // Per-solver raw settings: the problem file's first, then --set.
   std::map<std::string, std::map<std::string, std::string>> raw;
   for (auto it = problem.options.begin(); it != problem.options.end(); ++it) {
     for (auto kv = it.value().begin(); kv != it.value().end(); ++kv) {
-      raw[it.key()][kv.key()] = RawString(kv.value());
+      if (it.key() != "search") {
+        raw[it.key()][kv.key()] = RawString(kv.value());
+        continue;
+      }
+      // The shared search block applies to every solver that runs it.
+      const std::string key = "search." + kv.key();
+      if (!is_shared(key)) {
+        throw InputError("options." + key, "unknown shared search option");
+      }
+      if (searches) raw[solver.name()][key] = RawString(kv.value());
     }
   }
   SolveRequest request;
@@ -124,12 +143,10 @@ SolveRequest BuildRequest(const Problem& problem, const Solver& solver,
     } else if (key.rfind("search.", 0) == 0) {
       // The shared strategy's options mean the same for every backend that
       // runs it; a solver without it is its local method alone already.
-      const std::vector<OptionSpec> specs = solver.option_specs();
-      const bool declared = std::any_of(
-          specs.begin(), specs.end(),
-          [&key = key](const OptionSpec& spec) { return spec.key == key; });
-      if (declared) {
+      if (searches && is_shared(key)) {
         raw[solver.name()][key] = value;
+      } else if (searches) {
+        throw InputError(key, "unknown shared search option");
       } else if (!(key == "search.strategy" && value == "none")) {
         throw InputError(key, "solver '" + solver.name() +
                                   "' runs no shared search (only "
@@ -150,6 +167,12 @@ SolveRequest BuildRequest(const Problem& problem, const Solver& solver,
     }
   }
   for (const auto& [name, settings] : raw) {
+    for (const auto& [key, value] : settings) {
+      if (key.rfind("search.", 0) != 0 && is_shared("search." + key)) {
+        throw InputError(name + "." + key,
+                         "is a shared search option: set search." + key);
+      }
+    }
     if (name == solver.name()) continue;
     const std::vector<std::string> names = SolverNames();
     if (std::find(names.begin(), names.end(), name) == names.end()) {

@@ -27,7 +27,7 @@ TEST(BladePaths, RoundTheLeadingEdgeBothBackendsAgree) {
   const SolveResult ipopt = testing::SolveWith("ipopt", p);
   const SolveResult ceres = testing::SolveWith("ceres", p);
   const SolveResult detours =
-      testing::SolveWith("ipopt", p, {{"ipopt.surface_path", "false"}});
+      testing::SolveWith("ipopt", p, {{"search.surface_path", "false"}});
   ASSERT_TRUE(IsSuccess(ipopt.status)) << StatusName(ipopt.status);
   ASSERT_TRUE(IsSuccess(ceres.status)) << StatusName(ceres.status);
   const double best = std::min(ipopt.metrics.energy, ceres.metrics.energy);

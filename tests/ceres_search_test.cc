@@ -36,7 +36,7 @@ TEST(CeresSettledReuse, SameOptimumFewerIterations) {
         "problems/extra/middle-flatback.json"}) {
     SCOPED_TRACE(file);
     const auto [reused, full] =
-        SolveWithAndWithout(file, "ceres.reuse_settled");
+        SolveWithAndWithout(file, "search.reuse_settled");
     EXPECT_EQ(full.details.at("settled_reuses"), 0);
     EXPECT_GT(reused.details.at("settled_reuses").get<int>(), 0);
     EXPECT_NEAR(reused.metrics.energy, full.metrics.energy,
@@ -88,7 +88,7 @@ TEST(CeresDetourStart, ReachesTheBasinOverTheTrailingEdge) {
       LoadProblem(testing::SourcePath("problems/extra/middle-detour.json"));
   const SolveResult with = testing::SolveWith("ceres", problem);
   const SolveResult without =
-      testing::SolveWith("ceres", problem, {{"ceres.detour_start", "false"}});
+      testing::SolveWith("ceres", problem, {{"search.detour_start", "false"}});
   const std::unique_ptr<Solver> ipopt = MakeSolver("ipopt");
   const SolveResult reference =
       ipopt->Solve(problem, BuildRequest(problem, *ipopt, {}));

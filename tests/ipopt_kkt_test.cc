@@ -208,9 +208,9 @@ TEST(IpoptTwoFaces, LensPathWrapsOverTheEdgeAndIsStationary) {
     // The plain straight-line start stays in the cut: far worse...
     const SolveResult straight =
         SolveIpopt(p, {{"ipopt.init", "straight"},
-                       {"ipopt.cut_search", "false"},
-                       {"ipopt.discrete_start", "false"},
-                       {"ipopt.detour_start", "false"}});
+                       {"search.cut_search", "false"},
+                       {"search.discrete_start", "false"},
+                       {"search.detour_start", "false"}});
     EXPECT_GT(straight.metrics.energy, 2 * r.metrics.energy);
     // ...and the shared discrete program finds the wrap from there too (the
     // cut search then settles how many waypoints lie on each face).
@@ -255,9 +255,11 @@ TEST(IpoptTwoFaces, CornerMovesLowerTheMiddlePathAtN60) {
     SCOPED_TRACE(feasibility);
     Problem p = LoadPart("middle", feasibility);
     p.num_waypoints = 60;
-    const SolveResult with = SolveIpopt(p, {{"ipopt.discrete_start", "false"}});
+    const SolveResult with =
+        SolveIpopt(p, {{"search.discrete_start", "false"}});
     const SolveResult without = SolveIpopt(
-        p, {{"ipopt.cut_search", "false"}, {"ipopt.discrete_start", "false"}});
+        p,
+        {{"search.cut_search", "false"}, {"search.discrete_start", "false"}});
     EXPECT_EQ(with.status, SolveStatus::kConverged);
     EXPECT_GT(
         with.details.at("waypoints_per_face").at("trailing_edge").get<int>(),
@@ -278,7 +280,7 @@ TEST(IpoptTwoFaces, FarDetourSettlesInTheLowerBasin) {
   const Problem p = LoadPart("extra/middle-detour", "outside");
   const SolveResult r = SolveIpopt(p);
   const SolveResult one_start =
-      SolveIpopt(p, {{"ipopt.detour_start", "false"}});
+      SolveIpopt(p, {{"search.detour_start", "false"}});
   const std::unique_ptr<Solver> ceres = MakeSolver("ceres");
   const SolveResult reference = ceres->Solve(p, BuildRequest(p, *ceres, {}));
   ASSERT_EQ(r.status, SolveStatus::kConverged);
@@ -301,7 +303,7 @@ TEST(IpoptSettledReuse, SamePathFewerIterations) {
     SCOPED_TRACE(part + " " + mode);
     const Problem p = LoadPart(part, mode);
     const SolveResult reused = SolveIpopt(p);
-    const SolveResult full = SolveIpopt(p, {{"ipopt.reuse_settled", "false"}});
+    const SolveResult full = SolveIpopt(p, {{"search.reuse_settled", "false"}});
     ASSERT_EQ(reused.status, SolveStatus::kConverged);
     ASSERT_EQ(full.status, SolveStatus::kConverged);
     EXPECT_EQ(full.details.at("settled_reuses"), 0);
@@ -319,7 +321,7 @@ TEST(IpoptSettledReuse, SamePathFewerIterations) {
 TEST(IpoptTwoFaces, SearchPhaseDetoursGoRoundTheTrailingEdge) {
   const Problem p = LoadPart("extra/middle-round-edge", "outside");
   const SolveResult r = SolveIpopt(p);
-  const SolveResult without = SolveIpopt(p, {{"ipopt.detour_start", "false"}});
+  const SolveResult without = SolveIpopt(p, {{"search.detour_start", "false"}});
   const std::unique_ptr<Solver> ceres = MakeSolver("ceres");
   const SolveResult reference = ceres->Solve(p, BuildRequest(p, *ceres, {}));
   ASSERT_EQ(r.status, SolveStatus::kConverged);

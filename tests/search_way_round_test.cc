@@ -34,8 +34,8 @@ TEST_P(WayRound, DetoursFindTheLowerWayRoundWhereTheChordCutsDeep) {
   const std::string backend = GetParam();
   const Problem problem = SeedTwoMiddleZero();
   const SolveResult with = testing::SolveWith(backend, problem);
-  const SolveResult without = testing::SolveWith(
-      backend, problem, {{backend + ".detour_start", "false"}});
+  const SolveResult without =
+      testing::SolveWith(backend, problem, {{"search.detour_start", "false"}});
   ASSERT_EQ(with.status, SolveStatus::kConverged);
   ASSERT_EQ(without.status, SolveStatus::kConverged);
   EXPECT_TRUE(with.details.at("detour_start").at("won").get<bool>());

@@ -111,7 +111,7 @@ TEST(SurfacePath, BackendsStartThereOnABladeOnly) {
               "surface_path")
         << name;
     EXPECT_NE(
-        testing::SolveWith(name, blade, {{name + ".surface_path", "false"}})
+        testing::SolveWith(name, blade, {{"search.surface_path", "false"}})
             .details.at("init"),
         "surface_path")
         << name;

@@ -179,13 +179,10 @@ nlohmann::json TypeIpoptOption(const std::string& key, const std::string& raw,
   Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt =
       Registry()->GetOption(key);
   if (!Ipopt::IsValid(opt)) {
-    throw InputError(
-        field,
-        "unknown option; expected one of init, coarse_waypoints, "
-        "refine_ratio, max_rounds, polish, "
-        "reuse_settled, detour_start, "
-        "search.strategy, cut_search, discrete_start, surface_path or an Ipopt "
-        "3.11 option");
+    throw InputError(field,
+                     "unknown option; expected one of init, coarse_waypoints, "
+                     "refine_ratio, max_rounds, polish, "
+                     "a search.* option or an Ipopt 3.11 option");
   }
   const std::string value = Unquote(raw);
   switch (opt->Type()) {

@@ -168,33 +168,33 @@ std::vector<OptionSpec> SharedSearchOptionSpecs() {
        {},
        "search.strategy=global: the relative gap between the best path and "
        "the proven lower bound at which the branch and bound stops"},
-      {"cut_search",
+      {"search.cut_search",
        T::kBool,
        true,
        {},
        "move waypoints across each segment that cuts through the solid "
        "while that lowers the energy (docs/cut_search.md)"},
-      {"discrete_start",
+      {"search.discrete_start",
        T::kBool,
        true,
        {},
        "re-solve from the best path over boundary samples (a dynamic "
        "program) if it lies in another basin (docs/cut_search.md)"},
-      {"detour_start",
+      {"search.detour_start",
        T::kBool,
        true,
        {},
        "re-solve from four detours round the part where the solved path "
        "jumps through the solid (each also evenly spaced) or the chord "
        "from start to goal cuts deep (docs/cut_search.md)"},
-      {"reuse_settled",
+      {"search.reuse_settled",
        T::kBool,
        true,
        {},
        "a run or search trial that reaches a settled result's face "
        "assignment next to its path takes that result instead of "
        "re-deriving it (docs/ipopt.md, docs/ceres.md)"},
-      {"surface_path",
+      {"search.surface_path",
        T::kBool,
        true,
        {},

@@ -12,16 +12,16 @@ bool SearchOptionOn(const nlohmann::json& options, const std::string& key) {
 
 SharedOptions ReadSharedOptions(const nlohmann::json& options) {
   SharedOptions s;
-  s.reuse_settled = SearchOptionOn(options, "reuse_settled");
-  s.surface_path = SearchOptionOn(options, "surface_path");
+  s.reuse_settled = SearchOptionOn(options, "search.reuse_settled");
+  s.surface_path = SearchOptionOn(options, "search.surface_path");
   return s;
 }
 
 SearchPhaseSettings ReadSearchPhaseSettings(const nlohmann::json& options) {
   SearchPhaseSettings s = DefaultSearchPhaseSettings();
-  s.cut_search = SearchOptionOn(options, "cut_search");
-  s.discrete_start = SearchOptionOn(options, "discrete_start");
-  s.detour_start = SearchOptionOn(options, "detour_start");
+  s.cut_search = SearchOptionOn(options, "search.cut_search");
+  s.discrete_start = SearchOptionOn(options, "search.discrete_start");
+  s.detour_start = SearchOptionOn(options, "search.detour_start");
   return s;
 }
 

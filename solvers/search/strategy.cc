@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "problems/certify/result_bound.h"
 #include "problems/metrics.h"
 #include "solvers/search/way_round.h"
 
@@ -55,6 +56,17 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
       !(settings.cut_search || settings.discrete_start ||
         settings.detour_start) ||
       budget.Exhausted()) {
+    out.settled_reuses = solver.settled_reuses();
+    return out;
+  }
+  // The path's own assignment, else a node-limited branch and bound: a
+  // proof that costs about one re-solve.
+  const certify::ResultBoundOptions proof;
+  const certify::ResultBound bound =
+      certify::BoundFromPath(problem, solver.OnBoundary(best), proof);
+  out.certified_bound = bound.lower_bound;
+  if (best.energy - bound.lower_bound <= kCertifiedStop * best.energy) {
+    out.certified_stop = true;
     out.settled_reuses = solver.settled_reuses();
     return out;
   }
@@ -246,6 +258,10 @@ void WriteSearchDetails(const SearchPhaseResult& r, json* details) {
                                 {"won", r.detour_won}};
   (*details)["projected_start"] = {{"energy", r.projected_energy},
                                    {"won", r.projected_won}};
+  if (std::isfinite(r.certified_bound)) {
+    (*details)["certified_stop"] = {{"stopped", r.certified_stop},
+                                    {"lower_bound", r.certified_bound}};
+  }
 }
 
 }  // namespace bladepath::search

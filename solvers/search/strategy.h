@@ -5,6 +5,7 @@
 // search over the incumbent, the discrete program's challengers, the
 // detours round the part and their evenly spaced re-solves.
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string_view>
 
@@ -71,12 +72,22 @@ struct SearchPhaseResult {
   nlohmann::json projected_energy;  // null: not run or did not settle
   bool projected_won = false;
   int settled_reuses = 0;
+  // The incumbent's own proof (certify/result_bound.h, its face assignment's
+  // dual bound) closed the gap to kCertifiedStop before any search ran: the
+  // phase stopped there. -inf: not tried.
+  double certified_bound = -std::numeric_limits<double>::infinity();
+  bool certified_stop = false;
 };
 
+// The relative gap at which the search phase stops before it starts: the
+// incumbent is then proven within it of the global optimum.
+inline constexpr double kCertifiedStop = 1e-9;
+
 // Runs the phase if the incumbent is settled, has the problem's waypoint
-// count (at most CutSearchSettings::max_waypoints), some search is on and
-// the budget is not spent; otherwise returns the incumbent. `budget` is
-// polled between re-solves (the solver draws on it).
+// count (at most CutSearchSettings::max_waypoints), some search is on, the
+// budget is not spent and the incumbent is not proven within
+// kCertifiedStop of the global optimum; otherwise returns the incumbent.
+// `budget` is polled between re-solves (the solver draws on it).
 SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
                                  const SearchPhaseSettings& settings,
                                  const Budget& budget, LocalResult incumbent);
