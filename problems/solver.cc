@@ -164,11 +164,15 @@ SolveResult Solver::Solve(const Problem& problem,
   }
   if (!violation.empty()) result.details["constraint_violation"] = violation;
   // After the clock: the bound judges the result, it is not the solve's.
-  // A bound the shared global strategy proved (global_strategy.h) stands
-  // where it is stronger; backends never set one.
+  // A bound the shared search proved (its proof search or the global
+  // strategy) stands where it is stronger, and where it already meets the
+  // path's energy to 1e-9 it is not proven again.
+  const double energy = PathEnergy(result.waypoints);
+  const bool proven = result.lower_bound >= energy * (1.0 - 1e-9);
   const certify::ResultBound bound =
-      certify::BoundFromPath(problem, result.waypoints);
-  if (!(result.lower_bound >= bound.lower_bound)) {
+      proven ? certify::ResultBound{}
+             : certify::BoundFromPath(problem, result.waypoints);
+  if (!proven && !(result.lower_bound >= bound.lower_bound)) {
     result.lower_bound = bound.lower_bound;
     result.lower_bound_method = bound.method;
     result.details["lower_bound"] = {{"method", bound.method},

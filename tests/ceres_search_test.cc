@@ -21,8 +21,11 @@ struct OnAndOff {
 };
 OnAndOff SolveWithAndWithout(const char* file, const std::string& key) {
   const Problem problem = LoadProblem(testing::SourcePath(file));
-  OnAndOff out{testing::SolveWith("ceres", problem),
-               testing::SolveWith("ceres", problem, {{key, "false"}})};
+  // The heuristic searches themselves: the proof that would skip them off.
+  OnAndOff out{
+      testing::SolveWith("ceres", problem, {{"search.proof", "false"}}),
+      testing::SolveWith("ceres", problem,
+                         {{"search.proof", "false"}, {key, "false"}})};
   EXPECT_EQ(out.on.status, SolveStatus::kConverged);
   EXPECT_EQ(out.off.status, SolveStatus::kConverged);
   return out;
@@ -86,9 +89,11 @@ TEST(CeresMergeFinalists, TheStoppedRunnerUpEndsInTheFirstsBasin) {
 TEST(CeresDetourStart, ReachesTheBasinOverTheTrailingEdge) {
   const Problem problem =
       LoadProblem(testing::SourcePath("problems/extra/middle-detour.json"));
-  const SolveResult with = testing::SolveWith("ceres", problem);
-  const SolveResult without =
-      testing::SolveWith("ceres", problem, {{"search.detour_start", "false"}});
+  const SolveResult with =
+      testing::SolveWith("ceres", problem, {{"search.proof", "false"}});
+  const SolveResult without = testing::SolveWith(
+      "ceres", problem,
+      {{"search.proof", "false"}, {"search.detour_start", "false"}});
   const std::unique_ptr<Solver> ipopt = MakeSolver("ipopt");
   const SolveResult reference =
       ipopt->Solve(problem, BuildRequest(problem, *ipopt, {}));

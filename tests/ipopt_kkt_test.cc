@@ -255,11 +255,12 @@ TEST(IpoptTwoFaces, CornerMovesLowerTheMiddlePathAtN60) {
     SCOPED_TRACE(feasibility);
     Problem p = LoadPart("middle", feasibility);
     p.num_waypoints = 60;
-    const SolveResult with =
-        SolveIpopt(p, {{"search.discrete_start", "false"}});
-    const SolveResult without = SolveIpopt(
-        p,
-        {{"search.cut_search", "false"}, {"search.discrete_start", "false"}});
+    const SolveResult with = SolveIpopt(
+        p, {{"search.proof", "false"}, {"search.discrete_start", "false"}});
+    const SolveResult without =
+        SolveIpopt(p, {{"search.proof", "false"},
+                       {"search.cut_search", "false"},
+                       {"search.discrete_start", "false"}});
     EXPECT_EQ(with.status, SolveStatus::kConverged);
     EXPECT_GT(
         with.details.at("waypoints_per_face").at("trailing_edge").get<int>(),
@@ -278,9 +279,9 @@ TEST(IpoptTwoFaces, CornerMovesLowerTheMiddlePathAtN60) {
 // that the other starts reach. Ceres's detours end there too.
 TEST(IpoptTwoFaces, FarDetourSettlesInTheLowerBasin) {
   const Problem p = LoadPart("extra/middle-detour", "outside");
-  const SolveResult r = SolveIpopt(p);
-  const SolveResult one_start =
-      SolveIpopt(p, {{"search.detour_start", "false"}});
+  const SolveResult r = SolveIpopt(p, {{"search.proof", "false"}});
+  const SolveResult one_start = SolveIpopt(
+      p, {{"search.proof", "false"}, {"search.detour_start", "false"}});
   const std::unique_ptr<Solver> ceres = MakeSolver("ceres");
   const SolveResult reference = ceres->Solve(p, BuildRequest(p, *ceres, {}));
   ASSERT_EQ(r.status, SolveStatus::kConverged);
@@ -302,8 +303,9 @@ TEST(IpoptSettledReuse, SamePathFewerIterations) {
            {"extra/middle-detour", "on_surface"}}) {
     SCOPED_TRACE(part + " " + mode);
     const Problem p = LoadPart(part, mode);
-    const SolveResult reused = SolveIpopt(p);
-    const SolveResult full = SolveIpopt(p, {{"search.reuse_settled", "false"}});
+    const SolveResult reused = SolveIpopt(p, {{"search.proof", "false"}});
+    const SolveResult full = SolveIpopt(
+        p, {{"search.proof", "false"}, {"search.reuse_settled", "false"}});
     ASSERT_EQ(reused.status, SolveStatus::kConverged);
     ASSERT_EQ(full.status, SolveStatus::kConverged);
     EXPECT_EQ(full.details.at("settled_reuses"), 0);
@@ -320,8 +322,9 @@ TEST(IpoptSettledReuse, SamePathFewerIterations) {
 // continuation ends from every detour.
 TEST(IpoptTwoFaces, SearchPhaseDetoursGoRoundTheTrailingEdge) {
   const Problem p = LoadPart("extra/middle-round-edge", "outside");
-  const SolveResult r = SolveIpopt(p);
-  const SolveResult without = SolveIpopt(p, {{"search.detour_start", "false"}});
+  const SolveResult r = SolveIpopt(p, {{"search.proof", "false"}});
+  const SolveResult without = SolveIpopt(
+      p, {{"search.proof", "false"}, {"search.detour_start", "false"}});
   const std::unique_ptr<Solver> ceres = MakeSolver("ceres");
   const SolveResult reference = ceres->Solve(p, BuildRequest(p, *ceres, {}));
   ASSERT_EQ(r.status, SolveStatus::kConverged);

@@ -24,6 +24,13 @@ constexpr int kN = 9;
 // Returns each re-solve's start as its result, with the next canned
 // (energy, settled) pair (after the last: a high settled energy). Each
 // re-solve spends one iteration of the budget.
+// The heuristic searches alone (the proof that can skip them off).
+SearchPhaseSettings Heuristics() {
+  SearchPhaseSettings s = DefaultSearchPhaseSettings();
+  s.proof_search = false;
+  return s;
+}
+
 class FakeLocalSolver final : public LocalSolver {
  public:
   struct Canned {
@@ -90,7 +97,7 @@ class SearchStrategyTest : public ::testing::Test {
 
   // Only the detours, not re-spaced.
   static SearchPhaseSettings DetoursOnly() {
-    SearchPhaseSettings s = DefaultSearchPhaseSettings();
+    SearchPhaseSettings s = Heuristics();
     s.cut_search = false;
     s.discrete_start = false;
     s.respace_detours = false;
@@ -173,8 +180,8 @@ TEST_F(SearchStrategyTest, SpentBudgetOrUnsettledIncumbentSkipsThePhase) {
   common.max_iterations = 0;
   Budget spent(common);
   FakeLocalSolver a(&spent, {});
-  const SearchPhaseResult r1 = RunSearchPhase(
-      problem_, a, DefaultSearchPhaseSettings(), spent, incumbent_);
+  const SearchPhaseResult r1 =
+      RunSearchPhase(problem_, a, Heuristics(), spent, incumbent_);
   EXPECT_FALSE(r1.ran);
   EXPECT_TRUE(a.starts.empty());
 
@@ -182,8 +189,8 @@ TEST_F(SearchStrategyTest, SpentBudgetOrUnsettledIncumbentSkipsThePhase) {
   FakeLocalSolver b(&budget, {});
   LocalResult unsettled = incumbent_;
   unsettled.settled = false;
-  const SearchPhaseResult r2 = RunSearchPhase(
-      problem_, b, DefaultSearchPhaseSettings(), budget, unsettled);
+  const SearchPhaseResult r2 =
+      RunSearchPhase(problem_, b, Heuristics(), budget, unsettled);
   EXPECT_FALSE(r2.ran);
   EXPECT_TRUE(b.starts.empty());
   EXPECT_FALSE(r2.best.settled);
@@ -246,7 +253,7 @@ struct CutTrials {
 CutTrials RunCutsOnly(const Problem& problem, const Path& path, int j) {
   Budget budget{CommonOptions{}};
   FakeLocalSolver fake(&budget, {});
-  SearchPhaseSettings s = DefaultSearchPhaseSettings();
+  SearchPhaseSettings s = Heuristics();
   s.discrete_start = false;
   s.detour_start = false;
   LocalResult incumbent;
@@ -314,7 +321,7 @@ int StartsFrom(const std::vector<Path>& starts, const Path& path) {
 }
 
 TEST_F(SearchStrategyTest, DiscretePathOfAKnownStructureIsNotReSolved) {
-  SearchPhaseSettings s = DefaultSearchPhaseSettings();
+  SearchPhaseSettings s = Heuristics();
   s.cut_search = false;
   s.detour_start = false;
   const auto program = [&](double bound) {
@@ -403,8 +410,8 @@ TEST_F(SearchStrategyTest, DetailsHoldEveryKeyOfThePhase) {
   const double e0 = IncumbentEnergy();
   Budget budget{CommonOptions{}};
   FakeLocalSolver fake(&budget, {{0.95 * e0, true}});
-  const SearchPhaseResult r = RunSearchPhase(
-      problem_, fake, DefaultSearchPhaseSettings(), budget, incumbent_);
+  const SearchPhaseResult r =
+      RunSearchPhase(problem_, fake, Heuristics(), budget, incumbent_);
   nlohmann::json details = {{"other", 1}};
   WriteSearchDetails(r, &details);
   EXPECT_EQ(details.at("other"), 1);

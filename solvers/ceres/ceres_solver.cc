@@ -243,6 +243,7 @@ SolveResult SolveFeasibility(const Problem& problem,
   const search::SearchPhaseResult searched = search::RunSearchPhase(
       problem, local, phase, *budget, SearchLocal::ToResult(best));
   search::WriteSearchDetails(searched, &details);
+  search::ApplyPhaseBound(searched, &result);
   if (searched.ran) best = std::any_cast<const Refined&>(searched.best.state);
   path = best.path;
   Continuation& c = best.c;

@@ -175,6 +175,7 @@ SolveResult IpoptSolver::DoSolve(const Problem& problem,
        std::chrono::duration<double, std::milli>(Clock::now() - t0).count()},
   };
   search::WriteSearchDetails(searched, &result.details);
+  search::ApplyPhaseBound(searched, &result);
   if (surface_path.run) {
     result.details["surface_path"] = search::SurfacePathDetails(surface_path);
   }

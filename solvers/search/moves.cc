@@ -166,8 +166,17 @@ std::vector<OptionSpec> SharedSearchOptionSpecs() {
        T::kDouble,
        1e-6,
        {},
-       "search.strategy=global: the relative gap between the best path and "
-       "the proven lower bound at which the branch and bound stops"},
+       "the relative gap between the best path and the proven lower bound "
+       "at which the branch and bound stops (search.strategy=global, "
+       "search.proof)"},
+      {"search.proof",
+       T::kBool,
+       true,
+       {},
+       "before the cut search, discrete start and detours, run the branch "
+       "and bound over face assignments from the incumbent; where it proves "
+       "the incumbent within search.gap of the global optimum they are "
+       "skipped (docs/certify.md)"},
       {"search.cut_search",
        T::kBool,
        true,

@@ -60,17 +60,31 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
     return out;
   }
   // The path's own assignment, else a node-limited branch and bound: a
-  // proof that costs about one re-solve.
-  const certify::ResultBoundOptions proof;
-  const certify::ResultBound bound =
-      certify::BoundFromPath(problem, solver.OnBoundary(best), proof);
-  out.certified_bound = bound.lower_bound;
-  if (best.energy - bound.lower_bound <= kCertifiedStop * best.energy) {
-    out.certified_stop = true;
-    out.settled_reuses = solver.settled_reuses();
-    return out;
+  // proof that costs about one re-solve up to 60 free waypoints (the dual
+  // ascent's cost grows faster than a re-solve's above).
+  certify::ResultBoundOptions proof;
+  proof.max_free_dual = proof.max_free_branch;
+  if (settings.proof_search && n - 2 <= proof.max_free_branch) {
+    const certify::ResultBound bound =
+        certify::BoundFromPath(problem, solver.OnBoundary(best), proof);
+    out.certified_bound = bound.lower_bound;
+    out.certified_method = bound.method;
+    out.certified_nodes = bound.nodes;
+    if (best.energy - bound.lower_bound <= kCertifiedStop * best.energy) {
+      out.certified_stop = true;
+      out.settled_reuses = solver.settled_reuses();
+      return out;
+    }
   }
   out.ran = true;
+  if (settings.proof_search && n - 2 <= proof.max_free_branch) {
+    out.proof =
+        RunProofSearch(problem, solver, budget, settings.proof_gap, &best);
+    if (out.proof.certified) {
+      out.settled_reuses = solver.settled_reuses();
+      return out;
+    }
+  }
   const auto exhausted = [&] { return budget.Exhausted(); };
   std::vector<Path> solved;  // every settled re-solve, for the challengers
   LocalResult trial;         // the last re-solve
@@ -258,10 +272,22 @@ void WriteSearchDetails(const SearchPhaseResult& r, json* details) {
                                 {"won", r.detour_won}};
   (*details)["projected_start"] = {{"energy", r.projected_energy},
                                    {"won", r.projected_won}};
+  (*details)["proof_search"] = ProofSearchDetails(r.proof);
   if (std::isfinite(r.certified_bound)) {
     (*details)["certified_stop"] = {{"stopped", r.certified_stop},
                                     {"lower_bound", r.certified_bound}};
   }
+}
+
+void ApplyPhaseBound(const SearchPhaseResult& r, SolveResult* result) {
+  const bool proof = r.proof.run && r.proof.lower_bound > r.certified_bound;
+  const double bound = proof ? r.proof.lower_bound : r.certified_bound;
+  if (!std::isfinite(bound) || result->lower_bound >= bound) return;
+  result->lower_bound = bound;
+  result->lower_bound_method = proof ? "proof_search" : r.certified_method;
+  result->details["lower_bound"] = {
+      {"method", result->lower_bound_method},
+      {"nodes", proof ? r.proof.nodes : r.certified_nodes}};
 }
 
 }  // namespace bladepath::search

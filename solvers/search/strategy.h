@@ -7,6 +7,7 @@
 
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <string_view>
 
 #include "problems/problem.h"
@@ -14,11 +15,18 @@
 #include "solvers/search/discrete_program.h"
 #include "solvers/search/local_solver.h"
 #include "solvers/search/moves.h"
+#include "solvers/search/proof_search.h"
 #include "solvers/search/starts.h"
 
 namespace bladepath::search {
 
 struct SearchPhaseSettings {
+  // Before the heuristic searches, the incumbent's own proof (stop within
+  // kCertifiedStop) and then the branch and bound from it (proof_search.h);
+  // where either proves the incumbent within its gap of the global optimum,
+  // the searches are skipped.
+  bool proof_search = true;
+  double proof_gap = 1e-6;
   bool cut_search = true;
   bool discrete_start = true;
   bool detour_start = true;
@@ -76,7 +84,10 @@ struct SearchPhaseResult {
   // dual bound) closed the gap to kCertifiedStop before any search ran: the
   // phase stopped there. -inf: not tried.
   double certified_bound = -std::numeric_limits<double>::infinity();
+  std::string certified_method;  // certify::ResultBound::method
+  long certified_nodes = 0;
   bool certified_stop = false;
+  ProofSearchResult proof;
 };
 
 // The relative gap at which the search phase stops before it starts: the
@@ -95,5 +106,10 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
 // The details keys cut_search, discrete_start, detour_start,
 // projected_start and settled_reuses, written into `details`.
 void WriteSearchDetails(const SearchPhaseResult& r, nlohmann::json* details);
+
+// The phase's proven bound on the global optimum (its early stop's or its
+// proof search's, the larger) as the result's lower_bound; Solver::Solve
+// keeps it where it is stronger than the one it finds from the waypoints.
+void ApplyPhaseBound(const SearchPhaseResult& r, SolveResult* result);
 
 }  // namespace bladepath::search
