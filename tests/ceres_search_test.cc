@@ -21,8 +21,11 @@ struct OnAndOff {
 };
 OnAndOff SolveWithAndWithout(const char* file, const std::string& key) {
   const Problem problem = LoadProblem(testing::SourcePath(file));
-  OnAndOff out{testing::SolveWith("ceres", problem),
-               testing::SolveWith("ceres", problem, {{key, "false"}})};
+  // The heuristic searches themselves: the proof that would skip them off.
+  OnAndOff out{
+      testing::SolveWith("ceres", problem, {{"search.proof", "false"}}),
+      testing::SolveWith("ceres", problem,
+                         {{"search.proof", "false"}, {key, "false"}})};
   EXPECT_EQ(out.on.status, SolveStatus::kConverged);
   EXPECT_EQ(out.off.status, SolveStatus::kConverged);
   return out;
@@ -36,7 +39,7 @@ TEST(CeresSettledReuse, SameOptimumFewerIterations) {
         "problems/extra/middle-flatback.json"}) {
     SCOPED_TRACE(file);
     const auto [reused, full] =
-        SolveWithAndWithout(file, "ceres.reuse_settled");
+        SolveWithAndWithout(file, "search.reuse_settled");
     EXPECT_EQ(full.details.at("settled_reuses"), 0);
     EXPECT_GT(reused.details.at("settled_reuses").get<int>(), 0);
     EXPECT_NEAR(reused.metrics.energy, full.metrics.energy,
@@ -86,9 +89,11 @@ TEST(CeresMergeFinalists, TheStoppedRunnerUpEndsInTheFirstsBasin) {
 TEST(CeresDetourStart, ReachesTheBasinOverTheTrailingEdge) {
   const Problem problem =
       LoadProblem(testing::SourcePath("problems/extra/middle-detour.json"));
-  const SolveResult with = testing::SolveWith("ceres", problem);
-  const SolveResult without =
-      testing::SolveWith("ceres", problem, {{"ceres.detour_start", "false"}});
+  const SolveResult with =
+      testing::SolveWith("ceres", problem, {{"search.proof", "false"}});
+  const SolveResult without = testing::SolveWith(
+      "ceres", problem,
+      {{"search.proof", "false"}, {"search.detour_start", "false"}});
   const std::unique_ptr<Solver> ipopt = MakeSolver("ipopt");
   const SolveResult reference =
       ipopt->Solve(problem, BuildRequest(problem, *ipopt, {}));

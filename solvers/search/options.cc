@@ -12,16 +12,21 @@ bool SearchOptionOn(const nlohmann::json& options, const std::string& key) {
 
 SharedOptions ReadSharedOptions(const nlohmann::json& options) {
   SharedOptions s;
-  s.reuse_settled = SearchOptionOn(options, "reuse_settled");
-  s.surface_path = SearchOptionOn(options, "surface_path");
+  s.reuse_settled = SearchOptionOn(options, "search.reuse_settled");
+  s.surface_path = SearchOptionOn(options, "search.surface_path");
   return s;
 }
 
 SearchPhaseSettings ReadSearchPhaseSettings(const nlohmann::json& options) {
   SearchPhaseSettings s = DefaultSearchPhaseSettings();
-  s.cut_search = SearchOptionOn(options, "cut_search");
-  s.discrete_start = SearchOptionOn(options, "discrete_start");
-  s.detour_start = SearchOptionOn(options, "detour_start");
+  s.cut_search = SearchOptionOn(options, "search.cut_search");
+  s.discrete_start = SearchOptionOn(options, "search.discrete_start");
+  s.detour_start = SearchOptionOn(options, "search.detour_start");
+  s.proof_search = SearchOptionOn(options, "search.proof");
+  s.proof_gap = options.at("search.gap").get<double>();
+  if (!(s.proof_gap > 0 && s.proof_gap < 1)) {
+    throw InputError("search.gap", "must lie in (0, 1)");
+  }
   return s;
 }
 

@@ -5,7 +5,9 @@
 // search over the incumbent, the discrete program's challengers, the
 // detours round the part and their evenly spaced re-solves.
 
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <string_view>
 
 #include "problems/problem.h"
@@ -13,11 +15,18 @@
 #include "solvers/search/discrete_program.h"
 #include "solvers/search/local_solver.h"
 #include "solvers/search/moves.h"
+#include "solvers/search/proof_search.h"
 #include "solvers/search/starts.h"
 
 namespace bladepath::search {
 
 struct SearchPhaseSettings {
+  // Before the heuristic searches, the incumbent's own proof (stop within
+  // kCertifiedStop) and then the branch and bound from it (proof_search.h);
+  // where either proves the incumbent within its gap of the global optimum,
+  // the searches are skipped.
+  bool proof_search = true;
+  double proof_gap = 1e-6;
   bool cut_search = true;
   bool discrete_start = true;
   bool detour_start = true;
@@ -71,12 +80,25 @@ struct SearchPhaseResult {
   nlohmann::json projected_energy;  // null: not run or did not settle
   bool projected_won = false;
   int settled_reuses = 0;
+  // The incumbent's own proof (certify/result_bound.h, its face assignment's
+  // dual bound) closed the gap to kCertifiedStop before any search ran: the
+  // phase stopped there. -inf: not tried.
+  double certified_bound = -std::numeric_limits<double>::infinity();
+  std::string certified_method;  // certify::ResultBound::method
+  long certified_nodes = 0;
+  bool certified_stop = false;
+  ProofSearchResult proof;
 };
 
+// The relative gap at which the search phase stops before it starts: the
+// incumbent is then proven within it of the global optimum.
+inline constexpr double kCertifiedStop = 1e-9;
+
 // Runs the phase if the incumbent is settled, has the problem's waypoint
-// count (at most CutSearchSettings::max_waypoints), some search is on and
-// the budget is not spent; otherwise returns the incumbent. `budget` is
-// polled between re-solves (the solver draws on it).
+// count (at most CutSearchSettings::max_waypoints), some search is on, the
+// budget is not spent and the incumbent is not proven within
+// kCertifiedStop of the global optimum; otherwise returns the incumbent.
+// `budget` is polled between re-solves (the solver draws on it).
 SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
                                  const SearchPhaseSettings& settings,
                                  const Budget& budget, LocalResult incumbent);
@@ -84,5 +106,10 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
 // The details keys cut_search, discrete_start, detour_start,
 // projected_start and settled_reuses, written into `details`.
 void WriteSearchDetails(const SearchPhaseResult& r, nlohmann::json* details);
+
+// The phase's proven bound on the global optimum (its early stop's or its
+// proof search's, the larger) as the result's lower_bound; Solver::Solve
+// keeps it where it is stronger than the one it finds from the waypoints.
+void ApplyPhaseBound(const SearchPhaseResult& r, SolveResult* result);
 
 }  // namespace bladepath::search
