@@ -45,7 +45,10 @@ std::vector<OptionSpec> TinyOptionSpecs() {
   // The shared search's options, but for the settled-result cache and the
   // surface-grid start, which this backend does not have.
   for (OptionSpec& spec : search::SharedSearchOptionSpecs()) {
-    if (spec.key == "reuse_settled" || spec.key == "surface_path") continue;
+    if (spec.key == "search.reuse_settled" ||
+        spec.key == "search.surface_path") {
+      continue;
+    }
     specs.push_back(std::move(spec));
   }
   return specs;
@@ -101,6 +104,7 @@ SolveResult SolveTiny(const Problem& problem, const SolveRequest& request) {
   json& details = result.details;
   details["init"] = init;
   search::WriteSearchDetails(searched, &details);
+  search::ApplyPhaseBound(searched, &result);
   const LocalRun& best = std::any_cast<const LocalRun&>(
       (searched.ran ? searched.best : first).state);
   int held = 0;
