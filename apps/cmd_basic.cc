@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "apps/cli_common.h"
-#include "problems/blade_curvature.h"
+#include "problems/blade/blade_curvature.h"
 #include "problems/result_io.h"
 #include "solvers/registry.h"
 

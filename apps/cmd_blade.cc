@@ -11,11 +11,11 @@
 #include <memory>
 
 #include "apps/cli_common.h"
-#include "problems/blade_curvature.h"
-#include "problems/blade_regions.h"
-#include "problems/blade_solid.h"
+#include "problems/blade/blade_curvature.h"
+#include "problems/blade/blade_regions.h"
+#include "problems/blade/blade_solid.h"
+#include "problems/blade/windio.h"
 #include "problems/result_io.h"
-#include "problems/windio.h"
 
 namespace bladepath {
 namespace {

@@ -1,9 +1,10 @@
 add_library(bladepath_problems
   json_fields.cc face.cc solid.cc solid_boundary.cc solids.cc problem.cc metrics.cc solver.cc result_io.cc robot.cc robot_metrics.cc
-  part_fit.cc windio.cc windio_airfoil.cc airfoil_nose.cc airfoil_blend.cc
-  blade_interp.cc blade_surface.cc blade_surface_plane.cc blade_loft.cc blade_loft_nearest.cc
-  blade_loft_grid.cc blade_solid.cc blade_regions.cc blade_curvature.cc
-  airfoil_knots.cc)
+  blade/part_fit.cc blade/windio.cc blade/windio_airfoil.cc blade/airfoil_nose.cc
+  blade/airfoil_blend.cc blade/blade_interp.cc blade/blade_surface.cc
+  blade/blade_surface_plane.cc blade/blade_loft.cc blade/blade_loft_nearest.cc
+  blade/blade_loft_grid.cc blade/blade_solid.cc blade/blade_regions.cc
+  blade/blade_curvature.cc blade/airfoil_knots.cc)
 add_library(bladepath::problems ALIAS bladepath_problems)
 set_target_properties(bladepath_problems PROPERTIES EXPORT_NAME problems)
 target_include_directories(bladepath_problems PUBLIC

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "problems/blade_solid.h"
+#include "problems/blade/blade_solid.h"
 #include "problems/json_fields.h"
 
 namespace bladepath {

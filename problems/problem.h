@@ -32,7 +32,7 @@ struct Problem {
 // Parses and validates; throws InputError naming the field on any fault.
 // Files the solid names are relative to `base_dir` (the problem file's
 // directory). Start and goal are [x, y, z] or, on a windio_blade solid,
-// surface coordinates {"s", "side", "x_c"} (problems/blade_solid.h).
+// surface coordinates {"s", "side", "x_c"} (problems/blade/blade_solid.h).
 Problem ParseProblem(const nlohmann::json& j, const std::string& base_dir = "");
 Problem LoadProblem(const std::string& path);
 nlohmann::json ProblemToJson(const Problem& problem, bool as_quadrics = false);

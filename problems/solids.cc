@@ -1,13 +1,13 @@
 // The named solid types of problem files: quadric faces, and the lofted
-// windIO blade (problems/blade_solid.h).
+// windIO blade (problems/blade/blade_solid.h).
 #include <cmath>
 #include <fstream>
 #include <limits>
 
-#include "problems/blade_solid.h"
+#include "problems/blade/blade_solid.h"
+#include "problems/blade/windio.h"
 #include "problems/json_fields.h"
 #include "problems/solid.h"
-#include "problems/windio.h"
 
 namespace bladepath {
 namespace {

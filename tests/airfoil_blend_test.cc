@@ -2,7 +2,7 @@
 // on a common grid of normalised arc length (problems/airfoil_blend.h),
 // windIO 1.x chord-wise at fixed x (WISDEM). Each is checked against its
 // definition computed here on its own.
-#include "problems/airfoil_blend.h"
+#include "problems/blade/airfoil_blend.h"
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "problems/blade_interp.h"
-#include "problems/blade_surface.h"
+#include "problems/blade/blade_interp.h"
+#include "problems/blade/blade_surface.h"
 #include "problems/types.h"
 #include "tests/blade_examples.h"
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "problems/blade/windio_airfoil.h"
 #include "problems/types.h"
-#include "problems/windio_airfoil.h"
 
 namespace bladepath {
 namespace {

@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "problems/blade_loft.h"
-#include "problems/blade_solid.h"
+#include "problems/blade/blade_loft.h"
+#include "problems/blade/blade_solid.h"
 #include "problems/metrics.h"
 #include "problems/problem.h"
 #include "solvers/registry.h"

@@ -2,7 +2,7 @@
 // an ellipse and a NACA 0012 section given at unevenly spaced points (as
 // files give them: not at the loft's knots), and the curvature lattice's
 // window consistency and convergence on the cambered, tapered test blade.
-#include "problems/blade_curvature.h"
+#include "problems/blade/blade_curvature.h"
 
 #include <gtest/gtest.h>
 
@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "problems/blade_loft.h"
-#include "problems/blade_solid.h"
+#include "problems/blade/blade_loft.h"
+#include "problems/blade/blade_solid.h"
 #include "tests/blade_examples.h"
 
 namespace bladepath {

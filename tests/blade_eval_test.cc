@@ -10,8 +10,8 @@
 #include <random>
 #include <vector>
 
-#include "problems/blade_loft.h"
-#include "problems/windio.h"
+#include "problems/blade/blade_loft.h"
+#include "problems/blade/windio.h"
 
 namespace bladepath {
 namespace {

@@ -11,9 +11,9 @@
 #include <utility>
 #include <vector>
 
-#include "problems/blade_loft.h"
-#include "problems/blade_shape.h"
-#include "problems/blade_surface.h"
+#include "problems/blade/blade_loft.h"
+#include "problems/blade/blade_shape.h"
+#include "problems/blade/blade_surface.h"
 
 namespace bladepath::testing {
 

@@ -1,7 +1,7 @@
 // The lofted blade surface: derivatives against central differences, nearest
 // points against brute force, surface coordinates (a blade of circles
 // against the cylinder's closed forms: blade_circle_test.cc).
-#include "problems/blade_loft.h"
+#include "problems/blade/blade_loft.h"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <random>
 #include <vector>
 
-#include "problems/blade_interp.h"
-#include "problems/blade_solid.h"
+#include "problems/blade/blade_interp.h"
+#include "problems/blade/blade_solid.h"
 #include "problems/problem.h"
 #include "tests/blade_examples.h"
 

@@ -10,8 +10,8 @@
 #include <sstream>
 #include <string>
 
-#include "problems/blade_surface.h"
-#include "problems/windio.h"
+#include "problems/blade/blade_surface.h"
+#include "problems/blade/windio.h"
 
 namespace bladepath {
 namespace {

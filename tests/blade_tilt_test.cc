@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "problems/blade_interp.h"
-#include "problems/blade_loft.h"
-#include "problems/blade_solid.h"
-#include "problems/windio.h"
+#include "problems/blade/blade_interp.h"
+#include "problems/blade/blade_loft.h"
+#include "problems/blade/blade_solid.h"
+#include "problems/blade/windio.h"
 #include "tests/blade_examples.h"
 
 namespace bladepath {

@@ -1,6 +1,6 @@
 // Fits of the paper's idealised parts: each recovers the part that the
 // samples were taken from, with a fit error at round-off.
-#include "problems/part_fit.h"
+#include "problems/blade/part_fit.h"
 
 #include <gtest/gtest.h>
 

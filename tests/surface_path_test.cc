@@ -12,8 +12,8 @@
 #include <memory>
 #include <string>
 
-#include "problems/blade_loft.h"
-#include "problems/blade_solid.h"
+#include "problems/blade/blade_loft.h"
+#include "problems/blade/blade_solid.h"
 #include "problems/metrics.h"
 #include "problems/problem.h"
 #include "tests/blade_examples.h"

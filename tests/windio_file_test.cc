@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "problems/blade/windio.h"
 #include "problems/types.h"
-#include "problems/windio.h"
 #include "tests/windio_test_util.h"
 
 namespace bladepath {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "problems/airfoil_nose.h"
-#include "problems/windio.h"
+#include "problems/blade/airfoil_nose.h"
+#include "problems/blade/windio.h"
 #include "tests/windio_test_util.h"
 
 namespace bladepath {

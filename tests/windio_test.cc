@@ -1,6 +1,6 @@
 // The windIO reader on the reference blades (facts from their reports and
 // from the files) and on faulty variants of a minimal synthetic blade.
-#include "problems/windio.h"
+#include "problems/blade/windio.h"
 
 #include <gtest/gtest.h>
 

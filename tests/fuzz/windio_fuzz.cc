@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
+#include "problems/blade/windio.h"
 #include "problems/types.h"
-#include "problems/windio.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "problems/blade_surface.h"
+#include "problems/blade/blade_surface.h"
 #include "problems/face.h"
 
 namespace bladepath {
@@ -36,7 +36,7 @@ class BladeLoftFace final : public Face {
   // periodic in u across the trailing-edge segment.
   std::unique_ptr<SurfaceGrid> SampleGrid(const Vec3& lo, const Vec3& hi,
                                           double spacing) const override;
-  // The default CurvatureLattice (problems/blade_curvature.h) over the
+  // The default CurvatureLattice (problems/blade/blade_curvature.h) over the
   // stations whose sections can reach into the box's z range.
   std::vector<Vec3> CurvatureSamples(const Vec3& lo,
                                      const Vec3& hi) const override;

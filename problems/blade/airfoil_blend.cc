@@ -1,10 +1,10 @@
-#include "problems/airfoil_blend.h"
+#include "problems/blade/airfoil_blend.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "problems/airfoil_knots.h"
+#include "problems/blade/airfoil_knots.h"
 #include "problems/types.h"
 
 namespace bladepath {

@@ -1,4 +1,4 @@
-#include "problems/blade_regions.h"
+#include "problems/blade/blade_regions.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "problems/blade_shape.h"
+#include "problems/blade/blade_shape.h"
 
 namespace bladepath {
 

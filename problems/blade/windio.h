@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "problems/blade_shape.h"
+#include "problems/blade/blade_shape.h"
 
 namespace bladepath {
 

@@ -1,4 +1,4 @@
-#include "problems/blade_surface.h"
+#include "problems/blade/blade_surface.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "problems/airfoil_blend.h"
-#include "problems/airfoil_knots.h"
+#include "problems/blade/airfoil_blend.h"
+#include "problems/blade/airfoil_knots.h"
 
 namespace bladepath {
 namespace {

@@ -1,4 +1,4 @@
-#include "problems/blade_interp.h"
+#include "problems/blade/blade_interp.h"
 
 #include <algorithm>
 #include <cmath>

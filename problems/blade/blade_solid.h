@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "problems/blade_shape.h"
+#include "problems/blade/blade_shape.h"
 #include "problems/solid.h"
 
 namespace bladepath {

@@ -1,4 +1,4 @@
-#include "problems/part_fit.h"
+#include "problems/blade/part_fit.h"
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "problems/blade_loft.h"
+#include "problems/blade/blade_loft.h"
 
 namespace bladepath {
 

@@ -3,8 +3,8 @@
 #include <string>
 #include <vector>
 
-#include "problems/blade_loft.h"
-#include "problems/part_fit.h"
+#include "problems/blade/blade_loft.h"
+#include "problems/blade/part_fit.h"
 #include "problems/solid.h"
 
 namespace bladepath {

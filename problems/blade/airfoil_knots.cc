@@ -1,10 +1,10 @@
-#include "problems/airfoil_knots.h"
+#include "problems/blade/airfoil_knots.h"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
-#include "problems/blade_interp.h"
+#include "problems/blade/blade_interp.h"
 #include "problems/types.h"
 
 namespace bladepath {

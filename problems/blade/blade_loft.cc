@@ -1,4 +1,4 @@
-#include "problems/blade_loft.h"
+#include "problems/blade/blade_loft.h"
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -6,9 +6,10 @@
 namespace bladepath {
 
 // A blade's outer shape as a windIO file gives it, in one form for windIO 1.x
-// and 2.x: the reader (problems/windio.h) fills it, converting units, and the
-// lofted surface (problems/blade_loft.h) interpolates it. Span positions are
-// windIO's non-dimensional span s in [0, 1] along the reference axis.
+// and 2.x: the reader (problems/blade/windio.h) fills it, converting units, and
+// the lofted surface (problems/blade/blade_loft.h) interpolates it. Span
+// positions are windIO's non-dimensional span s in [0, 1] along the reference
+// axis.
 
 // A quantity sampled along the span: values[i] at grid[i], grid strictly
 // increasing from 0 to 1 (windIO's {grid, values} pairs; the reader rejects

@@ -1,4 +1,4 @@
-#include "problems/windio.h"
+#include "problems/blade/windio.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -11,9 +11,9 @@
 #include <map>
 #include <sstream>
 
+#include "problems/blade/windio_airfoil.h"
 #include "problems/json_fields.h"
 #include "problems/types.h"
-#include "problems/windio_airfoil.h"
 
 namespace bladepath {
 namespace {

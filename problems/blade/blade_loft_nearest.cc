@@ -8,7 +8,7 @@
 #include <limits>
 #include <vector>
 
-#include "problems/blade_loft.h"
+#include "problems/blade/blade_loft.h"
 
 namespace bladepath {
 namespace {

@@ -1,4 +1,4 @@
-#include "problems/blade_curvature.h"
+#include "problems/blade/blade_curvature.h"
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -5,7 +5,7 @@
 #include <optional>
 #include <vector>
 
-#include "problems/blade_loft.h"
+#include "problems/blade/blade_loft.h"
 
 namespace bladepath {
 

@@ -1,4 +1,4 @@
-#include "problems/windio_airfoil.h"
+#include "problems/blade/windio_airfoil.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <sstream>
 #include <vector>
 
-#include "problems/airfoil_nose.h"
+#include "problems/blade/airfoil_nose.h"
 #include "problems/types.h"
 
 namespace bladepath {

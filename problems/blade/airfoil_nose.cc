@@ -1,4 +1,4 @@
-#include "problems/airfoil_nose.h"
+#include "problems/blade/airfoil_nose.h"
 
 #include <Eigen/Dense>
 #include <algorithm>

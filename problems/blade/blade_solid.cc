@@ -1,9 +1,9 @@
-#include "problems/blade_solid.h"
+#include "problems/blade/blade_solid.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "problems/blade_loft.h"
+#include "problems/blade/blade_loft.h"
 #include "problems/json_fields.h"
 
 namespace bladepath {

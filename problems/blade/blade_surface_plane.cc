@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "problems/blade_surface.h"
+#include "problems/blade/blade_surface.h"
 
 namespace bladepath {
 namespace {

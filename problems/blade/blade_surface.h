@@ -3,8 +3,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "problems/blade_interp.h"
-#include "problems/blade_shape.h"
+#include "problems/blade/blade_interp.h"
+#include "problems/blade/blade_shape.h"
 #include "problems/types.h"
 
 namespace bladepath {
