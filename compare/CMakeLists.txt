@@ -6,6 +6,11 @@ add_library(bladepath_compare ${BLADEPATH_COMPARE_SOURCES})
 add_library(bladepath::compare ALIAS bladepath_compare)
 set_target_properties(bladepath_compare PROPERTIES EXPORT_NAME compare)
 target_link_libraries(bladepath_compare PUBLIC bladepath_solvers)
+# The suites, and the apps and tests above them, read problem files of every
+# solid type. The whole archive keeps the object that registers windio_blade
+# (problems/blade/blade_solid_type.cc), which nothing references by name.
+target_link_libraries(bladepath_compare PUBLIC
+  "$<LINK_LIBRARY:WHOLE_ARCHIVE,bladepath_blade>")
 install(TARGETS bladepath_compare EXPORT bladepathTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 if(BLADEPATH_BUILD_BENCHMARKS)

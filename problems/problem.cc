@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "problems/blade/blade_solid.h"
 #include "problems/json_fields.h"
+#include "problems/solid_registry.h"
 
 namespace bladepath {
 namespace {
@@ -28,11 +28,11 @@ void CheckOnBoundary(const Problem& problem, const Vec3& p,
   }
 }
 
-// [x, y, z], or surface coordinates on a blade.
+// [x, y, z], or surface coordinates on a solid whose type has them.
 Vec3 ParsePoint(const nlohmann::json& j, const std::string& key,
                 const Solid& solid) {
   if (j.contains(key) && j.at(key).is_object()) {
-    return BladeSurfacePoint(solid, j.at(key), key);
+    return SolidSurfacePoint(solid, j.at(key), key);
   }
   return GetVec3(j, key, "");
 }

@@ -31,8 +31,9 @@ struct Problem {
 
 // Parses and validates; throws InputError naming the field on any fault.
 // Files the solid names are relative to `base_dir` (the problem file's
-// directory). Start and goal are [x, y, z] or, on a windio_blade solid,
-// surface coordinates {"s", "side", "x_c"} (problems/blade/blade_solid.h).
+// directory). Start and goal are [x, y, z] or, on a solid whose type has
+// them, surface coordinates (windio_blade: {"s", "side", "x_c"}; see
+// problems/solid_registry.h).
 Problem ParseProblem(const nlohmann::json& j, const std::string& base_dir = "");
 Problem LoadProblem(const std::string& path);
 nlohmann::json ProblemToJson(const Problem& problem, bool as_quadrics = false);

@@ -89,8 +89,10 @@ class Solid {
   mutable std::vector<CurvatureRange> curvature_cache_;
 };
 
-// Builds a solid from its problem-file object; `field` prefixes errors.
-// Files a solid names (windio_blade) are relative to `base_dir` if not empty.
+// Builds a solid from its problem-file object through the solid-type
+// registry (problems/solid_registry.cc); `field` prefixes errors, and an
+// unknown type names `field`.type and lists the registered types. Files a
+// solid names (windio_blade) are relative to `base_dir` if not empty.
 std::shared_ptr<const Solid> MakeSolid(const nlohmann::json& j,
                                        const std::string& field = "solid",
                                        const std::string& base_dir = "");

@@ -1,11 +1,9 @@
-// The named solid types of problem files: quadric faces, and the lofted
-// windIO blade (problems/blade/blade_solid.h).
+// The quadric solid types of problem files (problems/solids.h).
+#include "problems/solids.h"
+
 #include <cmath>
-#include <fstream>
 #include <limits>
 
-#include "problems/blade/blade_solid.h"
-#include "problems/blade/windio.h"
 #include "problems/json_fields.h"
 #include "problems/solid.h"
 
@@ -41,7 +39,8 @@ void CheckSpan(double z_min, double z_max, const std::string& field) {
 }
 
 std::shared_ptr<const Solid> MakeCylinder(const nlohmann::json& j,
-                                          const std::string& field) {
+                                          const std::string& field,
+                                          const std::string& /*base_dir*/) {
   CheckKeys(j, field, {"type", "radius", "z_min", "z_max"});
   const double r = Positive(j, "radius", field);
   const double z_min = GetNumber(j, "z_min", field);
@@ -58,7 +57,8 @@ std::shared_ptr<const Solid> MakeCylinder(const nlohmann::json& j,
 }
 
 std::shared_ptr<const Solid> MakeEllipticCone(const nlohmann::json& j,
-                                              const std::string& field) {
+                                              const std::string& field,
+                                              const std::string& /*base_dir*/) {
   CheckKeys(j, field,
             {"type", "semi_axis_a", "semi_axis_b", "apex_z", "z_min", "z_max"});
   const double a = Positive(j, "semi_axis_a", field);
@@ -91,8 +91,9 @@ std::shared_ptr<const Solid> MakeEllipticCone(const nlohmann::json& j,
 // meeting it at both edges; the pressure side is a concave circular arc,
 // pressure_drop below the chord line at the edges and pressure_sag higher at
 // mid-chord; planes close the leading and trailing edges and the span.
-std::shared_ptr<const Solid> MakeCamberedSegment(const nlohmann::json& j,
-                                                 const std::string& field) {
+std::shared_ptr<const Solid> MakeCamberedSegment(
+    const nlohmann::json& j, const std::string& field,
+    const std::string& /*base_dir*/) {
   CheckKeys(j, field,
             {"type", "chord", "suction_rise", "pressure_drop", "pressure_sag",
              "z_min", "z_max"});
@@ -193,7 +194,8 @@ BoundingBox SampledBox(const FaceList& faces, const std::string& field) {
 }
 
 std::shared_ptr<const Solid> MakeQuadrics(const nlohmann::json& j,
-                                          const std::string& field) {
+                                          const std::string& field,
+                                          const std::string& /*base_dir*/) {
   CheckKeys(j, field, {"type", "faces"});
   const nlohmann::json& list = j.at("faces");
   const std::string ffield = Join(field, "faces");
@@ -223,47 +225,13 @@ std::shared_ptr<const Solid> MakeQuadrics(const nlohmann::json& j,
   return std::make_shared<Solid>("quadrics", std::move(faces), box, j);
 }
 
-// A windIO blade between two spans; the file is relative to the problem
-// file's directory.
-std::shared_ptr<const Solid> MakeWindioBlade(const nlohmann::json& j,
-                                             const std::string& field,
-                                             const std::string& base_dir) {
-  CheckKeys(j, field, {"type", "file", "span"});
-  const std::string file = GetString(j, "file", field);
-  if (file.empty()) throw InputError(Join(field, "file"), "must not be empty");
-  const nlohmann::json& span = j.at("span");
-  if (!span.is_array() || span.size() != 2 || !span[0].is_number() ||
-      !span[1].is_number()) {
-    throw InputError(Join(field, "span"), "expected [s0, s1], two numbers");
-  }
-  const std::string path =
-      file[0] == '/' || base_dir.empty() ? file : base_dir + "/" + file;
-  // The problem file's field is what the user wrote; the reader names yaml
-  // paths inside the file once it is open.
-  if (!std::ifstream(path)) {
-    throw InputError(Join(field, "file"), "cannot open '" + path + "'");
-  }
-  return MakeBladeSolid(ReadWindioBlade(path), span[0].get<double>(),
-                        span[1].get<double>(), field, j);
-}
-
 }  // namespace
 
-std::shared_ptr<const Solid> MakeSolid(const nlohmann::json& j,
-                                       const std::string& field,
-                                       const std::string& base_dir) {
-  RequireObject(j, field);
-  if (!j.contains("type")) throw InputError(Join(field, "type"), "missing key");
-  const std::string type = GetString(j, "type", field);
-  if (type == "cylinder") return MakeCylinder(j, field);
-  if (type == "elliptic_cone") return MakeEllipticCone(j, field);
-  if (type == "cambered_segment") return MakeCamberedSegment(j, field);
-  if (type == "quadrics") return MakeQuadrics(j, field);
-  if (type == "windio_blade") return MakeWindioBlade(j, field, base_dir);
-  throw InputError(Join(field, "type"),
-                   "unknown solid type '" + type +
-                       "' (expected cylinder, elliptic_cone, "
-                       "cambered_segment, quadrics or windio_blade)");
+std::vector<std::pair<std::string, SolidType>> QuadricSolidTypes() {
+  return {{"cylinder", {MakeCylinder}},
+          {"elliptic_cone", {MakeEllipticCone}},
+          {"cambered_segment", {MakeCamberedSegment}},
+          {"quadrics", {MakeQuadrics}}};
 }
 
 }  // namespace bladepath
