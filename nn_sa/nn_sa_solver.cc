@@ -9,7 +9,6 @@
 #include "nn_sa/alpha.h"
 #include "nn_sa/readings.h"
 #include "problems/result_io.h"
-#include "solvers/registry.h"
 
 namespace bladepath::nn_sa {
 

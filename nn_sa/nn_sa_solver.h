@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -24,3 +25,8 @@ ProcedureOptions ProcedureOptionsFromRequest(const Problem& problem,
 std::string TraceCsv(const std::vector<TraceRow>& trace);
 
 }  // namespace bladepath::nn_sa
+
+namespace bladepath {
+// The `nn_sa` backend; solvers/registry.cc's table names it.
+std::unique_ptr<Solver> MakeNnSaSolver();
+}  // namespace bladepath

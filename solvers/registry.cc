@@ -5,6 +5,7 @@
 #include <functional>
 #include <utility>
 
+#include "nn_sa/nn_sa_solver.h"
 #include "problems/json_fields.h"
 #include "solvers/search/global_strategy.h"
 

@@ -34,9 +34,9 @@ std::unique_ptr<Solver> MakeFunctionSolver(std::string name,
                                            SolveFn solve,
                                            Capabilities capabilities = {});
 
-// Factories, one per backend; each lives beside its backend.
+// Factories, one per backend; each lives beside its backend (nn_sa's in
+// nn_sa/nn_sa_solver.h).
 std::unique_ptr<Solver> MakeStraightSolver();
-std::unique_ptr<Solver> MakeNnSaSolver();
 std::unique_ptr<Solver> MakeIpoptSolver();
 std::unique_ptr<Solver> MakeCeresSolver();
 std::unique_ptr<Solver> MakeCeresEnergySolver();

@@ -15,12 +15,12 @@
 #include <vector>
 
 #include "nn_sa/penalty_network.h"
+#include "problems/budget.h"
 #include "problems/metrics.h"
 #include "problems/problem.h"
 #include "problems/solver.h"
 #include "solvers/ceres/ceres_internal.h"
 #include "solvers/ceres/cost_functions.h"
-#include "solvers/search/budget.h"
 #include "solvers/search/options.h"
 #include "solvers/search/settled_cache.h"
 

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "problems/budget.h"
 #include "problems/problem.h"
 #include "problems/solver.h"
 #include "solvers/ipopt/face_assignment.h"
-#include "solvers/search/budget.h"
 #include "solvers/search/options.h"
 #include "solvers/search/settled_cache.h"
 

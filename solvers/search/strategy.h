@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 
+#include "problems/budget.h"
 #include "problems/problem.h"
-#include "solvers/search/budget.h"
 #include "solvers/search/discrete_program.h"
 #include "solvers/search/local_solver.h"
 #include "solvers/search/moves.h"

@@ -1,10 +1,10 @@
-#include "solvers/search/budget.h"
+#include "problems/budget.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace bladepath::search {
+namespace bladepath {
 
 namespace {
 // What RemainingTime reports without a deadline: finite, since libraries
@@ -48,4 +48,4 @@ int Budget::RunCap() const {
                              : max_iterations_ - used_;
 }
 
-}  // namespace bladepath::search
+}  // namespace bladepath

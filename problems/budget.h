@@ -2,13 +2,14 @@
 
 // The user's budget of one solve, shared by every local run in it: the
 // iterations summed over all runs (max_iterations) and a wall-clock deadline
-// (max_time_s). Every backend and the searches above it draw on one.
+// (max_time_s). Every backend and the searches above it draw on one; it is
+// in the shared layer so that a solver outside solvers/ (nn_sa) can too.
 
 #include <chrono>
 
 #include "problems/solver.h"
 
-namespace bladepath::search {
+namespace bladepath {
 
 class Budget {
  public:
@@ -42,4 +43,9 @@ class Budget {
   int used_ = 0;
 };
 
-}  // namespace bladepath::search
+namespace search {
+// The name the searches and backends in solvers/ use.
+using bladepath::Budget;
+}  // namespace search
+
+}  // namespace bladepath
