@@ -1,5 +1,5 @@
 // Section shapes of the lofted blade: windIO 2.x blends airfoils point-wise
-// on a common grid of normalised arc length (problems/airfoil_blend.h),
+// on a common grid of normalised arc length (problems/blade/airfoil_blend.h),
 // windIO 1.x chord-wise at fixed x (WISDEM). Each is checked against its
 // definition computed here on its own.
 #include "problems/blade/airfoil_blend.h"

@@ -1,4 +1,4 @@
-// The leading-edge re-fit of windIO airfoils (problems/airfoil_nose.h): a
+// The leading-edge re-fit of windIO airfoils (problems/blade/airfoil_nose.h): a
 // NACA nose restored from its flanks, the reference blades' noses.
 #include <gtest/gtest.h>
 
