@@ -1,9 +1,11 @@
-# Backends: every .cc here and in search/, ipopt/ and ceres/, plus the registry.
+# Backends: every .cc here and in search/, ipopt/, ceres/ and constraints/,
+# plus the registry.
 file(GLOB BLADEPATH_SOLVER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/search/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/ipopt/*.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/ceres/*.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/ceres/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/constraints/*.cc)
 add_library(bladepath_solvers ${BLADEPATH_SOLVER_SOURCES})
 add_library(bladepath::solvers ALIAS bladepath_solvers)
 set_target_properties(bladepath_solvers PROPERTIES EXPORT_NAME solvers)

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "problems/metrics.h"
+#include "solvers/constraints/robot_sets.h"
 #include "solvers/ipopt/ipopt_local.h"
 #include "solvers/ipopt/ipopt_solver.h"
 #include "solvers/ipopt/path_nlp.h"
@@ -275,8 +276,10 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
     }
     const std::vector<ConstraintRow> rows =
         BuildRows(solid, *faces, problem.feasibility, *path);
+    // The robot's sets (none without a robot), rebuilt with the rows.
     const PathNlp nlp(solid, problem.start, problem.goal,
-                      static_cast<int>(path->rows()), rows);
+                      static_cast<int>(path->rows()), rows,
+                      constraints::RobotSets(problem, *path));
     const SettledLevel* arrived_at = nullptr;
     const PathTnlp::Arrival arrival = [&](const double* x) {
       const Eigen::Map<const Path> iterate(x, path->rows() - 2, 3);

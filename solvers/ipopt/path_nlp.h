@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "problems/solid.h"
+#include "solvers/constraints/constraint_set.h"
 
 namespace bladepath::ipopt {
 
@@ -23,20 +24,30 @@ struct ConstraintRow {
 // Variables: x = (P_1, ..., P_{N-2}), 3 per free waypoint.
 // Objective: E_l = sum_{i=0}^{N-2} |P_{i+1} - P_i|^2 with P_0, P_{N-1} fixed.
 // Rows must be sorted by waypoint (the Jacobian is then row-ordered).
+// The rows of `sets` (constraint_set.h) follow the face rows, set by set;
+// a set's Jacobian has 3 entries per free waypoint its row reads.
 class PathNlp {
  public:
   PathNlp(const Solid& solid, const Vec3& start, const Vec3& goal,
-          int num_waypoints, std::vector<ConstraintRow> rows);
+          int num_waypoints, std::vector<ConstraintRow> rows,
+          constraints::ConstraintList sets = {});
 
   int num_waypoints() const { return num_waypoints_; }
   int num_variables() const { return 3 * (num_waypoints_ - 2); }
-  int num_constraints() const { return static_cast<int>(rows_.size()); }
+  int num_constraints() const {
+    return static_cast<int>(rows_.size()) + num_set_rows_;
+  }
   const std::vector<ConstraintRow>& rows() const { return rows_; }
-  // Three entries (x, y, z of the row's waypoint) per row.
-  int jacobian_nnz() const { return 3 * num_constraints(); }
-  // Lower triangle: 6 per diagonal 3x3 block, 3 per sub-diagonal block.
+  const constraints::ConstraintList& sets() const { return sets_; }
+  // Three entries (x, y, z of the row's waypoint) per face row.
+  int jacobian_nnz() const {
+    return 3 * static_cast<int>(rows_.size()) + set_nnz_;
+  }
+  // Lower triangle: 6 per diagonal 3x3 block, 3 per sub-diagonal block (9
+  // when a set couples neighbouring waypoints; without sets the structure
+  // is the face rows' alone).
   int hessian_nnz() const {
-    return 6 * (num_waypoints_ - 2) + 3 * (num_waypoints_ - 3);
+    return 6 * (num_waypoints_ - 2) + sub_nnz() * (num_waypoints_ - 3);
   }
 
   // Infinity as Ipopt understands it (nlp_{lower,upper}_bound_inf default).
@@ -49,19 +60,30 @@ class PathNlp {
   void JacobianStructure(int* rows, int* cols) const;
   void JacobianValues(const double* x, double* values) const;
   void HessianStructure(int* rows, int* cols) const;
-  // obj_factor * Hess(E_l) + sum_r lambda_r Hess(F_r), lower triangle.
+  // obj_factor * Hess(E_l) + sum_r lambda_r Hess(F_r) + the sets' rows'
+  // lambda Hess(g), lower triangle.
   void HessianValues(const double* x, double obj_factor, const double* lambda,
                      double* values) const;
 
  private:
   // Waypoint i (0..N-1) of the full path, fixed ends included.
   Vec3 Point(const double* x, int i) const;
+  bool is_free(int i) const { return i >= 1 && i <= num_waypoints_ - 2; }
+  int sub_nnz() const { return full_sub_blocks_ ? 9 : 3; }
+  // Row `row` of `set` at x.
+  constraints::RowEval EvaluateSetRow(const constraints::ConstraintSet& set,
+                                      int row, const double* x,
+                                      bool derivatives) const;
 
   const Solid* solid_;
   Vec3 start_;
   Vec3 goal_;
   int num_waypoints_;
   std::vector<ConstraintRow> rows_;
+  constraints::ConstraintList sets_;
+  int num_set_rows_ = 0;
+  int set_nnz_ = 0;
+  bool full_sub_blocks_ = false;
 };
 
 }  // namespace bladepath::ipopt

@@ -1,0 +1,22 @@
+#include "solvers/constraints/robot_sets.h"
+
+#include "solvers/constraints/clearance.h"
+#include "solvers/constraints/reach.h"
+
+namespace bladepath::constraints {
+
+ConstraintList RobotSets(const Problem& problem,
+                         const Eigen::Ref<const Path>& path) {
+  ConstraintList sets;
+  if (!problem.robot) return sets;
+  const Robot& robot = *problem.robot;
+  const int n = static_cast<int>(path.rows());
+  sets.push_back(std::make_shared<ReachSet>(n, robot.step_max, robot.step_min));
+  if (robot.clearance) {
+    sets.push_back(
+        std::make_shared<ClearanceSet>(*problem.solid, path, *robot.clearance));
+  }
+  return sets;
+}
+
+}  // namespace bladepath::constraints
