@@ -176,9 +176,10 @@ class NnSaSolver final : public Solver {
   std::string name() const override { return "nn_sa"; }
   std::vector<OptionSpec> option_specs() const override { return Specs(); }
   // The paper's network only punishes waypoints inside the solid; nothing in
-  // it holds a waypoint on the surface (docs/nn_sa.md).
+  // it holds a waypoint on the surface (docs/nn_sa.md), and it has no term
+  // for a robot's limits: such problems are refused (exit 2, field robot).
   Capabilities capabilities() const override {
-    return {{Feasibility::kOutside}};
+    return {{Feasibility::kOutside}, false};
   }
   nlohmann::json ResolveOptions(
       const std::map<std::string, std::string>& raw) const override {

@@ -114,6 +114,9 @@ void Solver::CheckCapabilities(const Problem& problem) const {
     throw InputError("feasibility", name() + " does not handle " +
                                         FeasibilityName(problem.feasibility));
   }
+  if (problem.robot && !capabilities().robot) {
+    throw InputError("robot", name() + " does not impose a robot's limits");
+  }
 }
 
 SolveResult Solver::Solve(const Problem& problem,

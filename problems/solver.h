@@ -71,6 +71,8 @@ struct SolveResult {
 struct Capabilities {
   std::vector<Feasibility> feasibility = {Feasibility::kOutside,
                                           Feasibility::kOnSurface};
+  // Whether it imposes a problem's `robot` block (its constraint sets).
+  bool robot = true;
 };
 
 class Solver {

@@ -85,6 +85,12 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
       }
       violation = std::max(violation, v[best]);
     }
+    // The robot's rows count as the faces do (RowDistance, metres).
+    for (const auto& set : ls.sets()) {
+      for (int r = 0; r < set->num_rows(); ++r) {
+        violation = std::max(violation, RowDistance(*set, r, *path));
+      }
+    }
     out.violation = violation;
     out.reassignments += changes;
     if (settled != nullptr && summary.termination_type == ceres::CONVERGENCE &&

@@ -64,6 +64,52 @@ bool OnSurfaceCost::Evaluate(double const* const* parameters, double* residuals,
   return finite;
 }
 
+ConstraintRowCost::ConstraintRowCost(const constraints::ConstraintSet* set,
+                                     int row, const PenaltyState* state)
+    : set_(set), row_(row), state_(state) {
+  set_num_residuals(1);
+  for (int u = 0; u < set->span(); ++u) {
+    mutable_parameter_block_sizes()->push_back(3);
+  }
+}
+
+bool ConstraintRowCost::Evaluate(double const* const* parameters,
+                                 double* residuals, double** jacobians) const {
+  const int span = set_->span();
+  Vec3 points[2];
+  for (int u = 0; u < span; ++u) {
+    points[u] = Vec3(parameters[u][0], parameters[u][1], parameters[u][2]);
+  }
+  const constraints::RowEval e = set_->Evaluate(row_, points, true);
+  const double v = constraints::RowViolation(*set_, row_, e.value);
+  const double norm = e.gradient.head(3 * span).norm();
+  const double scale =
+      v != 0.0 && norm > 0.0 ? state_->sqrt_weight / norm : 0.0;
+  residuals[0] = scale * v;
+  if (jacobians != nullptr) {
+    for (int u = 0; u < span; ++u) {
+      if (jacobians[u] == nullptr) continue;
+      for (int k = 0; k < 3; ++k) {
+        jacobians[u][k] = scale * e.gradient[3 * u + k];
+      }
+    }
+  }
+  return std::isfinite(residuals[0]);
+}
+
+double RowDistance(const constraints::ConstraintSet& set, int row,
+                   const Eigen::Ref<const Path>& path) {
+  const int first = set.first_waypoint(row);
+  Vec3 points[2];
+  for (int u = 0; u < set.span(); ++u) {
+    points[u] = path.row(first + u).transpose();
+  }
+  const constraints::RowEval e = set.Evaluate(row, points, true);
+  const double v = constraints::RowViolation(set, row, e.value);
+  const double norm = e.gradient.head(3 * set.span()).norm();
+  return v == 0.0 ? 0.0 : std::abs(v) / norm;
+}
+
 bool NetworkPenaltyCost::Evaluate(double const* const* parameters,
                                   double* residuals, double** jacobians) const {
   const Vec3 p(parameters[0][0], parameters[0][1], parameters[0][2]);

@@ -10,6 +10,7 @@
 
 #include "nn_sa/penalty_network.h"
 #include "problems/problem.h"
+#include "solvers/constraints/constraint_set.h"
 #include "solvers/search/face_assignment.h"
 
 namespace bladepath::ceres_backend {
@@ -69,6 +70,30 @@ class OnSurfaceCost final : public WaypointPenaltyCost<ceres::CostFunction> {
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 };
+
+// One row of a constraint set (constraint_set.h) as a penalty: with v the
+// row's distance outside its bounds (RowViolation), r = sqrt(w) v / |grad g|,
+// about the distance in metres the waypoints must move to meet the row, so
+// that one weight serves the face and the robot's rows. Zero inside the
+// bounds; the Jacobian drops the derivative of 1 / |grad g|, which vanishes
+// where v does. Parameter blocks: the span's waypoints.
+class ConstraintRowCost final : public ceres::CostFunction {
+ public:
+  ConstraintRowCost(const constraints::ConstraintSet* set, int row,
+                    const PenaltyState* state);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  const constraints::ConstraintSet* set_;
+  int row_;
+  const PenaltyState* state_;
+};
+
+// The distance (m) `path` lies outside row `row` of `set`: |v| / |grad g|,
+// as ConstraintRowCost measures it.
+double RowDistance(const constraints::ConstraintSet& set, int row,
+                   const Eigen::Ref<const Path>& path);
 
 // Energy mode: r = sqrt(C(P)) with C the seed's penalty network output, so
 // sum r^2 = E_c. dr/dP = grad C / (2 sqrt C).

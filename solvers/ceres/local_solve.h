@@ -20,6 +20,7 @@
 #include "problems/solver.h"
 #include "solvers/ceres/ceres_internal.h"
 #include "solvers/ceres/cost_functions.h"
+#include "solvers/constraints/robot_sets.h"
 #include "solvers/search/budget.h"
 #include "solvers/search/options.h"
 #include "solvers/search/settled_cache.h"
@@ -165,6 +166,20 @@ class PathLeastSquares {
       }
       problem_.AddResidualBlock(costs_.back().get(), nullptr, Block(path, i));
     }
+    // The robot's constraint sets (none without a robot), one penalty
+    // residual per row, under the same weight as the faces'.
+    sets_ = constraints::RobotSets(problem, *path);
+    for (const auto& set : sets_) {
+      for (int r = 0; r < set->num_rows(); ++r) {
+        costs_.push_back(
+            std::make_unique<ConstraintRowCost>(set.get(), r, &state_));
+        std::vector<double*> blocks;
+        for (int u = 0; u < set->span(); ++u) {
+          blocks.push_back(Block(path, set->first_waypoint(r) + u));
+        }
+        problem_.AddResidualBlock(costs_.back().get(), nullptr, blocks);
+      }
+    }
   }
 
   // Energy mode: segments plus sqrt(C_i) per free waypoint.
@@ -181,6 +196,7 @@ class PathLeastSquares {
   }
 
   PenaltyState& state() { return state_; }
+  const constraints::ConstraintList& sets() const { return sets_; }
 
   // `stop` (optional) is polled after every iteration, with the path's
   // blocks up to date.
@@ -252,6 +268,7 @@ class PathLeastSquares {
 
   // Cost functions outlive problem_ (members are destroyed in reverse).
   SegmentCost segment_;
+  constraints::ConstraintList sets_;
   std::vector<std::unique_ptr<ceres::CostFunction>> costs_;
   PenaltyState state_;
   ceres::Problem problem_;

@@ -95,6 +95,9 @@ Polish PolishOnce(const Problem& problem, const PenaltyState& state,
 Polish PolishOnFaces(const Problem& problem, PenaltyState state,
                      const Settings& s, Budget* budget, Path* path) {
   Polish total;
+  // The polish rides on the faces alone and would undo the robot's rows
+  // (constraint sets): with a robot the continuation's path stands.
+  if (problem.robot) return total;
   std::vector<int> violators;
   for (int round = 0; round < kPolishRounds && !budget->Exhausted(); ++round) {
     const Polish p = PolishOnce(problem, state, s, budget, path, &violators);
