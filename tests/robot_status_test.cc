@@ -135,7 +135,7 @@ TEST(RobotStatus, ResultJsonCarriesRobotMetricsOnlyWithARobot) {
 }
 
 TEST(RobotStatus, ARealSolverRunsAndTheStatusTellsTheTruth) {
-  // No solver imposes the limits: Ipopt runs, and its status follows them.
+  // Ipopt imposes reach and clearance; the status follows the metrics.
   const Problem p =
       LoadProblem(testing::SourcePath("problems/robot/root.json"));
   const SolveResult r = testing::SolveWith("ipopt", p);
@@ -145,15 +145,16 @@ TEST(RobotStatus, ARealSolverRunsAndTheStatusTellsTheTruth) {
       << StatusName(r.status) << " " << Violation(r);
 }
 
-TEST(RobotStatus, TheMiddlePartsOptimumOverreachesAtTheTrailingEdge) {
-  // The seed's optimum takes the trailing edge in one 0.28 m step.
+TEST(RobotStatus, TheMiddlePartsStepsAreHeldToStepMax) {
+  // The seed's optimum takes the trailing edge in one 0.28 m step; with the
+  // reach set no step exceeds 0.2 m, and the feet (not imposed) fail.
   const Problem p =
       LoadProblem(testing::SourcePath("problems/robot/middle.json"));
   const SolveResult r = testing::SolveWith("ceres", p);
   EXPECT_EQ(r.status, SolveStatus::kInfeasible);
-  EXPECT_EQ(Violation(r).rfind("max_step ", 0), 0u) << Violation(r);
-  EXPECT_GT(r.metrics.robot->max_step, 0.25);
-  EXPECT_GT(r.metrics.robot->max_segment_depth, 0.1);
+  EXPECT_EQ(Violation(r).rfind("min_foot_margin ", 0), 0u) << Violation(r);
+  EXPECT_LE(r.metrics.robot->max_step, 0.2 * (1.0 + kStepTolerance));
+  EXPECT_LT(r.metrics.robot->max_segment_depth, 0.1);
 }
 
 }  // namespace

@@ -17,9 +17,14 @@ ClearanceSet::ClearanceSet(const Solid& solid,
       const Vec3 q = (1.0 - t) * a + t * b;
       int best = 0;
       double best_depth = std::numeric_limits<double>::infinity();
+      const bool inside = solid.Penetration(q) > 0.0;
       for (int m = 0; m < solid.num_faces(); ++m) {
         const Face& f = solid.face(m);
-        const double depth = f.Value(q) / f.Gradient(q).norm();
+        double depth = f.Value(q) / f.Gradient(q).norm();
+        Vec3 nearest;
+        if (inside && f.NearestSurfacePoint(q, &nearest)) {
+          depth = (nearest - q).norm();
+        }
         if (depth < best_depth) {
           best_depth = depth;
           best = m;

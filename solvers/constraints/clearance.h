@@ -9,8 +9,10 @@ namespace bladepath::constraints {
 
 // The robot's clearance, sampled: for each step i and each sample
 // t in kClearanceSamples, the point q = (1 - t) P_i + t P_{i+1} of the chord
-// must lie at most `clearance` deep inside face a, the face nearest q at the
-// path the set is built from (depth in a solid is the smallest face depth):
+// must lie at most `clearance` deep inside face a, the face whose surface is
+// nearest q (Face::NearestSurfacePoint) at the path the set is built from,
+// or, for q outside the solid, the face q is most outside of (depth in a
+// solid is the smallest face depth):
 //   g = F_a(q) - clearance |grad F_a(q)| <= 0,
 // i.e. F_a / |grad F_a| <= clearance, the first-order distance to face a.
 // On a convex face F / |grad F| is at least the true depth (a cylinder's:
@@ -34,6 +36,7 @@ class ClearanceSet final : public ConstraintSet {
   RowEval Evaluate(int row, const Vec3* points,
                    bool derivatives) const override;
 
+  std::vector<int> choices() const override { return faces_; }
   // The face row `row` bounds.
   int face(int row) const { return faces_[row]; }
 

@@ -45,6 +45,10 @@ class ConstraintSet {
   // only RowEval::value is filled.
   virtual RowEval Evaluate(int row, const Vec3* points,
                            bool derivatives) const = 0;
+  // The discrete choices the rows were built with (clearance: a face per
+  // row); a set rebuilt at another path with other choices is another NLP,
+  // so a solver's outer loop is not done while they change.
+  virtual std::vector<int> choices() const { return {}; }
 };
 
 using ConstraintList = std::vector<std::shared_ptr<const ConstraintSet>>;

@@ -19,4 +19,14 @@ ConstraintList RobotSets(const Problem& problem,
   return sets;
 }
 
+bool ChoicesChanged(const Problem& problem, const ConstraintList& sets,
+                    const Eigen::Ref<const Path>& path) {
+  const ConstraintList now = RobotSets(problem, path);
+  if (now.size() != sets.size()) return true;
+  for (size_t k = 0; k < sets.size(); ++k) {
+    if (now[k]->choices() != sets[k]->choices()) return true;
+  }
+  return false;
+}
+
 }  // namespace bladepath::constraints

@@ -13,4 +13,8 @@ namespace bladepath::constraints {
 ConstraintList RobotSets(const Problem& problem,
                          const Eigen::Ref<const Path>& path);
 
+// Whether `sets`, rebuilt at `path`, would make other choices (choices()).
+bool ChoicesChanged(const Problem& problem, const ConstraintList& sets,
+                    const Eigen::Ref<const Path>& path);
+
 }  // namespace bladepath::constraints

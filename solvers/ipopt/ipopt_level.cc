@@ -274,8 +274,17 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
       out.stop = true;
       return out;
     }
-    const std::vector<ConstraintRow> rows =
+    std::vector<ConstraintRow> rows =
         BuildRows(solid, *faces, problem.feasibility, *path);
+    if (problem.robot && problem.feasibility == Feasibility::kOutside) {
+      // A held waypoint's F = 0 is a warm-start device; a robot's rows may
+      // need it off the face (clearance), so it is held by F <= 0 alone.
+      for (ConstraintRow& row : rows) {
+        if (row.kind == ConstraintRow::Kind::kEqual) {
+          row.kind = ConstraintRow::Kind::kAtMost;
+        }
+      }
+    }
     // The robot's sets (none without a robot), rebuilt with the rows.
     const PathNlp nlp(solid, problem.start, problem.goal,
                       static_cast<int>(path->rows()), rows,
@@ -307,8 +316,11 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
       out.stop = true;
       return out;
     }
+    // A robot's rows built with other choices than the path now makes
+    // (clearance faces) are another NLP: one more round.
     if (UpdateAssignment(solid, problem.feasibility, *path, rows,
-                         out.last.lambda, faces) == 0) {
+                         out.last.lambda, faces) == 0 &&
+        !constraints::ChoicesChanged(problem, nlp.sets(), *path)) {
       // A KKT point of the disjunction. If the edge moves since the last
       // one did not lower the energy, they only cycle: keep the lower one.
       const double energy = PathEnergy(*path);

@@ -1,0 +1,236 @@
+// The robot's constraint sets (solvers/constraints/): derivatives against
+// finite differences, PathNlp's assembly of their rows, and solves where a
+// set binds with a hand-checked answer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "problems/robot_metrics.h"
+#include "solvers/constraints/clearance.h"
+#include "solvers/constraints/reach.h"
+#include "solvers/constraints/robot_sets.h"
+#include "solvers/ipopt/path_nlp.h"
+#include "tests/test_util.h"
+
+namespace bladepath {
+namespace {
+
+using constraints::ConstraintSet;
+using constraints::RowEval;
+using constraints::Vec6;
+
+// Central differences of a row's value and gradient at `points`.
+void ExpectDerivatives(const ConstraintSet& set, int row, const Vec3* points,
+                       double tol) {
+  const int n = 3 * set.span();
+  const RowEval e = set.Evaluate(row, points, true);
+  const double h = 1e-6;
+  for (int k = 0; k < n; ++k) {
+    Vec3 plus[2] = {points[0], set.span() > 1 ? points[1] : points[0]};
+    Vec3 minus[2] = {plus[0], plus[1]};
+    plus[k / 3][k % 3] += h;
+    minus[k / 3][k % 3] -= h;
+    const RowEval ep = set.Evaluate(row, plus, true);
+    const RowEval em = set.Evaluate(row, minus, true);
+    EXPECT_NEAR(e.gradient[k], (ep.value - em.value) / (2 * h), tol)
+        << set.name() << " row " << row << " d/dx" << k;
+    for (int j = 0; j < n; ++j) {
+      EXPECT_NEAR(e.hessian(j, k), (ep.gradient[j] - em.gradient[j]) / (2 * h),
+                  tol)
+          << set.name() << " row " << row << " H(" << j << "," << k << ")";
+    }
+  }
+  EXPECT_TRUE(e.hessian.isApprox(e.hessian.transpose(), 1e-14));
+}
+
+Problem Cylinder(double dtheta, int n, const nlohmann::json& robot) {
+  nlohmann::json j = testing::CylinderProblemJson(1.0, dtheta, 0.0, n);
+  j["robot"] = robot;
+  return ParseProblem(j);
+}
+
+TEST(ConstraintSets, ReachDerivativesMatchFiniteDifferences) {
+  const constraints::ReachSet set(5, 0.2, 0.05);
+  const Vec3 p[2] = {Vec3(0.1, -0.3, 0.7), Vec3(0.25, -0.2, 0.61)};
+  ExpectDerivatives(set, 2, p, 1e-6);
+  EXPECT_DOUBLE_EQ(set.Evaluate(2, p, false).value,
+                   (p[1] - p[0]).squaredNorm() / 0.04);
+  EXPECT_DOUBLE_EQ(set.lower(0), 0.0625);
+  EXPECT_EQ(set.upper(0), 1.0);
+  EXPECT_EQ(set.num_rows(), 4);
+}
+
+TEST(ConstraintSets, ClearanceDerivativesMatchFiniteDifferences) {
+  // Cylinder R = 1 (a quadric: the Hessian is exact); a chord inside it.
+  const Problem p = Cylinder(0.8, 4,
+                             {{"step_max", 1.0},
+                              {"foot_radius", 0.05},
+                              {"foot_tolerance", 0.002},
+                              {"clearance", 0.02}});
+  Path path(4, 3);
+  path << 1.0, 0.0, 0.5, 0.8, 0.5, 0.55, 0.4, 0.85, 0.6, 0.0, 1.0, 0.5;
+  const constraints::ClearanceSet set(*p.solid, path, 0.02);
+  ASSERT_EQ(set.num_rows(), 9);
+  for (int row = 0; row < set.num_rows(); ++row) {
+    const int i = set.first_waypoint(row);
+    const Vec3 pts[2] = {path.row(i).transpose(), path.row(i + 1).transpose()};
+    ExpectDerivatives(set, row, pts, 1e-6);
+  }
+  // The lateral face (0) holds every sample; its value is F - c |grad F|
+  // with F = R^2 - r^2: at radius r, (1 - r^2) - 0.02 * 2 r.
+  const Vec3 pts[2] = {path.row(0).transpose(), path.row(1).transpose()};
+  const Vec3 q = 0.5 * (pts[0] + pts[1]);
+  const double r = q.head<2>().norm();
+  EXPECT_EQ(set.face(1), 0);
+  EXPECT_NEAR(set.Evaluate(1, pts, false).value, 1 - r * r - 0.04 * r, 1e-14);
+}
+
+TEST(ConstraintSets, PathNlpAssemblesTheSetsRows) {
+  const Problem p = Cylinder(0.8, 5,
+                             {{"step_max", 0.3},
+                              {"step_min", 0.1},
+                              {"foot_radius", 0.05},
+                              {"foot_tolerance", 0.002},
+                              {"clearance", 0.02}});
+  Path path = StraightLinePath(p);
+  path(2, 0) += 0.1;
+  path(1, 2) += 0.05;
+  const constraints::ConstraintList sets = constraints::RobotSets(p, path);
+  ASSERT_EQ(sets.size(), 2u);
+  const ipopt::PathNlp nlp(*p.solid, p.start, p.goal, 5, {}, sets);
+  const int n = nlp.num_variables();
+  const int m = nlp.num_constraints();
+  ASSERT_EQ(m, 4 + 12);
+  std::vector<double> x(path.data() + 3, path.data() + 3 + n);
+  // Jacobian against central differences of Constraints.
+  std::vector<int> jr(nlp.jacobian_nnz()), jc(nlp.jacobian_nnz());
+  std::vector<double> jv(nlp.jacobian_nnz());
+  nlp.JacobianStructure(jr.data(), jc.data());
+  nlp.JacobianValues(x.data(), jv.data());
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(m, n);
+  for (size_t e = 0; e < jv.size(); ++e) jac(jr[e], jc[e]) += jv[e];
+  const double h = 1e-6;
+  std::vector<double> gp(m), gm(m), lambda(m);
+  for (int k = 0; k < n; ++k) {
+    std::vector<double> xp = x, xm = x;
+    xp[k] += h;
+    xm[k] -= h;
+    nlp.Constraints(xp.data(), gp.data());
+    nlp.Constraints(xm.data(), gm.data());
+    for (int r = 0; r < m; ++r) {
+      EXPECT_NEAR(jac(r, k), (gp[r] - gm[r]) / (2 * h), 1e-6) << r << "," << k;
+    }
+  }
+  // Hessian of the Lagrangian against differences of the Jacobian.
+  for (int r = 0; r < m; ++r) lambda[r] = 0.3 + 0.1 * r;
+  std::vector<int> hr(nlp.hessian_nnz()), hc(nlp.hessian_nnz());
+  std::vector<double> hv(nlp.hessian_nnz());
+  nlp.HessianStructure(hr.data(), hc.data());
+  nlp.HessianValues(x.data(), 0.7, lambda.data(), hv.data());
+  Eigen::MatrixXd hess = Eigen::MatrixXd::Zero(n, n);
+  for (size_t e = 0; e < hv.size(); ++e) {
+    ASSERT_GE(hr[e], hc[e]);  // lower triangle
+    hess(hr[e], hc[e]) += hv[e];
+    if (hr[e] != hc[e]) hess(hc[e], hr[e]) += hv[e];
+  }
+  auto lagrangian_gradient = [&](const std::vector<double>& xx) {
+    std::vector<double> g(n), v(jv.size());
+    nlp.Gradient(xx.data(), g.data());
+    nlp.JacobianValues(xx.data(), v.data());
+    Eigen::VectorXd out = 0.7 * Eigen::Map<Eigen::VectorXd>(g.data(), n);
+    for (size_t e = 0; e < v.size(); ++e) out[jc[e]] += lambda[jr[e]] * v[e];
+    return out;
+  };
+  for (int k = 0; k < n; ++k) {
+    std::vector<double> xp = x, xm = x;
+    xp[k] += h;
+    xm[k] -= h;
+    const Eigen::VectorXd col =
+        (lagrangian_gradient(xp) - lagrangian_gradient(xm)) / (2 * h);
+    for (int j = 0; j < n; ++j) {
+      EXPECT_NEAR(hess(j, k), col[j], 1e-5) << j << "," << k;
+    }
+  }
+}
+
+// Round a unit cylinder by 120 degrees in one free waypoint, clearance c.
+// By symmetry P_1 = rho (cos 60, sin 60, z0). The sampled rows bound
+// |q|^2 >= r^2, r = sqrt(c^2 + 1) - c (F / |grad F| <= c on F = 1 - |q|^2).
+// Along the chord from the start, |q(t)|^2 = 1 + t^2 (1 + rho^2 - rho)
+// + t (rho - 2) is smallest near t = 1/3; the t = 1/4 sample binds:
+// rho^2 + 3 rho + 9 - 16 r^2 = 0. (At rho = 1, the face alone, the chord's
+// midpoint lies 0.134 m deep.)
+TEST(ConstraintSets, ClearanceBindsWhereTheQuarterSampleSays) {
+  const double c = 0.05;
+  const Problem p = Cylinder(2.0 * M_PI / 3.0, 3,
+                             {{"step_max", 2.0},
+                              {"foot_radius", 0.05},
+                              {"foot_tolerance", 1.0},
+                              {"clearance", c}});
+  const double r = std::sqrt(c * c + 1.0) - c;
+  const double rho = 0.5 * (-3.0 + std::sqrt(64.0 * r * r - 27.0));
+  const Vec3 expected(rho * 0.5, rho * std::sqrt(3.0) / 2.0, 0.5);
+  const double energy = 2.0 * (1.0 + rho * rho - rho);
+  for (const char* solver : {"ipopt", "ceres"}) {
+    const SolveResult res = testing::SolveWith(solver, p);
+    ASSERT_EQ(res.waypoints.rows(), 3);
+    EXPECT_TRUE(IsSuccess(res.status))
+        << solver << " " << StatusName(res.status);
+    EXPECT_LT((res.waypoints.row(1).transpose() - expected).norm(), 1e-6)
+        << solver << " " << res.waypoints.row(1);
+    EXPECT_NEAR(res.metrics.energy, energy, 1e-7) << solver;
+    EXPECT_LE(res.metrics.robot->max_segment_depth, c) << solver;
+  }
+}
+
+// Up a unit cylinder's side along a straight generator, 1 m in three steps
+// of at least 0.5 m. Every path has E = sum s_i^2 >= 3 (0.5)^2 = 0.75, with
+// equality iff every step is 0.5 m, which a zigzag achieves.
+TEST(ConstraintSets, StepMinForcesEqualStepsOfItsLength) {
+  nlohmann::json j = testing::CylinderProblemJson(1.0, 0.0, 1.0, 4);
+  j["robot"] = {{"step_max", 1.0},
+                {"step_min", 0.5},
+                {"foot_radius", 0.05},
+                {"foot_tolerance", 0.002}};
+  const Problem p = ParseProblem(j);
+  Path init(4, 3);
+  init << 1.0, 0.0, 0.5, 1.3, 0.0, 0.83, 1.3, 0.0, 1.17, 1.0, 0.0, 1.5;
+  // Ipopt only: Ceres ends on the straight line of equal 1/3 m steps
+  // (docs/robot.md, what falls short).
+  for (const char* solver : {"ipopt"}) {
+    const SolveResult res = testing::SolveWith(solver, p, {}, init);
+    EXPECT_TRUE(IsSuccess(res.status))
+        << solver << " " << StatusName(res.status);
+    EXPECT_NEAR(res.metrics.energy, 0.75, 1e-8) << solver;
+    EXPECT_NEAR(res.metrics.robot->min_step, 0.5, 1e-8) << solver;
+    EXPECT_NEAR(res.metrics.robot->max_step, 0.5, 1e-8) << solver;
+  }
+}
+
+// Two steps cannot span 1 m with step_max 0.4 m: no solver may claim it.
+TEST(ConstraintSets, AnUnreachableGoalIsInfeasible) {
+  nlohmann::json j = testing::CylinderProblemJson(1.0, 0.0, 1.0, 3);
+  j["robot"] = {
+      {"step_max", 0.4}, {"foot_radius", 0.05}, {"foot_tolerance", 0.002}};
+  const Problem p = ParseProblem(j);
+  for (const char* solver : {"ipopt", "ceres"}) {
+    const SolveResult res = testing::SolveWith(solver, p);
+    EXPECT_FALSE(IsSuccess(res.status)) << solver;
+    EXPECT_GT(res.metrics.robot->max_step, 0.4) << solver;
+  }
+}
+
+TEST(ConstraintSets, NnSaRefusesARobotNamingTheField) {
+  const Problem p =
+      LoadProblem(testing::SourcePath("problems/robot/root.json"));
+  try {
+    testing::SolveWith("nn_sa", p);
+    FAIL() << "nn_sa solved a robot problem";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "robot");
+  }
+}
+
+}  // namespace
+}  // namespace bladepath
