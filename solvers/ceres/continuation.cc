@@ -85,8 +85,10 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
       }
       violation = std::max(violation, v[best]);
     }
-    // The robot's rows count as the faces do (RowDistance, metres).
+    // The robot's rows count as the faces do (RowDistance, metres), and
+    // their choices (clearance faces) follow the path as the faces do.
     for (const auto& set : ls.sets()) {
+      changes += set->Update(*path);
       for (int r = 0; r < set->num_rows(); ++r) {
         violation = std::max(violation, RowDistance(*set, r, *path));
       }

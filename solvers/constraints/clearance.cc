@@ -7,9 +7,24 @@ namespace bladepath::constraints {
 
 ClearanceSet::ClearanceSet(const Solid& solid,
                            const Eigen::Ref<const Path>& path, double clearance)
-    : solid_(&solid), clearance_(clearance) {
+    : solid_(&solid), clearance_(clearance), faces_(ChooseFaces(path)) {}
+
+int ClearanceSet::Update(const Eigen::Ref<const Path>& path) {
+  const std::vector<int> faces = ChooseFaces(path);
+  int changed = 0;
+  for (size_t r = 0; r < faces.size() && r < faces_.size(); ++r) {
+    changed += faces[r] != faces_[r];
+  }
+  if (faces.size() == faces_.size()) faces_ = faces;
+  return changed;
+}
+
+std::vector<int> ClearanceSet::ChooseFaces(
+    const Eigen::Ref<const Path>& path) const {
+  const Solid& solid = *solid_;
+  std::vector<int> faces;
   const int steps = static_cast<int>(path.rows()) - 1;
-  faces_.reserve(kSamples * std::max(steps, 0));
+  faces.reserve(kSamples * std::max(steps, 0));
   for (int i = 0; i < steps; ++i) {
     const Vec3 a = path.row(i).transpose();
     const Vec3 b = path.row(i + 1).transpose();
@@ -17,22 +32,18 @@ ClearanceSet::ClearanceSet(const Solid& solid,
       const Vec3 q = (1.0 - t) * a + t * b;
       int best = 0;
       double best_depth = std::numeric_limits<double>::infinity();
-      const bool inside = solid.Penetration(q) > 0.0;
       for (int m = 0; m < solid.num_faces(); ++m) {
         const Face& f = solid.face(m);
-        double depth = f.Value(q) / f.Gradient(q).norm();
-        Vec3 nearest;
-        if (inside && f.NearestSurfacePoint(q, &nearest)) {
-          depth = (nearest - q).norm();
-        }
+        const double depth = f.Value(q) / f.Gradient(q).norm();
         if (depth < best_depth) {
           best_depth = depth;
           best = m;
         }
       }
-      faces_.push_back(best);
+      faces.push_back(best);
     }
   }
+  return faces;
 }
 
 RowEval ClearanceSet::Evaluate(int row, const Vec3* points,

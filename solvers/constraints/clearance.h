@@ -9,10 +9,9 @@ namespace bladepath::constraints {
 
 // The robot's clearance, sampled: for each step i and each sample
 // t in kClearanceSamples, the point q = (1 - t) P_i + t P_{i+1} of the chord
-// must lie at most `clearance` deep inside face a, the face whose surface is
-// nearest q (Face::NearestSurfacePoint) at the path the set is built from,
-// or, for q outside the solid, the face q is most outside of (depth in a
-// solid is the smallest face depth):
+// must lie at most `clearance` deep inside face a, the face of smallest
+// F / |grad F| at q on the path the set is built from (depth in a solid is
+// the smallest face depth; outside, the face q is most outside of):
 //   g = F_a(q) - clearance |grad F_a(q)| <= 0,
 // i.e. F_a / |grad F_a| <= clearance, the first-order distance to face a.
 // On a convex face F / |grad F| is at least the true depth (a cylinder's:
@@ -37,11 +36,13 @@ class ClearanceSet final : public ConstraintSet {
                    bool derivatives) const override;
 
   std::vector<int> choices() const override { return faces_; }
+  int Update(const Eigen::Ref<const Path>& path) override;
   // The face row `row` bounds.
   int face(int row) const { return faces_[row]; }
 
  private:
   static constexpr int kSamples = 3;
+  std::vector<int> ChooseFaces(const Eigen::Ref<const Path>& path) const;
   const Solid* solid_;
   double clearance_;
   std::vector<int> faces_;  // kSamples rows per step

@@ -49,9 +49,13 @@ class ConstraintSet {
   // row); a set rebuilt at another path with other choices is another NLP,
   // so a solver's outer loop is not done while they change.
   virtual std::vector<int> choices() const { return {}; }
+  // Remakes the choices at `path` (the rows and their structure stay);
+  // returns how many changed. For a solver that keeps its problem between
+  // runs (Ceres's continuation).
+  virtual int Update(const Eigen::Ref<const Path>& /*path*/) { return 0; }
 };
 
-using ConstraintList = std::vector<std::shared_ptr<const ConstraintSet>>;
+using ConstraintList = std::vector<std::shared_ptr<ConstraintSet>>;
 
 // A bound's infinity, as Ipopt reads it (nlp_{lower,upper}_bound_inf).
 inline constexpr double kInfinity = 1e19;
