@@ -2,29 +2,51 @@
 
 #include <algorithm>
 #include <limits>
+#include <utility>
 
 namespace bladepath::constraints {
 
 ClearanceSet::ClearanceSet(const Solid& solid,
-                           const Eigen::Ref<const Path>& path, double clearance)
-    : solid_(&solid), clearance_(clearance), faces_(ChooseFaces(path)) {}
+                           const Eigen::Ref<const Path>& path, double clearance,
+                           bool prune, const std::vector<int>* keep)
+    : solid_(&solid), clearance_(clearance) {
+  std::vector<double> depths;
+  ChooseFaces(path, &faces_, &depths);
+  const bool kept = keep != nullptr && keep->size() == faces_.size();
+  for (int k = 0; k < static_cast<int>(faces_.size()); ++k) {
+    if (!prune || depths[k] >= kPruneFraction * clearance ||
+        (kept && (*keep)[k] >= 0)) {
+      rows_.push_back(k);
+    }
+  }
+}
+
+std::vector<int> ClearanceSet::choices() const {
+  std::vector<int> out(faces_.size(), -1);
+  for (int k : rows_) out[k] = faces_[k];
+  return out;
+}
 
 int ClearanceSet::Update(const Eigen::Ref<const Path>& path) {
-  const std::vector<int> faces = ChooseFaces(path);
+  std::vector<int> faces;
+  std::vector<double> depths;
+  ChooseFaces(path, &faces, &depths);
+  if (faces.size() != faces_.size()) return 0;
   int changed = 0;
-  for (size_t r = 0; r < faces.size() && r < faces_.size(); ++r) {
-    changed += faces[r] != faces_[r];
-  }
-  if (faces.size() == faces_.size()) faces_ = faces;
+  for (int k : rows_) changed += faces[k] != faces_[k];
+  faces_ = std::move(faces);
   return changed;
 }
 
-std::vector<int> ClearanceSet::ChooseFaces(
-    const Eigen::Ref<const Path>& path) const {
+void ClearanceSet::ChooseFaces(const Eigen::Ref<const Path>& path,
+                               std::vector<int>* faces,
+                               std::vector<double>* depths) const {
   const Solid& solid = *solid_;
-  std::vector<int> faces;
   const int steps = static_cast<int>(path.rows()) - 1;
-  faces.reserve(kSamples * std::max(steps, 0));
+  faces->clear();
+  depths->clear();
+  faces->reserve(kSamples * std::max(steps, 0));
+  depths->reserve(kSamples * std::max(steps, 0));
   for (int i = 0; i < steps; ++i) {
     const Vec3 a = path.row(i).transpose();
     const Vec3 b = path.row(i + 1).transpose();
@@ -40,17 +62,17 @@ std::vector<int> ClearanceSet::ChooseFaces(
           best = m;
         }
       }
-      faces.push_back(best);
+      faces->push_back(best);
+      depths->push_back(best_depth);
     }
   }
-  return faces;
 }
 
 RowEval ClearanceSet::Evaluate(int row, const Vec3* points,
                                bool derivatives) const {
-  const double t = kClearanceSamples[row % kSamples];
+  const double t = kClearanceSamples[rows_[row] % kSamples];
   const Vec3 q = (1.0 - t) * points[0] + t * points[1];
-  const Face& f = solid_->face(faces_[row]);
+  const Face& f = solid_->face(faces_[rows_[row]]);
   const Vec3 grad = f.Gradient(q);
   const double norm = grad.norm();
   RowEval e;

@@ -19,33 +19,45 @@ namespace bladepath::constraints {
 // is exact for quadrics (constant Hessian); other faces' third derivatives
 // are left out. Judged by max_segment_depth, which samples every chord
 // densely; the rows only hold three points of it.
+// With `prune`, a sample whose first-order depth at the path is below
+// kPruneFraction x clearance gets no row (most chords on a blade lie a few
+// mm deep); choices() marks it -1, so a solver that rebuilds the set (Ipopt's
+// outer loop) goes on while a pruned sample comes near its bound. A sample
+// with a row in `keep` (a previous build's choices()) keeps it, so that the
+// rows only grow and the rebuilding cannot cycle.
 inline constexpr double kClearanceSamples[3] = {0.25, 0.5, 0.75};
+inline constexpr double kPruneFraction = 0.5;
 
 class ClearanceSet final : public ConstraintSet {
  public:
   ClearanceSet(const Solid& solid, const Eigen::Ref<const Path>& path,
-               double clearance);
+               double clearance, bool prune = false,
+               const std::vector<int>* keep = nullptr);
   std::string name() const override { return "clearance"; }
   std::string metric() const override { return "max_segment_depth"; }
-  int num_rows() const override { return static_cast<int>(faces_.size()); }
+  int num_rows() const override { return static_cast<int>(rows_.size()); }
   int span() const override { return 2; }
-  int first_waypoint(int row) const override { return row / kSamples; }
+  int first_waypoint(int row) const override { return rows_[row] / kSamples; }
   double lower(int /*row*/) const override { return -kInfinity; }
   double upper(int /*row*/) const override { return 0.0; }
   RowEval Evaluate(int row, const Vec3* points,
                    bool derivatives) const override;
 
-  std::vector<int> choices() const override { return faces_; }
+  std::vector<int> choices() const override;
+  // Remakes the faces of the rows (not which samples have one).
   int Update(const Eigen::Ref<const Path>& path) override;
   // The face row `row` bounds.
-  int face(int row) const { return faces_[row]; }
+  int face(int row) const { return faces_[rows_[row]]; }
 
  private:
   static constexpr int kSamples = 3;
-  std::vector<int> ChooseFaces(const Eigen::Ref<const Path>& path) const;
+  // Per sample (kSamples per step): its face and first-order depth there.
+  void ChooseFaces(const Eigen::Ref<const Path>& path, std::vector<int>* faces,
+                   std::vector<double>* depths) const;
   const Solid* solid_;
   double clearance_;
-  std::vector<int> faces_;  // kSamples rows per step
+  std::vector<int> faces_;  // per sample
+  std::vector<int> rows_;   // the samples that have a row
 };
 
 }  // namespace bladepath::constraints

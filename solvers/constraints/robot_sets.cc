@@ -1,27 +1,37 @@
 #include "solvers/constraints/robot_sets.h"
 
+#include <vector>
+
 #include "solvers/constraints/clearance.h"
 #include "solvers/constraints/reach.h"
 
 namespace bladepath::constraints {
 
 ConstraintList RobotSets(const Problem& problem,
-                         const Eigen::Ref<const Path>& path) {
+                         const Eigen::Ref<const Path>& path, bool prune,
+                         const ConstraintList* previous) {
   ConstraintList sets;
   if (!problem.robot) return sets;
   const Robot& robot = *problem.robot;
   const int n = static_cast<int>(path.rows());
   sets.push_back(std::make_shared<ReachSet>(n, robot.step_max, robot.step_min));
   if (robot.clearance) {
+    std::vector<int> keep;
+    if (previous != nullptr) {
+      for (const auto& set : *previous) {
+        if (set->name() == "clearance") keep = set->choices();
+      }
+    }
     sets.push_back(
-        std::make_shared<ClearanceSet>(*problem.solid, path, *robot.clearance));
+        std::make_shared<ClearanceSet>(*problem.solid, path, *robot.clearance,
+                                       prune, keep.empty() ? nullptr : &keep));
   }
   return sets;
 }
 
 bool ChoicesChanged(const Problem& problem, const ConstraintList& sets,
-                    const Eigen::Ref<const Path>& path) {
-  const ConstraintList now = RobotSets(problem, path);
+                    const Eigen::Ref<const Path>& path, bool prune) {
+  const ConstraintList now = RobotSets(problem, path, prune, &sets);
   if (now.size() != sets.size()) return true;
   for (size_t k = 0; k < sets.size(); ++k) {
     if (now[k]->choices() != sets[k]->choices()) return true;

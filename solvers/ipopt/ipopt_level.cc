@@ -249,7 +249,8 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
     RunOutcome last;
     double energy = 0.0;
   };
-  std::optional<KktPoint> kkt;  // the last KKT point of the disjunction
+  std::optional<KktPoint> kkt;       // the last KKT point of the disjunction
+  constraints::ConstraintList sets;  // the robot's, kept from round to round
   while (out.rounds < s.max_rounds) {
     int budget = -1;
     if (total->max_iterations() >= 0) {
@@ -286,9 +287,9 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
       }
     }
     // The robot's sets (none without a robot), rebuilt with the rows.
+    sets = constraints::RobotSets(problem, *path, /*prune=*/true, &sets);
     const PathNlp nlp(solid, problem.start, problem.goal,
-                      static_cast<int>(path->rows()), rows,
-                      constraints::RobotSets(problem, *path));
+                      static_cast<int>(path->rows()), rows, sets);
     const SettledLevel* arrived_at = nullptr;
     const PathTnlp::Arrival arrival = [&](const double* x) {
       const Eigen::Map<const Path> iterate(x, path->rows() - 2, 3);
@@ -320,7 +321,8 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
     // (clearance faces) are another NLP: one more round.
     if (UpdateAssignment(solid, problem.feasibility, *path, rows,
                          out.last.lambda, faces) == 0 &&
-        !constraints::ChoicesChanged(problem, nlp.sets(), *path)) {
+        !constraints::ChoicesChanged(problem, nlp.sets(), *path,
+                                     /*prune=*/true)) {
       // A KKT point of the disjunction. If the edge moves since the last
       // one did not lower the energy, they only cycle: keep the lower one.
       const double energy = PathEnergy(*path);
