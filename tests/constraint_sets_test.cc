@@ -86,6 +86,31 @@ TEST(ConstraintSets, ClearanceDerivativesMatchFiniteDifferences) {
   EXPECT_NEAR(set.Evaluate(1, pts, false).value, 1 - r * r - 0.04 * r, 1e-14);
 }
 
+TEST(ConstraintSets, PruningDropsShallowSamplesAndKeepsEarlierRows) {
+  const Problem p = Cylinder(0.8, 3,
+                             {{"step_max", 2.0},
+                              {"foot_radius", 0.05},
+                              {"foot_tolerance", 0.002},
+                              {"clearance", 0.02}});
+  // A 0.2 rad chord (sagitta 0.005 m) and a 1.3 rad one (0.2 m).
+  Path path(3, 3);
+  path << 1.0, 0.0, 0.5, std::cos(0.2), std::sin(0.2), 0.5, std::cos(1.5),
+      std::sin(1.5), 0.5;
+  const constraints::ClearanceSet all(*p.solid, path, 0.02);
+  const constraints::ClearanceSet pruned(*p.solid, path, 0.02, true);
+  EXPECT_EQ(all.num_rows(), 6);
+  ASSERT_EQ(pruned.num_rows(), 3);
+  for (int row = 0; row < 3; ++row) EXPECT_EQ(pruned.first_waypoint(row), 1);
+  const std::vector<int> choices = pruned.choices();
+  ASSERT_EQ(choices.size(), 6u);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(choices[k], -1) << k;
+  for (int k = 3; k < 6; ++k) EXPECT_EQ(choices[k], 0) << k;
+  const std::vector<int> keep = all.choices();
+  EXPECT_EQ(
+      constraints::ClearanceSet(*p.solid, path, 0.02, true, &keep).num_rows(),
+      6);
+}
+
 TEST(ConstraintSets, PathNlpAssemblesTheSetsRows) {
   const Problem p = Cylinder(0.8, 5,
                              {{"step_max", 0.3},
