@@ -154,7 +154,7 @@ SolveResult Solver::Solve(const Problem& problem,
   }
   result.metrics = ComputeMetrics(*problem.solid, result.waypoints);
   if (problem.robot) {
-    // No solver imposes the robot's limits yet: they are judged here.
+    // Whatever a solver imposed (constraint sets), the metrics judge here.
     result.metrics.robot =
         ComputeRobotMetrics(*problem.solid, *problem.robot, result.waypoints);
   }
