@@ -114,6 +114,9 @@ void Solver::CheckCapabilities(const Problem& problem) const {
     throw InputError("feasibility", name() + " does not handle " +
                                         FeasibilityName(problem.feasibility));
   }
+  if (problem.robot && !capabilities().robot) {
+    throw InputError("robot", name() + " does not impose a robot's limits");
+  }
 }
 
 SolveResult Solver::Solve(const Problem& problem,
@@ -151,7 +154,7 @@ SolveResult Solver::Solve(const Problem& problem,
   }
   result.metrics = ComputeMetrics(*problem.solid, result.waypoints);
   if (problem.robot) {
-    // No solver imposes the robot's limits yet: they are judged here.
+    // Whatever a solver imposed (constraint sets), the metrics judge here.
     result.metrics.robot =
         ComputeRobotMetrics(*problem.solid, *problem.robot, result.waypoints);
   }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "problems/metrics.h"
+#include "solvers/constraints/robot_sets.h"
 #include "solvers/ipopt/ipopt_local.h"
 #include "solvers/ipopt/ipopt_solver.h"
 #include "solvers/ipopt/path_nlp.h"
@@ -248,7 +249,8 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
     RunOutcome last;
     double energy = 0.0;
   };
-  std::optional<KktPoint> kkt;  // the last KKT point of the disjunction
+  std::optional<KktPoint> kkt;       // the last KKT point of the disjunction
+  constraints::ConstraintList sets;  // the robot's, kept from round to round
   while (out.rounds < s.max_rounds) {
     int budget = -1;
     if (total->max_iterations() >= 0) {
@@ -273,10 +275,21 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
       out.stop = true;
       return out;
     }
-    const std::vector<ConstraintRow> rows =
+    std::vector<ConstraintRow> rows =
         BuildRows(solid, *faces, problem.feasibility, *path);
+    if (problem.robot && problem.feasibility == Feasibility::kOutside) {
+      // A held waypoint's F = 0 is a warm-start device; a robot's rows may
+      // need it off the face (clearance), so it is held by F <= 0 alone.
+      for (ConstraintRow& row : rows) {
+        if (row.kind == ConstraintRow::Kind::kEqual) {
+          row.kind = ConstraintRow::Kind::kAtMost;
+        }
+      }
+    }
+    // The robot's sets (none without a robot), rebuilt with the rows.
+    sets = constraints::RobotSets(problem, *path, /*prune=*/true, &sets);
     const PathNlp nlp(solid, problem.start, problem.goal,
-                      static_cast<int>(path->rows()), rows);
+                      static_cast<int>(path->rows()), rows, sets);
     const SettledLevel* arrived_at = nullptr;
     const PathTnlp::Arrival arrival = [&](const double* x) {
       const Eigen::Map<const Path> iterate(x, path->rows() - 2, 3);
@@ -304,8 +317,12 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
       out.stop = true;
       return out;
     }
+    // A robot's rows built with other choices than the path now makes
+    // (clearance faces) are another NLP: one more round.
     if (UpdateAssignment(solid, problem.feasibility, *path, rows,
-                         out.last.lambda, faces) == 0) {
+                         out.last.lambda, faces) == 0 &&
+        !constraints::ChoicesChanged(problem, nlp.sets(), *path,
+                                     /*prune=*/true)) {
       // A KKT point of the disjunction. If the edge moves since the last
       // one did not lower the energy, they only cycle: keep the lower one.
       const double energy = PathEnergy(*path);

@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "problems/budget.h"
 #include "problems/problem.h"
-#include "solvers/search/budget.h"
 #include "solvers/search/local_solver.h"
 
 namespace bladepath::search {

@@ -9,9 +9,9 @@
 
 #include <string>
 
+#include "problems/budget.h"
 #include "problems/problem.h"
 #include "problems/solver.h"
-#include "solvers/search/budget.h"
 #include "solvers/search/face_assignment.h"
 #include "solvers/search/local_solver.h"
 
