@@ -125,8 +125,13 @@ void AddFiguresCommand(CLI::App& app, int* exit_code) {
     }
     std::filesystem::create_directories(*dir + "/figures");
     for (const auto& [problem, list] : paths) {
-      compare::PlotPaths(LoadProblem(files[problem]), list,
+      const Problem loaded = LoadProblem(files[problem]);
+      compare::PlotPaths(loaded, list,
                          *dir + "/figures/paths-" + problem + ".png");
+      if (loaded.solid->type() == "windio_blade") {
+        compare::PlotUnwrapped(loaded, list,
+                               *dir + "/figures/unwrapped-" + problem + ".png");
+      }
     }
     compare::PlotProfile(*dir + "/time_profile.csv",
                          *dir + "/figures/profile.png");

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -37,6 +38,14 @@ std::string Quote(const std::string& s) {
 
 std::string SolidWireframe(const Solid& solid, int rings, int rays) {
   const BoundingBox& box = solid.bounding_box();
+  return SolidWireframe(solid, box.min.z(), box.max.z(), rings, rays);
+}
+
+std::string SolidWireframe(const Solid& solid, double z0, double z1, int rings,
+                           int rays) {
+  BoundingBox box = solid.bounding_box();
+  box.min.z() = std::max(box.min.z(), z0);
+  box.max.z() = std::min(box.max.z(), z1);
   const Vec3 size = box.max - box.min;
   const double reach = size.head<2>().norm();
   std::ostringstream out;
@@ -88,57 +97,6 @@ void RunGnuplot(
   if (rc != 0) throw std::runtime_error("gnuplot failed: " + first);
 }
 
-void PlotPaths(const Problem& problem, const std::vector<LabelledPath>& paths,
-               const std::string& png) {
-  std::vector<std::pair<std::string, std::string>> data = {
-      {"solid.dat", SolidWireframe(*problem.solid)}};
-  std::ostringstream plot;
-  plot << "splot 'solid.dat' with lines lc rgb '#b0b0b0' lw 0.6 notitle";
-  for (size_t i = 0; i < paths.size(); ++i) {
-    std::ostringstream text;
-    text.precision(12);
-    for (Eigen::Index k = 0; k < paths[i].path.rows(); ++k) {
-      text << paths[i].path(k, 0) << ' ' << paths[i].path(k, 1) << ' '
-           << paths[i].path(k, 2) << '\n';
-    }
-    const std::string name = "path" + std::to_string(i) + ".dat";
-    data.emplace_back(name, text.str());
-    plot << ", '" << name << "' with linespoints lw 2 pt 7 ps 0.5 title "
-         << Quote(paths[i].label);
-  }
-  std::ostringstream ends;
-  ends.precision(12);
-  ends << problem.start.x() << ' ' << problem.start.y() << ' '
-       << problem.start.z() << " s\n"
-       << problem.goal.x() << ' ' << problem.goal.y() << ' ' << problem.goal.z()
-       << " g\n";
-  data.emplace_back("ends.dat", ends.str());
-  plot << ", 'ends.dat' using 1:2:3:4 with labels offset 1,1 font ',14' "
-          "notitle\n";
-  const BoundingBox& box = problem.solid->bounding_box();
-  const Vec3 c = 0.5 * (box.min + box.max);
-  const double h = 0.5 * (box.max - box.min).maxCoeff() * 1.05;
-  std::ostringstream script;
-  script << "set terminal pngcairo noenhanced size 1500,560 font ',10'\n"
-         << "set output " << Quote(fs::absolute(png).string()) << "\n"
-         << "set multiplot layout 1,3 title "
-         << Quote("Paths on part " + problem.name) << "\n"
-         << "set xrange [" << c.x() - h << ":" << c.x() + h << "]\n"
-         << "set yrange [" << c.y() - h << ":" << c.y() + h << "]\n"
-         << "set zrange [" << c.z() - h << ":" << c.z() + h << "]\n"
-         << "set view equal xyz\nset ticslevel 0\n"
-         << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset zlabel 'z (m)'\n"
-         << "set key top left\n";
-  const char* views[] = {"60,30", "60,120", "0,0"};
-  const char* names[] = {"view 1", "view 2", "along the span"};
-  for (int v = 0; v < 3; ++v) {
-    script << "set title '" << names[v] << "'\nset view " << views[v] << "\n"
-           << (v == 2 ? "set view equal xy\n" : "") << plot.str();
-  }
-  script << "unset multiplot\n";
-  RunGnuplot(script.str(), data);
-}
-
 void PlotProfile(const std::string& profile_csv, const std::string& png) {
   std::ifstream in(profile_csv);
   if (!in) throw std::runtime_error("cannot read " + profile_csv);
@@ -165,8 +123,8 @@ void PlotProfile(const std::string& profile_csv, const std::string& png) {
   for (auto& [solver, text] : per_solver) {
     const std::string name = "profile" + std::to_string(i) + ".dat";
     data.emplace_back(name, text.str());
-    script << (i++ ? ", " : "") << "'" << name << "' with steps lw 2 title "
-           << Quote(solver);
+    script << (i++ ? ", " : "") << "'" << name << "' with steps lw 2 lc rgb '"
+           << SolverColour(solver) << "' title " << Quote(solver);
   }
   script << "\n";
   RunGnuplot(script.str(), data);

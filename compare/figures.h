@@ -4,6 +4,7 @@
 #include <utility>
 #include <vector>
 
+#include "compare/figure_style.h"
 #include "problems/problem.h"
 
 namespace bladepath::compare {
@@ -13,11 +14,11 @@ namespace bladepath::compare {
 // for sections that are star-shaped about it, as all default parts are).
 // gnuplot data: x y z per line, blank lines between polylines.
 std::string SolidWireframe(const Solid& solid, int rings = 9, int rays = 72);
+// The same between heights z0 and z1 (clipped to the bounding box).
+std::string SolidWireframe(const Solid& solid, double z0, double z1, int rings,
+                           int rays);
 
-struct LabelledPath {
-  std::string label;
-  Path path;
-};
+using LabelledPath = PathInput;
 
 // Runs gnuplot (pngcairo) on a script; data files live in a temporary
 // directory removed afterwards. Throws if gnuplot fails.
@@ -25,9 +26,18 @@ void RunGnuplot(
     const std::string& script,
     const std::vector<std::pair<std::string, std::string>>& data_files);
 
-// 3D views of the solid with each path: the analogue of the paper's Figs 6-8.
+// 3D views of the solid with each path (the analogue of the paper's Figs
+// 6-8) and the view along the span, cropped to the paths' span band, each
+// path drawn as figure_style.h says.
 void PlotPaths(const Problem& problem, const std::vector<LabelledPath>& paths,
                const std::string& png);
+
+// The blade unwrapped (windio_blade problems only; figure_unwrap.h): span
+// against arc length round the section, the largest |curvature| as a
+// colour map, edges and sides marked, the paths (figure_style.h) and, with
+// a robot, the foot's forbidden zones.
+void PlotUnwrapped(const Problem& problem, const std::vector<PathInput>& paths,
+                   const std::string& png);
 
 // Dolan-More performance profile from time_profile.csv.
 void PlotProfile(const std::string& profile_csv, const std::string& png);
