@@ -102,8 +102,8 @@ void PlotPaths(const Problem& problem,
     const double m = std::max(0.25 * (b - a), 0.005);
     wire = BladeWireframe(*loft, std::max(s0, a - m), std::min(s1, b + m));
   } else {
-    const double m = std::max(0.25 * (hi.z() - lo.z()),
-                              0.05 * (box.max.z() - box.min.z()));
+    const double m =
+        std::max(0.25 * (hi.z() - lo.z()), 0.05 * (box.max.z() - box.min.z()));
     wire = SolidWireframe(solid, lo.z() - m, hi.z() + m, 9, 72);
   }
   Extend(wire, &lo, &hi);
@@ -112,8 +112,9 @@ void PlotPaths(const Problem& problem,
   hi += pad;
   std::vector<std::pair<std::string, std::string>> data = {{"solid.dat", wire}};
   // One list of curves, drawn in 3-D (x:y:z) and in the section view (x:y).
-  std::vector<std::string> files = {"solid.dat"}, styles_of = {
-      "with lines lc rgb '#b0b0b0' lw 0.6 notitle"};
+  std::vector<std::string> files = {"solid.dat"},
+                           styles_of = {
+                               "with lines lc rgb '#b0b0b0' lw 0.6 notitle"};
   for (size_t i = 0; i < paths.size(); ++i) {
     std::ostringstream text;
     text.precision(12);
@@ -137,8 +138,8 @@ void PlotPaths(const Problem& problem,
   ends.precision(12);
   ends << problem.start.x() << ' ' << problem.start.y() << ' '
        << problem.start.z() << " start\n"
-       << problem.goal.x() << ' ' << problem.goal.y() << ' '
-       << problem.goal.z() << " goal\n";
+       << problem.goal.x() << ' ' << problem.goal.y() << ' ' << problem.goal.z()
+       << " goal\n";
   data.emplace_back("ends.dat", ends.str());
   std::ostringstream plot, section;
   plot << "splot ";
@@ -155,9 +156,15 @@ void PlotPaths(const Problem& problem,
   // span axis is compressed to keep the section readable.
   const Vec3 size = hi - lo;
   const bool equal = size.z() <= 3.0 * size.head<2>().maxCoeff();
+  // The section view keeps true shape unless a thin section would be a
+  // sliver: then y is stretched, and the title says so.
+  const double aspect = size.y() / std::max(size.x(), 1e-9);
+  const bool stretched = aspect < 0.4 || aspect > 2.5;
+  // The key sits under all three panels (at screen), in columns of up to
+  // four entries, so the panels keep one size.
+  const double key_top = 0.05 + 0.035 * std::min<size_t>(paths.size(), 4);
   std::ostringstream script;
-  // The key sits under all three panels (at screen), so they keep one size.
-  script << "set terminal pngcairo noenhanced size 1500,700 font ',10'\n"
+  script << "set terminal pngcairo noenhanced size 1500,720 font ',10'\n"
          << "set output "
          << GnuplotQuote(std::filesystem::absolute(png).string()) << "\n"
          << "set multiplot title "
@@ -171,17 +178,22 @@ void PlotPaths(const Problem& problem,
          << TickStep(size.y(), 4) << "\nset ztics " << TickStep(size.z(), 5)
          << "\nset ticslevel 0\n"
          << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset zlabel 'z (m)'\n"
-         << "set key at screen 0.02,0.13 left top Left reverse\n";
+         << "set key at screen 0.02," << key_top
+         << " left top Left reverse maxrows 4 width 2\n";
   const char* views[] = {"60,30", "60,120"};
   for (int v = 0; v < 2; ++v) {
-    script << "set size 0.33,0.82\nset origin " << 0.33 * v << ",0.13\n"
-           << "set title 'view " << v + 1 << "'\nset view " << views[v]
-           << "\n"
+    script << "set size 0.33," << 0.93 - key_top << "\nset origin " << 0.33 * v
+           << "," << key_top << "\n"
+           << "set title 'view " << v + 1 << "'\nset view " << views[v] << "\n"
            << (equal ? "set view equal xyz\n" : "set view equal xy\n")
            << plot.str() << "unset key\n";
   }
-  script << "set size 0.33,0.82\nset origin 0.66,0.13\n"
-         << "set title 'section view (along z)'\nset size ratio -1\n"
+  script << "set size 0.33," << 0.93 - key_top << "\nset origin 0.66,"
+         << key_top << "\nset title "
+         << GnuplotQuote(stretched ? "section view (along z, y stretched)"
+                                   : "section view (along z)")
+         << "\n"
+         << (stretched ? "set size ratio 0.8\n" : "set size ratio -1\n")
          << "set xlabel 'x (m)'\nset ylabel 'y (m)'\n"
          << section.str() << "unset multiplot\n";
   RunGnuplot(script.str(), data);

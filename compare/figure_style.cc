@@ -16,11 +16,15 @@ struct Entry {
 // Okabe-Ito colours, distinct for colour-blind readers; a variant of a
 // solver gets a shade of its colour. The order is the drawing order.
 constexpr Entry kTable[] = {
-    {"ipopt", "#0072b2"},        {"ipopt-alone", "#56b4e9"},
-    {"ceres", "#d55e00"},        {"ceres-alone", "#e69f00"},
-    {"nn_sa", "#009e73"},        {"nn_sa-quick", "#7fcdbb"},
+    {"ipopt", "#0072b2"},
+    {"ipopt-alone", "#56b4e9"},
+    {"ceres", "#d55e00"},
+    {"ceres-alone", "#e69f00"},
+    {"nn_sa", "#009e73"},
+    {"nn_sa-quick", "#7fcdbb"},
     {"nn_sa-rk4-step0.05", "#2c7f5f"},
-    {"ceres_energy", "#cc79a7"}, {"straight", "#555555"},
+    {"ceres_energy", "#cc79a7"},
+    {"straight", "#555555"},
     {"straight-capped", "#999999"},
 };
 constexpr int kTableSize = sizeof(kTable) / sizeof(kTable[0]);
@@ -52,7 +56,7 @@ std::vector<PathInput> InDrawingOrder(std::vector<PathInput> paths) {
 
 std::string FormatMetres(double m) {
   char buf[32];
-  if (m != 0.0 && (m < 1e-3 || m >= 1e3)) {
+  if (m != 0.0 && (m < 1e-4 || m >= 1e3)) {
     std::snprintf(buf, sizeof buf, "%.1e m", m);
   } else if (m != 0.0 && m < 0.1) {
     std::snprintf(buf, sizeof buf, "%.2g mm", m * 1e3);

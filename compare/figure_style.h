@@ -34,7 +34,7 @@ struct PathStyle {
   std::string colour;
   double max_penetration = 0.0;
   bool infeasible = false;
-  int overlaps = -1;             // index of the earlier path it lies on
+  int overlaps = -1;              // index of the earlier path it lies on
   double overlap_distance = 0.0;  // m, max waypoint distance to it
   double line_width = 2.0;
   std::string legend;
@@ -42,8 +42,8 @@ struct PathStyle {
 std::vector<PathStyle> StylePaths(const Solid& solid,
                                   const std::vector<PathInput>& paths);
 
-// A distance in metres for a legend, 2 significant digits ("2.3e-13 m",
-// "0.16 m", "4.1 mm").
+// A distance for a legend, 2 significant digits: "2.3e-13 m" below 0.1 mm,
+// "4.1 mm" below 0.1 m, else "0.16 m".
 std::string FormatMetres(double m);
 
 }  // namespace bladepath::compare

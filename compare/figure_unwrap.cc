@@ -28,8 +28,7 @@ BladeUnwrap::Section BladeUnwrap::SectionAt(double s) const {
   }
   out.leading_edge = out.cumulative[kSteps / 2];
   out.side_length = out.cumulative[kSteps];
-  const double gap =
-      (S.EvalCurve(0.0, f).p - S.EvalCurve(kTwoPi, f).p).norm();
+  const double gap = (S.EvalCurve(0.0, f).p - S.EvalCurve(kTwoPi, f).p).norm();
   out.period = out.side_length + gap;
   return out;
 }

@@ -22,9 +22,9 @@ class BladeUnwrap {
 
   struct Section {
     double s = 0.0;
-    double leading_edge = 0.0;  // u of phi = pi
-    double side_length = 0.0;   // u of phi = 2 pi
-    double period = 0.0;        // side_length + trailing-edge gap
+    double leading_edge = 0.0;       // u of phi = pi
+    double side_length = 0.0;        // u of phi = 2 pi
+    double period = 0.0;             // side_length + trailing-edge gap
     std::vector<double> cumulative;  // u at phi = 2 pi i / kSteps
   };
   static constexpr int kSteps = 4096;
@@ -37,7 +37,8 @@ class BladeUnwrap {
   // A path's points, u shifted by whole periods so that consecutive points
   // never jump by more than half a period (a path round the trailing edge
   // continues past u = 0 or u = period).
-  std::vector<Eigen::Vector2d> LocatePath(const Eigen::Ref<const Path>& path) const;
+  std::vector<Eigen::Vector2d> LocatePath(
+      const Eigen::Ref<const Path>& path) const;
 
   const BladeLoftFace& loft() const { return loft_; }
 

@@ -44,13 +44,15 @@ void PlotUnwrapped(const Problem& problem,
       u_hi = std::max(u_hi, q.x());
     }
   }
-  const auto grid = CurvatureGrid(unwrap, s0, s1, kSpans, kPoints, problem.robot);
+  const auto grid =
+      CurvatureGrid(unwrap, s0, s1, kSpans, kPoints, problem.robot);
   std::vector<BladeUnwrap::Section> sections;
   double period = 0.0, kappa_max = kKappaFloor;
   for (const auto& row : grid) {
     sections.push_back(unwrap.SectionAt(row.front().s));
     period = std::max(period, sections.back().period);
-    for (const CurvatureSample& c : row) kappa_max = std::max(kappa_max, c.kappa);
+    for (const CurvatureSample& c : row)
+      kappa_max = std::max(kappa_max, c.kappa);
   }
   u_hi = std::max(u_hi, period);
   const bool capped = kappa_max > kKappaCap;
@@ -123,7 +125,8 @@ void PlotUnwrapped(const Problem& problem,
   if (!located.empty()) {
     ends << located[0].front().x() << ' ' << located[0].front().y()
          << " 0 start\n"
-         << located[0].back().x() << ' ' << located[0].back().y() << " 0 goal\n";
+         << located[0].back().x() << ' ' << located[0].back().y()
+         << " 0 goal\n";
   }
   data.emplace_back("ends.dat", ends.str());
   plot << ", 'ends.dat' using 1:2:3:4 with labels offset 0,1 font ',11' "
@@ -147,15 +150,15 @@ void PlotUnwrapped(const Problem& problem,
     const double shift = k * mid.period;
     label("suction side", 0.5 * mid.leading_edge + shift);
     label("LE", mid.leading_edge + shift);
-    label("pressure side",
-          0.5 * (mid.leading_edge + mid.side_length) + shift);
+    label("pressure side", 0.5 * (mid.leading_edge + mid.side_length) + shift);
     label("TE", 0.5 * (mid.side_length + mid.period) + shift);
   }
   std::ostringstream script;
   script << "set terminal pngcairo noenhanced size 1400,800 font ',10'\n"
-         << "set output " << GnuplotQuote(std::filesystem::absolute(png).string())
+         << "set output "
+         << GnuplotQuote(std::filesystem::absolute(png).string()) << "\n"
+         << "set title " << GnuplotQuote("Unwrapped blade: " + problem.name)
          << "\n"
-         << "set title " << GnuplotQuote("Unwrapped blade: " + problem.name) << "\n"
          << "set view map\nset pm3d map corners2color c1\nset pm3d at b\n"
          << "set palette defined (0 '#ffffff', 1 '#bdbdbd', 2 '#737373', 3 "
             "'#252525')\n"
