@@ -5,6 +5,7 @@
 #include <climits>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 
@@ -12,6 +13,7 @@
 #include "compare/figures.h"
 #include "compare/runner.h"
 #include "compare/tables.h"
+#include "problems/result_io.h"
 #include "problems/types.h"
 
 namespace bladepath {
@@ -171,6 +173,39 @@ void AddPlotCommands(CLI::App& app, int* exit_code) {
   trace->add_option("--out", (*t)[2], "PNG file")->required();
   trace->callback([t, exit_code] {
     compare::PlotTraceSnapshots(LoadProblem((*t)[0]), (*t)[1], (*t)[2]);
+    *exit_code = kExitOk;
+  });
+  CLI::App* paths = app.add_subcommand(
+      "plot-paths",
+      "Plot result files of one problem as `figures` does: "
+      "DIR/paths-<problem>.png and, on a blade, DIR/unwrapped-<problem>.png");
+  struct PathsArgs {
+    std::string problem, out;
+    std::vector<std::string> results;
+  };
+  auto a = std::make_shared<PathsArgs>();
+  paths->add_option("problem", a->problem, "Problem file")->required();
+  paths->add_option("results", a->results, "Result JSON files (solve --out)")
+      ->required();
+  paths->add_option("--out-dir", a->out, "Directory of the PNG files")
+      ->required();
+  paths->callback([a, exit_code] {
+    const Problem problem = LoadProblem(a->problem);
+    std::vector<compare::LabelledPath> list;
+    for (const std::string& file : a->results) {
+      // The waypoints are read and checked before anything is drawn.
+      const Path p = LoadInitialPath(file, problem, file);
+      const nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
+      const bool named = j.contains("solver") && j["solver"].is_string();
+      list.push_back({named ? j["solver"].get<std::string>() : file, p});
+    }
+    std::filesystem::create_directories(a->out);
+    compare::PlotPaths(problem, list,
+                       a->out + "/paths-" + problem.name + ".png");
+    if (problem.solid->type() == "windio_blade") {
+      compare::PlotUnwrapped(problem, list,
+                             a->out + "/unwrapped-" + problem.name + ".png");
+    }
     *exit_code = kExitOk;
   });
 }

@@ -157,7 +157,7 @@ void PlotPaths(const Problem& problem,
   const Vec3 size = hi - lo;
   const bool equal = size.z() <= 3.0 * size.head<2>().maxCoeff();
   // The section view keeps true shape unless a thin section would be a
-  // sliver: then y is stretched, and the title says so.
+  // sliver: then the panel is not to scale, and the title says so.
   const double aspect = size.y() / std::max(size.x(), 1e-9);
   const bool stretched = aspect < 0.4 || aspect > 2.5;
   // The key sits under all three panels (at screen), in columns of up to
@@ -190,7 +190,7 @@ void PlotPaths(const Problem& problem,
   }
   script << "set size 0.33," << 0.93 - key_top << "\nset origin 0.66,"
          << key_top << "\nset title "
-         << GnuplotQuote(stretched ? "section view (along z, y stretched)"
+         << GnuplotQuote(stretched ? "section view (along z, not to scale)"
                                    : "section view (along z)")
          << "\n"
          << (stretched ? "set size ratio 0.8\n" : "set size ratio -1\n")

@@ -154,7 +154,7 @@ void PlotUnwrapped(const Problem& problem,
     label("TE", 0.5 * (mid.side_length + mid.period) + shift);
   }
   std::ostringstream script;
-  script << "set terminal pngcairo noenhanced size 1400,800 font ',10'\n"
+  script << "set terminal pngcairo noenhanced size 1400,860 font ',10'\n"
          << "set output "
          << GnuplotQuote(std::filesystem::absolute(png).string()) << "\n"
          << "set title " << GnuplotQuote("Unwrapped blade: " + problem.name)
@@ -172,7 +172,9 @@ void PlotUnwrapped(const Problem& problem,
          << "set xlabel 'u: arc length round the section from the suction "
             "side trailing edge (m)'\n"
          << "set ylabel 'span s (windIO, 0 root to 1 tip)'\n"
-         << "unset ztics\nset key below left Left reverse\n"
+         << "unset ztics\nset bmargin 9\nset key at screen 0.08,0.13 left top "
+            "Left "
+            "reverse maxrows 3 width 2\n"
          << labels.str() << plot.str();
   RunGnuplot(script.str(), data);
 }
