@@ -184,7 +184,8 @@ void PlotPaths(const Problem& problem,
   for (int v = 0; v < 2; ++v) {
     script << "set size 0.33," << 0.93 - key_top << "\nset origin " << 0.33 * v
            << "," << key_top << "\n"
-           << "set title 'view " << v + 1 << "'\nset view " << views[v] << "\n"
+           << "set title 'view " << v + 1 << "'\nset view " << views[v]
+           << ",0.85\n"
            << (equal ? "set view equal xyz\n" : "set view equal xy\n")
            << plot.str() << "unset key\n";
   }

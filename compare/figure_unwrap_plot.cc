@@ -16,8 +16,9 @@ namespace {
 
 constexpr int kSpans = 121;
 constexpr int kPoints = 360;
-// Curvature below this (1/m) is drawn as the palette's lowest colour, above
-// the cap (trailing-edge corners, where it is undefined) as its highest.
+// One colour scale for every blade figure: curvature below the floor (1/m)
+// is drawn as the palette's lowest colour, above the cap (trailing-edge
+// corners, where it is undefined) as its highest.
 constexpr double kKappaFloor = 0.05;
 constexpr double kKappaCap = 200.0;
 
@@ -47,16 +48,12 @@ void PlotUnwrapped(const Problem& problem,
   const auto grid =
       CurvatureGrid(unwrap, s0, s1, kSpans, kPoints, problem.robot);
   std::vector<BladeUnwrap::Section> sections;
-  double period = 0.0, kappa_max = kKappaFloor;
+  double period = 0.0;
   for (const auto& row : grid) {
     sections.push_back(unwrap.SectionAt(row.front().s));
     period = std::max(period, sections.back().period);
-    for (const CurvatureSample& c : row)
-      kappa_max = std::max(kappa_max, c.kappa);
   }
   u_hi = std::max(u_hi, period);
-  const bool capped = kappa_max > kKappaCap;
-  kappa_max = std::min(kappa_max, kKappaCap);
   // Whole periods the paths reach beyond [0, period]: the map repeats there.
   const int k_lo = static_cast<int>(std::floor(u_lo / period));
   const int k_hi = static_cast<int>(std::ceil(u_hi / period)) - 1;
@@ -132,8 +129,11 @@ void PlotUnwrapped(const Problem& problem,
   plot << ", 'ends.dat' using 1:2:3:4 with labels offset 0,1 font ',11' "
           "notitle\n";
   // Side and edge names along the section they are written at.
-  const double s_label = s0 + 0.97 * (s1 - s0);
-  const BladeUnwrap::Section mid = unwrap.SectionAt(s_label);
+  // Near the top or the bottom of the view, whichever section is wider.
+  const BladeUnwrap::Section top = unwrap.SectionAt(s0 + 0.97 * (s1 - s0));
+  const BladeUnwrap::Section bottom = unwrap.SectionAt(s0 + 0.03 * (s1 - s0));
+  const BladeUnwrap::Section mid = top.period >= bottom.period ? top : bottom;
+  const double s_label = mid.s;
   const double pad = 0.02 * period;
   const double x_lo = std::min(0.0, u_lo) - pad;
   const double x_hi = std::max(u_hi, period) + pad;
@@ -160,12 +160,12 @@ void PlotUnwrapped(const Problem& problem,
          << "set title " << GnuplotQuote("Unwrapped blade: " + problem.name)
          << "\n"
          << "set view map\nset pm3d map corners2color c1\nset pm3d at b\n"
-         << "set palette defined (0 '#ffffff', 1 '#bdbdbd', 2 '#737373', 3 "
-            "'#252525')\n"
-         << "set logscale cb\nset cbrange [" << kKappaFloor << ":" << kappa_max
+         << "set palette defined (0 '#ffffff', 1 '#e0e0e0', 2 '#a0a0a0', 3 "
+            "'#404040')\n"
+         << "set logscale cb\nset cbrange [" << kKappaFloor << ":" << kKappaCap
          << "]\nset cblabel "
-         << GnuplotQuote(std::string("largest |principal curvature| (1/m)") +
-                         (capped ? ", capped" : ""))
+         << GnuplotQuote("largest |principal curvature| (1/m; top colour " +
+                         std::to_string(int(kKappaCap)) + " and above)")
          << "\n"
          << "set xrange [" << x_lo << ":" << x_hi << "]\n"
          << "set yrange [" << s0 << ":" << s1 << "]\n"
