@@ -163,6 +163,12 @@ void PlotPaths(const Problem& problem,
   // The key sits under all three panels (at screen), in columns of up to
   // four entries, so the panels keep one size.
   const double key_top = 0.05 + 0.035 * std::min<size_t>(paths.size(), 4);
+  // Ticks in proportion to an axis' drawn length, so a thin axis is not
+  // crowded with labels.
+  const double widest = size.maxCoeff();
+  auto ticks = [&](double extent) {
+    return std::max(1, static_cast<int>(std::lround(5.0 * extent / widest)));
+  };
   std::ostringstream script;
   script << "set terminal pngcairo noenhanced size 1500,720 font ',10'\n"
          << "set output "
@@ -174,8 +180,9 @@ void PlotPaths(const Problem& problem,
          << "set xrange [" << lo.x() << ":" << hi.x() << "]\n"
          << "set yrange [" << lo.y() << ":" << hi.y() << "]\n"
          << "set zrange [" << lo.z() << ":" << hi.z() << "]\n"
-         << "set xtics " << TickStep(size.x(), 3) << "\nset ytics "
-         << TickStep(size.y(), 4) << "\nset ztics " << TickStep(size.z(), 5)
+         << "set xtics " << TickStep(size.x(), ticks(size.x()))
+         << "\nset ytics " << TickStep(size.y(), ticks(size.y()))
+         << "\nset ztics " << TickStep(size.z(), equal ? ticks(size.z()) : 5)
          << "\nset ticslevel 0\n"
          << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset zlabel 'z (m)'\n"
          << "set key at screen 0.02," << key_top
@@ -196,6 +203,7 @@ void PlotPaths(const Problem& problem,
          << "\n"
          << (stretched ? "set size ratio 0.8\n" : "set size ratio -1\n")
          << "set xlabel 'x (m)'\nset ylabel 'y (m)'\n"
+         << "set xtics autofreq\nset ytics autofreq\n"
          << section.str() << "unset multiplot\n";
   RunGnuplot(script.str(), data);
 }

@@ -71,4 +71,6 @@ rm -f "$trace"
 # the middle part's escape order (Figure 7).
 python3 scripts/nn_sa_defaults.py "$BIN"
 python3 scripts/nn_sa_escape_order.py "$BIN"
+# The robot's forbidden foot zones on IEA-15 (docs/figures.md).
+"$ROOT/scripts/make_figures.sh" --robot
 echo "results regenerated" >&2
