@@ -155,7 +155,7 @@ void PlotPaths(const Problem& problem,
   // True shape where the band is not much taller than it is wide; else the
   // span axis is compressed to keep the section readable.
   const Vec3 size = hi - lo;
-  const bool equal = size.z() <= 3.0 * size.head<2>().maxCoeff();
+  const bool equal = size.z() <= 2.0 * size.head<2>().maxCoeff();
   // The section view keeps true shape unless a thin section would be a
   // sliver: then the panel is not to scale, and the title says so.
   const double aspect = size.y() / std::max(size.x(), 1e-9);
