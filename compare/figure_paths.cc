@@ -165,7 +165,8 @@ void PlotPaths(const Problem& problem,
   const double key_top = 0.05 + 0.035 * std::min<size_t>(paths.size(), 4);
   // Ticks in proportion to an axis' drawn length, so a thin axis is not
   // crowded with labels.
-  const double widest = size.maxCoeff();
+  // Compressed, z is drawn no longer than x and y.
+  const double widest = equal ? size.maxCoeff() : size.head<2>().maxCoeff();
   auto ticks = [&](double extent) {
     return std::max(1, static_cast<int>(std::lround(5.0 * extent / widest)));
   };
