@@ -103,6 +103,8 @@ void PlotProfile(const std::string& profile_csv, const std::string& png) {
   std::string line;
   std::getline(in, line);
   std::map<std::string, std::ostringstream> per_solver;
+  std::map<std::string, std::string> last_rho;
+  double tau_max = 2.0;
   while (std::getline(in, line)) {
     std::stringstream ls(line);
     std::string tau, solver, rho;
@@ -110,6 +112,13 @@ void PlotProfile(const std::string& profile_csv, const std::string& png) {
     std::getline(ls, solver, ',');
     std::getline(ls, rho, ',');
     per_solver[solver] << tau << ' ' << rho << '\n';
+    last_rho[solver] = rho;
+    tau_max = std::max(tau_max, std::stod(tau));
+  }
+  // Each curve runs on to the right edge: its fraction holds from its last
+  // step on (a single step would draw nothing).
+  for (auto& [solver, text] : per_solver) {
+    text << tau_max << ' ' << last_rho[solver] << '\n';
   }
   std::vector<std::pair<std::string, std::string>> data;
   std::ostringstream script;
