@@ -4,7 +4,7 @@
 #include <optional>
 #include <vector>
 
-#include "problems/blade_loft.h"
+#include "problems/blade/blade_loft.h"
 #include "problems/robot.h"
 #include "problems/solid.h"
 

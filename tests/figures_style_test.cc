@@ -12,7 +12,7 @@
 
 #include "compare/figure_style.h"
 #include "compare/figure_unwrap.h"
-#include "problems/blade_solid.h"
+#include "problems/blade/blade_solid.h"
 #include "problems/metrics.h"
 #include "problems/solid.h"
 #include "tests/blade_examples.h"
