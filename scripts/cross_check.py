@@ -7,7 +7,8 @@ Prints, per backend, the cases where it failed or is more than 1e-8 relative
 above the best feasible converged energy of all backends. Run from the
 repository root after building: scripts/cross_check.py [COUNT] [SEED] [off],
 where "off" turns the shared cut search and discrete start off; XC_SET
-(space-separated KEY=VALUE) adds --set options to the solvers they name;
+(space-separated KEY=VALUE) adds --set options to the solvers they name
+(search.* keys to every backend);
 XC_DIR (default /tmp/xc) is where the problem files are written; XC_BIN
 (default build/apps/bladepath) is the binary that solves them; XC_OUT (optional)
 names a JSON file that gets every run's energy, status and iterations, keyed by
@@ -68,7 +69,8 @@ for family in (cone, middle):
             e = {}
             for s in SOLVERS:
                 extra = [a for kv in os.environ.get("XC_SET", "").split()
-                         if kv.startswith(s + ".") for a in ("--set", kv)]
+                         if kv.startswith((s + ".", "search."))
+                         for a in ("--set", kv)]
                 if OFF:
                     for key in ("cut_search", "discrete_start"):
                         extra += ["--set", f"search.{key}=false"]
