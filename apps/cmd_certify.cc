@@ -87,6 +87,7 @@ void AddCertifyCommand(CLI::App& app, int* exit_code) {
     if (!r.reason.empty()) j["reason"] = r.reason;
     j["method"] = r.method;
     j["nodes"] = r.nodes;
+    j["spatial_splits"] = r.spatial_splits;
     j["newton_steps"] = r.newton_steps;
     j["wall_time_ms"] = r.wall_time_ms;
     j["cpu_time_ms"] = r.cpu_time_ms;

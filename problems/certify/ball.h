@@ -15,4 +15,10 @@ namespace bladepath::certify {
 bool BallExcludes(const QuadricPath& qp, int free_waypoint, int face,
                   double energy);
 
+// The same ball's range of a.p (a as stored): every path with E <= energy
+// has a.p_i in [lo, hi], proven with rounding allowances (the range a
+// spatial split starts from).
+bool BallRange(const QuadricPath& qp, int free_waypoint, const Vec3& a,
+               double energy, double* lo, double* hi);
+
 }  // namespace bladepath::certify

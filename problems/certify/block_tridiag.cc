@@ -128,12 +128,13 @@ double BlockTridiagCholesky::LogDet() const {
 
 double VerifiedMinEigenvalue(const std::vector<Mat3>& diag,
                              const std::vector<Mat3>& diag_abs, double off,
-                             double shift) {
+                             double shift, int roundings) {
   if (!(shift > 0.0) || !std::isfinite(shift)) return 0.0;
   const int m = static_cast<int>(diag.size());
   std::vector<Mat3> shifted(diag);
   // E1: the entries of H - shift I as computed differ from the exact ones
-  // by at most gamma_3 (|terms| + shift) each; its 2-norm is at most its
+  // by at most gamma_k (|terms| + shift) each, k = roundings (3 for one
+  // row per waypoint: its product, its sum and the shift); its 2-norm is at most its
   // largest absolute row sum (only the diagonal blocks carry error).
   double row_abs_max = 0.0;
   double diag_max = 0.0;
@@ -155,7 +156,8 @@ double VerifiedMinEigenvalue(const std::vector<Mat3>& diag,
   // 1.01 factors for their own rounding.
   const double g = Gamma(16);
   const double chol_err = 11.0 * g / (1.0 - g) * diag_max * 1.01;
-  const double entry_err = Gamma(3) * row_abs_max * 1.01;
+  const double entry_err =
+      Gamma(std::max(3, roundings)) * row_abs_max * 1.01;
   const double margin =
       AboveRounded(chol_err + entry_err + 3 * m * kUnderflowAllowance);
   const double mu = BelowRounded(shift - margin);

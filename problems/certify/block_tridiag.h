@@ -35,11 +35,12 @@ class BlockTridiagCholesky {
 
 // A rigorous lower bound mu > 0 on lambda_min(H) for the exact matrix whose
 // floating-point entries were `diag` (each entry d_jk computed with at most
-// 3 roundings from terms whose magnitudes sum to at most diag_abs[i](j, k))
+// `roundings` (at least 3) roundings, the shift's included, from terms
+// whose magnitudes sum to at most diag_abs[i](j, k))
 // and the exact off-diagonal blocks off * I, from the floating Cholesky of
 // H - shift I. Returns 0 if that Cholesky fails or the margin exceeds shift.
 double VerifiedMinEigenvalue(const std::vector<Mat3>& diag,
                              const std::vector<Mat3>& diag_abs, double off,
-                             double shift);
+                             double shift, int roundings = 3);
 
 }  // namespace bladepath::certify

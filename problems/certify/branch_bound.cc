@@ -4,6 +4,8 @@
 #include <cmath>
 #include <ctime>
 #include <queue>
+#include <cstdio>
+#include <cstdlib>
 
 #include "problems/certify/ball.h"
 #include "problems/metrics.h"
@@ -16,6 +18,7 @@ constexpr double kFeasibleTol = 1e-9;
 struct Pending {
   int node;
   Assignment sigma;
+  std::vector<Cut> cuts;
   // The parent's proof, valid for this node too (a subset of its paths):
   // its multipliers with 0 at the newly fixed waypoint.
   Eigen::VectorXd lambda;
@@ -24,6 +27,8 @@ struct Pending {
   // Warm start for the newly fixed waypoint's multiplier (the proof above
   // keeps 0 there): the KKT estimate where the incumbent lies on its face.
   double warm_new = 0.0;
+  // The multipliers the parent ended with (warm start of a spatial child).
+  Eigen::VectorXd warm;
   bool operator<(const Pending& o) const { return bound > o.bound; }
 };
 
@@ -178,12 +183,13 @@ BranchBoundResult BranchAndBound(const Problem& problem,
 
   std::priority_queue<Pending> queue;
   res.tree.push_back(TreeNode{});
-  queue.push(Pending{0, Assignment(m, -1), Eigen::VectorXd::Zero(m), 0.0,
-                     -std::numeric_limits<double>::infinity()});
+  queue.push(Pending{0, Assignment(m, -1), {}, Eigen::VectorXd::Zero(m), 0.0,
+                     -std::numeric_limits<double>::infinity(), 0.0, {}});
   bool stuck = false;
   std::string stuck_reason;
   auto close_as_parent = [&](const Pending& p) {
-    res.leaves.push_back(Leaf{p.node, p.sigma, p.lambda, p.shift, p.bound});
+    res.leaves.push_back(
+        Leaf{p.node, p.sigma, p.cuts, p.lambda, p.shift, p.bound});
   };
   while (!queue.empty()) {
     if (queue.top().bound >= threshold()) break;  // every rest is closed
@@ -200,18 +206,26 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     Leaf proof;
     int branch = -1;
     bool closed = false;
-    Eigen::VectorXd warm = cur.lambda;
-    if (cur.node > 0) warm[res.tree[cur.node].waypoint] = cur.warm_new;
+    Eigen::VectorXd warm = cur.warm.size() ? cur.warm : cur.lambda;
+    if (cur.node > 0 && res.tree[cur.node].face >= 0) {
+      warm[res.tree[cur.node].waypoint] = cur.warm_new;
+    }
+    Eigen::VectorXd last_lambda;
+    Path last_minimiser;
     for (const bool early : {true, false}) {
       DualOptions dopt;
       dopt.stop_above = threshold();
       dopt.stop_if_unreachable = early && std::isfinite(dopt.stop_above);
-      const DualResult r = MaximiseDual(qp, cur.sigma, warm, dopt);
+      const DualResult r = MaximiseDual(qp, cur.sigma, cur.cuts, warm, dopt);
       res.newton_steps += r.newton_steps;
       warm = r.lambda;
-      proof = Leaf{cur.node, cur.sigma, r.lambda, r.sound.shift, r.sound.bound};
+      last_lambda = r.lambda;
+      last_minimiser = r.minimiser;
+      proof = Leaf{cur.node,       cur.sigma,     cur.cuts,
+                   r.lambda,       r.sound.shift, r.sound.bound};
       if (!r.sound.valid || !(r.sound.bound >= cur.bound)) {
-        proof = Leaf{cur.node, cur.sigma, cur.lambda, cur.shift, cur.bound};
+        proof = Leaf{cur.node,   cur.sigma, cur.cuts,
+                     cur.lambda, cur.shift, cur.bound};
       }
       if (r.minimiser.rows() == problem.num_waypoints) {
         Path feasible;
@@ -251,26 +265,69 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       // Every constraint left out holds at the relaxed minimiser: the
       // gap is a duality gap of this assignment (e.g. a wrap about pi or
       // more round a convex face), which face branching cannot close.
-      stuck = true;
-      stuck_reason =
-          "duality gap at a node whose relaxed minimiser satisfies every "
-          "constraint (a wrap about pi or more needs spatial branching)";
-      res.leaves.push_back(proof);
+      // Split the waypoint where it lives: two slabs, each child's with
+      // its own multiplier.
+      SpatialSplit split;
+      if (!ChooseSplit(qp, cur.sigma, cur.cuts, last_lambda, last_minimiser,
+                       threshold(), &split)) {
+        stuck = true;
+        stuck_reason =
+            "duality gap at a node whose relaxed minimiser satisfies every "
+            "constraint, and no exact spatial split of it was found";
+        res.leaves.push_back(proof);
+        continue;
+      }
+      ++res.spatial_splits;
+      if (std::getenv("SPATIAL_DEBUG2")) {
+        std::fprintf(stderr, "node %d E(x)=%.9g bound %.9g\n", cur.node, PathEnergy(last_minimiser), proof.bound);
+        for (int i = 0; i < m; ++i) {
+          const Vec3 x = last_minimiser.row(i + 1).transpose();
+          double f = 0;
+          if (cur.sigma[i] >= 0) { const QuadricCoefficients& q = qp.faces[cur.sigma[i]]; f = x.dot(q.A * x) + q.b.dot(x) + q.c; }
+          std::fprintf(stderr, "  %d face %d lam %.3g F %.3g x %.4f %.4f %.4f\n", i, cur.sigma[i], last_lambda[i], f, x[0], x[1], x[2]);
+        }
+        for (size_t k = 0; k < cur.cuts.size(); ++k) std::fprintf(stderr, "  cut %zu w %d mu %.3g\n", k, cur.cuts[k].waypoint, last_lambda[m + k]);
+      }
+      if (std::getenv("SPATIAL_DEBUG")) {
+        std::fprintf(stderr, "node %d bound %.9g thr %.9g split w %d a %.3f %.3f %.3f [%.6g %.6g %.6g] cuts %zu ball %d\n", cur.node, proof.bound, threshold(), split.waypoint, split.a[0], split.a[1], split.a[2], split.lo, split.at, split.hi, cur.cuts.size(), (int)split.from_ball);
+      }
+      TreeNode& node = res.tree[cur.node];
+      node.branch = split.waypoint;
+      node.spatial = true;
+      node.split = split;
+      for (int side = 0; side < 2; ++side) {
+        const int id = static_cast<int>(res.tree.size());
+        res.tree.push_back(
+            TreeNode{cur.node, split.waypoint, -1, -1, {}, false, {}});
+        res.tree[cur.node].children.push_back(id);
+        Pending child{id,          cur.sigma,   cur.cuts,
+                      proof.lambda, proof.shift, proof.bound, 0.0, {}};
+        child.cuts.push_back(Cut{split.waypoint, split.a,
+                                 side == 0 ? split.lo : split.at,
+                                 side == 0 ? split.at : split.hi});
+        child.lambda.conservativeResize(child.lambda.size() + 1);
+        child.lambda[child.lambda.size() - 1] = 0.0;
+        child.warm = last_lambda;
+        child.warm.conservativeResize(last_lambda.size() + 1);
+        child.warm[last_lambda.size()] = 0.0;
+        queue.push(std::move(child));
+      }
       continue;
     }
     res.tree[cur.node].branch = branch;
     for (int f = 0; f < faces; ++f) {
       const int id = static_cast<int>(res.tree.size());
-      res.tree.push_back(TreeNode{cur.node, branch, f, -1, {}});
+      res.tree.push_back(TreeNode{cur.node, branch, f, -1, {}, false, {}});
       res.tree[cur.node].children.push_back(id);
-      Pending child{id, cur.sigma, proof.lambda, proof.shift, proof.bound};
+      Pending child{id,           cur.sigma,   cur.cuts,
+                    proof.lambda, proof.shift, proof.bound, 0.0, {}};
       child.sigma[branch] = f;
       child.lambda[branch] = 0.0;
       child.warm_new = KktEstimate(qp, res.best_path, branch, f, size);
       const double energy = threshold();
       if (BallExcludes(qp, branch, f, energy)) {
-        res.leaves.push_back(
-            Leaf{id, child.sigma, Eigen::VectorXd(), 0.0, energy, branch});
+        res.leaves.push_back(Leaf{id, child.sigma, child.cuts,
+                                  Eigen::VectorXd(), 0.0, energy, branch});
         continue;
       }
       queue.push(std::move(child));
@@ -284,6 +341,12 @@ BranchBoundResult BranchAndBound(const Problem& problem,
   res.lower_bound = std::numeric_limits<double>::infinity();
   for (const Leaf& l : res.leaves) {
     res.lower_bound = std::min(res.lower_bound, l.bound);
+  }
+  // A split from a ball covers the paths with E <= its energy only.
+  for (const TreeNode& n : res.tree) {
+    if (n.spatial && n.split.from_ball) {
+      res.lower_bound = std::min(res.lower_bound, n.split.range_energy);
+    }
   }
   const double gap = (res.upper_bound - res.lower_bound) / res.upper_bound;
   if (std::isfinite(res.upper_bound) && gap <= options.tol) {

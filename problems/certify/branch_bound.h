@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "problems/certify/dual_bound.h"
+#include "problems/certify/spatial.h"
 #include "problems/problem.h"
 
 namespace bladepath::certify {
@@ -19,14 +20,20 @@ struct BranchBoundOptions {
 };
 
 // One node of the proof tree. The root constrains no waypoint; every other
-// node fixes `face` at `waypoint` on top of its parent's assignment. A
-// branched node's children fix `branch` to every face, once each.
+// node fixes `face` at `waypoint` on top of its parent's assignment, or
+// (face -1, a child of a spatial split) adds the cut its parent's split
+// gives it. A branched node's children fix `branch` to every face, once
+// each; a spatially split node (`spatial`) has two children, the first
+// confining `branch` to a.p in [split.lo, split.at], the second to
+// [split.at, split.hi].
 struct TreeNode {
   int parent = -1;
   int waypoint = -1;
   int face = -1;
   int branch = -1;  // -1: a leaf
   std::vector<int> children;
+  bool spatial = false;
+  SpatialSplit split;
 };
 
 // A leaf's proof: the dual bound of its assignment at these multipliers,
@@ -36,7 +43,8 @@ struct TreeNode {
 struct Leaf {
   int node = 0;
   Assignment sigma;
-  Eigen::VectorXd lambda;
+  std::vector<Cut> cuts;   // the node's cuts, in the order of its ancestors
+  Eigen::VectorXd lambda;  // per free waypoint, then per cut
   double shift = 0.0;
   double bound = 0.0;
   int ball_waypoint = -1;
@@ -50,6 +58,7 @@ struct BranchBoundResult {
   std::string reason;  // why not certified, if not
   double lower_bound = -std::numeric_limits<double>::infinity();
   double upper_bound = std::numeric_limits<double>::infinity();
+  long spatial_splits = 0;  // nodes split spatially
   Path best_path;         // the upper bound's path (empty if none found)
   long nodes = 0;         // dual bounds computed
   long newton_steps = 0;  // over all nodes
@@ -60,8 +69,11 @@ struct BranchBoundResult {
 };
 
 // Branch and bound over which face holds each free waypoint (outside: some
-// F_m(p_i) <= 0; on_surface: some F_m(p_i) = 0). lower_bound is the minimum
-// of the leaves' verified bounds, a rigorous bound on the optimum.
+// F_m(p_i) <= 0; on_surface: some F_m(p_i) = 0), and spatially (a slab of
+// one waypoint, spatial.h) where a node's relaxed minimiser is feasible
+// but its bound is not tight. lower_bound is the minimum of the leaves'
+// verified bounds and of the energies of the balls spatial splits start
+// from, a rigorous bound on the optimum.
 BranchBoundResult BranchAndBound(const Problem& problem,
                                  const BranchBoundOptions& options = {});
 

@@ -23,12 +23,23 @@ nlohmann::json MakeCertificate(const Problem& problem,
   nlohmann::json tree = nlohmann::json::array();
   for (size_t k = 0; k < result.tree.size(); ++k) {
     const TreeNode& n = result.tree[k];
-    tree.push_back({{"id", k},
-                    {"parent", n.parent},
-                    {"waypoint", n.waypoint},
-                    {"face", n.face},
-                    {"branch", n.branch},
-                    {"children", n.children}});
+    nlohmann::json node = {{"id", k},
+                           {"parent", n.parent},
+                           {"waypoint", n.waypoint},
+                           {"face", n.face},
+                           {"branch", n.branch},
+                           {"children", n.children}};
+    if (n.spatial) {
+      const SpatialSplit& s = n.split;
+      node["split"] = {
+          {"direction", {s.a[0], s.a[1], s.a[2]}},
+          {"lo", s.lo},
+          {"at", s.at},
+          {"hi", s.hi},
+          {"range_energy", s.from_ball ? nlohmann::json(s.range_energy)
+                                       : nlohmann::json(nullptr)}};
+    }
+    tree.push_back(node);
   }
   c["tree"] = tree;
   nlohmann::json leaves = nlohmann::json::array();
@@ -40,13 +51,17 @@ nlohmann::json MakeCertificate(const Problem& problem,
                         {"bound", l.bound}});
       continue;
     }
-    leaves.push_back({{"node", l.node},
-                      {"faces", l.sigma},
-                      {"multipliers",
-                       std::vector<double>(l.lambda.data(),
-                                           l.lambda.data() + l.lambda.size())},
-                      {"shift", l.shift},
-                      {"bound", l.bound}});
+    const int m = static_cast<int>(l.sigma.size());
+    leaves.push_back(
+        {{"node", l.node},
+         {"faces", l.sigma},
+         {"multipliers",
+          std::vector<double>(l.lambda.data(), l.lambda.data() + m)},
+         {"cut_multipliers",
+          std::vector<double>(l.lambda.data() + m,
+                              l.lambda.data() + l.lambda.size())},
+         {"shift", l.shift},
+         {"bound", l.bound}});
   }
   c["leaves"] = leaves;
   return c;

@@ -8,7 +8,7 @@
 namespace bladepath::certify {
 
 inline constexpr const char* kCertificateFormat = "bladepath-certificate";
-inline constexpr int kCertificateVersion = 1;
+inline constexpr int kCertificateVersion = 2;
 
 // What `bladepath certify` reports: the branch and bound's result, the
 // method that produced it and its certificate (null if none).
@@ -18,8 +18,9 @@ struct CertifyResult : BranchBoundResult {
 };
 
 // The certificate of a branch and bound: the problem as quadrics, the proof
-// tree (each branched node's children fix its waypoint to every face), and
-// per leaf its assignment, multipliers, shift and claimed bound.
+// tree (each branched node's children fix its waypoint to every face, or
+// split it spatially in two slabs), and per leaf its assignment, its
+// face and cut multipliers, shift and claimed bound.
 nlohmann::json MakeCertificate(const Problem& problem,
                                const BranchBoundResult& result);
 

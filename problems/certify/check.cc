@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "problems/certify/ball.h"
+#include "problems/certify/certificate.h"
 #include "problems/certify/dual_bound.h"
 #include "problems/problem.h"
 
@@ -38,9 +39,10 @@ double Real(const nlohmann::json& v, const std::string& where) {
 }
 
 double Check(const nlohmann::json& c, int* leaf_count) {
-  if (Field(c, "format", "certificate") != "bladepath-certificate" ||
-      Int(c, "version", "certificate") != 1) {
-    throw Reject{"not a bladepath certificate of version 1"};
+  if (Field(c, "format", "certificate") != kCertificateFormat ||
+      Int(c, "version", "certificate") != kCertificateVersion) {
+    throw Reject{"not a bladepath certificate of version " +
+                 std::to_string(kCertificateVersion)};
   }
   Problem problem;
   try {
@@ -54,50 +56,115 @@ double Check(const nlohmann::json& c, int* leaf_count) {
   const int m = qp.num_free;
   const int faces = static_cast<int>(qp.faces.size());
 
-  // Tree: parents precede children; assignments follow from the root.
+  // Tree: parents precede children; assignments and cuts follow from the
+  // root.
   const nlohmann::json& tree = Field(c, "tree", "certificate");
   if (!tree.is_array() || tree.empty()) throw Reject{"tree: empty"};
   const int count = static_cast<int>(tree.size());
   std::vector<Assignment> sigma(count);
+  std::vector<std::vector<Cut>> cuts(count);
   std::vector<int> branch(count, -1);
   std::vector<std::vector<int>> children(count);
+  std::vector<bool> spatial(count, false);
+  std::vector<SpatialSplit> split(count);
+  double lower = std::numeric_limits<double>::infinity();
   for (int k = 0; k < count; ++k) {
     const std::string where = "tree[" + std::to_string(k) + "]";
     const nlohmann::json& n = tree[k];
     if (Int(n, "id", where) != k) throw Reject{where + ": id out of order"};
     const long long parent = Int(n, "parent", where);
     branch[k] = static_cast<int>(Int(n, "branch", where));
+    if (branch[k] >= m || branch[k] < -1) throw Reject{where + ": bad branch"};
     const nlohmann::json& ch = Field(n, "children", where);
     if (!ch.is_array()) throw Reject{where + ".children: expected an array"};
     for (const nlohmann::json& x : ch) {
       if (!x.is_number_integer()) throw Reject{where + ".children: integers"};
       children[k].push_back(x.get<int>());
     }
+    if (n.contains("split")) {
+      if (branch[k] < 0) throw Reject{where + ": a split without a branch"};
+      const nlohmann::json& sp = n.at("split");
+      const std::string ws = where + ".split";
+      SpatialSplit& s = split[k];
+      spatial[k] = true;
+      s.waypoint = branch[k];
+      const nlohmann::json& dir = Field(sp, "direction", ws);
+      if (!dir.is_array() || dir.size() != 3) {
+        throw Reject{ws + ".direction: expected 3 numbers"};
+      }
+      for (int j = 0; j < 3; ++j) s.a[j] = Real(dir[j], ws + ".direction");
+      s.lo = Real(Field(sp, "lo", ws), ws + ".lo");
+      s.at = Real(Field(sp, "at", ws), ws + ".at");
+      s.hi = Real(Field(sp, "hi", ws), ws + ".hi");
+      const nlohmann::json& re = Field(sp, "range_energy", ws);
+      s.from_ball = !re.is_null();
+      if (s.from_ball) s.range_energy = Real(re, ws + ".range_energy");
+    }
     if (k == 0) {
       if (parent != -1) throw Reject{"tree[0]: the root has no parent"};
       sigma[0] = Assignment(m, -1);
-    } else {
-      if (parent < 0 || parent >= k) throw Reject{where + ": bad parent"};
-      const long long w = Int(n, "waypoint", where);
-      const long long f = Int(n, "face", where);
-      if (w < 0 || w >= m || f < 0 || f >= faces) {
-        throw Reject{where + ": waypoint or face out of range"};
-      }
-      if (branch[parent] != w) {
-        throw Reject{where + ": fixes a waypoint its parent does not branch"};
-      }
-      sigma[k] = sigma[parent];
-      if (sigma[k][w] != -1) throw Reject{where + ": waypoint fixed twice"};
-      sigma[k][w] = static_cast<int>(f);
+      continue;
     }
-    if (branch[k] >= m || branch[k] < -1) throw Reject{where + ": bad branch"};
+    if (parent < 0 || parent >= k) throw Reject{where + ": bad parent"};
+    const long long w = Int(n, "waypoint", where);
+    const long long f = Int(n, "face", where);
+    if (branch[parent] != w) {
+      throw Reject{where + ": fixes a waypoint its parent does not branch"};
+    }
+    sigma[k] = sigma[parent];
+    cuts[k] = cuts[parent];
+    if (spatial[parent]) {
+      // The first child takes [lo, at], the second [at, hi].
+      const std::vector<int>& sib = children[parent];
+      const int side = sib.size() == 2 && sib[0] == k   ? 0
+                       : sib.size() == 2 && sib[1] == k ? 1
+                                                        : -1;
+      if (f != -1 || side < 0) {
+        throw Reject{where + ": not one of its split parent's two slabs"};
+      }
+      const SpatialSplit& s = split[parent];
+      cuts[k].push_back(Cut{s.waypoint, s.a, side == 0 ? s.lo : s.at,
+                            side == 0 ? s.at : s.hi});
+      continue;
+    }
+    if (w < 0 || w >= m || f < 0 || f >= faces) {
+      throw Reject{where + ": waypoint or face out of range"};
+    }
+    if (sigma[k][w] != -1) throw Reject{where + ": waypoint fixed twice"};
+    sigma[k][w] = static_cast<int>(f);
   }
-  // Coverage: a branched node's children are exactly one per face.
+  // Coverage: a branched node's children are exactly one per face; a split
+  // node's two slabs cover the range its cuts or its ball give.
   std::vector<int> leaf_of(count, -1);
   for (int k = 0; k < count; ++k) {
     const std::string where = "tree[" + std::to_string(k) + "]";
     if (branch[k] < 0) {
       if (!children[k].empty()) throw Reject{where + ": a leaf with children"};
+      continue;
+    }
+    for (int ch : children[k]) {
+      if (ch <= k || ch >= count || Int(tree[ch], "parent", where) != k) {
+        throw Reject{where + ": child " + std::to_string(ch) + " is not its"};
+      }
+    }
+    if (spatial[k]) {
+      const SpatialSplit& s = split[k];
+      QuadricCoefficients q;
+      if (children[k].size() != 2 || !(s.lo < s.at && s.at < s.hi) ||
+          !CutQuadric(Cut{s.waypoint, s.a, s.lo, s.at}, &q) ||
+          !CutQuadric(Cut{s.waypoint, s.a, s.at, s.hi}, &q)) {
+        throw Reject{where + ": a split needs two exact slabs lo < at < hi"};
+      }
+      double lo, hi;
+      const bool range =
+          s.from_ball
+              ? BallRange(qp, s.waypoint, s.a, s.range_energy, &lo, &hi)
+              : CutRange(cuts[k], s.waypoint, s.a, &lo, &hi);
+      if (!range || !(s.lo <= lo && hi <= s.hi)) {
+        throw Reject{where + ": the split's slabs do not cover its range"};
+      }
+      // Paths above the ball's energy are not covered: they are above it.
+      if (s.from_ball) lower = std::min(lower, s.range_energy);
       continue;
     }
     if (static_cast<int>(children[k].size()) != faces) {
@@ -107,9 +174,6 @@ double Check(const nlohmann::json& c, int* leaf_count) {
     }
     std::vector<bool> seen(faces, false);
     for (int ch : children[k]) {
-      if (ch <= k || ch >= count || Int(tree[ch], "parent", where) != k) {
-        throw Reject{where + ": child " + std::to_string(ch) + " is not its"};
-      }
       const int f = sigma[ch][branch[k]];
       if (seen[f]) throw Reject{where + ": a face twice among its children"};
       seen[f] = true;
@@ -118,7 +182,6 @@ double Check(const nlohmann::json& c, int* leaf_count) {
   // Leaves: one proof per unbranched node, each verified.
   const nlohmann::json& leaves = Field(c, "leaves", "certificate");
   if (!leaves.is_array()) throw Reject{"leaves: expected an array"};
-  double lower = std::numeric_limits<double>::infinity();
   for (size_t l = 0; l < leaves.size(); ++l) {
     const std::string where = "leaves[" + std::to_string(l) + "]";
     const nlohmann::json& leaf = leaves[l];
@@ -145,16 +208,26 @@ double Check(const nlohmann::json& c, int* leaf_count) {
         static_cast<int>(mult.size()) != m) {
       throw Reject{where + ": faces and multipliers need one per waypoint"};
     }
-    Eigen::VectorXd lambda(m);
+    const std::vector<Cut>& node_cuts = cuts[node];
+    const int k_cuts = static_cast<int>(node_cuts.size());
+    const nlohmann::json& cut_mult = Field(leaf, "cut_multipliers", where);
+    if (!cut_mult.is_array() || static_cast<int>(cut_mult.size()) != k_cuts) {
+      throw Reject{where + ": cut_multipliers need one per cut of its node"};
+    }
+    Eigen::VectorXd lambda(m + k_cuts);
     for (int i = 0; i < m; ++i) {
       if (!f[i].is_number_integer() || f[i].get<int>() != sigma[node][i]) {
         throw Reject{where + ": faces differ from the tree's assignment"};
       }
       lambda[i] = Real(mult[i], where + ".multipliers");
     }
+    for (int j = 0; j < k_cuts; ++j) {
+      lambda[m + j] = Real(cut_mult[j], where + ".cut_multipliers");
+    }
     const double shift = Real(Field(leaf, "shift", where), where + ".shift");
     const double claimed = Real(Field(leaf, "bound", where), where + ".bound");
-    const SoundBound s = VerifyBound(qp, sigma[node], lambda, shift);
+    const SoundBound s =
+        VerifyBound(qp, sigma[node], node_cuts, lambda, shift);
     if (!s.valid) throw Reject{where + ": " + s.reason};
     // The recorded bound is what these multipliers prove: a changed
     // multiplier shows (a proof that happens to be stronger is not the

@@ -27,46 +27,57 @@ struct DualPoint {
   double phi = 0.0;  // dual + t (sum log lambda + log det H)
 };
 
-double PlainLagrangian(const QuadricPath& qp, const Assignment& sigma,
+using internal::Row;
+using internal::Terms;
+
+double PlainLagrangian(const QuadricPath& qp, const Terms& terms,
                        const Eigen::VectorXd& lambda, const Path& p) {
   double value, error;
-  SoundLagrangian(qp, sigma, lambda, p, &value, &error);
+  SoundLagrangian(qp, terms, lambda, p, &value, &error);
   return value;
 }
 
-bool Evaluate(const QuadricPath& qp, const Assignment& sigma,
-              const std::vector<int>& active, const Eigen::VectorXd& lambda,
-              double t, DualPoint* pt) {
+bool Evaluate(const QuadricPath& qp, const Terms& terms,
+              const Eigen::VectorXd& lambda, double t, DualPoint* pt) {
   pt->ok = false;
-  BuildDiag(qp, sigma, lambda, &pt->diag, nullptr);
+  BuildDiag(qp, terms, lambda, &pt->diag, nullptr);
   if (!pt->chol.Factor(pt->diag, kOff)) return false;
-  pt->x = Rhs(qp, sigma, lambda);
+  pt->x = Rhs(qp, terms, lambda);
   pt->chol.Solve(&pt->x);
   if (!pt->x.allFinite()) return false;
-  pt->dual = PlainLagrangian(qp, sigma, lambda, FullPath(qp, pt->x));
+  pt->dual = PlainLagrangian(qp, terms, lambda, FullPath(qp, pt->x));
   double barrier = pt->chol.LogDet();
-  if (!qp.on_surface) {
-    for (int j : active) barrier += std::log(lambda[j]);
+  for (const Row& r : terms.rows) {
+    if (r.nonneg) barrier += std::log(lambda[r.index]);
   }
   pt->phi = pt->dual + t * barrier;
   pt->ok = std::isfinite(pt->phi);
   return pt->ok;
 }
 
-// Gradient and negated Hessian of phi over the active multipliers.
-void Derivatives(const QuadricPath& qp, const Assignment& sigma,
-                 const std::vector<int>& active, const Eigen::VectorXd& lambda,
-                 double t, const DualPoint& pt, Eigen::VectorXd* grad,
-                 Eigen::MatrixXd* neg_hess) {
-  const int k = static_cast<int>(active.size());
-  // blocks[b][a] = [H^{-1}]_{j_b j_a} over the active blocks.
-  std::vector<std::vector<Mat3>> blocks(k, std::vector<Mat3>(k));
-  std::vector<Vec3> g(k);
+// Gradient and negated Hessian of phi over the rows' multipliers.
+void Derivatives(const QuadricPath& qp, const Terms& terms,
+                 const Eigen::VectorXd& lambda, double t, const DualPoint& pt,
+                 Eigen::VectorXd* grad, Eigen::MatrixXd* neg_hess) {
+  const std::vector<Row>& rows = terms.rows;
+  const int k = static_cast<int>(rows.size());
+  // The distinct waypoints with rows, ascending, and each row's slot.
+  const int m = qp.num_free;
+  std::vector<int> slot_of(m, -1), wps;
+  for (const Row& r : rows) slot_of[r.waypoint] = 0;
+  for (int i = 0; i < m; ++i) {
+    if (slot_of[i] >= 0) {
+      slot_of[i] = static_cast<int>(wps.size());
+      wps.push_back(i);
+    }
+  }
+  const int w = static_cast<int>(wps.size());
+  // blocks[b][a] = [H^{-1}]_{wps[b] wps[a]}.
+  std::vector<std::vector<Mat3>> blocks(w, std::vector<Mat3>(w));
   // Blocks of H^{-1} from the two Schur-complement sweeps (Meurant 1992):
   // S_i = D_i - off^2 S_{i-1}^{-1}, T_i = D_i - off^2 T_{i+1}^{-1};
   // [H^{-1}]_{jj} = (S_j + T_j - D_j)^{-1} and, below the diagonal,
   // [H^{-1}]_{i+1,j} = -off T_{i+1}^{-1} [H^{-1}]_{ij}.
-  const int m = qp.num_free;
   const std::vector<Mat3>& d = pt.diag;
   std::vector<Mat3> s_fwd(m), t_inv(m), t_bwd(m);
   const double off2 = kOff * kOff;
@@ -77,45 +88,50 @@ void Derivatives(const QuadricPath& qp, const Assignment& sigma,
     t_bwd[i] = i == m - 1 ? d[i] : Mat3(d[i] - off2 * t_inv[i + 1]);
     t_inv[i] = t_bwd[i].inverse();
   }
-  for (int a = 0; a < k; ++a) {
-    const int j = active[a];
-    const QuadricCoefficients& q = qp.faces[sigma[j]];
-    g[a] = 2.0 * q.A * pt.x.row(j).transpose() + q.b;
+  for (int a = 0; a < w; ++a) {
+    const int j = wps[a];
     Mat3 col = (s_fwd[j] + t_bwd[j] - d[j]).inverse();
     blocks[a][a] = col;
     int next = a + 1;
-    for (int i = j + 1; next < k; ++i) {
+    for (int i = j + 1; next < w; ++i) {
       col = -kOff * t_inv[i] * col;
-      if (i == active[next]) {
+      if (i == wps[next]) {
         blocks[next][a] = col;
         blocks[a][next] = col.transpose();
         ++next;
       }
     }
   }
+  std::vector<Vec3> g(k);
+  for (int a = 0; a < k; ++a) {
+    const Row& r = rows[a];
+    g[a] = 2.0 * r.q.A * pt.x.row(r.waypoint).transpose() + r.q.b;
+  }
   grad->resize(k);
   neg_hess->resize(k, k);
   for (int a = 0; a < k; ++a) {
-    const int j = active[a];
-    const QuadricCoefficients& qa = qp.faces[sigma[j]];
-    double f = qa.c + qa.b.dot(pt.x.row(j).transpose());
-    f += pt.x.row(j) * qa.A * pt.x.row(j).transpose();
-    double gr = f + t * 2.0 * (blocks[a][a] * qa.A).trace();
-    if (!qp.on_surface) gr += t / lambda[j];
+    const Row& ra = rows[a];
+    const int sa = slot_of[ra.waypoint];
+    const Vec3 xa = pt.x.row(ra.waypoint).transpose();
+    const double f = ra.q.c + ra.q.b.dot(xa) + xa.dot(ra.q.A * xa);
+    double gr = f + t * 2.0 * (blocks[sa][sa] * ra.q.A).trace();
+    if (ra.nonneg) gr += t / lambda[ra.index];
     (*grad)[a] = gr;
-    const bool curved_a = !qa.A.isZero(0.0);
+    const bool curved_a = !ra.q.A.isZero(0.0);
     for (int b = 0; b <= a; ++b) {
-      const Mat3& qb = qp.faces[sigma[active[b]]].A;
-      // blocks[a][b] = [H^{-1}]_{j_a j_b} = blocks[b][a]^T.
-      const Mat3& x = blocks[a][b];
+      const Row& rb = rows[b];
+      // [H^{-1}]_{j_a j_b}.
+      const Mat3& x = blocks[sa][slot_of[rb.waypoint]];
       double h = g[a].dot(x * g[b]);
-      // tr(X A_b X^T A_a): zero where either face is a plane.
-      if (curved_a && !qb.isZero(0.0)) {
-        const Mat3 left = x * qb;
-        const Mat3 right = x.transpose() * qa.A;
+      // tr(X A_b X^T A_a): zero where either is a plane.
+      if (curved_a && !rb.q.A.isZero(0.0)) {
+        const Mat3 left = x * rb.q.A;
+        const Mat3 right = x.transpose() * ra.q.A;
         h += 4.0 * t * (left.array() * right.transpose().array()).sum();
       }
-      if (a == b && !qp.on_surface) h += t / (lambda[j] * lambda[j]);
+      if (a == b && ra.nonneg) {
+        h += t / (lambda[ra.index] * lambda[ra.index]);
+      }
       (*neg_hess)(a, b) = (*neg_hess)(b, a) = h;
     }
   }
@@ -126,32 +142,49 @@ void Derivatives(const QuadricPath& qp, const Assignment& sigma,
 DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
                         const Eigen::VectorXd& lambda0,
                         const DualOptions& options) {
+  return MaximiseDual(qp, sigma, {}, lambda0, options);
+}
+
+DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
+                        const std::vector<Cut>& cuts,
+                        const Eigen::VectorXd& lambda0,
+                        const DualOptions& options) {
   const int m = qp.num_free;
+  const int size = m + static_cast<int>(cuts.size());
   DualResult r;
-  std::vector<int> active;
-  for (int i = 0; i < m; ++i) {
-    if (sigma[i] >= 0) active.push_back(i);
+  Terms terms;
+  std::string why;
+  if (!internal::MakeTerms(qp, sigma, cuts, &terms, &why)) {
+    r.lambda = Eigen::VectorXd::Zero(size);
+    r.sound.reason = why;
+    r.dual_value = -std::numeric_limits<double>::infinity();
+    return r;
   }
-  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(m);
-  for (int i : active) {
-    double l = lambda0.size() == m ? lambda0[i] : 0.0;
+  const std::vector<Row>& rows = terms.rows;
+  const int k = static_cast<int>(rows.size());
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(size);
+  for (const Row& row : rows) {
+    double l = lambda0.size() == size ? lambda0[row.index] : 0.0;
     if (!std::isfinite(l)) l = 0.0;
-    if (!qp.on_surface) l = std::max(l, 1e-8);
-    lambda[i] = l;
+    if (row.nonneg) l = std::max(l, 1e-8);
+    lambda[row.index] = l;
   }
+  int nonneg = 0;
+  for (const Row& row : rows) nonneg += row.nonneg;
   DualPoint pt;
   // Shrink towards 0 (where H = 2 L (x) I is PD) until H is PD.
-  for (int tries = 0;
-       tries < 80 && !Evaluate(qp, sigma, active, lambda, 0.0, &pt); ++tries) {
+  for (int tries = 0; tries < 80 && !Evaluate(qp, terms, lambda, 0.0, &pt);
+       ++tries) {
     lambda *= 0.5;
   }
-  if (pt.ok && !active.empty()) {
-    const double nu = (qp.on_surface ? 0.0 : active.size()) + 3.0 * m;
+  if (pt.ok && k > 0) {
+    const double nu = nonneg + 3.0 * m;
     const double scale = std::max(std::abs(pt.dual), 1e-300);
     // A warm start is near the optimum already: a smaller first t.
-    const bool warm = lambda0.size() == m && lambda0.cwiseAbs().maxCoeff() > 0;
+    const bool warm =
+        lambda0.size() == size && lambda0.cwiseAbs().maxCoeff() > 0;
     double t = (warm ? 1e-5 : 1e-3) * scale / nu;
-    Evaluate(qp, sigma, active, lambda, t, &pt);
+    Evaluate(qp, terms, lambda, t, &pt);
     Eigen::VectorXd grad;
     Eigen::MatrixXd neg_hess;
     while (r.newton_steps < options.max_newton) {
@@ -159,9 +192,9 @@ DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
       bool centred = false;
       for (int inner = 0; inner < 40 && r.newton_steps < options.max_newton;
            ++inner) {
-        Derivatives(qp, sigma, active, lambda, t, pt, &grad, &neg_hess);
+        Derivatives(qp, terms, lambda, t, pt, &grad, &neg_hess);
         ++r.newton_steps;
-        const double ridge = 1e-14 * (neg_hess.trace() / active.size() + 1.0);
+        const double ridge = 1e-14 * (neg_hess.trace() / k + 1.0);
         neg_hess.diagonal().array() += ridge;
         const Eigen::VectorXd step = neg_hess.ldlt().solve(grad);
         const double decrement = grad.dot(step);
@@ -171,21 +204,17 @@ DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
           break;
         }
         double s = 1.0;
-        if (!qp.on_surface) {
-          for (size_t a = 0; a < active.size(); ++a) {
-            if (step[a] < 0.0) {
-              s = std::min(s, -0.99 * lambda[active[a]] / step[a]);
-            }
+        for (int a = 0; a < k; ++a) {
+          if (rows[a].nonneg && step[a] < 0.0) {
+            s = std::min(s, -0.99 * lambda[rows[a].index] / step[a]);
           }
         }
         bool moved = false;
         DualPoint trial;
         for (int ls = 0; ls < 50; ++ls, s *= 0.5) {
           Eigen::VectorXd next = lambda;
-          for (size_t a = 0; a < active.size(); ++a) {
-            next[active[a]] += s * step[a];
-          }
-          if (Evaluate(qp, sigma, active, next, t, &trial) &&
+          for (int a = 0; a < k; ++a) next[rows[a].index] += s * step[a];
+          if (Evaluate(qp, terms, next, t, &trial) &&
               trial.phi >= pt.phi + 1e-4 * s * decrement) {
             lambda = next;
             pt = std::move(trial);
@@ -209,18 +238,18 @@ DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
       }
       if (centred) {
         t *= 0.02;
-        Evaluate(qp, sigma, active, lambda, t, &pt);
+        Evaluate(qp, terms, lambda, t, &pt);
       }
     }
   }
   r.dual_value = pt.ok ? pt.dual : -std::numeric_limits<double>::infinity();
   // Multipliers that could underflow in the checker's products carry no
   // bound worth keeping.
-  for (int i = 0; i < m; ++i) {
+  for (int i = 0; i < size; ++i) {
     if (std::abs(lambda[i]) < 1e-100) lambda[i] = 0.0;
   }
   r.lambda = lambda;
-  r.sound = VerifyBound(qp, sigma, lambda, 0.0, &r.minimiser);
+  r.sound = VerifyBound(qp, sigma, cuts, lambda, 0.0, &r.minimiser);
   // Multipliers on the boundary of positive definiteness leave no margin
   // to prove: H(theta lambda) = theta H(lambda) + (1 - theta) 2 L (x) I
   // has one, and by concavity d(theta lambda) >= theta d(lambda) +
@@ -229,7 +258,7 @@ DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
     if (r.sound.valid) break;
     const Eigen::VectorXd shrunk = (1.0 - eps) * lambda;
     Path minimiser;
-    const SoundBound s = VerifyBound(qp, sigma, shrunk, 0.0, &minimiser);
+    const SoundBound s = VerifyBound(qp, sigma, cuts, shrunk, 0.0, &minimiser);
     if (s.valid) {
       r.lambda = shrunk;
       r.sound = s;

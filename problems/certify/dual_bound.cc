@@ -68,9 +68,17 @@ bool ToQuadricPath(const Problem& problem, QuadricPath* out,
 SoundBound VerifyBound(const QuadricPath& qp, const Assignment& sigma,
                        const Eigen::VectorXd& lambda, double shift,
                        Path* minimiser) {
+  return VerifyBound(qp, sigma, {}, lambda, shift, minimiser);
+}
+
+SoundBound VerifyBound(const QuadricPath& qp, const Assignment& sigma,
+                       const std::vector<Cut>& cuts,
+                       const Eigen::VectorXd& lambda, double shift,
+                       Path* minimiser) {
   SoundBound s;
   const int m = qp.num_free;
-  if (static_cast<int>(sigma.size()) != m || lambda.size() != m) {
+  const int k = static_cast<int>(cuts.size());
+  if (static_cast<int>(sigma.size()) != m || lambda.size() != m + k) {
     s.reason = "assignment or multipliers of the wrong size";
     return s;
   }
@@ -86,14 +94,23 @@ SoundBound VerifyBound(const QuadricPath& qp, const Assignment& sigma,
       return s;
     }
   }
+  for (int c = 0; c < k; ++c) {
+    if (!std::isfinite(lambda[m + c]) || lambda[m + c] < 0.0) {
+      s.reason = "multiplier of cut " + std::to_string(c) +
+                 " is not allowed (negative or not finite)";
+      return s;
+    }
+  }
+  internal::Terms terms;
+  if (!internal::MakeTerms(qp, sigma, cuts, &terms, &s.reason)) return s;
   std::vector<Mat3> diag, diag_abs;
-  BuildDiag(qp, sigma, lambda, &diag, &diag_abs);
+  BuildDiag(qp, terms, lambda, &diag, &diag_abs);
   BlockTridiagCholesky chol;
   if (!chol.Factor(diag, kOff)) {
     s.reason = "H(lambda) is not positive definite";
     return s;
   }
-  BlockVector x = Rhs(qp, sigma, lambda);
+  BlockVector x = Rhs(qp, terms, lambda);
   chol.Solve(&x);
   const Path p = FullPath(qp, x);
   if (minimiser) *minimiser = p;
@@ -101,13 +118,14 @@ SoundBound VerifyBound(const QuadricPath& qp, const Assignment& sigma,
     s.reason = "the minimiser is not finite";
     return s;
   }
+  const int roundings = internal::EntryRoundings(terms);
   if (shift > 0.0) {
-    s.mu = VerifiedMinEigenvalue(diag, diag_abs, kOff, shift);
+    s.mu = VerifiedMinEigenvalue(diag, diag_abs, kOff, shift, roundings);
     s.shift = shift;
   } else {
     double sh = 0.5 * MinEigenvalueEstimate(diag, chol);
     for (int tries = 0; tries < 16 && s.mu == 0.0 && sh > 0.0; ++tries) {
-      s.mu = VerifiedMinEigenvalue(diag, diag_abs, kOff, sh);
+      s.mu = VerifiedMinEigenvalue(diag, diag_abs, kOff, sh, roundings);
       s.shift = sh;
       sh *= 0.25;
     }
@@ -117,8 +135,8 @@ SoundBound VerifyBound(const QuadricPath& qp, const Assignment& sigma,
     return s;
   }
   double value, error;
-  SoundLagrangian(qp, sigma, lambda, p, &value, &error);
-  const double g2 = SoundGradientSquared(qp, sigma, lambda, p);
+  SoundLagrangian(qp, terms, lambda, p, &value, &error);
+  const double g2 = SoundGradientSquared(qp, terms, lambda, p);
   const double correction = AboveRounded(g2 / (2.0 * s.mu));
   const double total = AboveRounded(error + correction);
   s.bound = BelowRounded(value - total);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "problems/certify/spatial.h"
 #include "problems/face.h"
 #include "problems/problem.h"
 
@@ -47,6 +48,12 @@ struct SoundBound {
 SoundBound VerifyBound(const QuadricPath& qp, const Assignment& sigma,
                        const Eigen::VectorXd& lambda, double shift = 0.0,
                        Path* minimiser = nullptr);
+// With cuts (spatial.h): lambda has m + cuts.size() entries, the cuts'
+// multipliers last and >= 0.
+SoundBound VerifyBound(const QuadricPath& qp, const Assignment& sigma,
+                       const std::vector<Cut>& cuts,
+                       const Eigen::VectorXd& lambda, double shift = 0.0,
+                       Path* minimiser = nullptr);
 
 struct DualOptions {
   // Stop once the barrier's suboptimality t * nu is below this fraction of
@@ -61,7 +68,7 @@ struct DualOptions {
 };
 
 struct DualResult {
-  Eigen::VectorXd lambda;  // per free waypoint
+  Eigen::VectorXd lambda;  // per free waypoint, then per cut
   SoundBound sound;
   Path minimiser;           // N x 3, ends included: argmin_p L(p, lambda)
   double dual_value = 0.0;  // unverified d(lambda)
@@ -72,6 +79,11 @@ struct DualResult {
 // for outside, log det H for positive definiteness), from lambda0 (empty:
 // small positive values), and verifies the final lambda.
 DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
+                        const Eigen::VectorXd& lambda0,
+                        const DualOptions& options = {});
+// With cuts: lambda0 and the result's lambda have m + cuts.size() entries.
+DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
+                        const std::vector<Cut>& cuts,
                         const Eigen::VectorXd& lambda0,
                         const DualOptions& options = {});
 

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "problems/certify/spatial.h"
+
 #include "problems/certify/rounding.h"
 
 namespace bladepath::certify::internal {
@@ -29,16 +31,45 @@ void FaceValue(const QuadricCoefficients& q, const Vec3& p, double* value,
 
 }  // namespace
 
-void BuildDiag(const QuadricPath& qp, const Assignment& sigma,
+bool MakeTerms(const QuadricPath& qp, const Assignment& sigma,
+               const std::vector<Cut>& cuts, Terms* terms,
+               std::string* reason) {
+  const int m = qp.num_free;
+  terms->rows.clear();
+  std::vector<int> count(m, 0);
+  for (int i = 0; i < m; ++i) {
+    if (sigma[i] < 0) continue;
+    terms->rows.push_back(Row{i, i, !qp.on_surface, qp.faces[sigma[i]]});
+    ++count[i];
+  }
+  for (size_t k = 0; k < cuts.size(); ++k) {
+    Row r{cuts[k].waypoint, m + static_cast<int>(k), true, {}};
+    if (r.waypoint < 0 || r.waypoint >= m || !CutQuadric(cuts[k], &r.q)) {
+      *reason = "cut " + std::to_string(k) +
+                " is out of range or its quadric is not exact";
+      return false;
+    }
+    terms->rows.push_back(r);
+    ++count[r.waypoint];
+  }
+  terms->max_rows_at_waypoint = 0;
+  for (int c : count) {
+    terms->max_rows_at_waypoint = std::max(terms->max_rows_at_waypoint, c);
+  }
+  return true;
+}
+
+void BuildDiag(const QuadricPath& qp, const Terms& terms,
                const Eigen::VectorXd& lambda, std::vector<Mat3>* diag,
                std::vector<Mat3>* diag_abs) {
   const int m = qp.num_free;
   diag->assign(m, 4.0 * Mat3::Identity());
   if (diag_abs) diag_abs->assign(m, 4.0 * Mat3::Identity());
-  for (int i = 0; i < m; ++i) {
-    if (sigma[i] < 0 || lambda[i] == 0.0) continue;
-    const Mat3& a = qp.faces[sigma[i]].A;
-    const double two_lambda = 2.0 * lambda[i];  // exact
+  for (const Row& r : terms.rows) {
+    if (lambda[r.index] == 0.0) continue;
+    const Mat3& a = r.q.A;
+    const double two_lambda = 2.0 * lambda[r.index];  // exact
+    const int i = r.waypoint;
     for (int j = 0; j < 3; ++j) {
       for (int k = 0; k < 3; ++k) {
         const double h = two_lambda * a(j, k);
@@ -49,15 +80,14 @@ void BuildDiag(const QuadricPath& qp, const Assignment& sigma,
   }
 }
 
-// The right-hand side of grad L = 0: H x = 2 s e_0 + 2 g e_{m-1} - lambda b.
-BlockVector Rhs(const QuadricPath& qp, const Assignment& sigma,
+BlockVector Rhs(const QuadricPath& qp, const Terms& terms,
                 const Eigen::VectorXd& lambda) {
   const int m = qp.num_free;
   BlockVector y = BlockVector::Zero(m, 3);
   y.row(0) += 2.0 * qp.start.transpose();
   y.row(m - 1) += 2.0 * qp.goal.transpose();
-  for (int i = 0; i < m; ++i) {
-    if (sigma[i] >= 0) y.row(i) -= lambda[i] * qp.faces[sigma[i]].b.transpose();
+  for (const Row& r : terms.rows) {
+    y.row(r.waypoint) -= lambda[r.index] * r.q.b.transpose();
   }
   return y;
 }
@@ -70,8 +100,7 @@ Path FullPath(const QuadricPath& qp, const BlockVector& x) {
   return p;
 }
 
-// L(p, lambda) as computed, and an upper bound on its rounding error.
-void SoundLagrangian(const QuadricPath& qp, const Assignment& sigma,
+void SoundLagrangian(const QuadricPath& qp, const Terms& terms,
                      const Eigen::VectorXd& lambda, const Path& p,
                      double* value, double* error) {
   const int n = qp.num_free + 1;
@@ -83,53 +112,65 @@ void SoundLagrangian(const QuadricPath& qp, const Assignment& sigma,
       a += d * d;
     }
   }
-  for (int i = 0; i < qp.num_free; ++i) {
-    if (sigma[i] < 0 || lambda[i] == 0.0) continue;
+  for (const Row& r : terms.rows) {
+    const double l = lambda[r.index];
+    if (l == 0.0) continue;
     double f, fa;
-    FaceValue(qp.faces[sigma[i]], p.row(i + 1).transpose(), &f, &fa);
-    v += lambda[i] * f;
-    a += std::abs(lambda[i]) * fa;
+    FaceValue(r.q, p.row(r.waypoint + 1).transpose(), &f, &fa);
+    v += l * f;
+    a += std::abs(l) * fa;
   }
-  // Each term passes through at most 3 products, 13 + 1 sums inside a face
-  // term, and the 3n + m sums of the total: gamma_K, K = 3n + m + 20, of
-  // the exact magnitudes, which exceed the computed ones by at most a
-  // factor 1 / (1 - gamma_K) < 1.01.
-  const double k = 3.0 * n + qp.num_free + 20;
+  // Each term passes through at most 3 products, 13 + 1 sums inside a row
+  // term, and the 3n + rows sums of the total: gamma_K, K = 3n + rows +
+  // 20, of the exact magnitudes, which exceed the computed ones by at most
+  // a factor 1 / (1 - gamma_K) < 1.01.
+  const double k = 3.0 * n + static_cast<double>(terms.rows.size()) + 20;
   *value = v;
   *error = AboveRounded(Gamma(k) * a * 1.01 + k * kUnderflowAllowance);
 }
 
-// An upper bound on |grad_x L(p, lambda)|^2 over the free waypoints.
-double SoundGradientSquared(const QuadricPath& qp, const Assignment& sigma,
+double SoundGradientSquared(const QuadricPath& qp, const Terms& terms,
                             const Eigen::VectorXd& lambda, const Path& p) {
-  double sum = 0.0;
-  const double g16 = Gamma(16);
-  for (int i = 0; i < qp.num_free; ++i) {
-    const int f = sigma[i];
+  const int m = qp.num_free;
+  // Per component: 4 x_i - 2 x_{i-1} - 2 x_{i+1} (scalings by powers of
+  // two are exact), then lambda_r (b_r + 2 A_r x_i) per row.
+  BlockVector v(m, 3), a(m, 3);
+  for (int i = 0; i < m; ++i) {
     for (int c = 0; c < 3; ++c) {
-      // 4 x_i - 2 x_{i-1} - 2 x_{i+1}: scalings by powers of two are exact.
-      double v = 4.0 * p(i + 1, c) - 2.0 * p(i, c) - 2.0 * p(i + 2, c);
-      double a = 4.0 * std::abs(p(i + 1, c)) + 2.0 * std::abs(p(i, c)) +
-                 2.0 * std::abs(p(i + 2, c));
-      if (f >= 0 && lambda[i] != 0.0) {
-        const QuadricCoefficients& q = qp.faces[f];
-        double r = q.b[c], ra = std::abs(q.b[c]);
-        for (int k = 0; k < 3; ++k) {
-          const double t = 2.0 * q.A(c, k) * p(i + 1, k);
-          r += t;
-          ra += std::abs(t);
-        }
-        v += lambda[i] * r;
-        a += std::abs(lambda[i]) * ra;
+      v(i, c) = 4.0 * p(i + 1, c) - 2.0 * p(i, c) - 2.0 * p(i + 2, c);
+      a(i, c) = 4.0 * std::abs(p(i + 1, c)) + 2.0 * std::abs(p(i, c)) +
+                2.0 * std::abs(p(i + 2, c));
+    }
+  }
+  for (const Row& row : terms.rows) {
+    const double l = lambda[row.index];
+    if (l == 0.0) continue;
+    const int i = row.waypoint;
+    for (int c = 0; c < 3; ++c) {
+      double r = row.q.b[c], ra = std::abs(row.q.b[c]);
+      for (int k = 0; k < 3; ++k) {
+        const double t = 2.0 * row.q.A(c, k) * p(i + 1, k);
+        r += t;
+        ra += std::abs(t);
       }
-      // At most 2 products, 4 sums in r, one product, 4 sums: 16 roundings.
-      const double bound =
-          AboveRounded(std::abs(v) + g16 * a * 1.01 + kUnderflowAllowance);
+      v(i, c) += l * r;
+      a(i, c) += std::abs(l) * ra;
+    }
+  }
+  // A term passes through at most 2 products and 3 sums in r, one product
+  // and the 2 + rows sums of its component: 8 + rows roundings.
+  const double g = Gamma(16 + terms.max_rows_at_waypoint);
+  double sum = 0.0;
+  for (int i = 0; i < m; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const double bound = AboveRounded(std::abs(v(i, c)) +
+                                        g * a(i, c) * 1.01 +
+                                        kUnderflowAllowance);
       sum += bound * bound;
     }
   }
-  const double terms = 3.0 * qp.num_free;
-  return AboveRounded(sum * (1.0 + Gamma(terms + 3)));
+  const double terms_count = 3.0 * m;
+  return AboveRounded(sum * (1.0 + Gamma(terms_count + 3)));
 }
 
 }  // namespace bladepath::certify::internal

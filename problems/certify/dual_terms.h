@@ -3,6 +3,7 @@
 // The terms of L(x, lambda) shared by the sound bound (dual_bound.cc) and
 // the ascent (dual_ascent.cc): H's blocks, the right-hand side, and L and
 // its gradient with rounding allowances.
+#include <string>
 #include <vector>
 
 #include "problems/certify/block_tridiag.h"
@@ -13,22 +14,49 @@ namespace bladepath::certify::internal {
 // H's off-diagonal blocks are kOff * I (exact).
 inline constexpr double kOff = -2.0;
 
-// H(lambda)'s diagonal blocks 4 I + 2 lambda_i A_i as computed and, if
+// One constraint of L: quadric q at a free waypoint, multiplied by
+// lambda[index]; `nonneg` unless it is a face held on_surface (free sign).
+struct Row {
+  int waypoint = 0;
+  int index = 0;
+  bool nonneg = true;
+  QuadricCoefficients q;
+};
+
+// The rows of a node: one per assigned waypoint (index = the waypoint),
+// then one per cut (index m + k), and the most rows at one waypoint.
+struct Terms {
+  std::vector<Row> rows;
+  int max_rows_at_waypoint = 0;
+};
+
+// False, with the reason, if a cut's quadric is not exact or out of range.
+bool MakeTerms(const QuadricPath& qp, const Assignment& sigma,
+               const std::vector<Cut>& cuts, Terms* terms,
+               std::string* reason);
+
+// H(lambda)'s diagonal blocks 4 I + sum 2 lambda_r A_r as computed and, if
 // diag_abs is given, the magnitudes of their terms.
-void BuildDiag(const QuadricPath& qp, const Assignment& sigma,
+void BuildDiag(const QuadricPath& qp, const Terms& terms,
                const Eigen::VectorXd& lambda, std::vector<Mat3>* diag,
                std::vector<Mat3>* diag_abs);
-// The right-hand side of grad L = 0: H x = 2 s e_0 + 2 g e_{m-1} - lambda b.
-BlockVector Rhs(const QuadricPath& qp, const Assignment& sigma,
+// The right-hand side of grad L = 0: H x = 2 s e_0 + 2 g e_{m-1} - sum
+// lambda_r b_r.
+BlockVector Rhs(const QuadricPath& qp, const Terms& terms,
                 const Eigen::VectorXd& lambda);
 // Free waypoints with the fixed ends: N x 3.
 Path FullPath(const QuadricPath& qp, const BlockVector& x);
 // L(p, lambda) as computed, and an upper bound on its rounding error.
-void SoundLagrangian(const QuadricPath& qp, const Assignment& sigma,
+void SoundLagrangian(const QuadricPath& qp, const Terms& terms,
                      const Eigen::VectorXd& lambda, const Path& p,
                      double* value, double* error);
 // An upper bound on |grad_x L(p, lambda)|^2 over the free waypoints.
-double SoundGradientSquared(const QuadricPath& qp, const Assignment& sigma,
+double SoundGradientSquared(const QuadricPath& qp, const Terms& terms,
                             const Eigen::VectorXd& lambda, const Path& p);
+// Roundings of a diagonal entry of H - shift I: a term's product, one sum
+// per row and the shift.
+inline int EntryRoundings(const Terms& terms) {
+  return std::max(3, 2 + terms.max_rows_at_waypoint);
+}
 
 }  // namespace bladepath::certify::internal

@@ -1,0 +1,158 @@
+#include "problems/certify/spatial.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+
+#include "problems/certify/ball.h"
+#include "problems/certify/block_tridiag.h"
+#include "problems/certify/dual_terms.h"
+
+namespace bladepath::certify {
+namespace {
+
+// z = x * y exactly (Ogita-Rump-Oishi: the FMA gives the product's error).
+bool ExactProduct(double x, double y, double* z) {
+  *z = x * y;
+  if (!std::isfinite(*z)) return false;
+  if (std::fma(x, y, -*z) != 0.0) return false;
+  // A tiny product may have lost bits to gradual underflow.
+  return *z == 0.0 ? (x == 0.0 || y == 0.0) : std::abs(*z) >= DBL_MIN;
+}
+
+// z = x + y exactly (Knuth's TwoSum gives the sum's error).
+bool ExactSum(double x, double y, double* z) {
+  *z = x + y;
+  if (!std::isfinite(*z)) return false;
+  const double bp = *z - x;
+  const double ap = *z - bp;
+  return (x - ap) + (y - bp) == 0.0;
+}
+
+}  // namespace
+
+bool CutQuadric(const Cut& cut, QuadricCoefficients* q) {
+  if (!cut.a.allFinite() || !std::isfinite(cut.lo) || !std::isfinite(cut.hi) ||
+      !(cut.lo < cut.hi) || cut.a.isZero(0.0)) {
+    return false;
+  }
+  double sum;
+  if (!ExactSum(cut.lo, cut.hi, &sum)) return false;
+  if (!ExactProduct(cut.lo, cut.hi, &q->c)) return false;
+  for (int j = 0; j < 3; ++j) {
+    if (!ExactProduct(-sum, cut.a[j], &q->b[j])) return false;
+    for (int k = 0; k < 3; ++k) {
+      if (!ExactProduct(cut.a[j], cut.a[k], &q->A(j, k))) return false;
+    }
+  }
+  return true;
+}
+
+bool GridDirection(const Vec3& direction, Vec3* a) {
+  const double n = direction.norm();
+  if (!(n > 0.0) || !std::isfinite(n)) return false;
+  for (int j = 0; j < 3; ++j) {
+    (*a)[j] = std::ldexp(std::round(std::ldexp(direction[j] / n, 20)), -20);
+  }
+  return !a->isZero(0.0);
+}
+
+bool GridInterval(double* lo, double* hi, double* at) {
+  const double big = std::max(std::abs(*lo), std::abs(*hi));
+  if (!std::isfinite(big) || !(big > 1e-200)) return false;
+  int e;
+  std::frexp(big, &e);  // big < 2^e
+  const double q = std::ldexp(1.0, e - 24);
+  *lo = std::floor(*lo / q) * q;
+  *hi = std::ceil(*hi / q) * q;
+  *at = std::round(*at / q) * q;
+  return *lo < *at && *at < *hi;
+}
+
+bool GapDirection(const std::vector<Mat3>& diag, double off, int* waypoint,
+                  Vec3* direction) {
+  BlockTridiagCholesky chol;
+  if (!chol.Factor(diag, off)) return false;
+  const int m = static_cast<int>(diag.size());
+  BlockVector v(m, 3);
+  for (int i = 0; i < m; ++i) {
+    v.row(i) = Vec3(1.0, 0.5 + 0.01 * i, 0.25 - 0.003 * i).transpose();
+  }
+  for (int it = 0; it < 12; ++it) {
+    v /= v.norm();
+    chol.Solve(&v);
+    if (!v.allFinite()) return false;
+  }
+  int best = -1;
+  double best_norm = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const double n = v.row(i).norm();
+    if (n > best_norm) {
+      best_norm = n;
+      best = i;
+    }
+  }
+  if (best < 0) return false;
+  *waypoint = best;
+  *direction = v.row(best).transpose() / best_norm;
+  return true;
+}
+
+bool CutRange(const std::vector<Cut>& cuts, int waypoint, const Vec3& a,
+              double* lo, double* hi) {
+  bool found = false;
+  for (const Cut& c : cuts) {
+    if (c.waypoint != waypoint || c.a != a) continue;
+    *lo = found ? std::max(*lo, c.lo) : c.lo;
+    *hi = found ? std::min(*hi, c.hi) : c.hi;
+    found = true;
+  }
+  return found;
+}
+
+bool ChooseSplit(const QuadricPath& qp, const Assignment& sigma,
+                 const std::vector<Cut>& cuts, const Eigen::VectorXd& lambda,
+                 const Path& minimiser, double energy, SpatialSplit* split) {
+  internal::Terms terms;
+  std::string why;
+  if (minimiser.rows() != qp.num_free + 2 ||
+      lambda.size() != qp.num_free + static_cast<int>(cuts.size()) ||
+      !internal::MakeTerms(qp, sigma, cuts, &terms, &why)) {
+    return false;
+  }
+  std::vector<Mat3> diag;
+  internal::BuildDiag(qp, terms, lambda, &diag, nullptr);
+  int w;
+  Vec3 dir;
+  if (!GapDirection(diag, internal::kOff, &w, &dir)) return false;
+  SpatialSplit s;
+  s.waypoint = w;
+  s.from_ball = true;
+  for (const Cut& c : cuts) {
+    if (c.waypoint == w && std::abs(c.a.dot(dir)) >= 0.95 * c.a.norm()) {
+      s.a = c.a;
+      s.from_ball = false;
+      break;
+    }
+  }
+  if (s.from_ball) {
+    if (!GridDirection(dir, &s.a)) return false;
+    if (!BallRange(qp, w, s.a, energy, &s.lo, &s.hi)) return false;
+    s.range_energy = energy;
+  } else if (!CutRange(cuts, w, s.a, &s.lo, &s.hi)) {
+    return false;
+  }
+  const double width = s.hi - s.lo;
+  const double x = s.a.dot(minimiser.row(w + 1).transpose());
+  s.at = std::clamp(x, s.lo + 0.2 * width, s.hi - 0.2 * width);
+  if (!GridInterval(&s.lo, &s.hi, &s.at)) return false;
+  QuadricCoefficients q;
+  if (!CutQuadric(Cut{w, s.a, s.lo, s.at}, &q) ||
+      !CutQuadric(Cut{w, s.a, s.at, s.hi}, &q)) {
+    return false;
+  }
+  *split = s;
+  return true;
+}
+
+}  // namespace bladepath::certify

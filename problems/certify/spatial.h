@@ -1,0 +1,69 @@
+#pragma once
+
+// Spatial branching (docs/certify.md): a node may confine a free waypoint
+// to a slab a.p in [lo, hi]. The product constraint (a.p - lo)(a.p - hi)
+// <= 0 is a quadric in p with Hessian 2 a a^T, so it joins the node's
+// Lagrangian with a multiplier of its own and H stays block-tridiagonal.
+#include <vector>
+
+#include "problems/face.h"
+#include "problems/types.h"
+
+namespace bladepath::certify {
+
+struct Cut {
+  int waypoint = -1;  // free waypoint index
+  Vec3 a = Vec3::Zero();
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+// The cut's quadric: A = a a^T, b = -(lo + hi) a, c = lo hi. False unless
+// every coefficient is the exact value (no rounding, no underflow): the
+// sound bound treats the stored doubles as the constraint itself.
+bool CutQuadric(const Cut& cut, QuadricCoefficients* q);
+
+// a.p as a direction with components on the grid 2^-20 (|a| about 1), so
+// the products of CutQuadric are exact; false if a is not usable.
+bool GridDirection(const Vec3& direction, Vec3* a);
+
+// [lo, hi] widened outwards to a grid of 2^(e - 24), 2^e >= max(|lo|,
+// |hi|), and `at` rounded to the same grid; false unless lo < at < hi
+// after rounding.
+bool GridInterval(double* lo, double* hi, double* at);
+
+// Where the duality gap of a node lives: the eigenvector of H(lambda)'s
+// least eigenvalue (inverse iteration); its largest block gives the
+// waypoint and the direction to split. False if H is not PD.
+bool GapDirection(const std::vector<Mat3>& diag, double off, int* waypoint,
+                  Vec3* direction);
+
+struct QuadricPath;
+using Assignment = std::vector<int>;
+
+// A spatial split of one node: its children confine `waypoint` to
+// a.p in [lo, at] and [at, hi]. With range_energy finite, [lo, hi] holds
+// the waypoint's Cauchy-Schwarz ball at that energy (BallRange); otherwise
+// the node's own cuts along a bound it already.
+struct SpatialSplit {
+  int waypoint = -1;
+  Vec3 a = Vec3::Zero();
+  double lo = 0.0, at = 0.0, hi = 0.0;
+  double range_energy = 0.0;
+  bool from_ball = true;
+};
+
+// The range [lo, hi] of a.p at `waypoint` that the node's cuts along a
+// (bitwise the same direction) prove; false if there is none.
+bool CutRange(const std::vector<Cut>& cuts, int waypoint, const Vec3& a,
+              double* lo, double* hi);
+
+// The split where the node's duality gap lives (GapDirection at its final
+// multipliers), through the relaxed minimiser's waypoint (N x 3), kept in
+// the middle 60 % of the range; a cut direction within 18 degrees is
+// reused, so its range narrows. False if no exact split is found.
+bool ChooseSplit(const QuadricPath& qp, const Assignment& sigma,
+                 const std::vector<Cut>& cuts, const Eigen::VectorXd& lambda,
+                 const Path& minimiser, double energy, SpatialSplit* split);
+
+}  // namespace bladepath::certify
