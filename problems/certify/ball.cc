@@ -61,8 +61,8 @@ bool BallRange(const QuadricPath& qp, int free_waypoint, const Vec3& a,
     dot_abs += std::abs(a[j] * c[j]);
     a2 += a[j] * a[j];
   }
-  const double dot_err = AboveRounded(Gamma(4) * 1.01 * dot_abs +
-                                      3 * kUnderflowAllowance);
+  const double dot_err =
+      AboveRounded(Gamma(4) * 1.01 * dot_abs + 3 * kUnderflowAllowance);
   const double a_norm =
       AboveRounded(std::sqrt(AboveRounded(a2 * (1.0 + Gamma(4)))));
   const double reach = AboveRounded(a_norm * r);

@@ -134,8 +134,8 @@ double VerifiedMinEigenvalue(const std::vector<Mat3>& diag,
   std::vector<Mat3> shifted(diag);
   // E1: the entries of H - shift I as computed differ from the exact ones
   // by at most gamma_k (|terms| + shift) each, k = roundings (3 for one
-  // row per waypoint: its product, its sum and the shift); its 2-norm is at most its
-  // largest absolute row sum (only the diagonal blocks carry error).
+  // row per waypoint: its product, its sum and the shift); its 2-norm is at
+  // most its largest absolute row sum (only the diagonal blocks carry error).
   double row_abs_max = 0.0;
   double diag_max = 0.0;
   for (int i = 0; i < m; ++i) {
@@ -156,8 +156,7 @@ double VerifiedMinEigenvalue(const std::vector<Mat3>& diag,
   // 1.01 factors for their own rounding.
   const double g = Gamma(16);
   const double chol_err = 11.0 * g / (1.0 - g) * diag_max * 1.01;
-  const double entry_err =
-      Gamma(std::max(3, roundings)) * row_abs_max * 1.01;
+  const double entry_err = Gamma(std::max(3, roundings)) * row_abs_max * 1.01;
   const double margin =
       AboveRounded(chol_err + entry_err + 3 * m * kUnderflowAllowance);
   const double mu = BelowRounded(shift - margin);

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <ctime>
 #include <queue>
-#include <cstdio>
-#include <cstdlib>
 
 #include "problems/certify/ball.h"
 #include "problems/metrics.h"
@@ -27,8 +25,6 @@ struct Pending {
   // Warm start for the newly fixed waypoint's multiplier (the proof above
   // keeps 0 there): the KKT estimate where the incumbent lies on its face.
   double warm_new = 0.0;
-  // The multipliers the parent ended with (warm start of a spatial child).
-  Eigen::VectorXd warm;
   bool operator<(const Pending& o) const { return bound > o.bound; }
 };
 
@@ -183,8 +179,13 @@ BranchBoundResult BranchAndBound(const Problem& problem,
 
   std::priority_queue<Pending> queue;
   res.tree.push_back(TreeNode{});
-  queue.push(Pending{0, Assignment(m, -1), {}, Eigen::VectorXd::Zero(m), 0.0,
-                     -std::numeric_limits<double>::infinity(), 0.0, {}});
+  queue.push(Pending{0,
+                     Assignment(m, -1),
+                     {},
+                     Eigen::VectorXd::Zero(m),
+                     0.0,
+                     -std::numeric_limits<double>::infinity(),
+                     0.0});
   bool stuck = false;
   std::string stuck_reason;
   auto close_as_parent = [&](const Pending& p) {
@@ -206,9 +207,13 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     Leaf proof;
     int branch = -1;
     bool closed = false;
-    Eigen::VectorXd warm = cur.warm.size() ? cur.warm : cur.lambda;
-    if (cur.node > 0 && res.tree[cur.node].face >= 0) {
-      warm[res.tree[cur.node].waypoint] = cur.warm_new;
+    // Warm starts from a parent's multipliers, on the boundary of positive
+    // definiteness, leave a new cut's multiplier no room to grow: nodes
+    // with cuts start cold.
+    Eigen::VectorXd warm;
+    if (cur.cuts.empty()) {
+      warm = cur.lambda;
+      if (cur.node > 0) warm[res.tree[cur.node].waypoint] = cur.warm_new;
     }
     Eigen::VectorXd last_lambda;
     Path last_minimiser;
@@ -221,8 +226,8 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       warm = r.lambda;
       last_lambda = r.lambda;
       last_minimiser = r.minimiser;
-      proof = Leaf{cur.node,       cur.sigma,     cur.cuts,
-                   r.lambda,       r.sound.shift, r.sound.bound};
+      proof = Leaf{cur.node, cur.sigma,     cur.cuts,
+                   r.lambda, r.sound.shift, r.sound.bound};
       if (!r.sound.valid || !(r.sound.bound >= cur.bound)) {
         proof = Leaf{cur.node,   cur.sigma, cur.cuts,
                      cur.lambda, cur.shift, cur.bound};
@@ -278,19 +283,6 @@ BranchBoundResult BranchAndBound(const Problem& problem,
         continue;
       }
       ++res.spatial_splits;
-      if (std::getenv("SPATIAL_DEBUG2")) {
-        std::fprintf(stderr, "node %d E(x)=%.9g bound %.9g\n", cur.node, PathEnergy(last_minimiser), proof.bound);
-        for (int i = 0; i < m; ++i) {
-          const Vec3 x = last_minimiser.row(i + 1).transpose();
-          double f = 0;
-          if (cur.sigma[i] >= 0) { const QuadricCoefficients& q = qp.faces[cur.sigma[i]]; f = x.dot(q.A * x) + q.b.dot(x) + q.c; }
-          std::fprintf(stderr, "  %d face %d lam %.3g F %.3g x %.4f %.4f %.4f\n", i, cur.sigma[i], last_lambda[i], f, x[0], x[1], x[2]);
-        }
-        for (size_t k = 0; k < cur.cuts.size(); ++k) std::fprintf(stderr, "  cut %zu w %d mu %.3g\n", k, cur.cuts[k].waypoint, last_lambda[m + k]);
-      }
-      if (std::getenv("SPATIAL_DEBUG")) {
-        std::fprintf(stderr, "node %d bound %.9g thr %.9g split w %d a %.3f %.3f %.3f [%.6g %.6g %.6g] cuts %zu ball %d\n", cur.node, proof.bound, threshold(), split.waypoint, split.a[0], split.a[1], split.a[2], split.lo, split.at, split.hi, cur.cuts.size(), (int)split.from_ball);
-      }
       TreeNode& node = res.tree[cur.node];
       node.branch = split.waypoint;
       node.spatial = true;
@@ -300,16 +292,13 @@ BranchBoundResult BranchAndBound(const Problem& problem,
         res.tree.push_back(
             TreeNode{cur.node, split.waypoint, -1, -1, {}, false, {}});
         res.tree[cur.node].children.push_back(id);
-        Pending child{id,          cur.sigma,   cur.cuts,
-                      proof.lambda, proof.shift, proof.bound, 0.0, {}};
+        Pending child{id,          cur.sigma,   cur.cuts, proof.lambda,
+                      proof.shift, proof.bound, 0.0};
         child.cuts.push_back(Cut{split.waypoint, split.a,
                                  side == 0 ? split.lo : split.at,
                                  side == 0 ? split.at : split.hi});
         child.lambda.conservativeResize(child.lambda.size() + 1);
         child.lambda[child.lambda.size() - 1] = 0.0;
-        child.warm = last_lambda;
-        child.warm.conservativeResize(last_lambda.size() + 1);
-        child.warm[last_lambda.size()] = 0.0;
         queue.push(std::move(child));
       }
       continue;
@@ -319,8 +308,8 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       const int id = static_cast<int>(res.tree.size());
       res.tree.push_back(TreeNode{cur.node, branch, f, -1, {}, false, {}});
       res.tree[cur.node].children.push_back(id);
-      Pending child{id,           cur.sigma,   cur.cuts,
-                    proof.lambda, proof.shift, proof.bound, 0.0, {}};
+      Pending child{id,          cur.sigma,   cur.cuts, proof.lambda,
+                    proof.shift, proof.bound, 0.0};
       child.sigma[branch] = f;
       child.lambda[branch] = 0.0;
       child.warm_new = KktEstimate(qp, res.best_path, branch, f, size);

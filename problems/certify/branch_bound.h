@@ -59,9 +59,9 @@ struct BranchBoundResult {
   double lower_bound = -std::numeric_limits<double>::infinity();
   double upper_bound = std::numeric_limits<double>::infinity();
   long spatial_splits = 0;  // nodes split spatially
-  Path best_path;         // the upper bound's path (empty if none found)
-  long nodes = 0;         // dual bounds computed
-  long newton_steps = 0;  // over all nodes
+  Path best_path;           // the upper bound's path (empty if none found)
+  long nodes = 0;           // dual bounds computed
+  long newton_steps = 0;    // over all nodes
   std::vector<TreeNode> tree;
   std::vector<Leaf> leaves;
   double wall_time_ms = 0.0;

@@ -23,12 +23,9 @@ nlohmann::json MakeCertificate(const Problem& problem,
   nlohmann::json tree = nlohmann::json::array();
   for (size_t k = 0; k < result.tree.size(); ++k) {
     const TreeNode& n = result.tree[k];
-    nlohmann::json node = {{"id", k},
-                           {"parent", n.parent},
-                           {"waypoint", n.waypoint},
-                           {"face", n.face},
-                           {"branch", n.branch},
-                           {"children", n.children}};
+    nlohmann::json node = {
+        {"id", k},        {"parent", n.parent}, {"waypoint", n.waypoint},
+        {"face", n.face}, {"branch", n.branch}, {"children", n.children}};
     if (n.spatial) {
       const SpatialSplit& s = n.split;
       node["split"] = {
@@ -52,16 +49,15 @@ nlohmann::json MakeCertificate(const Problem& problem,
       continue;
     }
     const int m = static_cast<int>(l.sigma.size());
-    leaves.push_back(
-        {{"node", l.node},
-         {"faces", l.sigma},
-         {"multipliers",
-          std::vector<double>(l.lambda.data(), l.lambda.data() + m)},
-         {"cut_multipliers",
-          std::vector<double>(l.lambda.data() + m,
-                              l.lambda.data() + l.lambda.size())},
-         {"shift", l.shift},
-         {"bound", l.bound}});
+    leaves.push_back({{"node", l.node},
+                      {"faces", l.sigma},
+                      {"multipliers", std::vector<double>(l.lambda.data(),
+                                                          l.lambda.data() + m)},
+                      {"cut_multipliers",
+                       std::vector<double>(l.lambda.data() + m,
+                                           l.lambda.data() + l.lambda.size())},
+                      {"shift", l.shift},
+                      {"bound", l.bound}});
   }
   c["leaves"] = leaves;
   return c;

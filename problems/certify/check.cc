@@ -157,9 +157,8 @@ double Check(const nlohmann::json& c, int* leaf_count) {
       }
       double lo, hi;
       const bool range =
-          s.from_ball
-              ? BallRange(qp, s.waypoint, s.a, s.range_energy, &lo, &hi)
-              : CutRange(cuts[k], s.waypoint, s.a, &lo, &hi);
+          s.from_ball ? BallRange(qp, s.waypoint, s.a, s.range_energy, &lo, &hi)
+                      : CutRange(cuts[k], s.waypoint, s.a, &lo, &hi);
       if (!range || !(s.lo <= lo && hi <= s.hi)) {
         throw Reject{where + ": the split's slabs do not cover its range"};
       }
@@ -226,8 +225,7 @@ double Check(const nlohmann::json& c, int* leaf_count) {
     }
     const double shift = Real(Field(leaf, "shift", where), where + ".shift");
     const double claimed = Real(Field(leaf, "bound", where), where + ".bound");
-    const SoundBound s =
-        VerifyBound(qp, sigma[node], node_cuts, lambda, shift);
+    const SoundBound s = VerifyBound(qp, sigma[node], node_cuts, lambda, shift);
     if (!s.valid) throw Reject{where + ": " + s.reason};
     // The recorded bound is what these multipliers prove: a changed
     // multiplier shows (a proof that happens to be stronger is not the

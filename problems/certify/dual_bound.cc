@@ -118,7 +118,7 @@ SoundBound VerifyBound(const QuadricPath& qp, const Assignment& sigma,
     s.reason = "the minimiser is not finite";
     return s;
   }
-  const int roundings = internal::EntryRoundings(terms);
+  const int roundings = internal::EntryRoundings(qp, terms, lambda);
   if (shift > 0.0) {
     s.mu = VerifiedMinEigenvalue(diag, diag_abs, kOff, shift, roundings);
     s.shift = shift;

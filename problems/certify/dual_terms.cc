@@ -2,9 +2,8 @@
 
 #include <cmath>
 
-#include "problems/certify/spatial.h"
-
 #include "problems/certify/rounding.h"
+#include "problems/certify/spatial.h"
 
 namespace bladepath::certify::internal {
 namespace {
@@ -36,11 +35,9 @@ bool MakeTerms(const QuadricPath& qp, const Assignment& sigma,
                std::string* reason) {
   const int m = qp.num_free;
   terms->rows.clear();
-  std::vector<int> count(m, 0);
   for (int i = 0; i < m; ++i) {
     if (sigma[i] < 0) continue;
     terms->rows.push_back(Row{i, i, !qp.on_surface, qp.faces[sigma[i]]});
-    ++count[i];
   }
   for (size_t k = 0; k < cuts.size(); ++k) {
     Row r{cuts[k].waypoint, m + static_cast<int>(k), true, {}};
@@ -50,13 +47,27 @@ bool MakeTerms(const QuadricPath& qp, const Assignment& sigma,
       return false;
     }
     terms->rows.push_back(r);
-    ++count[r.waypoint];
-  }
-  terms->max_rows_at_waypoint = 0;
-  for (int c : count) {
-    terms->max_rows_at_waypoint = std::max(terms->max_rows_at_waypoint, c);
   }
   return true;
+}
+
+int MaxActiveRowsAtWaypoint(const QuadricPath& qp, const Terms& terms,
+                            const Eigen::VectorXd& lambda) {
+  std::vector<int> count(qp.num_free, 0);
+  int most = 1;
+  for (const Row& r : terms.rows) {
+    if (lambda[r.index] != 0.0) most = std::max(most, ++count[r.waypoint]);
+  }
+  return most;
+}
+
+int ActiveCuts(const QuadricPath& qp, const Terms& terms,
+               const Eigen::VectorXd& lambda) {
+  int n = 0;
+  for (const Row& r : terms.rows) {
+    n += r.index >= qp.num_free && lambda[r.index] != 0.0;
+  }
+  return n;
 }
 
 void BuildDiag(const QuadricPath& qp, const Terms& terms,
@@ -121,10 +132,11 @@ void SoundLagrangian(const QuadricPath& qp, const Terms& terms,
     a += std::abs(l) * fa;
   }
   // Each term passes through at most 3 products, 13 + 1 sums inside a row
-  // term, and the 3n + rows sums of the total: gamma_K, K = 3n + rows +
-  // 20, of the exact magnitudes, which exceed the computed ones by at most
-  // a factor 1 / (1 - gamma_K) < 1.01.
-  const double k = 3.0 * n + static_cast<double>(terms.rows.size()) + 20;
+  // term, and the 3n + m + c sums of the total (c cuts with a nonzero
+  // multiplier): gamma_K, K = 3n + m + c + 20, of the exact magnitudes,
+  // which exceed the computed ones by at most a factor 1 / (1 - gamma_K)
+  // < 1.01.
+  const double k = 3.0 * n + qp.num_free + ActiveCuts(qp, terms, lambda) + 20;
   *value = v;
   *error = AboveRounded(Gamma(k) * a * 1.01 + k * kUnderflowAllowance);
 }
@@ -158,13 +170,13 @@ double SoundGradientSquared(const QuadricPath& qp, const Terms& terms,
     }
   }
   // A term passes through at most 2 products and 3 sums in r, one product
-  // and the 2 + rows sums of its component: 8 + rows roundings.
-  const double g = Gamma(16 + terms.max_rows_at_waypoint);
+  // and the 2 + rows sums of its component: 8 + rows roundings (rows with a
+  // nonzero multiplier); gamma_16 covers one row, as it did.
+  const double g = Gamma(15 + MaxActiveRowsAtWaypoint(qp, terms, lambda));
   double sum = 0.0;
   for (int i = 0; i < m; ++i) {
     for (int c = 0; c < 3; ++c) {
-      const double bound = AboveRounded(std::abs(v(i, c)) +
-                                        g * a(i, c) * 1.01 +
+      const double bound = AboveRounded(std::abs(v(i, c)) + g * a(i, c) * 1.01 +
                                         kUnderflowAllowance);
       sum += bound * bound;
     }

@@ -24,16 +24,14 @@ struct Row {
 };
 
 // The rows of a node: one per assigned waypoint (index = the waypoint),
-// then one per cut (index m + k), and the most rows at one waypoint.
+// then one per cut (index m + k).
 struct Terms {
   std::vector<Row> rows;
-  int max_rows_at_waypoint = 0;
 };
 
 // False, with the reason, if a cut's quadric is not exact or out of range.
 bool MakeTerms(const QuadricPath& qp, const Assignment& sigma,
-               const std::vector<Cut>& cuts, Terms* terms,
-               std::string* reason);
+               const std::vector<Cut>& cuts, Terms* terms, std::string* reason);
 
 // H(lambda)'s diagonal blocks 4 I + sum 2 lambda_r A_r as computed and, if
 // diag_abs is given, the magnitudes of their terms.
@@ -53,10 +51,18 @@ void SoundLagrangian(const QuadricPath& qp, const Terms& terms,
 // An upper bound on |grad_x L(p, lambda)|^2 over the free waypoints.
 double SoundGradientSquared(const QuadricPath& qp, const Terms& terms,
                             const Eigen::VectorXd& lambda, const Path& p);
+// The most rows with a nonzero multiplier at one waypoint (at least 1),
+// and the cuts with one: the rounding counts depend on these only, so a
+// parent's proof gives the same bound in a child, whose new row has 0.
+int MaxActiveRowsAtWaypoint(const QuadricPath& qp, const Terms& terms,
+                            const Eigen::VectorXd& lambda);
+int ActiveCuts(const QuadricPath& qp, const Terms& terms,
+               const Eigen::VectorXd& lambda);
 // Roundings of a diagonal entry of H - shift I: a term's product, one sum
 // per row and the shift.
-inline int EntryRoundings(const Terms& terms) {
-  return std::max(3, 2 + terms.max_rows_at_waypoint);
+inline int EntryRoundings(const QuadricPath& qp, const Terms& terms,
+                          const Eigen::VectorXd& lambda) {
+  return std::max(3, 2 + MaxActiveRowsAtWaypoint(qp, terms, lambda));
 }
 
 }  // namespace bladepath::certify::internal

@@ -1,5 +1,6 @@
 #include "problems/certify/spatial.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
@@ -71,30 +72,38 @@ bool GridInterval(double* lo, double* hi, double* at) {
 
 bool GapDirection(const std::vector<Mat3>& diag, double off, int* waypoint,
                   Vec3* direction) {
-  BlockTridiagCholesky chol;
-  if (!chol.Factor(diag, off)) return false;
+  // The diagonal blocks of H^{-1} (Meurant's two Schur sweeps): near the
+  // dual optimum they are the relaxation's covariance of each waypoint up
+  // to the barrier's scale, and the gap lives in the largest of them.
   const int m = static_cast<int>(diag.size());
-  BlockVector v(m, 3);
+  if (m == 0) return false;
+  const double off2 = off * off;
+  std::vector<Mat3> s_fwd(m), t_bwd(m);
   for (int i = 0; i < m; ++i) {
-    v.row(i) = Vec3(1.0, 0.5 + 0.01 * i, 0.25 - 0.003 * i).transpose();
+    s_fwd[i] = i == 0 ? diag[0] : Mat3(diag[i] - off2 * s_fwd[i - 1].inverse());
   }
-  for (int it = 0; it < 12; ++it) {
-    v /= v.norm();
-    chol.Solve(&v);
-    if (!v.allFinite()) return false;
+  for (int i = m - 1; i >= 0; --i) {
+    t_bwd[i] =
+        i == m - 1 ? diag[i] : Mat3(diag[i] - off2 * t_bwd[i + 1].inverse());
   }
   int best = -1;
-  double best_norm = 0.0;
+  double best_value = 0.0;
+  Vec3 best_vector = Vec3::Zero();
   for (int i = 0; i < m; ++i) {
-    const double n = v.row(i).norm();
-    if (n > best_norm) {
-      best_norm = n;
+    const Mat3 block = (s_fwd[i] + t_bwd[i] - diag[i]).inverse();
+    if (!block.allFinite()) return false;
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(0.5 *
+                                                  (block + block.transpose()));
+    const double value = eig.eigenvalues()[2];
+    if (value > best_value) {
+      best_value = value;
       best = i;
+      best_vector = eig.eigenvectors().col(2);
     }
   }
   if (best < 0) return false;
   *waypoint = best;
-  *direction = v.row(best).transpose() / best_norm;
+  *direction = best_vector;
   return true;
 }
 

@@ -32,9 +32,9 @@ bool GridDirection(const Vec3& direction, Vec3* a);
 // after rounding.
 bool GridInterval(double* lo, double* hi, double* at);
 
-// Where the duality gap of a node lives: the eigenvector of H(lambda)'s
-// least eigenvalue (inverse iteration); its largest block gives the
-// waypoint and the direction to split. False if H is not PD.
+// Where the duality gap of a node lives: the waypoint whose diagonal block
+// of H(lambda)^{-1} has the largest eigenvalue, and its eigenvector. False
+// if a block is not finite.
 bool GapDirection(const std::vector<Mat3>& diag, double off, int* waypoint,
                   Vec3* direction);
 
