@@ -4,6 +4,7 @@
 Run from the repository root after scripts/cross_check.py COUNT SEED with
 XC_OUT=FILE (its runs) and XC_DIR (its problem files, default /tmp/xc):
   scripts/certify_cross_check.py FILE [MAX_TIME_S]
+FILE "-" certifies every problem file in XC_DIR with no runs to compare.
 For every problem: `bladepath certify` with each backend's result as the
 upper bound candidate. Prints, per family (cone/middle x mode), how many are
 certified within 1e-6 and within 1e-3, then every problem where the two
@@ -12,9 +13,13 @@ is within 1e-6 of it.
 """
 import collections, json, os, subprocess, sys
 
-runs = json.load(open(sys.argv[1]))
 max_time = sys.argv[2] if len(sys.argv) > 2 else "10"
 xc_dir = os.environ.get("XC_DIR", "/tmp/xc")
+if sys.argv[1] == "-":
+    runs = {f[:-5] + "/none": {} for f in os.listdir(xc_dir)
+            if f.endswith(".json")}
+else:
+    runs = json.load(open(sys.argv[1]))
 binary = os.environ.get("XC_BIN", "build/apps/bladepath")
 problems = sorted({key.split("/")[0] for key in runs})
 count = collections.Counter()
