@@ -95,7 +95,8 @@ TEST(CertifySpatial, RejectsTamperedSplitsAndCuts) {
   }
   EXPECT_GT(changed, 0);
   // A negative cut multiplier, and one missing.
-  for (size_t l = 0; l < c["leaves"].size(); ++l) {
+  bool negated = false;
+  for (size_t l = 0; l < c["leaves"].size() && !negated; ++l) {
     const nlohmann::json& leaf = c["leaves"][l];
     if (leaf.contains("kind") || leaf["cut_multipliers"].empty()) continue;
     nlohmann::json bad = c;
@@ -104,18 +105,20 @@ TEST(CertifySpatial, RejectsTamperedSplitsAndCuts) {
     bad = c;
     bad["leaves"][l]["cut_multipliers"].erase(0);
     EXPECT_FALSE(CheckCertificate(bad).valid);
-    break;
+    negated = true;
   }
+  EXPECT_TRUE(negated);
   // A dropped leaf under a split.
-  for (size_t l = 0; l < c["leaves"].size(); ++l) {
+  bool dropped = false;
+  for (size_t l = 0; l < c["leaves"].size() && !dropped; ++l) {
     const int node = c["leaves"][l]["node"].get<int>();
     if (c["tree"][node]["face"].get<int>() != -1 || node == 0) continue;
     nlohmann::json bad = c;
     bad["leaves"].erase(l);
-    const CheckResult k = CheckCertificate(bad);
-    EXPECT_FALSE(k.valid);
-    break;
+    EXPECT_FALSE(CheckCertificate(bad).valid);
+    dropped = true;
   }
+  EXPECT_TRUE(dropped);
   // Slabs that no longer cover the range, a split point off its interval,
   // a range from a ball at a larger energy than the claim allows.
   int tampered = 0;
@@ -145,6 +148,7 @@ TEST(CertifySpatial, RejectsTamperedSplitsAndCuts) {
     bad["tree"][k]["children"].erase(1);
     EXPECT_FALSE(CheckCertificate(bad).valid) << "children of node " << k;
   }
+  EXPECT_GT(tampered, 0);
 }
 
 }  // namespace
