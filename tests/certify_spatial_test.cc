@@ -48,6 +48,24 @@ TEST(CertifySpatial, CutQuadricIsExactOnTheGrid) {
       CutQuadric(Cut{0, Vec3(0.1, 0.2, 0.3), 0.1234567890123, 0.9876543}, &q));
 }
 
+// Beyond pi the optimum goes the short way round, which the closed form
+// (ClosedFormOptimalEnergy) takes; no spatial split is needed there.
+TEST(CertifySpatial, WrapsBeyondPiMeetTheClosedForm) {
+  for (const double dtheta : {1.2 * M_PI, 1.6 * M_PI}) {
+    for (const int n : {6, 22}) {
+      const Problem p = ParseProblem(CylinderProblemJson(0.95, dtheta, 2.0, n));
+      double closed;
+      ASSERT_TRUE(ClosedFormOptimalEnergy(p, &closed));
+      BranchBoundOptions options;
+      options.tol = 1e-10;
+      const CertifyResult r = Certify(p, options);
+      EXPECT_EQ(r.status, CertifyStatus::kCertified) << dtheta << " " << n;
+      EXPECT_LE(r.lower_bound, closed);
+      EXPECT_NEAR(r.lower_bound, closed, 1e-10 * closed) << dtheta << " " << n;
+    }
+  }
+}
+
 TEST(CertifySpatial, WrapOfPiMeetsTheClosedForm) {
   const double closed = CylinderOptimalEnergy(0.95, M_PI, 2.0, 6);
   for (const double tol : {1e-6, 1e-10}) {
