@@ -70,13 +70,16 @@ bool GridInterval(double* lo, double* hi, double* at) {
   return *lo < *at && *at < *hi;
 }
 
-bool GapDirection(const std::vector<Mat3>& diag, double off, int* waypoint,
+bool GapDirection(const std::vector<Mat3>& diag, double off,
+                  const std::vector<Mat3>& concave, int* waypoint,
                   Vec3* direction) {
-  // The diagonal blocks of H^{-1} (Meurant's two Schur sweeps): near the
-  // dual optimum they are the relaxation's covariance of each waypoint up
-  // to the barrier's scale, and the gap lives in the largest of them.
+  // The diagonal blocks S_w of H^{-1} (Meurant's two Schur sweeps): near
+  // the dual optimum they are the relaxation's spread of each waypoint up
+  // to the barrier's scale. The gap is the faces' terms taken over that
+  // spread, tr(C_w S_w) with C_w = -sum lambda A: the waypoint and
+  // direction of the largest eigenvalue of S^1/2 C S^1/2.
   const int m = static_cast<int>(diag.size());
-  if (m == 0) return false;
+  if (m == 0 || static_cast<int>(concave.size()) != m) return false;
   const double off2 = off * off;
   std::vector<Mat3> s_fwd(m), t_bwd(m);
   for (int i = 0; i < m; ++i) {
@@ -92,18 +95,24 @@ bool GapDirection(const std::vector<Mat3>& diag, double off, int* waypoint,
   for (int i = 0; i < m; ++i) {
     const Mat3 block = (s_fwd[i] + t_bwd[i] - diag[i]).inverse();
     if (!block.allFinite()) return false;
-    const Eigen::SelfAdjointEigenSolver<Mat3> eig(0.5 *
-                                                  (block + block.transpose()));
+    const Eigen::SelfAdjointEigenSolver<Mat3> spread(
+        0.5 * (block + block.transpose()));
+    const Vec3 root = spread.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+    const Mat3 half = spread.eigenvectors() * root.asDiagonal() *
+                      spread.eigenvectors().transpose();
+    const Mat3 weighted = half * concave[i] * half;
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(
+        0.5 * (weighted + weighted.transpose()));
     const double value = eig.eigenvalues()[2];
     if (value > best_value) {
       best_value = value;
       best = i;
-      best_vector = eig.eigenvectors().col(2);
+      best_vector = half * eig.eigenvectors().col(2);
     }
   }
-  if (best < 0) return false;
+  if (best < 0 || !(best_vector.norm() > 0.0)) return false;
   *waypoint = best;
-  *direction = best_vector;
+  *direction = best_vector.normalized();
   return true;
 }
 
@@ -131,9 +140,13 @@ bool ChooseSplit(const QuadricPath& qp, const Assignment& sigma,
   }
   std::vector<Mat3> diag;
   internal::BuildDiag(qp, terms, lambda, &diag, nullptr);
+  std::vector<Mat3> concave(qp.num_free, Mat3::Zero());
+  for (const internal::Row& r : terms.rows) {
+    if (r.index < qp.num_free) concave[r.waypoint] -= lambda[r.index] * r.q.A;
+  }
   int w;
   Vec3 dir;
-  if (!GapDirection(diag, internal::kOff, &w, &dir)) return false;
+  if (!GapDirection(diag, internal::kOff, concave, &w, &dir)) return false;
   SpatialSplit s;
   s.waypoint = w;
   s.from_ball = true;

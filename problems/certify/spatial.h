@@ -32,10 +32,12 @@ bool GridDirection(const Vec3& direction, Vec3* a);
 // after rounding.
 bool GridInterval(double* lo, double* hi, double* at);
 
-// Where the duality gap of a node lives: the waypoint whose diagonal block
-// of H(lambda)^{-1} has the largest eigenvalue, and its eigenvector. False
-// if a block is not finite.
-bool GapDirection(const std::vector<Mat3>& diag, double off, int* waypoint,
+// Where the duality gap of a node lives: with S_w the diagonal blocks of
+// H(lambda)^{-1} (the relaxation's spread of each waypoint) and C_w the
+// faces' concave curvature -sum lambda A there, the waypoint and direction
+// of the largest eigenvalue of S^1/2 C S^1/2. False if none is positive.
+bool GapDirection(const std::vector<Mat3>& diag, double off,
+                  const std::vector<Mat3>& concave, int* waypoint,
                   Vec3* direction);
 
 struct QuadricPath;
