@@ -1,0 +1,180 @@
+#include "problems/certify/spatial.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+
+#include "problems/certify/ball.h"
+#include "problems/certify/block_tridiag.h"
+#include "problems/certify/dual_terms.h"
+
+namespace bladepath::certify {
+namespace {
+
+// z = x * y exactly (Ogita-Rump-Oishi: the FMA gives the product's error).
+bool ExactProduct(double x, double y, double* z) {
+  *z = x * y;
+  if (!std::isfinite(*z)) return false;
+  if (std::fma(x, y, -*z) != 0.0) return false;
+  // A tiny product may have lost bits to gradual underflow.
+  return *z == 0.0 ? (x == 0.0 || y == 0.0) : std::abs(*z) >= DBL_MIN;
+}
+
+// z = x + y exactly (Knuth's TwoSum gives the sum's error).
+bool ExactSum(double x, double y, double* z) {
+  *z = x + y;
+  if (!std::isfinite(*z)) return false;
+  const double bp = *z - x;
+  const double ap = *z - bp;
+  return (x - ap) + (y - bp) == 0.0;
+}
+
+}  // namespace
+
+bool CutQuadric(const Cut& cut, QuadricCoefficients* q) {
+  if (!cut.a.allFinite() || !std::isfinite(cut.lo) || !std::isfinite(cut.hi) ||
+      !(cut.lo < cut.hi) || cut.a.isZero(0.0)) {
+    return false;
+  }
+  double sum;
+  if (!ExactSum(cut.lo, cut.hi, &sum)) return false;
+  if (!ExactProduct(cut.lo, cut.hi, &q->c)) return false;
+  for (int j = 0; j < 3; ++j) {
+    if (!ExactProduct(-sum, cut.a[j], &q->b[j])) return false;
+    for (int k = 0; k < 3; ++k) {
+      if (!ExactProduct(cut.a[j], cut.a[k], &q->A(j, k))) return false;
+    }
+  }
+  return true;
+}
+
+bool GridDirection(const Vec3& direction, Vec3* a) {
+  const double n = direction.norm();
+  if (!(n > 0.0) || !std::isfinite(n)) return false;
+  for (int j = 0; j < 3; ++j) {
+    (*a)[j] = std::ldexp(std::round(std::ldexp(direction[j] / n, 20)), -20);
+  }
+  return !a->isZero(0.0);
+}
+
+bool GridInterval(double* lo, double* hi, double* at) {
+  const double big = std::max(std::abs(*lo), std::abs(*hi));
+  if (!std::isfinite(big) || !(big > 1e-200)) return false;
+  int e;
+  std::frexp(big, &e);  // big < 2^e
+  const double q = std::ldexp(1.0, e - 24);
+  *lo = std::floor(*lo / q) * q;
+  *hi = std::ceil(*hi / q) * q;
+  *at = std::round(*at / q) * q;
+  return *lo < *at && *at < *hi;
+}
+
+bool GapDirection(const std::vector<Mat3>& diag, double off,
+                  const std::vector<Mat3>& concave, int* waypoint,
+                  Vec3* direction) {
+  // The diagonal blocks S_w of H^{-1} (Meurant's two Schur sweeps): near
+  // the dual optimum they are the relaxation's spread of each waypoint up
+  // to the barrier's scale. The gap is the faces' terms taken over that
+  // spread, tr(C_w S_w) with C_w = -sum lambda A: the waypoint and
+  // direction of the largest eigenvalue of S^1/2 C S^1/2.
+  const int m = static_cast<int>(diag.size());
+  if (m == 0 || static_cast<int>(concave.size()) != m) return false;
+  const double off2 = off * off;
+  std::vector<Mat3> s_fwd(m), t_bwd(m);
+  for (int i = 0; i < m; ++i) {
+    s_fwd[i] = i == 0 ? diag[0] : Mat3(diag[i] - off2 * s_fwd[i - 1].inverse());
+  }
+  for (int i = m - 1; i >= 0; --i) {
+    t_bwd[i] =
+        i == m - 1 ? diag[i] : Mat3(diag[i] - off2 * t_bwd[i + 1].inverse());
+  }
+  int best = -1;
+  double best_value = 0.0;
+  Vec3 best_vector = Vec3::Zero();
+  for (int i = 0; i < m; ++i) {
+    const Mat3 block = (s_fwd[i] + t_bwd[i] - diag[i]).inverse();
+    if (!block.allFinite()) return false;
+    const Eigen::SelfAdjointEigenSolver<Mat3> spread(
+        0.5 * (block + block.transpose()));
+    const Vec3 root = spread.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+    const Mat3 half = spread.eigenvectors() * root.asDiagonal() *
+                      spread.eigenvectors().transpose();
+    const Mat3 weighted = half * concave[i] * half;
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(
+        0.5 * (weighted + weighted.transpose()));
+    const double value = eig.eigenvalues()[2];
+    if (value > best_value) {
+      best_value = value;
+      best = i;
+      best_vector = half * eig.eigenvectors().col(2);
+    }
+  }
+  if (best < 0 || !(best_vector.norm() > 0.0)) return false;
+  *waypoint = best;
+  *direction = best_vector.normalized();
+  return true;
+}
+
+bool CutRange(const std::vector<Cut>& cuts, int waypoint, const Vec3& a,
+              double* lo, double* hi) {
+  bool found = false;
+  for (const Cut& c : cuts) {
+    if (c.waypoint != waypoint || c.a != a) continue;
+    *lo = found ? std::max(*lo, c.lo) : c.lo;
+    *hi = found ? std::min(*hi, c.hi) : c.hi;
+    found = true;
+  }
+  return found;
+}
+
+bool ChooseSplit(const QuadricPath& qp, const Assignment& sigma,
+                 const std::vector<Cut>& cuts, const Eigen::VectorXd& lambda,
+                 const Path& minimiser, double energy, SpatialSplit* split) {
+  internal::Terms terms;
+  std::string why;
+  if (minimiser.rows() != qp.num_free + 2 ||
+      lambda.size() != qp.num_free + static_cast<int>(cuts.size()) ||
+      !internal::MakeTerms(qp, sigma, cuts, &terms, &why)) {
+    return false;
+  }
+  std::vector<Mat3> diag;
+  internal::BuildDiag(qp, terms, lambda, &diag, nullptr);
+  std::vector<Mat3> concave(qp.num_free, Mat3::Zero());
+  for (const internal::Row& r : terms.rows) {
+    if (r.index < qp.num_free) concave[r.waypoint] -= lambda[r.index] * r.q.A;
+  }
+  int w;
+  Vec3 dir;
+  if (!GapDirection(diag, internal::kOff, concave, &w, &dir)) return false;
+  SpatialSplit s;
+  s.waypoint = w;
+  s.from_ball = true;
+  for (const Cut& c : cuts) {
+    if (c.waypoint == w && std::abs(c.a.dot(dir)) >= 0.95 * c.a.norm()) {
+      s.a = c.a;
+      s.from_ball = false;
+      break;
+    }
+  }
+  if (s.from_ball) {
+    if (!GridDirection(dir, &s.a)) return false;
+    if (!BallRange(qp, w, s.a, energy, &s.lo, &s.hi)) return false;
+    s.range_energy = energy;
+  } else if (!CutRange(cuts, w, s.a, &s.lo, &s.hi)) {
+    return false;
+  }
+  const double width = s.hi - s.lo;
+  const double x = s.a.dot(minimiser.row(w + 1).transpose());
+  s.at = std::clamp(x, s.lo + 0.2 * width, s.hi - 0.2 * width);
+  if (!GridInterval(&s.lo, &s.hi, &s.at)) return false;
+  QuadricCoefficients q;
+  if (!CutQuadric(Cut{w, s.a, s.lo, s.at}, &q) ||
+      !CutQuadric(Cut{w, s.a, s.at, s.hi}, &q)) {
+    return false;
+  }
+  *split = s;
+  return true;
+}
+
+}  // namespace bladepath::certify
