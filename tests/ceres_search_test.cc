@@ -119,7 +119,8 @@ TEST(CeresProjectedChallenger, ReachesTheChordsWindingAfterAMultistart) {
     "start": [0.3753770447824349, -0.040521443085914696, 0.9790644480897627],
     "goal": [-0.20006928048653141, 0.034541836978943266, 3.3517889249914],
     "waypoints": 18, "feasibility": "on_surface"})"));
-  const SolveResult ceres = testing::SolveWith("ceres", problem);
+  const SolveResult ceres =
+      testing::SolveWith("ceres", problem, {{"search.proof", "false"}});
   const SolveResult ipopt = testing::SolveWith("ipopt", problem);
   ASSERT_EQ(ceres.status, SolveStatus::kConverged);
   ASSERT_EQ(ipopt.status, SolveStatus::kConverged);
@@ -130,6 +131,11 @@ TEST(CeresProjectedChallenger, ReachesTheChordsWindingAfterAMultistart) {
   EXPECT_NEAR(ceres.metrics.energy, ipopt.metrics.energy,
               1e-8 * ipopt.metrics.energy);
   EXPECT_LE(ceres.metrics.max_surface_gap, 1e-9);
+  // The proof search (on by default) reaches the same winding.
+  const SolveResult proof = testing::SolveWith("ceres", problem);
+  EXPECT_NEAR(proof.metrics.energy, ipopt.metrics.energy,
+              1e-8 * ipopt.metrics.energy);
+  EXPECT_LE(proof.metrics.max_surface_gap, 1e-9);
 }
 
 // problems/bench/cambered-s7-18-N30.json (issue 15's hard case): the
