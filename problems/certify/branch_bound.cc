@@ -194,6 +194,10 @@ BranchBoundResult BranchAndBound(const Problem& problem,
   };
   while (!queue.empty()) {
     if (queue.top().bound >= threshold()) break;  // every rest is closed
+    if (res.newton_steps >= options.max_newton_steps) {
+      res.reason = "Newton step limit reached";
+      break;
+    }
     if (elapsed_s() > options.max_time_s || res.nodes >= options.max_nodes) {
       res.reason = res.nodes >= options.max_nodes ? "node limit reached"
                                                   : "time limit reached";

@@ -15,6 +15,9 @@ struct BranchBoundOptions {
   double tol = 1e-6;  // relative gap (upper - lower) / upper
   double max_time_s = 30.0;
   long max_nodes = 200000;
+  // The dual ascents' Newton steps summed over all nodes: a limit on the
+  // work that, unlike time, does not depend on the machine.
+  long max_newton_steps = std::numeric_limits<long>::max();
   // A path (N x 3) whose energy, if feasible, is the first upper bound.
   std::optional<Path> incumbent;
 };

@@ -16,6 +16,7 @@ ProofSearchResult RunProofSearch(const Problem& problem, LocalSolver& solver,
   certify::BranchBoundOptions bb;
   bb.tol = gap;
   bb.max_nodes = kProofMaxNodes;
+  bb.max_newton_steps = kProofMaxNewtonSteps;
   bb.max_time_s = budget.RemainingTime();
   bb.incumbent = solver.OnBoundary(*best);
   const certify::BranchBoundResult proof = certify::BranchAndBound(problem, bb);

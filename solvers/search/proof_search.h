@@ -27,11 +27,13 @@ struct ProofSearchResult {
   bool certified = false;
 };
 
-// The proof's node limit: a fixed count, not time, so that results do not
-// depend on the machine. It covers the cambered bench sections (a few
-// hundred nodes); wraps round a convex face reach it and fall back to the
-// heuristic searches.
+// The proof's limits: counts, not time, so that results do not depend on
+// the machine. The cambered bench sections and the cross-check's middle
+// segments certify in at most 2000 Newton steps (about 20 ms); a cone whose
+// gap spatial branching closes slowly reaches them (about 50 ms) and falls
+// back to the heuristic searches.
 inline constexpr long kProofMaxNodes = 3000;
+inline constexpr long kProofMaxNewtonSteps = 5000;
 
 // Runs the proof on a settled `best` of the problem's waypoint count and
 // replaces `best` by the polished proof path if that settles lower.
