@@ -1,14 +1,17 @@
-# One GoogleTest executable per tests/*_test.cc, all registered with ctest.
+# One GoogleTest executable per *_test.cc below tests/ (its folders mirror
+# the source folders), all registered with ctest.
 include(GoogleTest)
 # Labels (ctest -L / -LE): `heavy` marks the executables that repeat whole
 # solves over example sets (the conformance suite, the regression baseline,
-# the time-limit checks); `long` marks the sweeps, tests/*_long_test.cc, whose
+# the time-limit checks); `long` marks the sweeps, *_long_test.cc, whose
 # size the environment variable BLADEPATH_LONG_SAMPLE bounds
 # (tests/test_util.h); `unit` marks the rest. BLADEPATH_SKIP_HEAVY_TESTS
 # leaves the heavy executables out of a build (the sanitizer stage of .ci/run).
 option(BLADEPATH_SKIP_HEAVY_TESTS "Do not build the heavy test executables" OFF)
 set(BLADEPATH_HEAVY_TESTS solver_conformance_test regression_test reliability_test)
-file(GLOB BLADEPATH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+file(GLOB_RECURSE BLADEPATH_TEST_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+list(FILTER BLADEPATH_TEST_SOURCES EXCLUDE REGEX "/tests/(fuzz|install)/")
 foreach(src ${BLADEPATH_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   set(labels unit)

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "problems/types.h"
-#include "tests/windio_test_util.h"
+#include "tests/problems/blade/windio_test_util.h"
 
 namespace bladepath {
 namespace {

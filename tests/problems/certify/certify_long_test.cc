@@ -9,7 +9,7 @@
 #include <random>
 
 #include "problems/metrics.h"
-#include "tests/certify_sweep.h"
+#include "tests/problems/certify/certify_sweep.h"
 #include "tests/test_util.h"
 
 namespace bladepath::certify {

@@ -16,7 +16,7 @@
 #include "problems/blade/blade_solid.h"
 #include "problems/metrics.h"
 #include "problems/problem.h"
-#include "tests/blade_examples.h"
+#include "tests/problems/blade/blade_examples.h"
 #include "tests/test_util.h"
 
 namespace bladepath {

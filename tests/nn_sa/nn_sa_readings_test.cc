@@ -11,7 +11,7 @@
 #include "nn_sa/alpha.h"
 #include "nn_sa/readings.h"
 #include "solvers/registry.h"
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace bladepath {
 namespace {

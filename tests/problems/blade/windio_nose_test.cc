@@ -9,7 +9,7 @@
 
 #include "problems/blade/airfoil_nose.h"
 #include "problems/blade/windio.h"
-#include "tests/windio_test_util.h"
+#include "tests/problems/blade/windio_test_util.h"
 
 namespace bladepath {
 namespace {

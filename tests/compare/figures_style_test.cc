@@ -15,7 +15,7 @@
 #include "problems/blade/blade_solid.h"
 #include "problems/metrics.h"
 #include "problems/solid.h"
-#include "tests/blade_examples.h"
+#include "tests/problems/blade/blade_examples.h"
 
 namespace bladepath::compare {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "problems/blade/windio.h"
 #include "problems/types.h"
-#include "tests/windio_test_util.h"
+#include "tests/problems/blade/windio_test_util.h"
 
 namespace bladepath {
 namespace {

@@ -17,7 +17,7 @@
 #include "problems/blade/blade_loft.h"
 #include "problems/blade/blade_solid.h"
 #include "problems/blade/windio.h"
-#include "tests/blade_examples.h"
+#include "tests/problems/blade/blade_examples.h"
 
 namespace bladepath {
 namespace {

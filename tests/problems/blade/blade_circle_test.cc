@@ -17,7 +17,7 @@
 #include "problems/metrics.h"
 #include "problems/problem.h"
 #include "solvers/registry.h"
-#include "tests/blade_examples.h"
+#include "tests/problems/blade/blade_examples.h"
 
 namespace bladepath {
 namespace {

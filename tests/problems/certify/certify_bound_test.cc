@@ -11,7 +11,7 @@
 #include "problems/certify/certificate.h"
 #include "problems/certify/check.h"
 #include "problems/metrics.h"
-#include "tests/certify_sweep.h"
+#include "tests/problems/certify/certify_sweep.h"
 #include "tests/test_util.h"
 
 namespace bladepath::certify {

@@ -15,7 +15,7 @@
 #include "problems/blade/blade_interp.h"
 #include "problems/blade/blade_surface.h"
 #include "problems/types.h"
-#include "tests/blade_examples.h"
+#include "tests/problems/blade/blade_examples.h"
 
 namespace bladepath {
 namespace {

@@ -21,7 +21,7 @@
 #include "nn_sa/schedule.h"
 #include "problems/metrics.h"
 #include "solvers/registry.h"
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace bladepath {
 namespace {

@@ -83,7 +83,7 @@ class SolverConformance
     const std::optional<Role> role = RoleOf(backend());
     ASSERT_TRUE(role.has_value())
         << "backend " << backend()
-        << " has no role in tests/solver_conformance_test.cc (RoleOf)";
+        << " has no role in tests/solvers/solver_conformance_test.cc (RoleOf)";
     role_ = *role;
     example_ = ConformanceExample(std::get<1>(GetParam()));
     // nn_sa and ceres_energy handle outside only: they refuse before

@@ -18,7 +18,7 @@
 #include "nn_sa/penalty_network.h"
 #include "problems/metrics.h"
 #include "solvers/registry.h"
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace bladepath {
 namespace {

@@ -14,7 +14,7 @@
 #include "problems/blade/blade_interp.h"
 #include "problems/blade/blade_solid.h"
 #include "problems/problem.h"
-#include "tests/blade_examples.h"
+#include "tests/problems/blade/blade_examples.h"
 
 namespace bladepath {
 namespace {

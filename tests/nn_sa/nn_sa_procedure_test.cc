@@ -13,7 +13,7 @@
 #include "nn_sa/nn_sa_solver.h"
 #include "problems/metrics.h"
 #include "solvers/registry.h"
-#include "test_util.h"
+#include "tests/test_util.h"
 
 namespace bladepath {
 namespace {
