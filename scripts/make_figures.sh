@@ -24,16 +24,17 @@ if [[ "${1:-}" != "--robot" ]]; then
 fi
 
 # A robot block on a real blade: its forbidden foot zones on the unwrapped
-# view, with Ipopt, Ceres and nn_sa (none of which imposes the robot yet).
+# view, with Ipopt and Ceres (which impose its reach and clearance; nn_sa
+# refuses robot problems).
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 rm -rf results/robot/figures
 for problem in iea15-round-leading-edge iea15-round-trailing-edge; do
-  for solver in ipopt ceres nn_sa; do
+  for solver in ipopt ceres; do
     # Exit 3 is a result that breaks a limit: it is drawn as such.
     "$BIN" solve "problems/robot/$problem.json" --solver "$solver" \
       --out "$tmp/$problem-$solver.json" >/dev/null || [[ $? -eq 3 ]]
   done
   "$BIN" plot-paths "problems/robot/$problem.json" \
-    "$tmp/$problem-"{ipopt,ceres,nn_sa}.json --out-dir results/robot/figures
+    "$tmp/$problem-"{ipopt,ceres}.json --out-dir results/robot/figures
 done
