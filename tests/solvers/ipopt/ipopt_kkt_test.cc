@@ -273,20 +273,31 @@ TEST(IpoptTwoFaces, CornerMovesLowerTheMiddlePathAtN60) {
   }
 }
 
+// Ipopt's heuristic searches (the proof that would skip them off) with and
+// without the detours, on a part in outside mode, and Ceres's default
+// result as the reference; the first two must converge and the detours win.
+struct DetourRuns {
+  SolveResult with, without, reference;
+};
+DetourRuns SolveWithAndWithoutDetours(const std::string& part) {
+  const Problem p = LoadPart(part, "outside");
+  DetourRuns out{SolveIpopt(p, {{"search.proof", "false"}}),
+                 SolveIpopt(p, {{"search.proof", "false"},
+                                {"search.detour_start", "false"}}),
+                 testing::SolveWith("ceres", p)};
+  EXPECT_EQ(out.with.status, SolveStatus::kConverged);
+  EXPECT_EQ(out.reference.status, SolveStatus::kConverged);
+  EXPECT_TRUE(out.with.details.at("detour_start").at("won").get<bool>());
+  return out;
+}
+
 // problems/extra/middle-detour.json in outside mode: the projected start
 // splits across the part, and the detour round the far side needs more than
 // 60 iterations to settle in the basin 27 % below the jump next to the goal
 // that the other starts reach. Ceres's detours end there too.
 TEST(IpoptTwoFaces, FarDetourSettlesInTheLowerBasin) {
-  const Problem p = LoadPart("extra/middle-detour", "outside");
-  const SolveResult r = SolveIpopt(p, {{"search.proof", "false"}});
-  const SolveResult one_start = SolveIpopt(
-      p, {{"search.proof", "false"}, {"search.detour_start", "false"}});
-  const std::unique_ptr<Solver> ceres = MakeSolver("ceres");
-  const SolveResult reference = ceres->Solve(p, BuildRequest(p, *ceres, {}));
-  ASSERT_EQ(r.status, SolveStatus::kConverged);
-  ASSERT_EQ(reference.status, SolveStatus::kConverged);
-  EXPECT_TRUE(r.details.at("detour_start").at("won").get<bool>());
+  const auto [r, one_start, reference] =
+      SolveWithAndWithoutDetours("extra/middle-detour");
   EXPECT_LE(r.metrics.max_penetration, 1e-9);
   EXPECT_LT(r.metrics.energy, 0.8 * one_start.metrics.energy);
   EXPECT_NEAR(r.metrics.energy, reference.metrics.energy,
@@ -321,15 +332,8 @@ TEST(IpoptSettledReuse, SamePathFewerIterations) {
 // on the edge; evenly spaced, one of them reaches the optimum, where Ceres's
 // continuation ends from every detour.
 TEST(IpoptTwoFaces, SearchPhaseDetoursGoRoundTheTrailingEdge) {
-  const Problem p = LoadPart("extra/middle-round-edge", "outside");
-  const SolveResult r = SolveIpopt(p, {{"search.proof", "false"}});
-  const SolveResult without = SolveIpopt(
-      p, {{"search.proof", "false"}, {"search.detour_start", "false"}});
-  const std::unique_ptr<Solver> ceres = MakeSolver("ceres");
-  const SolveResult reference = ceres->Solve(p, BuildRequest(p, *ceres, {}));
-  ASSERT_EQ(r.status, SolveStatus::kConverged);
-  ASSERT_EQ(reference.status, SolveStatus::kConverged);
-  EXPECT_TRUE(r.details.at("detour_start").at("won").get<bool>());
+  const auto [r, without, reference] =
+      SolveWithAndWithoutDetours("extra/middle-round-edge");
   EXPECT_TRUE(without.details.at("detour_start").at("energies").empty());
   EXPECT_LE(r.metrics.max_penetration, 1e-9);
   EXPECT_GT(r.details.at("waypoints_per_face").at("trailing_edge").get<int>(),
