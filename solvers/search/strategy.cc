@@ -64,7 +64,8 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   // ascent's cost grows faster than a re-solve's above).
   certify::ResultBoundOptions proof;
   proof.max_free_dual = proof.max_free_branch;
-  if (settings.proof_search && n - 2 <= proof.max_free_branch) {
+  const bool provable = settings.proof_search && n - 2 <= proof.max_free_branch;
+  if (provable) {
     const certify::ResultBound bound =
         certify::BoundFromPath(problem, solver.OnBoundary(best), proof);
     out.certified_bound = bound.lower_bound;
@@ -77,7 +78,7 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
     }
   }
   out.ran = true;
-  if (settings.proof_search && n - 2 <= proof.max_free_branch) {
+  if (provable) {
     out.proof =
         RunProofSearch(problem, solver, budget, settings.proof_gap, &best);
     if (out.proof.certified) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -17,6 +18,19 @@ namespace {
 // The shared search options are spelled search.<key> for every backend, on
 // the command line and in a problem file's "search" block; a per-backend
 // spelling is an error that names the shared key.
+// The InputError BuildRequest throws for `problem` and `set` on `solver`, as
+// "field: message"; "" (and a failure) if it accepts them.
+std::string Rejection(const Problem& problem, const std::string& solver,
+                      const std::map<std::string, std::string>& set = {}) {
+  try {
+    BuildRequest(problem, *MakeSolver(solver), set);
+  } catch (const InputError& e) {
+    return e.what();  // "field: fault"
+  }
+  ADD_FAILURE() << solver << " accepted the options";
+  return "";
+}
+
 TEST(SearchOptions, ReadOnceForEveryBackend) {
   const Problem problem =
       LoadProblem(testing::SourcePath("problems/root.json"));
@@ -26,15 +40,10 @@ TEST(SearchOptions, ReadOnceForEveryBackend) {
         BuildRequest(problem, *solver, {{"search.cut_search", "false"}});
     EXPECT_FALSE(r.options.at("search.cut_search").get<bool>()) << name;
     EXPECT_TRUE(r.options.at("search.detour_start").get<bool>()) << name;
-    try {
-      BuildRequest(problem, *solver, {{name + ".cut_search", "false"}});
-      ADD_FAILURE() << name << " accepted " << name << ".cut_search";
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.field(), name + ".cut_search");
-      EXPECT_NE(std::string(e.what()).find("search.cut_search"),
-                std::string::npos)
-          << e.what();
-    }
+    const std::string old =
+        Rejection(problem, name, {{name + ".cut_search", "false"}});
+    EXPECT_EQ(old.rfind(name + ".cut_search: ", 0), 0u) << old;
+    EXPECT_NE(old.find("set search.cut_search"), std::string::npos) << old;
   }
   nlohmann::json j = nlohmann::json::parse(
       std::ifstream(testing::SourcePath("problems/root.json")));
@@ -45,21 +54,12 @@ TEST(SearchOptions, ReadOnceForEveryBackend) {
   // A solver without the shared search ignores the block.
   EXPECT_NO_THROW(BuildRequest(file, *MakeSolver("nn_sa"), {}));
   j["options"]["search"] = {{"cuts", false}};
-  const Problem bad = ParseProblem(j);
-  try {
-    BuildRequest(bad, *MakeSolver("ipopt"), {});
-    ADD_FAILURE() << "accepted options.search.cuts";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "options.search.cuts");
-  }
+  EXPECT_EQ(
+      Rejection(ParseProblem(j), "ipopt").rfind("options.search.cuts: ", 0),
+      0u);
   j["options"] = {{"ipopt", {{"surface_path", false}}}};
-  const Problem old = ParseProblem(j);
-  try {
-    BuildRequest(old, *MakeSolver("ceres"), {});
-    ADD_FAILURE() << "accepted options.ipopt.surface_path";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "ipopt.surface_path");
-  }
+  EXPECT_EQ(
+      Rejection(ParseProblem(j), "ceres").rfind("ipopt.surface_path: ", 0), 0u);
 }
 
 }  // namespace
