@@ -196,7 +196,8 @@ class NnSaSolver final : public Solver {
     options.record_trace = !trace_file.empty();
     const Path* initial =
         request.initial_path ? &*request.initial_path : nullptr;
-    ProcedureResult run = RunProcedure(problem, options, initial);
+    Budget budget(request.common);
+    ProcedureResult run = RunProcedure(problem, options, &budget, initial);
 
     SolveResult result;
     result.status = run.status;
@@ -304,10 +305,9 @@ ProcedureOptions ProcedureOptionsFromRequest(const Problem& problem,
                        "it cannot hold passed ones fixed");
     }
   }
-  const CommonOptions& c = request.common;
-  if (c.max_iterations >= 0) p.max_loops = c.max_iterations;
-  if (c.tolerance > 0.0) p.energy_tolerance = c.tolerance;
-  p.max_time_s = c.max_time_s;
+  if (request.common.tolerance > 0.0) {
+    p.energy_tolerance = request.common.tolerance;
+  }
   return p;
 }
 

@@ -1,7 +1,6 @@
 #include "nn_sa/procedure.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <memory>
 
@@ -76,10 +75,8 @@ double FaceGradientScale(const Solid& solid, int m) {
 }
 
 ProcedureResult RunProcedure(const Problem& problem,
-                             const ProcedureOptions& options,
+                             const ProcedureOptions& options, Budget* budget,
                              const Path* initial) {
-  using Clock = std::chrono::steady_clock;
-  const Clock::time_point began = Clock::now();
   const Solid& solid = *problem.solid;
   const PenaltyNetwork network = std::isnan(options.theta_i)
                                      ? PenaltyNetwork(solid)
@@ -128,11 +125,8 @@ ProcedureResult RunProcedure(const Problem& problem,
                 : 0.0);
   }
 
-  if (std::isfinite(options.max_time_s)) {
-    integrator->set_stop([&] {
-      return std::chrono::duration<double>(Clock::now() - began).count() >
-             options.max_time_s;
-    });
+  if (budget->timed()) {
+    integrator->set_stop([&] { return budget->TimeExhausted(); });
   }
 
   int step = 2;
@@ -149,17 +143,16 @@ ProcedureResult RunProcedure(const Problem& problem,
       start = 0;
       stable = 0;
     }
-    if (loop >= options.max_loops) {
+    if (loop >= options.max_loops || budget->IterationsExhausted()) {
       result.status = SolveStatus::kIterationLimit;
       break;
     }
-    const double elapsed =
-        std::chrono::duration<double>(Clock::now() - began).count();
-    if (elapsed > options.max_time_s) {
+    if (budget->TimeExhausted()) {
       result.status = SolveStatus::kTimeLimit;
       break;
     }
     ++loop;
+    budget->Add(1);
     // t counts loops (clock=loop); temperatures are held for the whole loop.
     FillTemperatures(options.schedule, ScheduleTime(options, loop),
                      options.beta_0, beta_faces, &temperatures);

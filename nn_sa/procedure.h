@@ -6,6 +6,7 @@
 
 #include "nn_sa/dynamics.h"
 #include "nn_sa/schedule.h"
+#include "problems/budget.h"
 #include "problems/problem.h"
 #include "problems/solver.h"
 
@@ -70,8 +71,7 @@ struct ProcedureOptions {
   StepThreeReading step_three = StepThreeReading::kEq11All;
   double energy_tolerance = 1e-5;  // Step three: |E_K - E_{K-1}| < this ...
   int stable_loops = 10;           // ... in this many loops in a row
-  int max_loops = 20000;
-  double max_time_s = std::numeric_limits<double>::infinity();
+  int max_loops = 20000;  // the procedure's own cap; the budget may set less
   bool record_trace = false;
 };
 
@@ -109,9 +109,11 @@ double ScheduleTime(const ProcedureOptions& options, int loop);
 double FaceGradientScale(const Solid& solid, int m);
 
 // Steps one to three of Section 2.5 on `problem`; `initial` replaces the
-// straight line of Step one when given (N x 3, ends fixed).
+// straight line of Step one when given (N x 3, ends fixed). Each loop draws
+// one iteration from `budget` (the user's max_iterations and max_time_s, the
+// same budget every solver draws on).
 ProcedureResult RunProcedure(const Problem& problem,
-                             const ProcedureOptions& options,
+                             const ProcedureOptions& options, Budget* budget,
                              const Path* initial = nullptr);
 
 }  // namespace bladepath::nn_sa
