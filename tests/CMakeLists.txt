@@ -12,6 +12,9 @@ set(BLADEPATH_HEAVY_TESTS solver_conformance_test regression_test reliability_te
 file(GLOB_RECURSE BLADEPATH_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 list(FILTER BLADEPATH_TEST_SOURCES EXCLUDE REGEX "/tests/(fuzz|install)/")
+# The files tests write (testing::TempDir()) stay inside the build tree.
+set(BLADEPATH_TEST_TMPDIR ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+file(MAKE_DIRECTORY ${BLADEPATH_TEST_TMPDIR})
 foreach(src ${BLADEPATH_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   set(labels unit)
@@ -37,7 +40,8 @@ foreach(src ${BLADEPATH_TEST_SOURCES})
     set(serial)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT 600 LABELS "${labels}" ${serial})
+    PROPERTIES TIMEOUT 600 LABELS "${labels}" ${serial}
+      ENVIRONMENT "TEST_TMPDIR=${BLADEPATH_TEST_TMPDIR}")
 endforeach()
 
 # find_package(bladepath) from an installed tree.

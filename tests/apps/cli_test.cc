@@ -5,9 +5,12 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "tests/test_util.h"
 
@@ -35,8 +38,11 @@ CliRun RunCli(const std::string& args) {
     run.out.append(buf.data(), n);
   const int status = pclose(pipe);
   run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  run.err.assign(std::istreambuf_iterator<char>(in), {});
+  {
+    std::ifstream in(err_file);
+    run.err.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::remove(err_file.c_str());
   return run;
 }
 
@@ -44,9 +50,26 @@ std::string Part(const std::string& name) {
   return testing::SourcePath("problems/" + name + ".json");
 }
 
-std::string WriteTemp(const std::string& name, const std::string& text) {
+// The files WriteTemp wrote, removed when the test program exits.
+struct TempFiles {
+  std::vector<std::string> paths;
+  ~TempFiles() {
+    for (const std::string& p : paths) std::filesystem::remove_all(p);
+  }
+};
+
+// A path of this process's own in the test directory, removed at exit.
+std::string TempPath(const std::string& name) {
+  static TempFiles written;
   const std::string path =
       ::testing::TempDir() + "/" + std::to_string(getpid()) + "." + name;
+  std::filesystem::remove_all(path);
+  written.paths.push_back(path);
+  return path;
+}
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = TempPath(name);
   std::ofstream(path) << text;
   return path;
 }
@@ -62,8 +85,7 @@ TEST(Cli, DescribePrintsFacesAndCurvatures) {
 }
 
 TEST(Cli, SolveExitCodeThreeForUnsuccessfulStatusButWritesResult) {
-  const std::string out = ::testing::TempDir() + "/straight.json";
-  std::remove(out.c_str());
+  const std::string out = TempPath("straight.json");
   const CliRun r =
       RunCli("solve " + Part("root") + " --solver straight --out " + out);
   EXPECT_EQ(r.code, 3) << r.err;  // the straight line passes through the solid
@@ -96,8 +118,7 @@ TEST(Cli, InvalidInputExitsTwoWithOneLineNamingTheField) {
       {"frobnicate", "frobnicate"},
   };
   for (const Case& c : cases) {
-    const std::string out = ::testing::TempDir() + "/never.json";
-    std::remove(out.c_str());
+    const std::string out = TempPath("never.json");
     const bool solve = c.args.rfind("solve", 0) == 0;
     const CliRun r = RunCli(c.args + (solve ? " --out " + out : ""));
     EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
@@ -132,8 +153,7 @@ TEST(Cli, ExportWritesSurfaceAndPathsForParaView) {
   const CliRun solved = RunCli("solve " + Part("root") + " --solver straight");
   ASSERT_FALSE(solved.out.empty()) << solved.err;  // straight: exit 0 or 3
   const std::string result = WriteTemp("export-result.json", solved.out);
-  const std::string vtp = ::testing::TempDir() + "/export.vtp";
-  std::remove(vtp.c_str());
+  const std::string vtp = TempPath("export.vtp");
   const CliRun r = RunCli("export " + Part("root") + " " + result + " --vtk " +
                           vtp + " --cells 16");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -147,8 +167,7 @@ TEST(Cli, ExportWritesSurfaceAndPathsForParaView) {
 TEST(Cli, ExportRejectsAResultOfAnotherProblem) {
   const CliRun solved = RunCli("solve " + Part("tip") + " --solver straight");
   const std::string result = WriteTemp("export-tip.json", solved.out);
-  const std::string vtp = ::testing::TempDir() + "/export-never.vtp";
-  std::remove(vtp.c_str());
+  const std::string vtp = TempPath("export-never.vtp");
   const CliRun r =
       RunCli("export " + Part("root") + " " + result + " --vtk " + vtp);
   EXPECT_EQ(r.code, 2);
@@ -202,8 +221,7 @@ TEST(Cli, BladeTableHasEveryRegionAndSide) {
 }
 
 TEST(Cli, BladeFitWritesProblemsThatLoad) {
-  const std::string out =
-      ::testing::TempDir() + "/fit." + std::to_string(getpid());
+  const std::string out = TempPath("fit");
   const CliRun r = RunCli("blade fit " + Blade("IEA-3.4-130-RWT.windIO1.yaml") +
                           " --name t --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -226,8 +244,7 @@ TEST(Cli, BladeFitWritesProblemsThatLoad) {
 }
 
 TEST(Cli, BladeFitRejectsABadBandAndWritesNothing) {
-  const std::string out =
-      ::testing::TempDir() + "/fit-never." + std::to_string(getpid());
+  const std::string out = TempPath("fit-never");
   const CliRun r = RunCli("blade fit " + Blade("IEA-3.4-130-RWT.windIO1.yaml") +
                           " --band 2 --out " + out);
   EXPECT_EQ(r.code, 2);
@@ -238,8 +255,7 @@ TEST(Cli, BladeFitRejectsABadBandAndWritesNothing) {
 
 TEST(Cli, BladeFitNamesAnOutputItCannotWrite) {
   // A regular file where the output directory should be.
-  const std::string file =
-      ::testing::TempDir() + "/fit-file." + std::to_string(getpid());
+  const std::string file = TempPath("fit-file");
   std::ofstream(file) << "x";
   const CliRun r = RunCli("blade fit " + Blade("IEA-3.4-130-RWT.windIO1.yaml") +
                           " --out " + file + "/sub");
@@ -249,8 +265,7 @@ TEST(Cli, BladeFitNamesAnOutputItCannotWrite) {
 }
 
 TEST(Cli, BladeFitNamesProblemsAfterTheBladeByDefault) {
-  const std::string out =
-      ::testing::TempDir() + "/fit-default." + std::to_string(getpid());
+  const std::string out = TempPath("fit-default");
   const CliRun r = RunCli("blade fit " + Blade("IEA-3.4-130-RWT.windIO1.yaml") +
                           " --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;
