@@ -1,5 +1,6 @@
 #include "problems/blade/airfoil_knots.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -11,6 +12,8 @@ namespace bladepath {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// Harmonics of the Fourier series under a round section's radius.
+constexpr size_t kHarmonics = 8;
 
 // The t in [lo, hi] where the spline x(t) (one cubic on [lo, hi]) equals
 // `target`, given that x(lo) - target and x(hi) - target differ in sign:
@@ -72,6 +75,127 @@ double Resolution(const std::vector<double>& v) {
   return 0.0;
 }
 
+// x(t), y(t) through a closed outline, its ends wrapped round so that the
+// splines' end conditions fall outside it.
+OutlineCurve Wrapped(const std::vector<double>& t, const std::vector<double>& x,
+                     const std::vector<double>& y, double sx, double sy) {
+  const size_t n = t.size();
+  const size_t wrap = std::min<size_t>(n / 2 - 1, 24);
+  const double period = t.back() - t.front();
+  std::vector<double> tw, xw, yw;
+  for (size_t i = n - 1 - wrap; i < n - 1; ++i) {
+    tw.push_back(t[i] - period), xw.push_back(x[i]), yw.push_back(y[i]);
+  }
+  for (size_t i = 0; i < n; ++i) {
+    tw.push_back(t[i]), xw.push_back(x[i]), yw.push_back(y[i]);
+  }
+  for (size_t i = 1; i <= wrap; ++i) {
+    tw.push_back(t[i] + period), xw.push_back(x[i]), yw.push_back(y[i]);
+  }
+  return {CubicSpline::Smoothing(tw, xw, sx),
+          CubicSpline::Smoothing(tw, yw, sy), t, x};
+}
+
+// A smooth closed outline with rounded coordinates that is star-shaped about
+// its centroid (a round root section) smoothed as its radius r(theta) about
+// the centroid: a circle's r is constant, so the smoothing spends none of
+// the rounding on the shape itself (x(t) and y(t) of a circle are sines,
+// whose fourth derivatives a smoothing spline in t must keep). Each radius
+// may move by its point's rounding box seen along the ray, sx |cos| +
+// sy |sin|. The smoothed points are then interpolated in their own polyline
+// arc length. False (nothing done) unless star-shaped and rounded.
+bool PolarSmoothed(const std::vector<double>& t, const std::vector<double>& x,
+                   const std::vector<double>& y, double sx, double sy,
+                   OutlineCurve* out) {
+  const size_t n = t.size();
+  if (!(sx > 0.0 && sy > 0.0)) return false;
+  double area = 0.0, cx = 0.0, cy = 0.0;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const double w = x[i] * y[i + 1] - x[i + 1] * y[i];
+    area += w;
+    cx += (x[i] + x[i + 1]) * w;
+    cy += (y[i] + y[i + 1]) * w;
+  }
+  if (area == 0.0) return false;
+  cx /= 3.0 * area;
+  cy /= 3.0 * area;
+  // Angles unwrapped along the outline; the radius is a function of the
+  // angle only if they turn one way, once round.
+  const double sign = area > 0.0 ? 1.0 : -1.0;
+  std::vector<double> theta(n), r(n), bound(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double a = sign * std::atan2(y[i] - cy, x[i] - cx);
+    theta[i] = a;
+    if (i > 0) {
+      theta[i] += 2.0 * kPi * std::round((theta[i - 1] - a) / (2.0 * kPi));
+      if (!(theta[i] > theta[i - 1])) return false;
+    }
+    r[i] = std::hypot(x[i] - cx, y[i] - cy);
+    bound[i] = sx * std::abs(std::cos(a)) + sy * std::abs(std::sin(a));
+  }
+  if (std::abs(theta[n - 1] - theta[0] - 2.0 * kPi) > 1e-9) return false;
+  // A least-squares Fourier series of r(theta) carries the shape (an
+  // ellipse's r is mostly its first even harmonics); the smoothing spline
+  // then only takes up what it leaves, so it spends its rounding budget on
+  // noise, not on the shape's own fourth derivative.
+  const int harmonics =
+      static_cast<int>(std::min<size_t>(kHarmonics, (n - 1) / 8));
+  auto basis = [&](double a) {
+    Eigen::VectorXd row(2 * harmonics + 1);
+    row(0) = 1.0;
+    for (int k = 1; k <= harmonics; ++k) {
+      row(2 * k - 1) = std::cos(k * a);
+      row(2 * k) = std::sin(k * a);
+    }
+    return row;
+  };
+  Eigen::MatrixXd A(n - 1, 2 * harmonics + 1);
+  Eigen::VectorXd b(n - 1);
+  for (size_t i = 0; i + 1 < n; ++i) {
+    A.row(i) = basis(theta[i]).transpose();
+    b(i) = r[i];
+  }
+  const Eigen::VectorXd coef = A.colPivHouseholderQr().solve(b);
+  std::vector<double> base(n), rest(n);
+  for (size_t i = 0; i < n; ++i) {
+    base[i] = basis(theta[i]).dot(coef);
+    rest[i] = r[i] - base[i];
+  }
+  // Periodic in theta: a few points of each end wrapped round the other.
+  const size_t wrap = std::min<size_t>(n / 2 - 1, 24);
+  std::vector<double> tw, rw, bw;
+  for (size_t i = n - 1 - wrap; i < n - 1; ++i) {
+    tw.push_back(theta[i] - 2.0 * kPi), rw.push_back(rest[i]);
+    bw.push_back(bound[i]);
+  }
+  for (size_t i = 0; i < n; ++i) {
+    tw.push_back(theta[i]), rw.push_back(rest[i]), bw.push_back(bound[i]);
+  }
+  for (size_t i = 1; i <= wrap; ++i) {
+    tw.push_back(theta[i] + 2.0 * kPi), rw.push_back(rest[i]);
+    bw.push_back(bound[i]);
+  }
+  const CubicSpline smooth = CubicSpline::Smoothing(tw, rw, bw);
+  std::vector<double> xs(n), ys(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double ri =
+        i + 1 < n ? base[i] + smooth(theta[i]) : base[0] + smooth(theta[0]);
+    xs[i] = cx + ri * std::cos(sign * theta[i]);
+    ys[i] = cy + ri * std::sin(sign * theta[i]);
+  }
+  xs[n - 1] = xs[0], ys[n - 1] = ys[0];
+  // Their polyline arc length, on the caller's [t_0, t_n-1].
+  std::vector<double> ts(n, 0.0);
+  for (size_t i = 1; i < n; ++i) {
+    ts[i] = ts[i - 1] + std::hypot(xs[i] - xs[i - 1], ys[i] - ys[i - 1]);
+  }
+  const double scale = (t.back() - t.front()) / ts.back();
+  for (size_t i = 0; i < n; ++i) ts[i] = t.front() + scale * ts[i];
+  ts[n - 1] = t.back();
+  *out = Wrapped(ts, xs, ys, 0.0, 0.0);
+  return true;
+}
+
 }  // namespace
 
 OutlineCurve OutlineOf(const std::vector<double>& t,
@@ -93,22 +217,12 @@ OutlineCurve OutlineOf(const std::vector<double>& t,
              std::cos(kPi / 6.0) * std::hypot(ax, ay) * std::hypot(bx, by);
   }
   if (!smooth) {
-    return {CubicSpline::Smoothing(t, x, sx), CubicSpline::Smoothing(t, y, sy)};
+    return {CubicSpline::Smoothing(t, x, sx), CubicSpline::Smoothing(t, y, sy),
+            t, x};
   }
-  const size_t wrap = std::min<size_t>(n / 2 - 1, 24);
-  const double period = t.back();
-  std::vector<double> tw, xw, yw;
-  for (size_t i = n - 1 - wrap; i < n - 1; ++i) {
-    tw.push_back(t[i] - period), xw.push_back(x[i]), yw.push_back(y[i]);
-  }
-  for (size_t i = 0; i < n; ++i) {
-    tw.push_back(t[i]), xw.push_back(x[i]), yw.push_back(y[i]);
-  }
-  for (size_t i = 1; i <= wrap; ++i) {
-    tw.push_back(t[i] + period), xw.push_back(x[i]), yw.push_back(y[i]);
-  }
-  return {CubicSpline::Smoothing(tw, xw, sx),
-          CubicSpline::Smoothing(tw, yw, sy)};
+  OutlineCurve polar;
+  if (PolarSmoothed(t, x, y, sx, sy, &polar)) return polar;
+  return Wrapped(t, x, y, sx, sy);
 }
 
 std::vector<double> AirfoilAtKnots(const AirfoilShape& a, int knots,
@@ -147,6 +261,8 @@ std::vector<double> AirfoilAtKnots(const AirfoilShape& a, int knots,
   }
   const OutlineCurve curve = OutlineOf(t, x, y);
   const CubicSpline &sx = curve.x, &sy = curve.y;
+  t = curve.t;
+  x = curve.x_at;
   double t_nose = t[le_kept];
   const double x0 = Nose(sx, t, le_kept, &t_nose);
   // Each side's breakpoints from the nose outwards (x increasing along

@@ -24,8 +24,14 @@ namespace bladepath {
 // interpolating not-a-knot splines, or where a coordinate's values all lie
 // on a decimal grid of spacing q >= 1e-9 (a file printing them rounded),
 // the smoothing spline for rounding errors of variance q^2 / 12.
+// A smooth closed outline (a round root section) with rounded coordinates
+// is smoothed as its radius about its centroid instead, then interpolated in
+// the smoothed points' polyline arc length (scaled to t's range): `t` holds
+// the parameter of each point and `x_at` the curve's x there (otherwise the
+// given t and x).
 struct OutlineCurve {
   CubicSpline x, y;
+  std::vector<double> t, x_at;
 };
 OutlineCurve OutlineOf(const std::vector<double>& t,
                        const std::vector<double>& x,

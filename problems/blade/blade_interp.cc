@@ -242,27 +242,37 @@ void SmoothingSolve(const std::vector<double>& h, const std::vector<double>& y,
 
 CubicSpline CubicSpline::Smoothing(const std::vector<double>& x,
                                    const std::vector<double>& y, double bound) {
+  return Smoothing(x, y, std::vector<double>(x.size(), bound));
+}
+
+CubicSpline CubicSpline::Smoothing(const std::vector<double>& x,
+                                   const std::vector<double>& y,
+                                   const std::vector<double>& bounds) {
   CubicSpline s(x, y);  // checks the knots
   const size_t n = x.size();
-  if (!(bound > 0.0) || n < 4) return s;
+  const bool positive =
+      bounds.size() == n && std::all_of(bounds.begin(), bounds.end(),
+                                        [](double b) { return b > 0.0; });
+  if (!positive || n < 4) return s;
   std::vector<double> h(n - 1);
   for (size_t i = 0; i + 1 < n; ++i) h[i] = x[i + 1] - x[i];
-  // The largest residual grows with lambda: bisection in log lambda for
-  // the smoothest spline within `bound` of every value (64 steps).
+  // The residuals grow with lambda: bisection in log lambda for the
+  // smoothest spline within every bound (64 steps).
   std::vector<double> gamma, r;
-  auto worst = [&](double log_lambda) {
+  auto within = [&](double log_lambda) {
     SmoothingSolve(h, y, std::exp(log_lambda), &gamma, &r);
-    double w = 0.0;
-    for (double v : r) w = std::max(w, std::abs(v));
-    return w;
+    for (size_t i = 0; i < n; ++i) {
+      if (!(std::abs(r[i]) <= bounds[i])) return false;
+    }
+    return true;
   };
   double lo = -80.0, hi = 40.0;
-  if (worst(hi) <= bound) lo = hi;  // even the straight line is within
+  if (within(hi)) lo = hi;  // even the straight line is within
   for (int it = 0; it < 64 && hi - lo > 1e-12; ++it) {
     const double mid = 0.5 * (lo + hi);
-    (worst(mid) <= bound ? lo : hi) = mid;
+    (within(mid) ? lo : hi) = mid;
   }
-  worst(lo);
+  within(lo);
   for (size_t i = 0; i < n; ++i) s.y_[i] = y[i] - r[i];
   s.m_.assign(n, 0.0);
   for (size_t i = 0; i + 2 < n; ++i) s.m_[i + 1] = gamma[i];

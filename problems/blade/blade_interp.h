@@ -49,6 +49,11 @@ class CubicSpline {
   // give the interpolating spline above.
   static CubicSpline Smoothing(const std::vector<double>& x,
                                const std::vector<double>& y, double bound);
+  // The same with a bound per value (all > 0; otherwise interpolating): the
+  // largest lambda with |r_i| <= bounds[i] for every i.
+  static CubicSpline Smoothing(const std::vector<double>& x,
+                               const std::vector<double>& y,
+                               const std::vector<double>& bounds);
   double operator()(double t) const;
   // Value and derivatives within the knots (0 slope outside).
   Sample1d Eval(double t) const;
