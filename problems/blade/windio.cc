@@ -22,10 +22,11 @@ constexpr double kPi = 3.14159265358979323846;
 // Grid ends this close to 0 or 1 are taken as 0 or 1 (rounding in files).
 constexpr double kGridEndTolerance = 1e-9;
 // Input sizes beyond any real blade's (the reference files are 0.15-0.26
-// MB, their grids at most a few hundred points, their airfoils 400): the
-// YAML parser holds about 40 bytes per byte of text, so the file size bounds
-// time and memory before parsing.
-constexpr std::uintmax_t kMaxFileBytes = 8u << 20;
+// MB, their grids at most a few hundred points, their airfoils 400).
+// yaml-cpp's own parse is the floor (docs/blades.md): about 1.2 s per MB of
+// text and 35-38 bytes of memory per byte, so the file size bounds time and
+// memory before parsing (a 2 MiB file: about 2.4 s and 80 MB).
+constexpr std::uintmax_t kMaxFileBytes = 2u << 20;
 constexpr size_t kMaxGridPoints = 10000;
 constexpr size_t kMaxAirfoilPoints = 100000;
 

@@ -56,8 +56,8 @@ TEST(Windio, FileFaultsNameTheFile) {
                "0.5, 0.75, 0.93301, 1]",
                "x: " + airfoil_x + "]"),
        "airfoils[0].coordinates.x: 100001 values, more than 100000"},
-      {"too_large", minimal + std::string(8u << 20, ' '),
-       "bytes, more than the 8388608"},
+      {"too_large", minimal + std::string(2u << 20, ' '),
+       "bytes, more than the 2097152"},
   };
   for (const FileFault& f : faults) {
     const std::string path = WriteTemp("file_" + f.name, f.text);
