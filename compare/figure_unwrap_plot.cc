@@ -35,6 +35,10 @@ void PlotUnwrapped(const Problem& problem,
                              " is not a windio_blade problem");
   }
   const BladeUnwrap unwrap(*loft);
+  // Vertical axis in metres: the span position z of each section's
+  // reference-axis point (windIO's span coordinate, from the root).
+  const BladeSurface& surface = loft->surface();
+  auto z_of = [&](double s) { return surface.Z(s).v; };
   const std::vector<PathStyle> styles = StylePaths(*problem.solid, paths);
   std::vector<std::vector<Eigen::Vector2d>> located;
   double u_lo = 0.0, u_hi = 0.0;
@@ -66,11 +70,11 @@ void PlotUnwrapped(const Problem& problem,
     for (size_t j = 0; j < grid.size(); ++j) {
       const double shift = k * sections[j].period;
       for (const CurvatureSample& c : grid[j]) {
-        map << c.u + shift << ' ' << c.s << ' '
+        map << c.u + shift << ' ' << z_of(c.s) << ' '
             << std::clamp(c.kappa, kKappaFloor, kKappaCap) << '\n';
         // Every other sample marks a forbidden zone: a stipple, not a fill.
         if (c.forbidden && j % 2 == 0 && (&c - grid[j].data()) % 2 == 0) {
-          forbidden << c.u + shift << ' ' << c.s << '\n';
+          forbidden << c.u + shift << ' ' << z_of(c.s) << '\n';
           ++forbidden_count;
         }
       }
@@ -87,7 +91,7 @@ void PlotUnwrapped(const Problem& problem,
     for (int e = -1; e < 2; ++e) {
       for (const BladeUnwrap::Section& sec : sections) {
         const double u = e < 0 ? 0.0 : sec.*fields[e];
-        edges << u + k * sec.period << ' ' << sec.s << " 0\n";
+        edges << u + k * sec.period << ' ' << z_of(sec.s) << " 0\n";
       }
       edges << "\n\n";
     }
@@ -109,7 +113,7 @@ void PlotUnwrapped(const Problem& problem,
     std::ostringstream text;
     text.precision(10);
     for (const Eigen::Vector2d& q : located[i])
-      text << q.x() << ' ' << q.y() << " 0\n";
+      text << q.x() << ' ' << z_of(q.y()) << " 0\n";
     const std::string name = "path" + std::to_string(i) + ".dat";
     data.emplace_back(name, text.str());
     plot << ", '" << name << "' using 1:2:3 with linespoints lc rgb '"
@@ -117,23 +121,27 @@ void PlotUnwrapped(const Problem& problem,
          << (styles[i].infeasible ? " dt 2 pt 6 ps 1.2" : " dt 1 pt 7 ps 0.4")
          << " title " << GnuplotQuote(styles[i].legend);
   }
+  // Side and edge names in a strip beyond the wider end section, next to
+  // the ends of the edge lines they name and clear of the map and paths.
+  const BladeUnwrap::Section top = unwrap.SectionAt(s1);
+  const BladeUnwrap::Section bottom = unwrap.SectionAt(s0);
+  const bool strip_on_top = top.period >= bottom.period;
+  const BladeUnwrap::Section& end = strip_on_top ? top : bottom;
+  const double z0 = z_of(s0), z1 = z_of(s1);
+  const double strip = 0.05 * (z1 - z0);
+  const double z_label = strip_on_top ? z1 + 0.5 * strip : z0 - 0.5 * strip;
   std::ostringstream ends;
   ends.precision(10);
   if (!located.empty()) {
-    ends << located[0].front().x() << ' ' << located[0].front().y()
+    ends << located[0].front().x() << ' ' << z_of(located[0].front().y())
          << " 0 start\n"
-         << located[0].back().x() << ' ' << located[0].back().y()
+         << located[0].back().x() << ' ' << z_of(located[0].back().y())
          << " 0 goal\n";
   }
   data.emplace_back("ends.dat", ends.str());
-  plot << ", 'ends.dat' using 1:2:3:4 with labels offset 0,1 font ',11' "
-          "notitle\n";
-  // Side and edge names along the section they are written at.
-  // Near the top or the bottom of the view, whichever section is wider.
-  const BladeUnwrap::Section top = unwrap.SectionAt(s0 + 0.97 * (s1 - s0));
-  const BladeUnwrap::Section bottom = unwrap.SectionAt(s0 + 0.03 * (s1 - s0));
-  const BladeUnwrap::Section mid = top.period >= bottom.period ? top : bottom;
-  const double s_label = mid.s;
+  // start and goal written to the right of their points, inside the map.
+  plot << ", 'ends.dat' using 1:2:3:4 with labels left offset 1,0 "
+          "font ',11' notitle\n";
   const double pad = 0.02 * period;
   const double x_lo = std::min(0.0, u_lo) - pad;
   const double x_hi = std::max(u_hi, period) + pad;
@@ -141,17 +149,17 @@ void PlotUnwrapped(const Problem& problem,
   auto label = [&](const std::string& text, double u) {
     if (u < x_lo || u > x_hi) return;
     labels << "set label " << GnuplotQuote(text) << " at " << u << ","
-           << s_label << ",0 center front font ',11'\n";
+           << z_label << ",0 center front font ',11'\n";
   };
   // One TE label per trailing edge: u = 0 of the first period, then the
   // middle of each period's trailing-edge segment (next to the next u = 0).
-  label("TE", k_lo * mid.period);
+  label("TE", k_lo * end.period);
   for (int k = k_lo; k <= k_hi; ++k) {
-    const double shift = k * mid.period;
-    label("suction side", 0.5 * mid.leading_edge + shift);
-    label("LE", mid.leading_edge + shift);
-    label("pressure side", 0.5 * (mid.leading_edge + mid.side_length) + shift);
-    label("TE", 0.5 * (mid.side_length + mid.period) + shift);
+    const double shift = k * end.period;
+    label("suction side", 0.5 * end.leading_edge + shift);
+    label("LE", end.leading_edge + shift);
+    label("pressure side", 0.5 * (end.leading_edge + end.side_length) + shift);
+    label("TE", 0.5 * (end.side_length + end.period) + shift);
   }
   std::ostringstream script;
   script << "set terminal pngcairo noenhanced size 1400,860 font ',10'\n"
@@ -168,10 +176,11 @@ void PlotUnwrapped(const Problem& problem,
                          std::to_string(int(kKappaCap)) + " and above)")
          << "\n"
          << "set xrange [" << x_lo << ":" << x_hi << "]\n"
-         << "set yrange [" << s0 << ":" << s1 << "]\n"
+         << "set yrange [" << (strip_on_top ? z0 : z0 - strip) << ":"
+         << (strip_on_top ? z1 + strip : z1) << "]\n"
          << "set xlabel 'u: arc length round the section from the suction "
             "side trailing edge (m)'\n"
-         << "set ylabel 'span s (windIO, 0 root to 1 tip)'\n"
+         << "set ylabel 'span position z of the section (m, from the root)'\n"
          << "unset ztics\nset bmargin 9\nset key at screen 0.08,0.13 left top "
             "Left "
             "reverse maxrows 3 width 2\n"
