@@ -14,6 +14,7 @@
 
 #include "problems/blade/airfoil_knots.h"
 #include "problems/blade/blade_curvature.h"
+#include "problems/blade/blade_interp.h"
 #include "problems/blade/blade_loft.h"
 #include "problems/blade/windio.h"
 #include "tests/problems/blade/blade_examples.h"
@@ -154,6 +155,33 @@ TEST(RoundedSectionTest, SmoothingStaysWithinTheRounding) {
     EXPECT_EQ(c.x(c.t.front()), c.x(c.t.back()));
     EXPECT_EQ(c.y(c.t.front()), c.y(c.t.back()));
   }
+}
+
+// Per-point bounds: every residual within its own bound and one of them at
+// it (the smoothest spline within them); equal bounds give the scalar
+// bound's spline to the bit; a zero bound interpolates.
+TEST(RoundedSectionTest, SmoothingSplineKeepsEachBound) {
+  std::vector<double> x, y, bounds;
+  for (int i = 0; i <= 60; ++i) {
+    x.push_back(0.1 * i);
+    y.push_back(Round(std::sin(0.1 * i), 3));
+    bounds.push_back(i % 3 == 0 ? 2e-4 : 5e-4);
+  }
+  const CubicSpline s = CubicSpline::Smoothing(x, y, bounds);
+  double tightest = 0.0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double r = std::abs(s(x[i]) - y[i]);
+    EXPECT_LE(r, bounds[i] * (1.0 + 1e-12)) << i;
+    tightest = std::max(tightest, r / bounds[i]);
+  }
+  EXPECT_GT(tightest, 0.999);
+  const CubicSpline a = CubicSpline::Smoothing(x, y, 5e-4);
+  const CubicSpline b =
+      CubicSpline::Smoothing(x, y, std::vector<double>(x.size(), 5e-4));
+  for (double t = 0.0; t <= 6.0; t += 0.013) EXPECT_EQ(a(t), b(t)) << t;
+  bounds[7] = 0.0;
+  const CubicSpline c = CubicSpline::Smoothing(x, y, bounds);
+  for (size_t i = 0; i < x.size(); ++i) EXPECT_EQ(c(x[i]), y[i]) << i;
 }
 
 }  // namespace
