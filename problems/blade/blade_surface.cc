@@ -290,7 +290,8 @@ void BladeSurface::KnotPoints(const Frame& f, int stride,
     return;
   }
   // KnotPoint's arithmetic, with what does not depend on k taken out of the
-  // loop (the results are the same to the bit: tests/problems/blade/blade_eval_test.cc).
+  // loop (the results are the same to the bit:
+  // tests/problems/blade/blade_eval_test.cc).
   const int j = f.station;
   const double* v0 = v_.data() + j * K;
   const double* v1 = v0 + K;
