@@ -40,7 +40,6 @@ inline constexpr double kCoarseTolFactor = 1e-4;  // violation tolerance x size
 inline constexpr int kCoarseStages = 1;
 // Per multi-start candidate: enough to rank the finalists (docs/ceres.md).
 inline constexpr int kScreenIterations = 4;
-inline constexpr int kFinalists = 2;
 inline constexpr int kPolishIterations = 2000;
 inline constexpr int kPolishRounds = 3;
 inline constexpr int kPolishAfterIterations = 100;
@@ -49,10 +48,6 @@ inline constexpr double kPolishGradientTol =
 // The polish replaces the continuation's path only if it is clearly lower
 // (otherwise the continuation's, more stationary, path is kept).
 inline constexpr double kPolishGain = 1e-10;
-// The runner-up finalist is refined at N too if its coarse energy is within
-// kRefineMargin of the best, and more than kSameBasin (same basin) above it.
-inline constexpr double kRefineMargin = 0.25;
-inline constexpr double kSameBasin = 1e-6;
 inline constexpr double kCoarseFunctionTolerance = 1e-8;
 // First trust-region radius (m) x size: a step that far along a curved face
 // is already poorly modelled by its linearisation.
@@ -113,6 +108,8 @@ Settings ReadSettings(const SolveRequest& request, bool energy_mode);
 // and the multi-start mean for each.
 std::vector<OptionSpec> SharedCeresOptionSpecs(
     const std::string& init_doc, const std::string& directions_doc);
+// The ceres solver's option specs, the shared search's included.
+std::vector<OptionSpec> CeresOptionSpecs();
 
 // ceres_energy: E_c's sigmoids make Gauss-Newton a poor model, so
 // line-search L-BFGS is the default (docs/ceres.md has the iterations).

@@ -2,6 +2,7 @@
 #include <nlohmann/json.hpp>
 
 #include "solvers/ceres/local_solve.h"
+#include "solvers/search/moves.h"
 #include "solvers/search/options.h"
 
 namespace bladepath::ceres_backend {
@@ -100,6 +101,50 @@ void SetEnergyMinimizer(const std::string& name,
     options->max_lm_diagonal = 1e32;
     options->initial_trust_region_radius = 1e4;
   }  // "dogleg": the feasibility modes' settings
+}
+
+std::vector<OptionSpec> CeresOptionSpecs() {
+  using T = OptionSpec::Type;
+  std::vector<OptionSpec> specs = SharedCeresOptionSpecs(
+      "auto: multistart; --init wins",
+      "sideways push-out directions of the coarse multi-start");
+  const std::vector<OptionSpec> own = {
+      {"coarse_waypoints",
+       T::kInt,
+       17,
+       {},
+       "waypoints of the multi-start level"},
+      {"initial_weight", T::kDouble, 1e4, {}, "first penalty weight w"},
+      {"max_weight", T::kDouble, 1e14, {}, "largest penalty weight"},
+      {"max_stages", T::kInt, 12, {}, "penalty stages at full N"},
+      {"feasibility_tol",
+       T::kDouble,
+       1e-10,
+       {},
+       "violation (m) the penalty must reach before the final projection"},
+      {"polish",
+       T::kBool,
+       true,
+       {},
+       "L-BFGS on the faces (Manifold) after the continuation"},
+      {"project",
+       T::kBool,
+       true,
+       {},
+       "exact final projection onto the boundary"},
+      {"merge_finalists",
+       T::kBool,
+       true,
+       {},
+       "the multi-start's runner-up stops once it is within 5 % of the "
+       "part's size of the first finalist's path (docs/ceres.md)"},
+      {"threads", T::kInt, 1, {}, "Ceres threads (1: deterministic)"},
+  };
+  specs.insert(specs.end(), own.begin(), own.end());
+  for (OptionSpec& spec : search::SharedSearchOptionSpecs()) {
+    specs.push_back(std::move(spec));
+  }
+  return specs;
 }
 
 }  // namespace bladepath::ceres_backend

@@ -203,6 +203,14 @@ std::vector<OptionSpec> SharedSearchOptionSpecs() {
        "a run or search trial that reaches a settled result's face "
        "assignment next to its path takes that result instead of "
        "re-deriving it (docs/ipopt.md, docs/ceres.md)"},
+      {"search.first_stage",
+       T::kString,
+       "auto",
+       {"auto", "levels", "multistart", "projected"},
+       "the first stage before the search phase: auto (the backend's: ipopt "
+       "levels, ceres multistart), levels (the projected start coarse to "
+       "fine), multistart (push-outs screened at the coarse count) or "
+       "projected (the projected start at N) (docs/cut_search.md)"},
       {"search.surface_path",
        T::kBool,
        true,

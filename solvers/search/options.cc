@@ -17,6 +17,17 @@ SharedOptions ReadSharedOptions(const nlohmann::json& options) {
   return s;
 }
 
+FirstStage ReadFirstStage(const nlohmann::json& options, FirstStage fallback) {
+  const std::string value = options.at("search.first_stage").get<std::string>();
+  if (value == "auto") return fallback;
+  if (value == "levels") return FirstStage::kLevels;
+  if (value == "multistart") return FirstStage::kMultistart;
+  if (value == "projected") return FirstStage::kProjected;
+  throw InputError(
+      "search.first_stage",
+      "must be auto, levels, multistart or projected, got '" + value + "'");
+}
+
 SearchPhaseSettings ReadSearchPhaseSettings(const nlohmann::json& options) {
   SearchPhaseSettings s = DefaultSearchPhaseSettings();
   s.cut_search = SearchOptionOn(options, "search.cut_search");

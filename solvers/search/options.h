@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "solvers/search/first_stage.h"
 #include "solvers/search/strategy.h"
 
 namespace bladepath::search {
@@ -26,6 +27,10 @@ struct SharedOptions {
   bool surface_path = true;   // start from ShortestSurfacePath where it runs
 };
 SharedOptions ReadSharedOptions(const nlohmann::json& options);
+
+// search.first_stage: `fallback` (the backend's own) for auto, else the
+// stage it names; InputError naming the key for any other value.
+FirstStage ReadFirstStage(const nlohmann::json& options, FirstStage fallback);
 
 // The search phase's settings from a backend's resolved options: the
 // defaults, with cut_search, discrete_start and detour_start as set (all

@@ -42,11 +42,12 @@ std::vector<OptionSpec> TinyOptionSpecs() {
        "largest N accepted: every iteration forms and factors a dense "
        "normal matrix of 2 to 3 (N - 2) unknowns"},
   };
-  // The shared search's options, but for the settled-result cache and the
-  // surface-grid start, which this backend does not have.
+  // The shared search's options, but for the settled-result cache, the
+  // surface-grid start and the first stages (search::Solve's), which this
+  // backend does not have.
   for (OptionSpec& spec : search::SharedSearchOptionSpecs()) {
     if (spec.key == "search.reuse_settled" ||
-        spec.key == "search.surface_path") {
+        spec.key == "search.surface_path" || spec.key == "search.first_stage") {
       continue;
     }
     specs.push_back(std::move(spec));
