@@ -15,7 +15,9 @@ namespace bladepath::search {
 
 struct BackendDefaults {
   FirstStage first_stage = FirstStage::kLevels;  // search.first_stage=auto
-  int directions = 0;  // the multistart's sideways push-out directions
+  // The multistart's sideways push-out directions (Ceres's default where
+  // the backend has no option for it).
+  int directions = 8;
 };
 
 // `budget` is the one the backend's solves draw on.

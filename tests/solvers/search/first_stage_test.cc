@@ -76,7 +76,8 @@ TEST(FirstStage, BadValueNamesTheKey) {
                    {{"search.first_stage", "coarse"}});
       ADD_FAILURE() << solver << " accepted search.first_stage=coarse";
     } catch (const InputError& e) {
-      EXPECT_EQ(e.field(), "search.first_stage") << e.what();
+      // BuildRequest names a bad value under the solver's prefix.
+      EXPECT_EQ(e.field(), solver + ".search.first_stage") << e.what();
     }
   }
   // Options built through the API, past BuildRequest's check.
