@@ -104,12 +104,11 @@ void PrintTo(Misfit misfit, std::ostream* os) {
 }
 
 // Cases known to miss that, asserted as they stand (a fix fails the test:
-// delete the entry). ipopt, nn_sa and straight keep the init's own ends;
-// ipopt solves a shorter init as a coarse level between its own ends and
-// refines that; nn_sa and straight return it as their path (Solver::Solve
-// falls back to the initial path when a backend returns the wrong size).
+// delete the entry). nn_sa and straight keep the init's own ends and return
+// it as their path (Solver::Solve falls back to the initial path when a
+// backend returns the wrong size).
 bool KnownToMisfit(const std::string& backend, Misfit) {
-  return backend == "ipopt" || backend == "nn_sa" || backend == "straight";
+  return backend == "nn_sa" || backend == "straight";
 }
 
 class InitConformance
