@@ -173,9 +173,13 @@ RunOutcome RunIpopt(Ipopt::IpoptApplication& app, const PathNlp& nlp,
                     int iteration_budget, Path* path,
                     const PathTnlp::Arrival* arrival = nullptr) {
   Ipopt::OptionsList& options = *app.Options();
-  // The budgets shrink from run to run; a user's ipopt.max_iter wins.
-  if (iteration_budget >= 0 && !settings.ipopt.contains("max_iter")) {
-    options.SetIntegerValue("max_iter", iteration_budget);
+  // The budgets shrink from run to run; a user's ipopt.max_iter wins. An
+  // uncapped run after a capped one (a multistart's screening) gets Ipopt's
+  // own default back: the application keeps the last value set.
+  if (!settings.ipopt.contains("max_iter")) {
+    options.SetIntegerValue("max_iter", iteration_budget >= 0
+                                            ? iteration_budget
+                                            : kIpoptDefaultMaxIter);
   }
   if (budget.timed() && !settings.ipopt.contains("max_cpu_time")) {
     options.SetNumericValue("max_cpu_time",

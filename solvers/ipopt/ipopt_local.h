@@ -24,6 +24,8 @@ using Clock = std::chrono::steady_clock;
 inline constexpr double kDefaultTol = 1e-10;
 // RunOutcome::code before any Ipopt run (a limit hit first).
 inline constexpr int kNotRun = 1000;
+// Ipopt 3.11's own max_iter, for a run without a cap.
+inline constexpr int kIpoptDefaultMaxIter = 3000;
 // Ipopt iterations allowed to each exploratory re-solve (the searches'
 // trials).
 inline constexpr int kTrialCap = 60;
