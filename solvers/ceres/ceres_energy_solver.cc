@@ -45,7 +45,7 @@ SolveResult SolveEnergy(const Problem& problem, const SolveRequest& request,
   if (request.initial_path) init = "warm_start";
   std::vector<Path> candidates;
   if (init == "warm_start") {
-    candidates.push_back(cb::WarmStart(problem, *request.initial_path));
+    candidates.push_back(search::WarmStart(problem, *request.initial_path));
   } else if (init == "straight") {
     candidates.push_back(StraightLinePath(problem));
   } else {

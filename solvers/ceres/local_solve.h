@@ -372,7 +372,4 @@ Refined RefineAtN(const Problem& problem, const Settings& s, Budget* budget,
                   const Path& start, bool need_energy,
                   SettledResults* settled = nullptr);
 
-// --init: N x 3 with the problem's own end points (held fixed).
-Path WarmStart(const Problem& problem, const Path& initial);
-
 }  // namespace bladepath::ceres_backend

@@ -77,16 +77,4 @@ Refined RefineAtN(const Problem& problem, const Settings& s, Budget* budget,
   return r;
 }
 
-Path WarmStart(const Problem& problem, const Path& initial) {
-  if (initial.rows() != problem.num_waypoints || !initial.allFinite()) {
-    throw InputError(
-        "init", "expected " + std::to_string(problem.num_waypoints) +
-                    " finite waypoints, got " + std::to_string(initial.rows()));
-  }
-  Path path = initial;
-  path.row(0) = problem.start.transpose();
-  path.row(path.rows() - 1) = problem.goal.transpose();
-  return path;
-}
-
 }  // namespace bladepath::ceres_backend

@@ -4,23 +4,12 @@
 #include <utility>
 
 #include "solvers/search/options.h"
+#include "solvers/search/starts.h"
 #include "solvers/search/strategy.h"
 #include "solvers/search/surface_path.h"
 
 namespace bladepath::search {
 namespace {
-
-Path WarmStart(const Problem& problem, const Path& given) {
-  if (given.rows() != problem.num_waypoints || !given.allFinite()) {
-    throw InputError(
-        "init", "expected " + std::to_string(problem.num_waypoints) +
-                    " finite waypoints, got " + std::to_string(given.rows()));
-  }
-  Path path = given;
-  path.row(0) = problem.start.transpose();
-  path.row(path.rows() - 1) = problem.goal.transpose();
-  return path;
-}
 
 // A backend's own `init` option set to straight, or the local solver alone.
 bool StraightStart(const nlohmann::json& options) {

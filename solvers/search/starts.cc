@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <string>
 
 #include "solvers/search/resample.h"
 
@@ -113,6 +114,18 @@ Path EvenlySpaced(const Problem& problem, const Eigen::Ref<const Path>& path) {
   Path out = ResampleByLength(path, static_cast<int>(path.rows()));
   ProjectOntoNearestFaces(problem, &out);
   return out;
+}
+
+Path WarmStart(const Problem& problem, const Path& given) {
+  if (given.rows() != problem.num_waypoints || !given.allFinite()) {
+    throw InputError(
+        "init", "expected " + std::to_string(problem.num_waypoints) +
+                    " finite waypoints, got " + std::to_string(given.rows()));
+  }
+  Path path = given;
+  path.row(0) = problem.start.transpose();
+  path.row(path.rows() - 1) = problem.goal.transpose();
+  return path;
 }
 
 }  // namespace bladepath::search

@@ -71,4 +71,8 @@ std::vector<Path> DetourPaths(const Problem& problem, int num_waypoints);
 // the segments are about equally long.
 Path EvenlySpaced(const Problem& problem, const Eigen::Ref<const Path>& path);
 
+// --init: N finite waypoints (else InputError naming "init"), with the
+// problem's own end points (held fixed).
+Path WarmStart(const Problem& problem, const Path& given);
+
 }  // namespace bladepath::search
