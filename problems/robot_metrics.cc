@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 
 #include "problems/metrics.h"
 #include "problems/problem.h"
@@ -18,11 +19,12 @@ constexpr int kGoldenIterations = 40;
 
 // argmax of f on [lo, hi] by golden section; returns the best value seen.
 template <typename F>
-double GoldenMax(const F& f, double lo, double hi) {
+double GoldenMax(const F& f, double lo, double hi, double* argmax = nullptr) {
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
   double f1 = f(x1), f2 = f(x2);
   double best = std::max(f1, f2);
+  double best_x = f1 >= f2 ? x1 : x2;
   for (int k = 0; k < kGoldenIterations; ++k) {
     if (f1 >= f2) {
       hi = x2;
@@ -37,8 +39,12 @@ double GoldenMax(const F& f, double lo, double hi) {
       x2 = lo + g * (hi - lo);
       f2 = f(x2);
     }
-    best = std::max(best, std::max(f1, f2));
+    if (std::max(f1, f2) > best) {
+      best = std::max(f1, f2);
+      best_x = f1 >= f2 ? x1 : x2;
+    }
   }
+  if (argmax != nullptr) *argmax = best_x;
   return best;
 }
 
@@ -96,30 +102,63 @@ Vec3 OutwardNormal(const Solid& solid, const Vec3& p) {
   return -g / norm;  // F > 0 inside: -grad F points out
 }
 
-double FootDeviation(const Solid& solid, const Vec3& p, double radius) {
-  const Vec3 p0 = solid.ProjectOntoBoundary(p);
-  const int m = solid.NearestFace(p0);
-  const Face& face = solid.face(m);
-  const Vec3 g = face.Gradient(p0);
-  if (!(g.norm() > kMinFaceGradient)) return kNaN;
-  const Vec3 n = -g.normalized();
-  Vec3 u, v;
-  PerpendicularPair(n, &u, &v);
+namespace {
+
+// The disc of a foot at p: its centre on the boundary, its face and frame.
+struct FootFrame {
+  Vec3 p0, n, u, v;
+  int face = -1;
+};
+
+bool MakeFootFrame(const Solid& solid, const Vec3& p, FootFrame* f) {
+  f->p0 = solid.ProjectOntoBoundary(p);
+  f->face = solid.NearestFace(f->p0);
+  const Vec3 g = solid.face(f->face).Gradient(f->p0);
+  if (!(g.norm() > kMinFaceGradient)) return false;
+  f->n = -g.normalized();
+  PerpendicularPair(f->n, &f->u, &f->v);
+  return true;
+}
+
+double FrameSample(const Solid& solid, const FootFrame& f, double rho,
+                   double theta) {
+  const Face& face = solid.face(f.face);
   const double tol = 1e-9 * solid.bounding_box().Diagonal();
+  const Vec3 q = f.p0 + rho * (std::cos(theta) * f.u + std::sin(theta) * f.v);
+  double s = 0.0;
+  const bool hit = NormalRoot(face, q, f.n, &s);
+  if (hit && OnOtherFaces(solid, q + s * f.n, f.face, tol)) return std::abs(s);
+  // Over an edge or off the face: how far the foot is from the part.
+  return std::max(hit ? std::abs(s) : 0.0, solid.BoundaryDistance(q));
+}
+
+}  // namespace
+
+double FootSampleDeviation(const Solid& solid, const Vec3& p, double rho,
+                           double theta) {
+  FootFrame f;
+  if (!MakeFootFrame(solid, p, &f)) return kNaN;
+  return FrameSample(solid, f, rho, theta);
+}
+
+double FootDeviation(const Solid& solid, const Vec3& p, double radius,
+                     FootSample* worst_sample) {
+  FootFrame f;
+  if (!MakeFootFrame(solid, p, &f)) return kNaN;
   const auto sample = [&](double rho, double theta) {
-    const Vec3 q = p0 + rho * (std::cos(theta) * u + std::sin(theta) * v);
-    double s = 0.0;
-    const bool hit = NormalRoot(face, q, n, &s);
-    if (hit && OnOtherFaces(solid, q + s * n, m, tol)) return std::abs(s);
-    // Over an edge or off the face: how far the foot is from the part.
-    return std::max(hit ? std::abs(s) : 0.0, solid.BoundaryDistance(q));
+    return FrameSample(solid, f, rho, theta);
   };
-  double worst = 0.0, worst_rim = -1.0;
+  FootSample arg;
+  double worst = -1.0, worst_rim = -1.0;
   int worst_k = 0;
   const double dtheta = 2.0 * M_PI / kRimAngles;
   for (int k = 0; k < kRimAngles; ++k) {
     for (int ring = 1; ring <= 3; ++ring) {
-      worst = std::max(worst, sample(0.25 * ring * radius, k * dtheta));
+      const double d = sample(0.25 * ring * radius, k * dtheta);
+      if (d > worst) {
+        worst = d;
+        arg = {0.25 * ring * radius, k * dtheta};
+      }
     }
     const double d = sample(radius, k * dtheta);
     if (d > worst_rim) {
@@ -127,10 +166,20 @@ double FootDeviation(const Solid& solid, const Vec3& p, double radius) {
       worst_k = k;
     }
   }
+  if (worst_rim >= worst) {
+    worst = worst_rim;
+    arg = {radius, worst_k * dtheta};
+  }
+  double best_theta = arg.theta;
   const double refined =
       GoldenMax([&](double theta) { return sample(radius, theta); },
-                (worst_k - 1) * dtheta, (worst_k + 1) * dtheta);
-  return std::max({worst, worst_rim, refined});
+                (worst_k - 1) * dtheta, (worst_k + 1) * dtheta, &best_theta);
+  if (refined > worst) {
+    worst = refined;
+    arg = {radius, best_theta};
+  }
+  if (worst_sample != nullptr) *worst_sample = arg;
+  return std::max(worst, 0.0);
 }
 
 double SegmentDepth(const Solid& solid, const Vec3& a, const Vec3& b) {
@@ -165,10 +214,15 @@ RobotMetrics ComputeRobotMetrics(const Solid& solid, const Robot& robot,
   for (Eigen::Index i = 0; i < path.rows(); ++i) {
     const Vec3 p = path.row(i).transpose();
     const double dev = FootDeviation(solid, p, robot.foot_radius);
+    if (i == 0) m.start_foot_margin = robot.foot_tolerance - dev;
+    if (i + 1 == path.rows()) m.goal_foot_margin = robot.foot_tolerance - dev;
     worst_deviation = std::isnan(dev) ? dev : std::max(worst_deviation, dev);
     if (std::isnan(worst_deviation)) break;
   }
   m.min_foot_margin = robot.foot_tolerance - worst_deviation;
+  if (std::isnan(worst_deviation)) {
+    m.start_foot_margin = m.goal_foot_margin = kNaN;
+  }
   for (Eigen::Index i = 0; i + 1 < path.rows(); ++i) {
     const Vec3 a = path.row(i).transpose();
     const Vec3 b = path.row(i + 1).transpose();
@@ -182,8 +236,18 @@ RobotMetrics ComputeRobotMetrics(const Solid& solid, const Robot& robot,
 }
 
 std::string RobotViolation(const Robot& robot, const RobotMetrics& m) {
-  char buf[128];
+  char buf[160];
   // Written as !(ok) so that NaN breaks the limit.
+  for (const auto& [end, margin] : {std::pair{"start", m.start_foot_margin},
+                                    std::pair{"goal", m.goal_foot_margin}}) {
+    if (margin < -kFeasibilityTolerance) {
+      std::snprintf(buf, sizeof buf,
+                    "problem infeasible: the %s is a forbidden footprint "
+                    "(foot margin %.6g m < 0, foot_tolerance %g m)",
+                    end, margin, robot.foot_tolerance);
+      return buf;
+    }
+  }
   if (!(m.max_step <= robot.step_max * (1.0 + kStepTolerance))) {
     std::snprintf(buf, sizeof buf, "max_step %.6g m > step_max %g m",
                   m.max_step, robot.step_max);

@@ -18,7 +18,11 @@ struct RobotMetrics {
   int steps = 0;          // N - 1 segments between consecutive footprints
   double max_step = 0.0;  // largest |P_{i+1} - P_i|
   double min_step = 0.0;  // smallest |P_{i+1} - P_i|
-  double min_foot_margin = 0.0;    // foot_tolerance - worst FootDeviation
+  double min_foot_margin = 0.0;  // foot_tolerance - worst FootDeviation
+  // foot_tolerance - FootDeviation at the fixed start and goal: where either
+  // is negative no path exists.
+  double start_foot_margin = 0.0;
+  double goal_foot_margin = 0.0;
   double max_segment_depth = 0.0;  // worst SegmentDepth
 };
 
@@ -34,7 +38,18 @@ struct RobotMetrics {
 // surface point found is not on S (the disc overhangs an edge of the part)
 // or the normal line misses the face, the sample's distance to S's boundary
 // counts instead, if larger.
-double FootDeviation(const Solid& solid, const Vec3& p, double radius);
+// `worst_sample`, if given, receives the disc sample the maximum was found at
+// (what FootSet differentiates, after Danskin's theorem).
+struct FootSample {
+  double rho = 0.0;    // m from the disc's centre
+  double theta = 0.0;  // rad, in PerpendicularPair's frame of the normal
+};
+double FootDeviation(const Solid& solid, const Vec3& p, double radius,
+                     FootSample* worst_sample = nullptr);
+
+// One sample of FootDeviation's disc at p: the deviation at (rho, theta).
+double FootSampleDeviation(const Solid& solid, const Vec3& p, double rho,
+                           double theta);
 
 // The outward unit normal at the boundary point nearest p, from the
 // gradient of the nearest face there.
@@ -50,7 +65,8 @@ RobotMetrics ComputeRobotMetrics(const Solid& solid, const Robot& robot,
                                  const Eigen::Ref<const Path>& path);
 
 // Empty when the metrics keep the robot's limits, else the first broken
-// one, e.g. "max_step 0.3 m > step_max 0.2 m".
+// one, e.g. "max_step 0.3 m > step_max 0.2 m". A forbidden start or goal
+// footprint comes first: it makes the problem itself infeasible.
 std::string RobotViolation(const Robot& robot, const RobotMetrics& m);
 
 }  // namespace bladepath

@@ -1,8 +1,10 @@
 #include "solvers/constraints/robot_sets.h"
 
+#include <string>
 #include <vector>
 
 #include "solvers/constraints/clearance.h"
+#include "solvers/constraints/foot.h"
 #include "solvers/constraints/reach.h"
 
 namespace bladepath::constraints {
@@ -15,13 +17,21 @@ ConstraintList RobotSets(const Problem& problem,
   const Robot& robot = *problem.robot;
   const int n = static_cast<int>(path.rows());
   sets.push_back(std::make_shared<ReachSet>(n, robot.step_max, robot.step_min));
-  if (robot.clearance) {
+  // A previous build's choices of the set `name`, to keep its rows.
+  const auto kept = [previous](const std::string& name) {
     std::vector<int> keep;
-    if (previous != nullptr) {
-      for (const auto& set : *previous) {
-        if (set->name() == "clearance") keep = set->choices();
-      }
+    if (previous == nullptr) return keep;
+    for (const auto& set : *previous) {
+      if (set->name() == name) keep = set->choices();
     }
+    return keep;
+  };
+  const std::vector<int> feet = kept("foot");
+  sets.push_back(std::make_shared<FootSet>(
+      *problem.solid, path, robot.foot_radius, robot.foot_tolerance, prune,
+      feet.empty() ? nullptr : &feet));
+  if (robot.clearance) {
+    const std::vector<int> keep = kept("clearance");
     sets.push_back(
         std::make_shared<ClearanceSet>(*problem.solid, path, *robot.clearance,
                                        prune, keep.empty() ? nullptr : &keep));

@@ -122,11 +122,12 @@ TEST(ConstraintSets, PathNlpAssemblesTheSetsRows) {
   path(2, 0) += 0.1;
   path(1, 2) += 0.05;
   const constraints::ConstraintList sets = constraints::RobotSets(p, path);
-  ASSERT_EQ(sets.size(), 2u);
+  // Reach (4 steps), feet (3 free footprints), clearance (3 x 4 samples).
+  ASSERT_EQ(sets.size(), 3u);
   const ipopt::PathNlp nlp(*p.solid, p.start, p.goal, 5, {}, sets);
   const int n = nlp.num_variables();
   const int m = nlp.num_constraints();
-  ASSERT_EQ(m, 4 + 12);
+  ASSERT_EQ(m, 4 + 3 + 12);
   std::vector<double> x(path.data() + 3, path.data() + 3 + n);
   // Jacobian against central differences of Constraints.
   std::vector<int> jr(nlp.jacobian_nnz()), jc(nlp.jacobian_nnz());
@@ -148,7 +149,8 @@ TEST(ConstraintSets, PathNlpAssemblesTheSetsRows) {
     }
   }
   // Hessian of the Lagrangian against differences of the Jacobian.
-  for (int r = 0; r < m; ++r) lambda[r] = 0.3 + 0.1 * r;
+  // The foot rows (4..6) leave their Hessian out (foot.h): no multiplier.
+  for (int r = 0; r < m; ++r) lambda[r] = r >= 4 && r < 7 ? 0.0 : 0.3 + 0.1 * r;
   std::vector<int> hr(nlp.hessian_nnz()), hc(nlp.hessian_nnz());
   std::vector<double> hv(nlp.hessian_nnz());
   nlp.HessianStructure(hr.data(), hc.data());

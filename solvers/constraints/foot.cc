@@ -1,0 +1,88 @@
+#include "solvers/constraints/foot.h"
+
+#include <cmath>
+
+#include "problems/face.h"
+#include "problems/robot_metrics.h"
+
+namespace bladepath::constraints {
+
+namespace {
+constexpr double kDifferenceStep = 1e-7;  // m
+// A screen is reused while its footprint stays this many foot radii away.
+constexpr double kScreenReuse = 0.1;
+}  // namespace
+
+FootSet::FootSet(const Solid& solid, const Eigen::Ref<const Path>& path,
+                 double foot_radius, double foot_tolerance, bool prune,
+                 const std::vector<int>* keep)
+    : solid_(&solid),
+      foot_radius_(foot_radius),
+      foot_tolerance_(foot_tolerance),
+      num_waypoints_(static_cast<int>(path.rows())),
+      screened_(!prune) {
+  const bool kept =
+      keep != nullptr && static_cast<int>(keep->size()) == num_waypoints_;
+  for (int i = 1; i + 1 < num_waypoints_; ++i) {
+    if (!prune || (kept && (*keep)[i] >= 0) ||
+        !(Screen(path.row(i).transpose()) <
+          kFootPruneFraction * foot_tolerance)) {
+      rows_.push_back(i);
+    }
+  }
+  if (screened_) {
+    cache_.assign(rows_.size(), {Vec3::Zero(), std::nan("")});
+  }
+}
+
+double FootSet::Screen(const Vec3& p) const {
+  const Vec3 p0 = solid_->ProjectOntoBoundary(p);
+  const int m = solid_->NearestFace(p0);
+  for (int k = 0; k < solid_->num_faces(); ++k) {
+    if (k != m && std::abs(SignedDistanceEstimate(solid_->face(k), p0)) <
+                      2.0 * foot_radius_) {
+      return kInfinity;  // the disc may reach an edge
+    }
+  }
+  const Eigen::Vector2d kappa = PrincipalCurvatures(solid_->face(m), p0);
+  const double k = kappa.cwiseAbs().maxCoeff();
+  return std::isfinite(k) ? 0.5 * k * foot_radius_ * foot_radius_ : kInfinity;
+}
+
+std::vector<int> FootSet::choices() const {
+  std::vector<int> out(num_waypoints_, -1);
+  for (int i : rows_) out[i] = 1;
+  return out;
+}
+
+RowEval FootSet::Evaluate(int row, const Vec3* points, bool derivatives) const {
+  RowEval e;
+  if (screened_) {
+    // One row is evaluated by one thread at a time (a residual block).
+    ScreenCache& c = cache_[row];
+    if (!(std::isfinite(c.value) &&
+          (points[0] - c.at).norm() < kScreenReuse * foot_radius_)) {
+      c = {points[0], Screen(points[0])};
+    }
+    const double screen = c.value;
+    if (screen < kFootPruneFraction * foot_tolerance_) {
+      e.value = screen;  // well inside the bound: no gradient needed
+      return e;
+    }
+  }
+  FootSample at;
+  e.value = FootDeviation(*solid_, points[0], foot_radius_,
+                          derivatives ? &at : nullptr);
+  if (!derivatives) return e;
+  for (int k = 0; k < 3; ++k) {
+    Vec3 plus = points[0], minus = points[0];
+    plus[k] += kDifferenceStep;
+    minus[k] -= kDifferenceStep;
+    e.gradient[k] = (FootSampleDeviation(*solid_, plus, at.rho, at.theta) -
+                     FootSampleDeviation(*solid_, minus, at.rho, at.theta)) /
+                    (2.0 * kDifferenceStep);
+  }
+  return e;
+}
+
+}  // namespace bladepath::constraints

@@ -1,0 +1,71 @@
+#pragma once
+
+#include <vector>
+
+#include "problems/solid.h"
+#include "solvers/constraints/constraint_set.h"
+
+namespace bladepath::constraints {
+
+// The robot's feet: one row per free footprint i (1..N-2; the fixed start and
+// goal are the problem's, judged by RobotViolation),
+//   g = FootDeviation(solid, P_i, foot_radius) <= foot_tolerance,
+// the very function min_foot_margin takes the worst of, so a path that keeps
+// the rows to Ipopt's tolerance keeps the metric. FootDeviation is a maximum
+// over samples of the foot's disc; its gradient is, after Danskin's theorem,
+// the gradient of the sample that attains it (FootSample), which is taken by
+// central differences of that one sample (h = 1e-7 m; the sample is the
+// exact root of a quadratic on quadric faces, Newton on the blade, so no
+// closed form is worth its frame derivatives). The Hessian is left zero: a
+// Gauss-Newton row, the solver's own linearisation of g each iteration.
+// FootDeviation costs about 2.5 ms a footprint on the lofted blade (some 340
+// exact samples), so a cheap screen stands in for it well inside the bound:
+// kappa_max r^2 / 2 at the nearest boundary point (the sagitta to first
+// order; not a bound), or infinity where another face is within 2 r of it
+// (the disc may overhang an edge). With `prune` (Ipopt, which rebuilds the
+// set until choices() settle), a footprint whose screen is below
+// kFootPruneFraction x foot_tolerance gets no row; choices() marks it -1 and
+// a row in `keep` (a previous build's choices()) is kept, as ClearanceSet.
+// Without (Ceres, which keeps its rows), every free footprint has a row and
+// Evaluate returns the screen with a zero gradient where it is below that
+// fraction: a penalty residual is zero inside the bound whatever the value.
+// Each row's screen is cached and reused while its footprint stays within
+// 0.1 foot_radius of where it was taken (the curvature barely changes over
+// 5 mm of a blade; a projection there costs ~10 us, every Ceres evaluation).
+// Either way the metric, not the screen, judges the result.
+inline constexpr double kFootPruneFraction = 0.5;
+
+class FootSet final : public ConstraintSet {
+ public:
+  FootSet(const Solid& solid, const Eigen::Ref<const Path>& path,
+          double foot_radius, double foot_tolerance, bool prune = false,
+          const std::vector<int>* keep = nullptr);
+  std::string name() const override { return "foot"; }
+  std::string metric() const override { return "min_foot_margin"; }
+  int num_rows() const override { return static_cast<int>(rows_.size()); }
+  int span() const override { return 1; }
+  int first_waypoint(int row) const override { return rows_[row]; }
+  double lower(int /*row*/) const override { return -kInfinity; }
+  double upper(int /*row*/) const override { return foot_tolerance_; }
+  RowEval Evaluate(int row, const Vec3* points,
+                   bool derivatives) const override;
+  // Per waypoint 0..N-1: 1 where a row holds it, else -1.
+  std::vector<int> choices() const override;
+  // The first-order estimate of FootDeviation at p, or kInfinity (above).
+  double Screen(const Vec3& p) const;
+
+ private:
+  const Solid* solid_;
+  double foot_radius_;
+  double foot_tolerance_;
+  int num_waypoints_;
+  bool screened_;  // Evaluate uses Screen below the fraction
+  struct ScreenCache {
+    Vec3 at;
+    double value;
+  };
+  mutable std::vector<ScreenCache> cache_;  // per row, when screened_
+  std::vector<int> rows_;                   // the waypoints that have a row
+};
+
+}  // namespace bladepath::constraints

@@ -1,0 +1,162 @@
+// The foot set (solvers/constraints/foot.h): its value is the metric's
+// FootDeviation, its gradient matches differences of that value, and on a
+// circular cone it keeps the path where the surface is flat enough for the
+// foot, the boundary of which the first-order sagitta predicts.
+#include "solvers/constraints/foot.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "problems/robot_metrics.h"
+#include "solvers/constraints/robot_sets.h"
+#include "tests/test_util.h"
+
+namespace bladepath {
+namespace {
+
+constexpr double kFootRadius = 0.05;
+constexpr double kFootTolerance = 0.002;
+// Footprints need a radius of normal curvature of at least r^2 / (2 tol)
+// to first order (the sagitta r^2 / 2R): 0.625 m.
+constexpr double kCriticalRadius =
+    kFootRadius * kFootRadius / (2.0 * kFootTolerance);
+
+// A circular cone, radius a (1 - z / h) at height z: its half-angle alpha
+// has tan alpha = a / h, and round the axis the normal section's radius of
+// curvature is the circle's radius over cos alpha.
+constexpr double kConeA = 1.0, kConeH = 2.0;
+double NormalRadius(const Vec3& p) {
+  const double cos_alpha = kConeH / std::hypot(kConeA, kConeH);
+  return p.head<2>().norm() / cos_alpha;
+}
+Vec3 OnCone(double z, double phi) {
+  const double rho = kConeA * (1.0 - z / kConeH);
+  return Vec3(rho * std::cos(phi), rho * std::sin(phi), z);
+}
+
+// From one side of the cone to the other at z = 0.7 (normal radius 0.727 m):
+// the unconstrained path climbs towards the apex, where the cone is too
+// sharp for the foot.
+Problem Cone(int n, double step_max) {
+  const Vec3 start = OnCone(0.7, -M_PI / 2), goal = OnCone(0.7, M_PI / 2);
+  nlohmann::json j = {{"name", "foot-cone"},
+                      {"solid",
+                       {{"type", "elliptic_cone"},
+                        {"semi_axis_a", kConeA},
+                        {"semi_axis_b", kConeA},
+                        {"apex_z", kConeH},
+                        {"z_min", 0.0},
+                        {"z_max", 1.8}}},
+                      {"start", {start.x(), start.y(), start.z()}},
+                      {"goal", {goal.x(), goal.y(), goal.z()}},
+                      {"waypoints", n},
+                      {"feasibility", "outside"},
+                      {"robot",
+                       {{"step_max", step_max},
+                        {"foot_radius", kFootRadius},
+                        {"foot_tolerance", kFootTolerance}}}};
+  return ParseProblem(j);
+}
+
+TEST(FootSet, ValueIsTheMetricsAndGradientMatchesDifferences) {
+  const Problem p = Cone(5, 1.0);
+  Path path(5, 3);
+  for (int i = 0; i < 5; ++i) {
+    path.row(i) = OnCone(0.4 + 0.2 * i, -1.0 + 0.5 * i).transpose();
+  }
+  const constraints::FootSet set(*p.solid, path, kFootRadius, kFootTolerance);
+  ASSERT_EQ(set.num_rows(), 3);  // the free footprints 1..3
+  const double h = 1e-5;
+  for (int row = 0; row < 3; ++row) {
+    EXPECT_EQ(set.first_waypoint(row), row + 1);
+    // Off the surface a little: the metric projects first.
+    const Vec3 p0 = path.row(row + 1).transpose() + Vec3(1e-3, -2e-3, 1e-3);
+    const constraints::RowEval e = set.Evaluate(row, &p0, true);
+    EXPECT_EQ(e.value, FootDeviation(*p.solid, p0, kFootRadius));
+    EXPECT_EQ(set.upper(row), kFootTolerance);
+    // The deviation grows towards the apex: a nonzero gradient to check.
+    EXPECT_GT(e.gradient.head<3>().norm(), 1e-3);
+    for (int k = 0; k < 3; ++k) {
+      Vec3 plus = p0, minus = p0;
+      plus[k] += h;
+      minus[k] -= h;
+      const double fd = (FootDeviation(*p.solid, plus, kFootRadius) -
+                         FootDeviation(*p.solid, minus, kFootRadius)) /
+                        (2 * h);
+      EXPECT_NEAR(e.gradient[k], fd, 1e-6 + 1e-4 * std::abs(fd))
+          << "row " << row << " d/dx" << k;
+    }
+  }
+  // Pruned, at twice the tolerance: deviations 1.6, 1.86 and 2.24 mm (normal
+  // radii 0.78, 0.67 and 0.56 m) against the 2 mm the pruning keeps.
+  const constraints::FootSet pruned(*p.solid, path, kFootRadius,
+                                    2.0 * kFootTolerance, true);
+  ASSERT_EQ(pruned.num_rows(), 1);
+  EXPECT_EQ(pruned.first_waypoint(0), 3);
+  EXPECT_EQ(pruned.choices(), (std::vector<int>{-1, -1, -1, 1, -1}));
+  const std::vector<int> keep = set.choices();
+  EXPECT_EQ(constraints::FootSet(*p.solid, path, kFootRadius,
+                                 2.0 * kFootTolerance, true, &keep)
+                .num_rows(),
+            3);
+}
+
+TEST(FootSet, ConeFootprintsKeepToTheWideEnd) {
+  const Problem p = Cone(17, 0.3);
+  for (const char* solver : {"ipopt", "ceres"}) {
+    const SolveResult res = testing::SolveWith(solver, p);
+    ASSERT_TRUE(res.metrics.robot);
+    EXPECT_TRUE(IsSuccess(res.status))
+        << solver << " " << StatusName(res.status) << " " << res.details.dump();
+    EXPECT_GE(res.metrics.robot->min_foot_margin, -1e-9) << solver;
+    // The bound is active: the sharpest footprint is at the critical radius,
+    // r^2 / (2 tol) to first order, and exactly where the normal section's
+    // sagitta R - sqrt(R^2 - r^2) is tol: R = (r^2 + tol^2) / (2 tol) =
+    // 0.626 m (the cone's taper across the disc does not show at 1e-4).
+    double sharpest = 1e9;
+    for (int i = 0; i < res.waypoints.rows(); ++i) {
+      sharpest = std::min(sharpest, NormalRadius(res.waypoints.row(i)));
+    }
+    EXPECT_NEAR(sharpest / kCriticalRadius, 1.0, 0.002) << solver;
+    EXPECT_NEAR(sharpest,
+                (kFootRadius * kFootRadius + kFootTolerance * kFootTolerance) /
+                    (2.0 * kFootTolerance),
+                1e-4)
+        << solver;
+    EXPECT_NEAR(res.metrics.robot->min_foot_margin, 0.0, 1e-7) << solver;
+  }
+  // Without the feet (foot_tolerance 1 m) the path climbs past that radius.
+  Problem free = p;
+  free.robot->foot_tolerance = 1.0;
+  const SolveResult res = testing::SolveWith("ipopt", free);
+  double sharpest = 1e9;
+  for (int i = 0; i < res.waypoints.rows(); ++i) {
+    sharpest = std::min(sharpest, NormalRadius(res.waypoints.row(i)));
+  }
+  EXPECT_LT(sharpest, 0.95 * kCriticalRadius);
+}
+
+// A cylinder of radius 0.5 m < 0.625 m: every footprint, the start among
+// them, is forbidden, and the result says so.
+TEST(FootSet, AForbiddenStartMakesTheProblemInfeasible) {
+  nlohmann::json j = testing::CylinderProblemJson(0.5, 0.5, 0.3, 5);
+  j["robot"] = {{"step_max", 0.5},
+                {"foot_radius", kFootRadius},
+                {"foot_tolerance", kFootTolerance}};
+  const Problem p = ParseProblem(j);
+  for (const char* solver : {"ipopt", "ceres"}) {
+    const SolveResult res = testing::SolveWith(solver, p);
+    EXPECT_EQ(res.status, SolveStatus::kInfeasible) << solver;
+    const std::string reason = RobotViolation(*p.robot, *res.metrics.robot);
+    EXPECT_NE(reason.find("the start is a forbidden footprint"),
+              std::string::npos)
+        << reason;
+    EXPECT_LT(res.metrics.robot->start_foot_margin, 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace bladepath
