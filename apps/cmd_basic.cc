@@ -6,6 +6,7 @@
 #include "apps/cli_common.h"
 #include "problems/blade/blade_curvature.h"
 #include "problems/result_io.h"
+#include "solvers/auto_waypoints.h"
 #include "solvers/registry.h"
 
 namespace bladepath {
@@ -76,15 +77,15 @@ void AddSolveCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--init", args->init, "Warm start from a result JSON");
   cmd->add_option("--set", args->set, "KEY=VALUE option (repeatable)");
   cmd->callback([args, exit_code] {
-    const Problem problem = LoadProblem(args->file);
+    Problem problem = LoadProblem(args->file);
     const std::unique_ptr<Solver> solver = MakeSolver(args->solver);
     SolveRequest request =
         BuildRequest(problem, *solver, ParseSetPairs(args->set));
     if (!args->init.empty())
       request.initial_path = LoadInitialPath(args->init, problem);
-    const SolveResult result = solver->Solve(problem, request);
-    const std::string text =
-        DumpJson(ResultToJson(problem, solver->name(), result));
+    const SolveResult result = SolveDispatch(*solver, &problem, request);
+    const std::string text = DumpJson(WithAutoWaypoints(
+        result, ResultToJson(problem, solver->name(), result)));
     if (args->out.empty()) {
       std::cout << text << std::flush;
     } else {

@@ -66,7 +66,12 @@ void AddPlanCommand(CLI::App& app, int* exit_code) {
       }
       problem_file = (*robot)["problem_file"].get<std::string>();
     }
-    const Problem problem = LoadProblem(problem_file);
+    Problem problem = LoadProblem(problem_file);
+    // "waypoints": "auto": the result holds the N that was found.
+    if (problem.auto_waypoints && j.contains("waypoints") &&
+        j["waypoints"].is_array() && j["waypoints"].size() >= 3) {
+      problem.num_waypoints = static_cast<int>(j["waypoints"].size());
+    }
     const std::string name = j["problem"].get<std::string>();
     if (name != problem.name) {
       throw InputError(

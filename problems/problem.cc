@@ -1,6 +1,8 @@
 #include "problems/problem.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -63,20 +65,26 @@ Problem ParseProblem(const nlohmann::json& j, const std::string& base_dir) {
   if (j.contains("robot")) problem.robot = ParseRobot(j.at("robot"), "robot");
   if (j.at("waypoints").is_string() &&
       j.at("waypoints").get<std::string>() == "auto") {
-    // The fewest footsteps needs step constraints in the solvers.
+    // The fewest footsteps are counted in steps of step_max.
     if (!problem.robot) {
       throw InputError("waypoints", "\"auto\" needs a robot block");
     }
-    throw InputError("waypoints",
-                     "\"auto\" is not supported yet (no solver imposes "
-                     "step_max); give N");
+    const double segments = std::ceil((problem.goal - problem.start).norm() /
+                                      problem.robot->step_max);
+    if (!(segments + 1 <= 1000000)) {
+      throw InputError("waypoints",
+                       "\"auto\" needs more than 1000000 waypoints");
+    }
+    problem.auto_waypoints = true;
+    problem.num_waypoints = std::max(3, static_cast<int>(segments) + 1);
+  } else {
+    const long long n = GetInteger(j, "waypoints", "");
+    if (n < 3 || n > 1000000) {
+      throw InputError("waypoints", "must be between 3 and 1000000, got " +
+                                        std::to_string(n));
+    }
+    problem.num_waypoints = static_cast<int>(n);
   }
-  const long long n = GetInteger(j, "waypoints", "");
-  if (n < 3 || n > 1000000) {
-    throw InputError("waypoints",
-                     "must be between 3 and 1000000, got " + std::to_string(n));
-  }
-  problem.num_waypoints = static_cast<int>(n);
   const std::string feasibility = GetString(j, "feasibility", "");
   if (feasibility == "outside") {
     problem.feasibility = Feasibility::kOutside;

@@ -19,6 +19,9 @@ struct Problem {
   Vec3 start = Vec3::Zero();
   Vec3 goal = Vec3::Zero();
   int num_waypoints = 0;  // N, start and goal included
+  // `"waypoints": "auto"` (needs a robot): the fewest footsteps, found by
+  // solvers/auto_waypoints.h; num_waypoints is then the first N it tries.
+  bool auto_waypoints = false;
   Feasibility feasibility = Feasibility::kOutside;
   std::optional<Robot> robot;  // the `robot` block; absent = the seed's model
   // Per-solver settings from the file: {"nn_sa": {...}, "ipopt": {...}, ...}.

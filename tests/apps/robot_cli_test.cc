@@ -1,5 +1,5 @@
 // The command line with a robot: `bladepath plan` (a result's footprints as
-// a footstep plan CSV) and faults of the robot block.
+// a footstep plan CSV), faults of the robot block, and "waypoints": "auto".
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -163,11 +163,77 @@ TEST(RobotCli, BadRobotFieldsExitTwoNamingThem) {
   }
   nlohmann::json j = ProblemJson();
   j["waypoints"] = "auto";
+  j.erase("robot");
   const CliRun r = RunCli("solve " + Write("auto.json", j) + " --solver ceres");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("waypoints: \"auto\" is not supported yet"),
+  EXPECT_NE(r.err.find("waypoints: \"auto\" needs a robot block"),
             std::string::npos)
       << r.err;
+}
+
+// Round a tall unit cylinder by 0.9 pi at one height, step_max 0.5 m. The
+// shortest footprints lie evenly on the circle, n chords of 2 sin(0.45 pi /
+// n): the fewest with a chord <= 0.5 m is n = 6 (0.467 m; n = 5 needs
+// 0.556 m). Fewer are ruled out by the bound: the optimum at n segments,
+// n (2 sin(0.45 pi / n))^2, exceeds n step_max^2 for n = 4 and 5
+// (1.91 > 1, 1.55 > 1.25), and 3 segments reach 1.5 m < |goal - start|
+// = 2 sin(0.45 pi) = 1.975 m.
+TEST(RobotCli, AutoWaypointsFindsTheFewestStepsAndProvesIt) {
+  nlohmann::json j = testing::CylinderProblemJson(kR, 0.9 * M_PI, 0.0, 3);
+  j["name"] = "auto-test";
+  // Tall, so that no path under the end caps is shorter than round the side.
+  j["solid"]["z_min"] = -5.0;
+  j["solid"]["z_max"] = 6.0;
+  j["waypoints"] = "auto";
+  j["robot"] = {
+      {"step_max", 0.5}, {"foot_radius", kFoot}, {"foot_tolerance", kTol}};
+  const std::string problem = Write("auto-ok.json", j);
+  for (const char* solver : {"ipopt", "ceres"}) {
+    const std::string result = Temp(std::string("auto-") + solver + ".json");
+    const CliRun r =
+        RunCli("solve " + problem + " --solver " + solver + " --out " + result);
+    ASSERT_EQ(r.code, 0) << solver << " " << r.err;
+    std::ifstream in(result);
+    const nlohmann::json out = nlohmann::json::parse(in);
+    EXPECT_EQ(out["waypoints"].size(), 7u) << solver;
+    EXPECT_EQ(out["waypoints_minimal"], "proven")
+        << solver << " " << out["waypoints_minimal_reason"];
+    const nlohmann::json& a = out["details"]["waypoints_auto"];
+    EXPECT_EQ(a["segments"], 6);
+    ASSERT_EQ(a["tried"].size(), 3u) << a.dump();  // 4, 5, then 6
+    EXPECT_EQ(a["tried"][0]["segments"], 4);
+    const double chord = 2.0 * std::sin(0.45 * M_PI / 6.0);
+    EXPECT_NEAR(out["energy"].get<double>(), 6.0 * chord * chord, 1e-8)
+        << solver;
+    EXPECT_LE(out["robot"]["max_step"].get<double>(), 0.5 * (1 + 1e-9));
+    // The plan reads the N that was found.
+    const std::string csv = Temp(std::string("auto-") + solver + ".csv");
+    EXPECT_EQ(RunCli("plan " + result + " --csv " + csv).code, 0);
+    EXPECT_EQ(ReadCsv(csv).size(), 8u);
+  }
+}
+
+// Straight up a generator, 1 m with step_max 0.3 m: 4 steps of 0.25 m,
+// minimal by distance alone (3 x 0.3 m < 1 m), energy 4 (0.25)^2.
+TEST(RobotCli, AutoWaypointsUpAGeneratorIsMinimalByDistance) {
+  nlohmann::json j = testing::CylinderProblemJson(kR, 0.0, 1.0, 3);
+  j["name"] = "auto-line";
+  j["waypoints"] = "auto";
+  j["robot"] = {
+      {"step_max", 0.3}, {"foot_radius", kFoot}, {"foot_tolerance", kTol}};
+  const std::string result = Temp("auto-line.json");
+  const CliRun r = RunCli("solve " + Write("auto-line-p.json", j) +
+                          " --solver ipopt --out " + result);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(result);
+  const nlohmann::json out = nlohmann::json::parse(in);
+  EXPECT_EQ(out["waypoints"].size(), 5u);
+  EXPECT_EQ(out["waypoints_minimal"], "proven");
+  EXPECT_NE(out["waypoints_minimal_reason"].get<std::string>().find(
+                "3 segments reach at most"),
+            std::string::npos)
+      << out["waypoints_minimal_reason"];
+  EXPECT_NEAR(out["energy"].get<double>(), 0.25, 1e-10);
 }
 
 TEST(RobotCli, SolveWritesTheProblemFileThePlanReads) {

@@ -1,6 +1,8 @@
 // The `robot` block of problem files: every fault names its field.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "tests/test_util.h"
@@ -102,18 +104,14 @@ TEST(RobotProblem, ZeroToleranceAndClearanceAreAllowed) {
   EXPECT_EQ(FaultField(WithRobot(robot)), "(no error)");
 }
 
-TEST(RobotProblem, AutoWaypointsNeedARobotAndAreNotSupportedYet) {
+TEST(RobotProblem, AutoWaypointsNeedARobotAndStartAtTheFewestByDistance) {
   nlohmann::json j = WithRobot(DefaultRobot());
   j["waypoints"] = "auto";
-  try {
-    ParseProblem(j);
-    FAIL() << "auto parsed";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "waypoints");
-    EXPECT_NE(std::string(e.what()).find("not supported yet"),
-              std::string::npos)
-        << e.what();
-  }
+  const Problem p = ParseProblem(j);
+  EXPECT_TRUE(p.auto_waypoints);
+  const double segments =
+      std::ceil((p.goal - p.start).norm() / p.robot->step_max);
+  EXPECT_EQ(p.num_waypoints, std::max(3, static_cast<int>(segments) + 1));
   j.erase("robot");
   try {
     ParseProblem(j);
