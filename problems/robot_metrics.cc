@@ -13,7 +13,6 @@ namespace bladepath {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kRimAngles = 64;
 constexpr int kSegmentSamples = 32;  // intervals: 33 points, the midpoint one
 constexpr int kGoldenIterations = 40;
 
@@ -142,7 +141,7 @@ double FootSampleDeviation(const Solid& solid, const Vec3& p, double rho,
 }
 
 double FootDeviation(const Solid& solid, const Vec3& p, double radius,
-                     FootSample* worst_sample) {
+                     FootSample* worst_sample, const FootSampling& sampling) {
   FootFrame f;
   if (!MakeFootFrame(solid, p, &f)) return kNaN;
   const auto sample = [&](double rho, double theta) {
@@ -151,13 +150,13 @@ double FootDeviation(const Solid& solid, const Vec3& p, double radius,
   FootSample arg;
   double worst = -1.0, worst_rim = -1.0;
   int worst_k = 0;
-  const double dtheta = 2.0 * M_PI / kRimAngles;
-  for (int k = 0; k < kRimAngles; ++k) {
-    for (int ring = 1; ring <= 3; ++ring) {
-      const double d = sample(0.25 * ring * radius, k * dtheta);
+  const double dtheta = 2.0 * M_PI / sampling.rim_angles;
+  for (int k = 0; k < sampling.rim_angles; ++k) {
+    for (int ring = 1; ring <= sampling.rings; ++ring) {
+      const double d = sample(ring * radius / (sampling.rings + 1), k * dtheta);
       if (d > worst) {
         worst = d;
-        arg = {0.25 * ring * radius, k * dtheta};
+        arg = {ring * radius / (sampling.rings + 1), k * dtheta};
       }
     }
     const double d = sample(radius, k * dtheta);

@@ -44,8 +44,14 @@ struct FootSample {
   double rho = 0.0;    // m from the disc's centre
   double theta = 0.0;  // rad, in PerpendicularPair's frame of the normal
 };
+// `sampling`: the metric's is the default; FootSet takes a coarser one.
+struct FootSampling {
+  int rim_angles = 64;  // the worst is refined by golden section
+  int rings = 3;        // inner rings at radius k r / (rings + 1)
+};
 double FootDeviation(const Solid& solid, const Vec3& p, double radius,
-                     FootSample* worst_sample = nullptr);
+                     FootSample* worst_sample = nullptr,
+                     const FootSampling& sampling = {});
 
 // One sample of FootDeviation's disc at p: the deviation at (rho, theta).
 double FootSampleDeviation(const Solid& solid, const Vec3& p, double rho,

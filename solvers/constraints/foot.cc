@@ -9,6 +9,10 @@ namespace bladepath::constraints {
 
 namespace {
 constexpr double kDifferenceStep = 1e-7;  // m
+// The rim at 16 angles, the worst refined by golden section as the metric's
+// 64: a quadratic form's maximum over the disc lies on the rim, at one of
+// two opposite angles each a quarter turn wide, which both find alike.
+constexpr FootSampling kSetSampling = {16, 0};
 // A screen is reused while its footprint stays this many foot radii away.
 constexpr double kScreenReuse = 0.1;
 }  // namespace
@@ -71,8 +75,7 @@ RowEval FootSet::Evaluate(int row, const Vec3* points, bool derivatives) const {
     }
   }
   FootSample at;
-  e.value = FootDeviation(*solid_, points[0], foot_radius_,
-                          derivatives ? &at : nullptr);
+  e.value = FootDeviation(*solid_, points[0], foot_radius_, &at, kSetSampling);
   if (!derivatives) return e;
   for (int k = 0; k < 3; ++k) {
     Vec3 plus = points[0], minus = points[0];

@@ -10,8 +10,13 @@ namespace bladepath::constraints {
 // The robot's feet: one row per free footprint i (1..N-2; the fixed start and
 // goal are the problem's, judged by RobotViolation),
 //   g = FootDeviation(solid, P_i, foot_radius) <= foot_tolerance,
-// the very function min_foot_margin takes the worst of, so a path that keeps
-// the rows to Ipopt's tolerance keeps the metric. FootDeviation is a maximum
+// the function min_foot_margin takes the worst of, sampled on the rim only
+// (16 angles and golden section; the metric adds 48 angles and three inner
+// rings, 6x the cost): on a face the deviation is, to second order, a
+// quadratic form on the disc, largest on the rim, where both find the same
+// maximum (the tests compare them), so a path that keeps the rows keeps the
+// metric; where the disc overhangs an edge the metric's extra samples may
+// find more, and the metric judges. FootDeviation is a maximum
 // over samples of the foot's disc; its gradient is, after Danskin's theorem,
 // the gradient of the sample that attains it (FootSample), which is taken by
 // central differences of that one sample (h = 1e-7 m; the sample is the

@@ -1,7 +1,7 @@
 // The foot set (solvers/constraints/foot.h): its value is the metric's
-// FootDeviation, its gradient matches differences of that value, and on a
-// circular cone it keeps the path where the surface is flat enough for the
-// foot, the boundary of which the first-order sagitta predicts.
+// FootDeviation (to 1e-12 m), its gradient matches differences of that value,
+// and on a circular cone it keeps the path where the surface is flat enough for
+// the foot, the boundary of which the first-order sagitta predicts.
 #include "solvers/constraints/foot.h"
 
 #include <gtest/gtest.h>
@@ -75,7 +75,8 @@ TEST(FootSet, ValueIsTheMetricsAndGradientMatchesDifferences) {
     // Off the surface a little: the metric projects first.
     const Vec3 p0 = path.row(row + 1).transpose() + Vec3(1e-3, -2e-3, 1e-3);
     const constraints::RowEval e = set.Evaluate(row, &p0, true);
-    EXPECT_EQ(e.value, FootDeviation(*p.solid, p0, kFootRadius));
+    // The set's rim sampling finds the metric's maximum.
+    EXPECT_NEAR(e.value, FootDeviation(*p.solid, p0, kFootRadius), 1e-12);
     EXPECT_EQ(set.upper(row), kFootTolerance);
     // The deviation grows towards the apex: a nonzero gradient to check.
     EXPECT_GT(e.gradient.head<3>().norm(), 1e-3);
