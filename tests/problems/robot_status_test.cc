@@ -70,7 +70,9 @@ TEST(RobotStatus, EachBrokenLimitIsNamed) {
   const Case cases[] = {
       {"step_max", 0.15, "max_step "},
       {"step_min", 0.18, "min_step "},
-      {"foot_tolerance", 0.001, "min_foot_margin "},
+      // Every footprint of the cylinder is forbidden, the start first.
+      {"foot_tolerance", 0.001,
+       "problem infeasible: the start is a forbidden footprint"},
       {"clearance", 0.001, "max_segment_depth "},
   };
   for (const Case& c : cases) {
@@ -147,12 +149,14 @@ TEST(RobotStatus, ARealSolverRunsAndTheStatusTellsTheTruth) {
 
 TEST(RobotStatus, TheMiddlePartsStepsAreHeldToStepMax) {
   // The seed's optimum takes the trailing edge in one 0.28 m step; with the
-  // reach set no step exceeds 0.2 m, and the feet (not imposed) fail.
+  // reach set no step exceeds 0.2 m, the foot set keeps every footprint, and
+  // the chord across the edge runs deeper than the sampled clearance.
   const Problem p =
       LoadProblem(testing::SourcePath("problems/robot/middle.json"));
   const SolveResult r = testing::SolveWith("ceres", p);
   EXPECT_EQ(r.status, SolveStatus::kInfeasible);
-  EXPECT_EQ(Violation(r).rfind("min_foot_margin ", 0), 0u) << Violation(r);
+  EXPECT_EQ(Violation(r).rfind("max_segment_depth ", 0), 0u) << Violation(r);
+  EXPECT_GE(r.metrics.robot->min_foot_margin, -kFeasibilityTolerance);
   EXPECT_LE(r.metrics.robot->max_step, 0.2 * (1.0 + kStepTolerance));
   EXPECT_LT(r.metrics.robot->max_segment_depth, 0.1);
 }
