@@ -236,6 +236,29 @@ TEST(RobotCli, AutoWaypointsUpAGeneratorIsMinimalByDistance) {
   EXPECT_NEAR(out["energy"].get<double>(), 0.25, 1e-10);
 }
 
+// A cylinder of radius 0.5 m is too sharp for the foot everywhere (the
+// sagitta 2.5 mm > 2 mm): the search stops at the first count, not proven.
+TEST(RobotCli, AutoWaypointsStopsAtAForbiddenStart) {
+  nlohmann::json j = testing::CylinderProblemJson(0.5, 0.5, 0.3, 3);
+  j["name"] = "auto-sharp";
+  j["waypoints"] = "auto";
+  j["robot"] = {
+      {"step_max", 0.2}, {"foot_radius", kFoot}, {"foot_tolerance", kTol}};
+  const std::string result = Temp("auto-sharp.json");
+  const CliRun r = RunCli("solve " + Write("auto-sharp-p.json", j) +
+                          " --solver ipopt --out " + result);
+  EXPECT_EQ(r.code, 3) << r.err;
+  std::ifstream in(result);
+  const nlohmann::json out = nlohmann::json::parse(in);
+  EXPECT_EQ(out["status"], "infeasible");
+  EXPECT_EQ(out["waypoints_minimal"], "not proven");
+  EXPECT_EQ(out["waypoints_minimal_reason"].get<std::string>().rfind(
+                "no plan: problem infeasible: the start is a forbidden", 0),
+            0u)
+      << out["waypoints_minimal_reason"];
+  EXPECT_EQ(out["details"]["waypoints_auto"]["tried"].size(), 1u);
+}
+
 TEST(RobotCli, SolveWritesTheProblemFileThePlanReads) {
   const std::string problem = Write("solve.json", ProblemJson());
   const std::string result = Temp("solved.json");
