@@ -38,6 +38,36 @@ Assignment PathAssignment(const Problem& problem, const Path& path) {
   return sigma;
 }
 
+// The path's energy as computed (only to judge the quick bound's gap).
+double PathEnergy(const Path& path) {
+  double e = 0.0;
+  for (int i = 0; i + 1 < path.rows(); ++i) {
+    e += (path.row(i + 1) - path.row(i)).squaredNorm();
+  }
+  return e;
+}
+
+// The dual bound of the path's own assignment. A stationary path's own
+// multipliers (the KKT least squares) already sit at the dual optimum to
+// round-off: one verification proves it, and the barrier ascent runs only
+// where that bound falls short of the path's energy by more than
+// kQuickGap. Either way the bound is VerifyBound's, sound for any
+// multipliers; the choice decides only how tight it is.
+constexpr double kQuickGap = 1e-12;
+
+SoundBound AssignmentBound(const QuadricPath& qp, const Assignment& sigma,
+                           const Path& path) {
+  const Eigen::VectorXd kkt = KktMultipliers(qp, sigma, path);
+  const SoundBound quick = VerifyBound(qp, sigma, kkt);
+  const double energy = PathEnergy(path);
+  if (quick.valid && quick.bound >= energy * (1.0 - kQuickGap)) return quick;
+  const DualResult dual = MaximiseDual(qp, sigma, kkt);
+  if (quick.valid && !(dual.sound.valid && dual.sound.bound > quick.bound)) {
+    return quick;
+  }
+  return dual.sound;
+}
+
 }  // namespace
 
 ResultBound BoundFromPath(const Problem& problem, const Path& path,
@@ -59,13 +89,12 @@ ResultBound BoundFromPath(const Problem& problem, const Path& path,
     return out;
   }
   const Assignment sigma = PathAssignment(problem, path);
-  const DualResult dual =
-      MaximiseDual(qp, sigma, KktMultipliers(qp, sigma, path));
+  const SoundBound sound = AssignmentBound(qp, sigma, path);
   out.nodes = 1;
-  if (dual.sound.valid) {
+  if (sound.valid) {
     // Every other assignment moves some waypoint i onto another face m; if
     // each such (i, m) is excluded at energy D, the optimum is >= D.
-    const double d = dual.sound.bound;
+    const double d = sound.bound;
     bool excluded = d > out.lower_bound;
     for (int i = 0; excluded && i < num_free; ++i) {
       for (int m = 0; excluded && m < static_cast<int>(qp.faces.size()); ++m) {
@@ -80,8 +109,7 @@ ResultBound BoundFromPath(const Problem& problem, const Path& path,
     }
     out.reason = "another face is within reach of the path's own";
   } else {
-    out.reason =
-        "the path's own assignment gave no proof: " + dual.sound.reason;
+    out.reason = "the path's own assignment gave no proof: " + sound.reason;
   }
   if (num_free > options.max_free_branch) return out;
   BranchBoundOptions bb;

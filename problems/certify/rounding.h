@@ -4,6 +4,8 @@
 // floating-point result here comes from round-to-nearest IEEE double
 // arithmetic; these helpers turn a computed value into a guaranteed one.
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace bladepath::certify {
@@ -28,13 +30,21 @@ inline double Gamma(double k) {
 // x was produced by one round-to-nearest operation on an exact y: the
 // result is <= y (resp. >= y). Two steps of one ulp cover half an ulp of
 // error also where x sits on a power of two.
-inline double BelowRounded(double x) {
-  const double inf = std::numeric_limits<double>::infinity();
-  return std::nextafter(std::nextafter(x, -inf), -inf);
+// std::nextafter(x, +inf), inline (the libm call dominated the bounds'
+// cost): the next double up by its bit pattern; inf and NaN stay.
+inline double NextUp(double x) {
+  if (!(x < std::numeric_limits<double>::infinity())) return x;
+  if (x == 0.0) return std::numeric_limits<double>::denorm_min();
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  bits = x > 0.0 ? bits + 1 : bits - 1;
+  std::memcpy(&x, &bits, sizeof bits);
+  return x;
 }
-inline double AboveRounded(double x) {
-  const double inf = std::numeric_limits<double>::infinity();
-  return std::nextafter(std::nextafter(x, inf), inf);
-}
+// std::nextafter(x, -inf).
+inline double NextDown(double x) { return -NextUp(-x); }
+
+inline double BelowRounded(double x) { return NextDown(NextDown(x)); }
+inline double AboveRounded(double x) { return NextUp(NextUp(x)); }
 
 }  // namespace bladepath::certify

@@ -1,0 +1,121 @@
+// The shortcuts of the per-result bound (result_bound.cc): the inline
+// next-double of rounding.h, and the bound proven at the path's own KKT
+// multipliers without the barrier ascent. Paths near, on and inside the
+// optimum try to break it: the bound may never pass the closed form.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "problems/certify/result_bound.h"
+#include "problems/certify/rounding.h"
+#include "problems/metrics.h"
+#include "tests/test_util.h"
+
+namespace bladepath::certify {
+namespace {
+
+using bladepath::testing::CylinderProblemJson;
+
+TEST(CertifyQuick, NextUpAndDownAreNextafter) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  const double big = std::numeric_limits<double>::max();
+  const double norm = std::numeric_limits<double>::min();
+  std::vector<double> xs = {0.0,  -0.0, tiny, -tiny, norm,  -norm,  1.0,
+                            -1.0, 0.5,  -0.5, 2.0,   -2.0,  big,    -big,
+                            inf,  -inf, 0.1,  -0.1,  1e300, -1e-300};
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> exponent(-300.0, 300.0);
+  for (int k = 0; k < 2000; ++k) {
+    const double v = std::pow(10.0, exponent(rng));
+    xs.push_back(k % 2 ? v : -v);
+  }
+  for (const double x : xs) {
+    // Compare bits: NextUp(-tiny) must be -0.0, not +0.0.
+    EXPECT_EQ(std::signbit(NextUp(x)), std::signbit(std::nextafter(x, inf)))
+        << x;
+    EXPECT_EQ(NextUp(x), std::nextafter(x, inf)) << x;
+    EXPECT_EQ(std::signbit(NextDown(x)), std::signbit(std::nextafter(x, -inf)))
+        << x;
+    EXPECT_EQ(NextDown(x), std::nextafter(x, -inf)) << x;
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(NextUp(nan)));
+  EXPECT_TRUE(std::isnan(NextDown(nan)));
+}
+
+// Waypoint i of the discrete optimum on the cylinder of CylinderProblemJson:
+// the helix at radius `radius` (the optimum's radius is the cylinder's).
+Path Helix(const Problem& p, double cylinder_radius, double dtheta,
+           double radius) {
+  const int n = p.num_waypoints - 1;
+  Path path(p.num_waypoints, 3);
+  for (int i = 0; i <= n; ++i) {
+    const double a = dtheta * i / n;
+    const double r = i == 0 || i == n ? cylinder_radius : radius;
+    path.row(i) << r * std::cos(a), r * std::sin(a),
+        p.start.z() + (p.goal.z() - p.start.z()) * i / n;
+  }
+  path.row(0) = p.start.transpose();
+  path.row(n) = p.goal.transpose();
+  return path;
+}
+
+// At the exact optimum the quick bound is the closed form to round-off.
+TEST(CertifyQuick, OptimumGivesTheClosedForm) {
+  for (const char* mode : {"outside", "on_surface"}) {
+    for (double dtheta : {0.3, 0.5 * M_PI, 0.9 * M_PI}) {
+      for (int n : {6, 22, 80}) {
+        const Problem p =
+            ParseProblem(CylinderProblemJson(0.95, dtheta, 2.0, n, mode));
+        const double e = CylinderOptimalEnergy(0.95, dtheta, 2.0, n);
+        const ResultBound b = BoundFromPath(p, Helix(p, 0.95, dtheta, 0.95));
+        EXPECT_EQ(b.method, "assignment_dual") << mode << dtheta << " " << n;
+        EXPECT_LE(b.lower_bound, e * (1 + 1e-15)) << mode << dtheta << n;
+        EXPECT_GT(b.lower_bound, e * (1 - 1e-12)) << mode << dtheta << n;
+      }
+    }
+  }
+}
+
+// Paths inside the cylinder have less energy than the optimum, and their
+// KKT multipliers make them look stationary: the bound must still stay at
+// or below the optimum. Paths outside, and noisy ones, likewise.
+TEST(CertifyQuick, PathsInsideAndAroundNeverPassTheOptimum) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  int checked = 0;
+  for (const char* mode : {"outside", "on_surface"}) {
+    for (double dtheta : {0.4, 0.7 * M_PI, 0.95 * M_PI}) {
+      for (int n : {6, 22}) {
+        const Problem p =
+            ParseProblem(CylinderProblemJson(0.95, dtheta, 2.0, n, mode));
+        const double e = CylinderOptimalEnergy(0.95, dtheta, 2.0, n);
+        for (double scale : {1 - 1e-3, 1 - 1e-6, 1 - 1e-9, 1 - 1e-12, 1 + 1e-12,
+                             1 + 1e-9, 1 + 1e-6, 1 + 1e-3}) {
+          const Path helix = Helix(p, 0.95, dtheta, 0.95 * scale);
+          const ResultBound b = BoundFromPath(p, helix);
+          EXPECT_LE(b.lower_bound, e * (1 + 1e-15))
+              << mode << " " << dtheta << " " << n << " radius x " << scale;
+          ++checked;
+          for (double sigma : {1e-10, 1e-7, 1e-4}) {
+            Path noisy = helix;
+            for (int i = 1; i + 1 < noisy.rows(); ++i) {
+              for (int c = 0; c < 3; ++c) noisy(i, c) += sigma * noise(rng);
+            }
+            const ResultBound bn = BoundFromPath(p, noisy);
+            EXPECT_LE(bn.lower_bound, e * (1 + 1e-15))
+                << mode << " " << dtheta << " " << n << " noise " << sigma;
+            ++checked;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 2 * 3 * 2 * 8 * 4);
+}
+
+}  // namespace
+}  // namespace bladepath::certify
