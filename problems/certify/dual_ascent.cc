@@ -10,9 +10,7 @@
 namespace bladepath::certify {
 
 using internal::BuildDiag;
-using internal::FullPath;
 using internal::kOff;
-using internal::Rhs;
 using internal::SoundLagrangian;
 
 namespace {
@@ -23,6 +21,7 @@ struct DualPoint {
   BlockTridiagCholesky chol;
   std::vector<Mat3> diag;  // of H
   BlockVector x;           // free waypoints of argmin_p L
+  Path full;               // x with the fixed ends
   double dual = 0.0;
   double phi = 0.0;  // dual + t (sum log lambda + log det H)
 };
@@ -42,10 +41,11 @@ bool Evaluate(const QuadricPath& qp, const Terms& terms,
   pt->ok = false;
   BuildDiag(qp, terms, lambda, &pt->diag, nullptr);
   if (!pt->chol.Factor(pt->diag, kOff)) return false;
-  pt->x = Rhs(qp, terms, lambda);
+  internal::RhsInto(qp, terms, lambda, &pt->x);
   pt->chol.Solve(&pt->x);
   if (!pt->x.allFinite()) return false;
-  pt->dual = PlainLagrangian(qp, terms, lambda, FullPath(qp, pt->x));
+  internal::FullPathInto(qp, pt->x, &pt->full);
+  pt->dual = PlainLagrangian(qp, terms, lambda, pt->full);
   double barrier = pt->chol.LogDet();
   for (const Row& r : terms.rows) {
     if (r.nonneg) barrier += std::log(lambda[r.index]);
@@ -55,15 +55,27 @@ bool Evaluate(const QuadricPath& qp, const Terms& terms,
   return pt->ok;
 }
 
+// Storage Derivatives reuses from one Newton step to the next.
+struct Workspace {
+  std::vector<int> slot_of, wps;
+  std::vector<Mat3> blocks;  // w x w, row-major
+  std::vector<Mat3> s_fwd, t_inv, t_bwd;
+  std::vector<Vec3> g;
+};
+
 // Gradient and negated Hessian of phi over the rows' multipliers.
 void Derivatives(const QuadricPath& qp, const Terms& terms,
                  const Eigen::VectorXd& lambda, double t, const DualPoint& pt,
-                 Eigen::VectorXd* grad, Eigen::MatrixXd* neg_hess) {
+                 Workspace* ws, Eigen::VectorXd* grad,
+                 Eigen::MatrixXd* neg_hess) {
   const std::vector<Row>& rows = terms.rows;
   const int k = static_cast<int>(rows.size());
   // The distinct waypoints with rows, ascending, and each row's slot.
   const int m = qp.num_free;
-  std::vector<int> slot_of(m, -1), wps;
+  std::vector<int>& slot_of = ws->slot_of;
+  std::vector<int>& wps = ws->wps;
+  slot_of.assign(m, -1);
+  wps.clear();
   for (const Row& r : rows) slot_of[r.waypoint] = 0;
   for (int i = 0; i < m; ++i) {
     if (slot_of[i] >= 0) {
@@ -72,14 +84,23 @@ void Derivatives(const QuadricPath& qp, const Terms& terms,
     }
   }
   const int w = static_cast<int>(wps.size());
-  // blocks[b][a] = [H^{-1}]_{wps[b] wps[a]}.
-  std::vector<std::vector<Mat3>> blocks(w, std::vector<Mat3>(w));
+  // block(b, a) = [H^{-1}]_{wps[b] wps[a]}.
+  std::vector<Mat3>& blocks = ws->blocks;
+  blocks.resize(static_cast<size_t>(w) * w);
+  const auto block = [&](int b, int a) -> Mat3& {
+    return blocks[static_cast<size_t>(b) * w + a];
+  };
   // Blocks of H^{-1} from the two Schur-complement sweeps (Meurant 1992):
   // S_i = D_i - off^2 S_{i-1}^{-1}, T_i = D_i - off^2 T_{i+1}^{-1};
   // [H^{-1}]_{jj} = (S_j + T_j - D_j)^{-1} and, below the diagonal,
   // [H^{-1}]_{i+1,j} = -off T_{i+1}^{-1} [H^{-1}]_{ij}.
   const std::vector<Mat3>& d = pt.diag;
-  std::vector<Mat3> s_fwd(m), t_inv(m), t_bwd(m);
+  std::vector<Mat3>& s_fwd = ws->s_fwd;
+  std::vector<Mat3>& t_inv = ws->t_inv;
+  std::vector<Mat3>& t_bwd = ws->t_bwd;
+  s_fwd.resize(m);
+  t_inv.resize(m);
+  t_bwd.resize(m);
   const double off2 = kOff * kOff;
   for (int i = 0; i < m; ++i) {
     s_fwd[i] = i == 0 ? d[0] : Mat3(d[i] - off2 * s_fwd[i - 1].inverse());
@@ -91,18 +112,19 @@ void Derivatives(const QuadricPath& qp, const Terms& terms,
   for (int a = 0; a < w; ++a) {
     const int j = wps[a];
     Mat3 col = (s_fwd[j] + t_bwd[j] - d[j]).inverse();
-    blocks[a][a] = col;
+    block(a, a) = col;
     int next = a + 1;
     for (int i = j + 1; next < w; ++i) {
       col = -kOff * t_inv[i] * col;
       if (i == wps[next]) {
-        blocks[next][a] = col;
-        blocks[a][next] = col.transpose();
+        block(next, a) = col;
+        block(a, next) = col.transpose();
         ++next;
       }
     }
   }
-  std::vector<Vec3> g(k);
+  std::vector<Vec3>& g = ws->g;
+  g.resize(k);
   for (int a = 0; a < k; ++a) {
     const Row& r = rows[a];
     g[a] = 2.0 * r.q.A * pt.x.row(r.waypoint).transpose() + r.q.b;
@@ -114,14 +136,14 @@ void Derivatives(const QuadricPath& qp, const Terms& terms,
     const int sa = slot_of[ra.waypoint];
     const Vec3 xa = pt.x.row(ra.waypoint).transpose();
     const double f = ra.q.c + ra.q.b.dot(xa) + xa.dot(ra.q.A * xa);
-    double gr = f + t * 2.0 * (blocks[sa][sa] * ra.q.A).trace();
+    double gr = f + t * 2.0 * (block(sa, sa) * ra.q.A).trace();
     if (ra.nonneg) gr += t / lambda[ra.index];
     (*grad)[a] = gr;
     const bool curved_a = !ra.q.A.isZero(0.0);
     for (int b = 0; b <= a; ++b) {
       const Row& rb = rows[b];
       // [H^{-1}]_{j_a j_b}.
-      const Mat3& x = blocks[sa][slot_of[rb.waypoint]];
+      const Mat3& x = block(sa, slot_of[rb.waypoint]);
       double h = g[a].dot(x * g[b]);
       // tr(X A_b X^T A_a): zero where either is a plane.
       if (curved_a && !rb.q.A.isZero(0.0)) {
@@ -185,14 +207,16 @@ DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
         lambda0.size() == size && lambda0.cwiseAbs().maxCoeff() > 0;
     double t = (warm ? 1e-5 : 1e-3) * scale / nu;
     Evaluate(qp, terms, lambda, t, &pt);
-    Eigen::VectorXd grad;
+    Eigen::VectorXd grad, next;
     Eigen::MatrixXd neg_hess;
+    Workspace ws;
+    DualPoint trial;
     while (r.newton_steps < options.max_newton) {
       // Centre for this t.
       bool centred = false;
       for (int inner = 0; inner < 40 && r.newton_steps < options.max_newton;
            ++inner) {
-        Derivatives(qp, terms, lambda, t, pt, &grad, &neg_hess);
+        Derivatives(qp, terms, lambda, t, pt, &ws, &grad, &neg_hess);
         ++r.newton_steps;
         const double ridge = 1e-14 * (neg_hess.trace() / k + 1.0);
         neg_hess.diagonal().array() += ridge;
@@ -210,14 +234,13 @@ DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
           }
         }
         bool moved = false;
-        DualPoint trial;
         for (int ls = 0; ls < 50; ++ls, s *= 0.5) {
-          Eigen::VectorXd next = lambda;
+          next = lambda;
           for (int a = 0; a < k; ++a) next[rows[a].index] += s * step[a];
           if (Evaluate(qp, terms, next, t, &trial) &&
               trial.phi >= pt.phi + 1e-4 * s * decrement) {
-            lambda = next;
-            pt = std::move(trial);
+            lambda.swap(next);
+            std::swap(pt, trial);
             moved = true;
             break;
           }

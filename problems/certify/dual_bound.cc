@@ -36,7 +36,7 @@ double MinEigenvalueEstimate(const std::vector<Mat3>& diag,
   for (int i = 0; i < m; ++i) {
     v.row(i) = Vec3(1.0, 0.5 + 0.01 * i, 0.25 - 0.003 * i).transpose();
   }
-  for (int it = 0; it < 6; ++it) {
+  for (int it = 0; it < 3; ++it) {
     v /= v.norm();
     chol.Solve(&v);
   }

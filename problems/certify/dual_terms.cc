@@ -93,22 +93,35 @@ void BuildDiag(const QuadricPath& qp, const Terms& terms,
 
 BlockVector Rhs(const QuadricPath& qp, const Terms& terms,
                 const Eigen::VectorXd& lambda) {
+  BlockVector y;
+  RhsInto(qp, terms, lambda, &y);
+  return y;
+}
+
+void RhsInto(const QuadricPath& qp, const Terms& terms,
+             const Eigen::VectorXd& lambda, BlockVector* out) {
   const int m = qp.num_free;
-  BlockVector y = BlockVector::Zero(m, 3);
+  BlockVector& y = *out;
+  y.setZero(m, 3);
   y.row(0) += 2.0 * qp.start.transpose();
   y.row(m - 1) += 2.0 * qp.goal.transpose();
   for (const Row& r : terms.rows) {
     y.row(r.waypoint) -= lambda[r.index] * r.q.b.transpose();
   }
-  return y;
 }
 
 Path FullPath(const QuadricPath& qp, const BlockVector& x) {
-  Path p(qp.num_free + 2, 3);
+  Path p;
+  FullPathInto(qp, x, &p);
+  return p;
+}
+
+void FullPathInto(const QuadricPath& qp, const BlockVector& x, Path* out) {
+  Path& p = *out;
+  p.resize(qp.num_free + 2, 3);
   p.row(0) = qp.start.transpose();
   p.block(1, 0, qp.num_free, 3) = x;
   p.row(qp.num_free + 1) = qp.goal.transpose();
-  return p;
 }
 
 void SoundLagrangian(const QuadricPath& qp, const Terms& terms,

@@ -42,8 +42,12 @@ void BuildDiag(const QuadricPath& qp, const Terms& terms,
 // lambda_r b_r.
 BlockVector Rhs(const QuadricPath& qp, const Terms& terms,
                 const Eigen::VectorXd& lambda);
+// The same into y, reusing its storage.
+void RhsInto(const QuadricPath& qp, const Terms& terms,
+             const Eigen::VectorXd& lambda, BlockVector* y);
 // Free waypoints with the fixed ends: N x 3.
 Path FullPath(const QuadricPath& qp, const BlockVector& x);
+void FullPathInto(const QuadricPath& qp, const BlockVector& x, Path* p);
 // L(p, lambda) as computed, and an upper bound on its rounding error.
 void SoundLagrangian(const QuadricPath& qp, const Terms& terms,
                      const Eigen::VectorXd& lambda, const Path& p,
