@@ -10,6 +10,9 @@
 //   wrap/<solver>/<problem>       cambered segments against a cylinder
 //                                 (problems/bench/README.md)
 //   scaling/<solver>/<part>/N<n>  root cylinder and tip cone, N = 10 ... 10^4
+//   bound/<problem>, bound_ipopt/<problem>
+//                                 the proven bound of Ceres's, Ipopt's path
+//   certify/<problem>             bladepath certify's branch and bound
 //   flow/nn_sa_<flow>/root/N<n>   faithful against covariant NN/SA across N
 //   flow_scaled_tol/...           the same with the tolerance scaled by
 //   21/(N-1)
@@ -26,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "problems/certify/certificate.h"
 #include "problems/certify/result_bound.h"
 #include "problems/metrics.h"
 #include "problems/problem.h"
@@ -111,10 +115,12 @@ void Solve(benchmark::State& state, const std::string& solver_name,
 }
 
 // The proven lower bound every result carries (problems/certify/
-// result_bound.h), alone, on Ceres's path: Solve includes it after its clock.
-void Bound(benchmark::State& state, const std::string& file) {
+// result_bound.h), alone, on one solver's path: Solve includes it after its
+// clock.
+void Bound(benchmark::State& state, const std::string& solver_name,
+           const std::string& file) {
   const Problem& problem = CachedProblem(file);
-  const std::unique_ptr<Solver> solver = MakeSolver("ceres");
+  const std::unique_ptr<Solver> solver = MakeSolver(solver_name);
   const SolveResult solved =
       solver->Solve(problem, BuildRequest(problem, *solver, {}));
   double lower_bound = 0.0;
@@ -132,6 +138,28 @@ void Bound(benchmark::State& state, const std::string& file) {
       (solved.metrics.energy - lower_bound) / solved.metrics.energy;
   state.counters["nodes"] = static_cast<double>(nodes);
   state.SetLabel(method);
+}
+
+// `bladepath certify` without its I/O: the branch and bound with its own
+// incumbent, at the command's defaults (tol 1e-6); a run that does not
+// certify is an error.
+void CertifyRun(benchmark::State& state, const std::string& file) {
+  const Problem& problem = CachedProblem(file);
+  certify::BranchBoundOptions options;
+  options.max_time_s = 10.0;
+  certify::CertifyResult result;
+  for (auto _ : state) {
+    result = certify::Certify(problem, options);
+    benchmark::DoNotOptimize(result.lower_bound);
+  }
+  state.counters["gap"] =
+      (result.upper_bound - result.lower_bound) / result.upper_bound;
+  state.counters["nodes"] = static_cast<double>(result.nodes);
+  state.counters["newton_steps"] = static_cast<double>(result.newton_steps);
+  state.SetLabel(certify::CertifyStatusName(result.status));
+  if (result.status != certify::CertifyStatus::kCertified) {
+    state.SkipWithError(("not certified: " + result.reason).c_str());
+  }
 }
 
 benchmark::internal::Benchmark* Register(const std::string& name,
@@ -237,7 +265,23 @@ void RegisterAll() {
   for (const std::string file :
        {"bench/cylinder-N25.json", "middle.json", "root.json", "tip.json",
         "bench/cambered-s7-13-N30.json"}) {
-    benchmark::RegisterBenchmark(("bound/" + file).c_str(), Bound, file)
+    benchmark::RegisterBenchmark(("bound/" + file).c_str(), Bound, "ceres",
+                                 file)
+        ->Unit(benchmark::kMillisecond);
+  }
+  for (const std::string file : {"root.json", "middle.json", "tip.json"}) {
+    benchmark::RegisterBenchmark(("bound_ipopt/" + file).c_str(), Bound,
+                                 "ipopt", file)
+        ->Unit(benchmark::kMillisecond);
+  }
+  // The certify targets (docs/certify.md): the middle part and each
+  // cambered bench section.
+  for (const std::string file :
+       {"middle.json", "bench/cambered-s7-0-N30.json",
+        "bench/cambered-s7-2-N30.json", "bench/cambered-s7-4-N30.json",
+        "bench/cambered-s7-5-N30.json", "bench/cambered-s7-9-N30.json",
+        "bench/cambered-s7-13-N30.json", "bench/cambered-s7-18-N30.json"}) {
+    benchmark::RegisterBenchmark(("certify/" + file).c_str(), CertifyRun, file)
         ->Unit(benchmark::kMillisecond);
   }
   for (const char* part : {"root", "tip"}) {
