@@ -71,13 +71,11 @@ bool BallRange(const QuadricPath& qp, int free_waypoint, const Vec3& a,
   return std::isfinite(*lo) && std::isfinite(*hi);
 }
 
-bool BallExcludes(const QuadricPath& qp, int free_waypoint, int face,
-                  double energy) {
-  if (face < 0 || face >= static_cast<int>(qp.faces.size())) return false;
-  const QuadricCoefficients& q = qp.faces[face];
-  Vec3 c;
-  double r;
-  if (!Ball(qp, free_waypoint, energy, &c, &r)) return false;
+namespace {
+
+// True if the ball about c of radius r misses q's constraint set.
+bool MissesBall(const QuadricCoefficients& q, bool on_surface, const Vec3& c,
+                double r) {
   // F(c + d) = F(c) + grad F(c).d + d^T A d >= F(c) - |grad F(c)| r +
   // min(0, lambda_min(A)) r^2, lambda_min bounded by Gershgorin.
   double f = q.c, fa = std::abs(q.c);
@@ -100,11 +98,17 @@ bool BallExcludes(const QuadricPath& qp, int free_waypoint, int face,
     fa += std::abs(t);
     // |exact component| <= |g| + gamma_8 ga (2 products, 4 sums).
     const double gu = AboveRounded(std::abs(g) + Gamma(8) * 1.01 * ga);
-    grad2 += gu * gu;
-    low_eig =
-        std::min(low_eig, BelowRounded(q.A(j, j) - AboveRounded(off * 1.01)));
-    high_eig =
-        std::max(high_eig, AboveRounded(q.A(j, j) + AboveRounded(off * 1.01)));
+    // A zero component leaves gu at two subnormal steps, whose square
+    // takes the slow subnormal path: 1e-300 bounds the square of anything
+    // below 1e-150 and rounds away against F's magnitude.
+    grad2 += gu < 1e-150 ? 1e-300 : gu * gu;
+    // A row with no off-diagonal entry (off is then exactly 0) has its disc
+    // at A_jj exactly: no rounding step, and no subnormal products below.
+    const double disc = off == 0.0 ? 0.0 : AboveRounded(off * 1.01);
+    low_eig = std::min(
+        low_eig, disc == 0.0 ? q.A(j, j) : BelowRounded(q.A(j, j) - disc));
+    high_eig = std::max(
+        high_eig, disc == 0.0 ? q.A(j, j) : AboveRounded(q.A(j, j) + disc));
   }
   // F(c): at most 2 products and 13 sums per term.
   const double f_err =
@@ -113,15 +117,45 @@ bool BallExcludes(const QuadricPath& qp, int free_waypoint, int face,
       AboveRounded(std::sqrt(AboveRounded(grad2 * (1.0 + Gamma(4)))));
   const double r2 = AboveRounded(r * r);
   const double linear = AboveRounded(grad_norm * r);
+  // A zero curvature term is exact (and stays off the subnormals).
+  const double concave = low_eig == 0.0 ? 0.0 : AboveRounded(-low_eig * r2);
+  const double convex = high_eig == 0.0 ? 0.0 : AboveRounded(high_eig * r2);
   const double low =
-      BelowRounded(BelowRounded(BelowRounded(f - f_err) - linear) -
-                   AboveRounded(-low_eig * r2));
+      BelowRounded(BelowRounded(BelowRounded(f - f_err) - linear) - concave);
   if (low > 0.0) return true;
-  if (!qp.on_surface) return false;
+  if (!on_surface) return false;
   const double high =
-      AboveRounded(AboveRounded(AboveRounded(f + f_err) + linear) +
-                   AboveRounded(high_eig * r2));
+      AboveRounded(AboveRounded(AboveRounded(f + f_err) + linear) + convex);
   return high < 0.0;
+}
+
+}  // namespace
+
+bool BallExcludes(const QuadricPath& qp, int free_waypoint, int face,
+                  double energy) {
+  if (face < 0 || face >= static_cast<int>(qp.faces.size())) return false;
+  Vec3 c;
+  double r;
+  if (!Ball(qp, free_waypoint, energy, &c, &r)) return false;
+  return MissesBall(qp.faces[face], qp.on_surface, c, r);
+}
+
+bool BallExcludesOtherFaces(const QuadricPath& qp, const Assignment& sigma,
+                            double energy) {
+  if (static_cast<int>(sigma.size()) != qp.num_free) return false;
+  const int faces = static_cast<int>(qp.faces.size());
+  for (int i = 0; i < qp.num_free; ++i) {
+    if (faces == 1 && sigma[i] == 0) continue;  // no other face
+    Vec3 c;
+    double r;
+    if (!Ball(qp, i, energy, &c, &r)) return false;
+    for (int m = 0; m < faces; ++m) {
+      if (m != sigma[i] && !MissesBall(qp.faces[m], qp.on_surface, c, r)) {
+        return false;
+      }
+    }
+  }
+  return true;
 }
 
 }  // namespace bladepath::certify

@@ -15,6 +15,11 @@ namespace bladepath::certify {
 bool BallExcludes(const QuadricPath& qp, int free_waypoint, int face,
                   double energy);
 
+// BallExcludes for every free waypoint i and every face m != sigma[i], each
+// waypoint's ball computed once: every other assignment has E > energy.
+bool BallExcludesOtherFaces(const QuadricPath& qp, const Assignment& sigma,
+                            double energy);
+
 // The same ball's range of a.p (a as stored): every path with E <= energy
 // has a.p_i in [lo, hi], proven with rounding allowances (the range a
 // spatial split starts from).

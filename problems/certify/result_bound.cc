@@ -95,13 +95,7 @@ ResultBound BoundFromPath(const Problem& problem, const Path& path,
     // Every other assignment moves some waypoint i onto another face m; if
     // each such (i, m) is excluded at energy D, the optimum is >= D.
     const double d = sound.bound;
-    bool excluded = d > out.lower_bound;
-    for (int i = 0; excluded && i < num_free; ++i) {
-      for (int m = 0; excluded && m < static_cast<int>(qp.faces.size()); ++m) {
-        if (m != sigma[i]) excluded = BallExcludes(qp, i, m, d);
-      }
-    }
-    if (excluded) {
+    if (d > out.lower_bound && BallExcludesOtherFaces(qp, sigma, d)) {
       out.lower_bound = d;
       out.method = "assignment_dual";
       out.reason.clear();

@@ -8,6 +8,8 @@
 #include <limits>
 #include <random>
 
+#include "problems/certify/ball.h"
+#include "problems/certify/dual_bound.h"
 #include "problems/certify/result_bound.h"
 #include "problems/certify/rounding.h"
 #include "problems/metrics.h"
@@ -17,6 +19,7 @@ namespace bladepath::certify {
 namespace {
 
 using bladepath::testing::CylinderProblemJson;
+using bladepath::testing::LoadPart;
 
 TEST(CertifyQuick, NextUpAndDownAreNextafter) {
   const double inf = std::numeric_limits<double>::infinity();
@@ -115,6 +118,64 @@ TEST(CertifyQuick, PathsInsideAndAroundNeverPassTheOptimum) {
     }
   }
   EXPECT_EQ(checked, 2 * 3 * 2 * 8 * 4);
+}
+
+// F of a quadric at p.
+double FaceAt(const QuadricCoefficients& q, const Vec3& p) {
+  return p.dot(q.A * p) + q.b.dot(p) + q.c;
+}
+
+// BallExcludesOtherFaces is the pairwise BallExcludes over every waypoint
+// and other face; and wherever a ball is said to miss a face, points of
+// that ball (on its sphere, where it is nearest the face) keep F > 0
+// (outside) or F != 0 (on_surface) there.
+TEST(CertifyQuick, BallExclusionMatchesPairsAndHoldsOnTheSphere) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int excluded = 0, agreed = 0;
+  for (const char* part : {"root", "middle", "tip"}) {
+    for (const char* mode : {"outside", "on_surface"}) {
+      const Problem p = LoadPart(part, mode);
+      QuadricPath qp;
+      std::string why;
+      ASSERT_TRUE(ToQuadricPath(p, &qp, &why)) << why;
+      const int n = qp.num_free + 1;
+      const double chord = (qp.goal - qp.start).squaredNorm() / n;
+      const int faces = static_cast<int>(qp.faces.size());
+      for (int trial = 0; trial < 40; ++trial) {
+        const double energy = chord * (1.0 + 2.0 * unit(rng));
+        Assignment sigma(qp.num_free);
+        bool pairs = true;
+        for (int i = 0; i < qp.num_free; ++i) {
+          sigma[i] = static_cast<int>(unit(rng) * faces) % faces;
+          for (int m = 0; m < faces; ++m) {
+            if (m == sigma[i] || !BallExcludes(qp, i, m, energy)) {
+              pairs = pairs && m == sigma[i];
+              continue;
+            }
+            ++excluded;
+            // The exact ball: centre c_i, radius^2 (E - chord) i (n-i) / n.
+            const double k = i + 1;
+            const Vec3 c = ((n - k) * qp.start + k * qp.goal) / n;
+            const double r = std::sqrt((energy - chord) * k * (n - k) / n);
+            for (int s = 0; s < 50; ++s) {
+              Vec3 d(normal(rng), normal(rng), normal(rng));
+              const Vec3 q = c + r * (1 - 1e-12) * d.normalized();
+              const double f = FaceAt(qp.faces[m], q);
+              EXPECT_TRUE(qp.on_surface ? f != 0.0 : f > 0.0)
+                  << part << " " << mode << " waypoint " << i << " face " << m;
+            }
+          }
+        }
+        EXPECT_EQ(BallExcludesOtherFaces(qp, sigma, energy), pairs)
+            << part << " " << mode << " energy " << energy;
+        ++agreed;
+      }
+    }
+  }
+  EXPECT_EQ(agreed, 3 * 2 * 40);
+  EXPECT_GT(excluded, 0);
 }
 
 }  // namespace
