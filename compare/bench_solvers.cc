@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "problems/certify/certificate.h"
+#include "problems/certify/branch_bound.h"
 #include "problems/certify/result_bound.h"
 #include "problems/metrics.h"
 #include "problems/problem.h"
@@ -140,16 +140,16 @@ void Bound(benchmark::State& state, const std::string& solver_name,
   state.SetLabel(method);
 }
 
-// `bladepath certify` without its I/O: the branch and bound with its own
-// incumbent, at the command's defaults (tol 1e-6); a run that does not
-// certify is an error.
+// What `bladepath certify`'s wall_time_ms times: the branch and bound with
+// its own incumbent, at the command's defaults (tol 1e-6), without the
+// certificate's JSON; a run that does not certify is an error.
 void CertifyRun(benchmark::State& state, const std::string& file) {
   const Problem& problem = CachedProblem(file);
   certify::BranchBoundOptions options;
   options.max_time_s = 10.0;
-  certify::CertifyResult result;
+  certify::BranchBoundResult result;
   for (auto _ : state) {
-    result = certify::Certify(problem, options);
+    result = certify::BranchAndBound(problem, options);
     benchmark::DoNotOptimize(result.lower_bound);
   }
   state.counters["gap"] =
