@@ -150,7 +150,9 @@ void CertifyRun(benchmark::State& state, const std::string& file) {
   certify::BranchBoundResult result;
   for (auto _ : state) {
     result = certify::BranchAndBound(problem, options);
-    benchmark::DoNotOptimize(result.lower_bound);
+    // Not on a double member: this Google Benchmark's DoNotOptimize
+    // clobbers one (the gap came out wrong).
+    benchmark::DoNotOptimize(result.nodes);
   }
   state.counters["gap"] =
       (result.upper_bound - result.lower_bound) / result.upper_bound;
