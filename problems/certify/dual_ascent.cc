@@ -268,11 +268,19 @@ DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
   r.dual_value = pt.ok ? pt.dual : -std::numeric_limits<double>::infinity();
   // Multipliers that could underflow in the checker's products carry no
   // bound worth keeping.
+  bool zeroed = false;
   for (int i = 0; i < size; ++i) {
-    if (std::abs(lambda[i]) < 1e-100) lambda[i] = 0.0;
+    if (lambda[i] != 0.0 && std::abs(lambda[i]) < 1e-100) {
+      lambda[i] = 0.0;
+      zeroed = true;
+    }
   }
   r.lambda = lambda;
-  r.sound = VerifyBound(qp, sigma, cuts, lambda, 0.0, &r.minimiser);
+  // pt holds H's factor and argmin L at this lambda unless one was zeroed.
+  r.sound = pt.ok && !zeroed
+                ? internal::VerifyAtMinimiser(qp, sigma, cuts, lambda, pt.chol,
+                                              pt.x, &r.minimiser)
+                : VerifyBound(qp, sigma, cuts, lambda, 0.0, &r.minimiser);
   // Multipliers on the boundary of positive definiteness leave no margin
   // to prove: H(theta lambda) = theta H(lambda) + (1 - theta) 2 L (x) I
   // has one, and by concavity d(theta lambda) >= theta d(lambda) +

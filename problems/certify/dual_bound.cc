@@ -71,47 +71,48 @@ SoundBound VerifyBound(const QuadricPath& qp, const Assignment& sigma,
   return VerifyBound(qp, sigma, {}, lambda, shift, minimiser);
 }
 
-SoundBound VerifyBound(const QuadricPath& qp, const Assignment& sigma,
-                       const std::vector<Cut>& cuts,
-                       const Eigen::VectorXd& lambda, double shift,
-                       Path* minimiser) {
-  SoundBound s;
+namespace {
+
+// The sign rules of the multipliers; false with the reason.
+bool AllowedMultipliers(const QuadricPath& qp, const Assignment& sigma, int k,
+                        const Eigen::VectorXd& lambda, std::string* reason) {
   const int m = qp.num_free;
-  const int k = static_cast<int>(cuts.size());
   if (static_cast<int>(sigma.size()) != m || lambda.size() != m + k) {
-    s.reason = "assignment or multipliers of the wrong size";
-    return s;
+    *reason = "assignment or multipliers of the wrong size";
+    return false;
   }
   for (int i = 0; i < m; ++i) {
     if (sigma[i] < -1 || sigma[i] >= static_cast<int>(qp.faces.size())) {
-      s.reason = "face index out of range at waypoint " + std::to_string(i);
-      return s;
+      *reason = "face index out of range at waypoint " + std::to_string(i);
+      return false;
     }
     if (!std::isfinite(lambda[i]) || (sigma[i] < 0 && lambda[i] != 0.0) ||
         (!qp.on_surface && lambda[i] < 0.0)) {
-      s.reason = "multiplier of waypoint " + std::to_string(i) +
-                 " is not allowed (sign, unassigned or not finite)";
-      return s;
+      *reason = "multiplier of waypoint " + std::to_string(i) +
+                " is not allowed (sign, unassigned or not finite)";
+      return false;
     }
   }
   for (int c = 0; c < k; ++c) {
     if (!std::isfinite(lambda[m + c]) || lambda[m + c] < 0.0) {
-      s.reason = "multiplier of cut " + std::to_string(c) +
-                 " is not allowed (negative or not finite)";
-      return s;
+      *reason = "multiplier of cut " + std::to_string(c) +
+                " is not allowed (negative or not finite)";
+      return false;
     }
   }
-  internal::Terms terms;
-  if (!internal::MakeTerms(qp, sigma, cuts, &terms, &s.reason)) return s;
+  return true;
+}
+
+// Steps 1-3 of docs/certify.md at lambda. The proof uses H's blocks as
+// BuildDiag computes them here and the point x (any x gives a valid bound;
+// the minimiser a tight one); `chol` (of H) only picks the first shift.
+SoundBound ProveAt(const QuadricPath& qp, const internal::Terms& terms,
+                   const Eigen::VectorXd& lambda,
+                   const BlockTridiagCholesky& chol, const BlockVector& x,
+                   double shift, Path* minimiser) {
+  SoundBound s;
   std::vector<Mat3> diag, diag_abs;
   BuildDiag(qp, terms, lambda, &diag, &diag_abs);
-  BlockTridiagCholesky chol;
-  if (!chol.Factor(diag, kOff)) {
-    s.reason = "H(lambda) is not positive definite";
-    return s;
-  }
-  BlockVector x = Rhs(qp, terms, lambda);
-  chol.Solve(&x);
   const Path p = FullPath(qp, x);
   if (minimiser) *minimiser = p;
   if (!p.allFinite()) {
@@ -148,6 +149,50 @@ SoundBound VerifyBound(const QuadricPath& qp, const Assignment& sigma,
   s.valid = true;
   return s;
 }
+
+}  // namespace
+
+SoundBound VerifyBound(const QuadricPath& qp, const Assignment& sigma,
+                       const std::vector<Cut>& cuts,
+                       const Eigen::VectorXd& lambda, double shift,
+                       Path* minimiser) {
+  SoundBound s;
+  const int k = static_cast<int>(cuts.size());
+  if (!AllowedMultipliers(qp, sigma, k, lambda, &s.reason)) return s;
+  internal::Terms terms;
+  if (!internal::MakeTerms(qp, sigma, cuts, &terms, &s.reason)) return s;
+  std::vector<Mat3> diag;
+  BuildDiag(qp, terms, lambda, &diag, nullptr);
+  BlockTridiagCholesky chol;
+  if (!chol.Factor(diag, kOff)) {
+    s.reason = "H(lambda) is not positive definite";
+    return s;
+  }
+  BlockVector x = Rhs(qp, terms, lambda);
+  chol.Solve(&x);
+  return ProveAt(qp, terms, lambda, chol, x, shift, minimiser);
+}
+
+namespace internal {
+
+SoundBound VerifyAtMinimiser(const QuadricPath& qp, const Assignment& sigma,
+                             const std::vector<Cut>& cuts,
+                             const Eigen::VectorXd& lambda,
+                             const BlockTridiagCholesky& chol,
+                             const BlockVector& x, Path* minimiser) {
+  SoundBound s;
+  const int k = static_cast<int>(cuts.size());
+  if (!AllowedMultipliers(qp, sigma, k, lambda, &s.reason)) return s;
+  Terms terms;
+  if (!MakeTerms(qp, sigma, cuts, &terms, &s.reason)) return s;
+  if (chol.blocks() != qp.num_free || x.rows() != qp.num_free) {
+    s.reason = "factor or minimiser of the wrong size";
+    return s;
+  }
+  return ProveAt(qp, terms, lambda, chol, x, 0.0, minimiser);
+}
+
+}  // namespace internal
 
 Eigen::VectorXd KktMultipliers(const QuadricPath& qp, const Assignment& sigma,
                                const Path& path) {

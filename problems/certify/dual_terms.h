@@ -62,6 +62,17 @@ int MaxActiveRowsAtWaypoint(const QuadricPath& qp, const Terms& terms,
                             const Eigen::VectorXd& lambda);
 int ActiveCuts(const QuadricPath& qp, const Terms& terms,
                const Eigen::VectorXd& lambda);
+// VerifyBound(qp, sigma, cuts, lambda) from a Cholesky of H(lambda) and
+// the point x (free waypoints) the caller computed already: the same bits
+// where they come from BuildDiag, Factor, RhsInto and Solve, as in the
+// ascent. The proof itself builds H's blocks anew; x may be any point and
+// chol only picks the first shift, so neither can make the bound unsound.
+SoundBound VerifyAtMinimiser(const QuadricPath& qp, const Assignment& sigma,
+                             const std::vector<Cut>& cuts,
+                             const Eigen::VectorXd& lambda,
+                             const BlockTridiagCholesky& chol,
+                             const BlockVector& x, Path* minimiser);
+
 // Roundings of a diagonal entry of H - shift I: a term's product, one sum
 // per row and the shift.
 inline int EntryRoundings(const QuadricPath& qp, const Terms& terms,

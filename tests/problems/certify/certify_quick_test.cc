@@ -10,6 +10,7 @@
 
 #include "problems/certify/ball.h"
 #include "problems/certify/dual_bound.h"
+#include "problems/certify/dual_terms.h"
 #include "problems/certify/result_bound.h"
 #include "problems/certify/rounding.h"
 #include "problems/metrics.h"
@@ -176,6 +177,71 @@ TEST(CertifyQuick, BallExclusionMatchesPairsAndHoldsOnTheSphere) {
   }
   EXPECT_EQ(agreed, 3 * 2 * 40);
   EXPECT_GT(excluded, 0);
+}
+
+// The ascent's final proof reuses its factor and minimiser: with those it
+// gives VerifyBound's bits; with a wrong point or another matrix's factor
+// the bound only loosens, never passes the closed form.
+TEST(CertifyQuick, ProofFromTheAscentsFactorMatchesAndCannotBeFooled) {
+  std::mt19937 rng(17);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  int fooled_valid = 0;
+  for (const char* mode : {"outside", "on_surface"}) {
+    for (double dtheta : {0.5, 0.8 * M_PI}) {
+      const Problem p =
+          ParseProblem(CylinderProblemJson(0.95, dtheta, 2.0, 22, mode));
+      const double e = CylinderOptimalEnergy(0.95, dtheta, 2.0, 22);
+      QuadricPath qp;
+      std::string why;
+      ASSERT_TRUE(ToQuadricPath(p, &qp, &why)) << why;
+      const Assignment sigma(qp.num_free, 0);  // the side
+      const DualResult d = MaximiseDual(qp, sigma, {});
+      ASSERT_TRUE(d.sound.valid) << d.sound.reason;
+      EXPECT_LE(d.sound.bound, e * (1 + 1e-15));
+      EXPECT_GT(d.sound.bound, e * (1 - 1e-10));
+      internal::Terms terms;
+      ASSERT_TRUE(internal::MakeTerms(qp, sigma, {}, &terms, &why));
+      std::vector<Mat3> diag;
+      internal::BuildDiag(qp, terms, d.lambda, &diag, nullptr);
+      BlockTridiagCholesky chol;
+      ASSERT_TRUE(chol.Factor(diag, internal::kOff));
+      BlockVector x = internal::Rhs(qp, terms, d.lambda);
+      chol.Solve(&x);
+      const SoundBound same = internal::VerifyAtMinimiser(
+          qp, sigma, {}, d.lambda, chol, x, nullptr);
+      const SoundBound plain = VerifyBound(qp, sigma, d.lambda);
+      ASSERT_TRUE(same.valid);
+      EXPECT_EQ(same.bound, plain.bound) << mode << dtheta;
+      // The factor of the relaxation (lambda = 0) and a noisy point.
+      std::vector<Mat3> flat;
+      internal::BuildDiag(qp, terms, Eigen::VectorXd::Zero(qp.num_free), &flat,
+                          nullptr);
+      BlockTridiagCholesky other;
+      ASSERT_TRUE(other.Factor(flat, internal::kOff));
+      for (double sigma_x : {0.0, 1e-8, 1e-4, 1e-1}) {
+        BlockVector y = x;
+        for (int i = 0; i < y.rows(); ++i) {
+          for (int c = 0; c < 3; ++c) y(i, c) += sigma_x * noise(rng);
+        }
+        const SoundBound fooled = internal::VerifyAtMinimiser(
+            qp, sigma, {}, d.lambda, other, y, nullptr);
+        if (fooled.valid) {
+          ++fooled_valid;
+          EXPECT_LE(fooled.bound, e * (1 + 1e-15)) << mode << sigma_x;
+          EXPECT_LE(fooled.bound, plain.bound * (1 + 1e-15)) << mode;
+        }
+      }
+      // A negative multiplier outside is refused as by VerifyBound.
+      if (std::string(mode) == "outside") {
+        Eigen::VectorXd bad = d.lambda;
+        bad[3] = -1.0;
+        EXPECT_FALSE(
+            internal::VerifyAtMinimiser(qp, sigma, {}, bad, chol, x, nullptr)
+                .valid);
+      }
+    }
+  }
+  EXPECT_GE(fooled_valid, 8);  // the wrong inputs were proven from
 }
 
 }  // namespace
