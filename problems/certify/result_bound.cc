@@ -54,6 +54,7 @@ double PathEnergy(const Path& path) {
 // kQuickGap. Either way the bound is VerifyBound's, sound for any
 // multipliers; the choice decides only how tight it is.
 constexpr double kQuickGap = 1e-12;
+constexpr int kMaxNewton = 100;
 
 SoundBound AssignmentBound(const QuadricPath& qp, const Assignment& sigma,
                            const Path& path) {
@@ -61,7 +62,12 @@ SoundBound AssignmentBound(const QuadricPath& qp, const Assignment& sigma,
   const SoundBound quick = VerifyBound(qp, sigma, kkt);
   const double energy = PathEnergy(path);
   if (quick.valid && quick.bound >= energy * (1.0 - kQuickGap)) return quick;
-  const DualResult dual = MaximiseDual(qp, sigma, kkt);
+  // The ascent from these multipliers reaches its round-off floor within
+  // tens of steps; where it stalls there (an edge waypoint) the rest of
+  // its default 400 would add nothing.
+  DualOptions options;
+  options.max_newton = kMaxNewton;
+  const DualResult dual = MaximiseDual(qp, sigma, kkt, options);
   if (quick.valid && !(dual.sound.valid && dual.sound.bound > quick.bound)) {
     return quick;
   }
