@@ -20,8 +20,12 @@ double StraightLineBound(const Problem& problem) {
 }
 
 // The face each free waypoint sits on or is most outside of (an inside
-// point: the face it is nearest to leaving by).
-Assignment PathAssignment(const Problem& problem, const Path& path) {
+// point: the face it is nearest to leaving by), and the largest first-order
+// violation of a waypoint (depth inside; on_surface, distance from the
+// boundary).
+Assignment PathAssignment(const Problem& problem, const Path& path,
+                          double* violation) {
+  *violation = 0.0;
   const Solid& solid = *problem.solid;
   Assignment sigma(problem.num_waypoints - 2, 0);
   for (int i = 0; i < static_cast<int>(sigma.size()); ++i) {
@@ -34,34 +38,47 @@ Assignment PathAssignment(const Problem& problem, const Path& path) {
         sigma[i] = m;
       }
     }
+    const double v = problem.feasibility == Feasibility::kOutside
+                         ? std::max(0.0, best)
+                         : std::abs(best);
+    *violation = std::max(*violation, v);
   }
   return sigma;
 }
 
-// The path's energy as computed (only to judge the quick bound's gap).
-double PathEnergy(const Path& path) {
-  double e = 0.0;
+// The path's energy and length as computed (only to judge the quick
+// bound's gap).
+void PathEnergyLength(const Path& path, double* energy, double* length) {
+  *energy = 0.0;
+  *length = 0.0;
   for (int i = 0; i + 1 < path.rows(); ++i) {
-    e += (path.row(i + 1) - path.row(i)).squaredNorm();
+    const double d2 = (path.row(i + 1) - path.row(i)).squaredNorm();
+    *energy += d2;
+    *length += std::sqrt(d2);
   }
-  return e;
 }
 
 // The dual bound of the path's own assignment. A stationary path's own
 // multipliers (the KKT least squares) already sit at the dual optimum to
 // round-off: one verification proves it, and the barrier ascent runs only
 // where that bound falls short of the path's energy by more than
-// kQuickGap. Either way the bound is VerifyBound's, sound for any
+// kQuickGap, or where the path breaks its constraint by enough to sit
+// below the optimum (energy gained by a violation v: at most about
+// 4 length v). Either way the bound is VerifyBound's, sound for any
 // multipliers; the choice decides only how tight it is.
 constexpr double kQuickGap = 1e-12;
 constexpr int kMaxNewton = 100;
 
 SoundBound AssignmentBound(const QuadricPath& qp, const Assignment& sigma,
-                           const Path& path) {
+                           const Path& path, double violation) {
   const Eigen::VectorXd kkt = KktMultipliers(qp, sigma, path);
   const SoundBound quick = VerifyBound(qp, sigma, kkt);
-  const double energy = PathEnergy(path);
-  if (quick.valid && quick.bound >= energy * (1.0 - kQuickGap)) return quick;
+  double energy, length;
+  PathEnergyLength(path, &energy, &length);
+  const bool feasible = 4.0 * length * violation <= kQuickGap * energy;
+  if (quick.valid && feasible && quick.bound >= energy * (1.0 - kQuickGap)) {
+    return quick;
+  }
   // The ascent from these multipliers reaches its round-off floor within
   // tens of steps; where it stalls there (an edge waypoint) the rest of
   // its default 400 would add nothing.
@@ -94,8 +111,9 @@ ResultBound BoundFromPath(const Problem& problem, const Path& path,
                  " free waypoints";
     return out;
   }
-  const Assignment sigma = PathAssignment(problem, path);
-  const SoundBound sound = AssignmentBound(qp, sigma, path);
+  double violation;
+  const Assignment sigma = PathAssignment(problem, path, &violation);
+  const SoundBound sound = AssignmentBound(qp, sigma, path, violation);
   out.nodes = 1;
   if (sound.valid) {
     // Every other assignment moves some waypoint i onto another face m; if

@@ -84,6 +84,28 @@ TEST(CertifyQuick, OptimumGivesTheClosedForm) {
   }
 }
 
+// A path inside the solid has less energy than the optimum: a bound near
+// its own energy is not tight, so the quick bound must not stop there.
+// The bound of such a path is still the optimum's (the dual optimum of the
+// side face's assignment), as the baseline's nn_sa rows record.
+TEST(CertifyQuick, PathsInsideStillGetTheOptimumsBound) {
+  for (const char* mode : {"outside", "on_surface"}) {
+    for (double dtheta : {0.4, 0.7 * M_PI}) {
+      const Problem p =
+          ParseProblem(CylinderProblemJson(0.95, dtheta, 2.0, 22, mode));
+      const double e = CylinderOptimalEnergy(0.95, dtheta, 2.0, 22);
+      for (double scale : {0.5, 0.9, 1 - 1e-6}) {
+        const Path inside = Helix(p, 0.95, dtheta, 0.95 * scale);
+        const ResultBound b = BoundFromPath(p, inside);
+        EXPECT_LE(b.lower_bound, e * (1 + 1e-15)) << mode << scale;
+        EXPECT_GT(b.lower_bound, e * (1 - 1e-9))
+            << mode << " " << dtheta << " radius x " << scale << " "
+            << b.method;
+      }
+    }
+  }
+}
+
 // Paths inside the cylinder have less energy than the optimum, and their
 // KKT multipliers make them look stationary: the bound must still stay at
 // or below the optimum. Paths outside, and noisy ones, likewise.
