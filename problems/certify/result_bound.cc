@@ -80,8 +80,8 @@ SoundBound AssignmentBound(const QuadricPath& qp, const Assignment& sigma,
     return quick;
   }
   // The ascent from these multipliers reaches its round-off floor within
-  // tens of steps; where it stalls there (an edge waypoint) the rest of
-  // its default 400 would add nothing.
+  // about 80 steps on the parts; where it then stalls, the rest of its
+  // default 400 adds nothing.
   DualOptions options;
   options.max_newton = kMaxNewton;
   const DualResult dual = MaximiseDual(qp, sigma, kkt, options);
