@@ -73,7 +73,9 @@ nlohmann::json Solver::ResolveOptions(
   nlohmann::json resolved = nlohmann::json::object();
   for (const OptionSpec& spec : specs) resolved[spec.key] = spec.default_value;
   for (const auto& [key, value] : raw) {
-    const std::string field = name() + "." + key;
+    // A shared search option is spelled without the solver's name.
+    const std::string field =
+        key.rfind("search.", 0) == 0 ? key : name() + "." + key;
     const OptionSpec* match = nullptr;
     for (const OptionSpec& spec : specs) {
       if (spec.key == key) match = &spec;

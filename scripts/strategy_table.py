@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""search.strategy=global against the default strategy, per problem and
+"""search.strategy=global against search.strategy=search, per problem and
 backend: energy, proven lower bound, gap, method and the median wall time
 of REPEATS solves (timing apart from the rest).
 
@@ -35,7 +35,7 @@ def main():
     print("|---|---|---|---|---|---|---|---|---|")
     for problem in problems:
         for solver in ("ceres", "ipopt"):
-            for strategy in ("default", "global"):
+            for strategy in ("search", "global"):
                 runs = [solve(problem, solver, strategy) for _ in range(repeats)]
                 j = runs[0]
                 ms = statistics.median(r["wall_time_ms"] for r in runs)

@@ -6,17 +6,21 @@
 #include <utility>
 
 #include "problems/certify/branch_bound.h"
+#include "problems/metrics.h"
+#include "problems/robot_metrics.h"
 
 namespace bladepath::search {
 namespace {
 
-// Feasible by the shared metrics, as Solver::Solve will judge it.
+// Feasible by the shared metrics, a robot's limits included, as
+// Solver::Solve will judge it.
 bool Feasible(const Problem& problem, const Path& path) {
   if (path.rows() != problem.num_waypoints || !path.allFinite()) return false;
-  const Metrics m = ComputeMetrics(*problem.solid, path);
-  return m.max_penetration <= kFeasibilityTolerance &&
-         (problem.feasibility == Feasibility::kOutside ||
-          m.max_surface_gap <= kFeasibilityTolerance);
+  Metrics m = ComputeMetrics(*problem.solid, path);
+  if (problem.robot) {
+    m.robot = ComputeRobotMetrics(*problem.solid, *problem.robot, path);
+  }
+  return ConstraintViolation(problem, m).empty();
 }
 
 class GlobalStrategySolver final : public Solver {
@@ -38,7 +42,9 @@ class GlobalStrategySolver final : public Solver {
  private:
   SolveResult DoSolve(const Problem& problem,
                       const SolveRequest& request) const override {
-    if (request.options.value("search.strategy", "") != "global") {
+    const std::string strategy = request.options.value("search.strategy", "");
+    if (strategy != "global" &&
+        !(strategy == "auto" && GlobalByDefault(problem))) {
       return InnerSolve(*backend_, problem, request);
     }
     const double gap = request.options.value("search.gap", 1e-6);
@@ -103,6 +109,10 @@ class GlobalStrategySolver final : public Solver {
 };
 
 }  // namespace
+
+bool GlobalByDefault(const Problem& problem) {
+  return problem.solid->type() == "cambered_segment" && !problem.robot;
+}
 
 std::unique_ptr<Solver> WithGlobalStrategy(std::unique_ptr<Solver> backend) {
   return std::make_unique<GlobalStrategySolver>(std::move(backend));

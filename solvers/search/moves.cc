@@ -155,13 +155,15 @@ std::vector<OptionSpec> SharedSearchOptionSpecs() {
   return {
       {"search.strategy",
        T::kString,
-       "default",
-       {"default", "global", "none"},
-       "default: the backend's starts and the shared searches; global: the "
-       "local solver alone, then a branch and bound over face assignments "
-       "that proves a global lower bound to search.gap (docs/certify.md); "
-       "none: the local solver alone from the straight line of eq. 15 (or "
-       "--init), with no multi-start, searches or detours"},
+       "auto",
+       {"auto", "search", "global", "none"},
+       "auto: global on a cambered segment without a robot block, else "
+       "search; search: the first stage and the shared searches; global: "
+       "the local solver alone, then a branch and bound over face "
+       "assignments that proves a global lower bound to search.gap "
+       "(docs/certify.md); none: the local solver alone from the straight "
+       "line of eq. 15 (or --init), with no multi-start, searches or "
+       "detours"},
       {"search.gap",
        T::kDouble,
        1e-6,

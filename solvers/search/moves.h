@@ -89,8 +89,8 @@ CutSearchResult SearchCuts(const Problem& problem, const CutSearchSettings& s,
                            const std::function<void()>& accept,
                            const std::function<bool()>& stop);
 
-// The options `search.strategy` ("default" or "none": the local solver
-// alone), `cut_search` and `discrete_start` (both default true), as every
+// The options `search.strategy` ("auto", "search", "global" or "none": the
+// local solver alone), `cut_search` and `discrete_start` (both default true), as every
 // backend that runs the shared searches declares them.
 std::vector<OptionSpec> SharedSearchOptionSpecs();
 

@@ -10,6 +10,7 @@
 
 #include "problems/problem.h"
 #include "solvers/registry.h"
+#include "solvers/search/global_strategy.h"
 #include "tests/test_util.h"
 
 namespace bladepath {
@@ -60,6 +61,30 @@ TEST(SearchOptions, ReadOnceForEveryBackend) {
   j["options"] = {{"ipopt", {{"surface_path", false}}}};
   EXPECT_EQ(
       Rejection(ParseProblem(j), "ceres").rfind("ipopt.surface_path: ", 0), 0u);
+}
+
+// search.strategy=auto, the default, is the branch and bound on a cambered
+// segment without a robot and the first stage plus searches elsewhere
+// (GlobalByDefault); an unknown strategy names the shared key.
+TEST(SearchOptions, AutoStrategyIsGlobalOnCamberedSegmentsOnly) {
+  const auto ran_global = [](const std::string& part) {
+    const Problem p = LoadProblem(testing::SourcePath(part));
+    const SolveResult r = testing::SolveWith("ceres", p);
+    return r.details.contains("search_global");
+  };
+  EXPECT_TRUE(ran_global("problems/middle.json"));
+  EXPECT_FALSE(ran_global("problems/tip.json"));   // an elliptic cone
+  EXPECT_FALSE(ran_global("problems/root.json"));  // a cylinder
+  const Problem robot =
+      LoadProblem(testing::SourcePath("problems/robot/middle.json"));
+  EXPECT_FALSE(search::GlobalByDefault(robot));
+  const Problem middle =
+      LoadProblem(testing::SourcePath("problems/middle.json"));
+  EXPECT_TRUE(search::GlobalByDefault(middle));
+  const std::string old =
+      Rejection(middle, "ipopt", {{"search.strategy", "default"}});
+  EXPECT_EQ(old.rfind("search.strategy: ", 0), 0u) << old;
+  EXPECT_NE(old.find("auto, search, global, none"), std::string::npos) << old;
 }
 
 }  // namespace
