@@ -39,14 +39,6 @@ std::pair<std::string, std::string> ErrorOf(const Settings& set) {
   return {"", ""};
 }
 
-void ExpectSameRun(const Settings& a, const Settings& b) {
-  const Problem p = SmallCylinder();
-  const SolveResult ra = SolveShort(p, a), rb = SolveShort(p, b);
-  EXPECT_EQ(ra.iterations, rb.iterations);
-  EXPECT_TRUE((ra.waypoints.array() == rb.waypoints.array()).all());
-  EXPECT_EQ(ra.details.at("reading"), rb.details.at("reading"));
-}
-
 TEST(NnSaReadings, EveryReadingRunsAndIsReported) {
   const Problem p = SmallCylinder();
   const SolveResult base = SolveShort(p, {});
