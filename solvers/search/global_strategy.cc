@@ -74,20 +74,29 @@ class GlobalStrategySolver final : public Solver {
     const double energy = incumbent ? PathEnergy(best.waypoints)
                                     : std::numeric_limits<double>::infinity();
     int polished = 0;
-    if (proof.best_path.rows() == problem.num_waypoints &&
-        proof.upper_bound < energy) {
+    // The polish draws on what the first solve left of max_iterations.
+    const int cap = request.common.max_iterations;
+    const int used = std::max(best.iterations, 0);
+    const bool better = proof.best_path.rows() == problem.num_waypoints &&
+                        proof.upper_bound < energy;
+    if (better && cap >= 0 && used >= cap) {
+      best.waypoints = proof.best_path;
+      best.status = SolveStatus::kIterationLimit;
+    } else if (better) {
+      if (cap >= 0) local.common.max_iterations = cap - used;
       local.initial_path = proof.best_path;
       SolveResult r = InnerSolve(*backend_, problem, local);
       polished = 1;
       if (Feasible(problem, r.waypoints) &&
           PathEnergy(r.waypoints) <= proof.upper_bound) {
-        r.iterations += std::max(best.iterations, 0);
+        r.iterations = used + std::max(r.iterations, 0);
         best = std::move(r);
       } else {
         // The proof's own path is feasible: keep it, with the local
         // solver's word that it did not improve on it.
         best.waypoints = proof.best_path;
         best.status = SolveStatus::kAcceptable;
+        best.iterations = used + std::max(r.iterations, 0);
       }
     }
     // Solver::Solve keeps this bound unless its own, from the returned

@@ -22,6 +22,7 @@ namespace {
 
 using testing::Curve;
 using testing::Loft;
+using testing::Prism;
 
 // An outline x = (1 + cos t) / 2, y = b sin t (b = 1/2: the circle of
 // diameter 1) at n + 1 unevenly spaced t from 0 to 2 pi.
@@ -36,23 +37,6 @@ AirfoilShape Ellipse(double b, int n) {
     a.y.push_back(b * std::sin(t));
   }
   return a;
-}
-
-// A straight, untwisted prism of one airfoil: its sections' curvature is the
-// airfoil's over the chord, and the span direction is straight.
-BladeOuterShape Prism(const AirfoilShape& a, double chord, int major) {
-  BladeOuterShape b;
-  b.windio_major = major;
-  b.airfoils = {a};
-  b.airfoil_span = {0.0, 1.0};
-  b.airfoil_names = {a.name, a.name};
-  b.chord = Curve({0.0, 1.0}, {chord, chord});
-  b.twist = Curve({0.0, 1.0}, {0.0, 0.0});
-  b.pitch_axis = Curve({0.0, 1.0}, {0.5, 0.5});
-  b.ref_x = Curve({0.0, 1.0}, {0.0, 0.0});
-  b.ref_y = Curve({0.0, 1.0}, {0.0, 0.0});
-  b.ref_z = Curve({0.0, 1.0}, {0.0, 6.0});
-  return b;
 }
 
 // Largest relative error of the loft's larger principal curvature against

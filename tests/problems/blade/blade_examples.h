@@ -117,4 +117,22 @@ inline std::shared_ptr<const BladeLoftFace> Loft(const BladeOuterShape& b) {
       "loft", std::make_shared<const BladeSurface>(b, "blade"));
 }
 
+// A straight, untwisted prism of one airfoil: its sections' curvature is the
+// airfoil's over the chord, and the span direction is straight.
+inline BladeOuterShape Prism(const AirfoilShape& a, double chord,
+                             int major = 1) {
+  BladeOuterShape b;
+  b.windio_major = major;
+  b.airfoils = {a};
+  b.airfoil_span = {0.0, 1.0};
+  b.airfoil_names = {a.name, a.name};
+  b.chord = Curve({0.0, 1.0}, {chord, chord});
+  b.twist = Curve({0.0, 1.0}, {0.0, 0.0});
+  b.pitch_axis = Curve({0.0, 1.0}, {0.5, 0.5});
+  b.ref_x = Curve({0.0, 1.0}, {0.0, 0.0});
+  b.ref_y = Curve({0.0, 1.0}, {0.0, 0.0});
+  b.ref_z = Curve({0.0, 1.0}, {0.0, 6.0});
+  return b;
+}
+
 }  // namespace bladepath::testing

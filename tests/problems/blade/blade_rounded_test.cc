@@ -24,6 +24,7 @@ namespace {
 
 using testing::Curve;
 using testing::Loft;
+using testing::Prism;
 
 double Round(double v, int decimals) {
   const double scale = std::pow(10.0, decimals);
@@ -42,23 +43,6 @@ AirfoilShape RoundedEllipse(double b, int n, int decimals) {
     a.y.push_back(Round(b * std::sin(t), decimals));
   }
   return a;
-}
-
-// A straight, untwisted prism of one airfoil (its sections' curvature is the
-// airfoil's over the chord).
-BladeOuterShape Prism(const AirfoilShape& a, double chord) {
-  BladeOuterShape b;
-  b.windio_major = 1;
-  b.airfoils = {a};
-  b.airfoil_span = {0.0, 1.0};
-  b.airfoil_names = {a.name, a.name};
-  b.chord = Curve({0.0, 1.0}, {chord, chord});
-  b.twist = Curve({0.0, 1.0}, {0.0, 0.0});
-  b.pitch_axis = Curve({0.0, 1.0}, {0.5, 0.5});
-  b.ref_x = Curve({0.0, 1.0}, {0.0, 0.0});
-  b.ref_y = Curve({0.0, 1.0}, {0.0, 0.0});
-  b.ref_z = Curve({0.0, 1.0}, {0.0, 6.0});
-  return b;
 }
 
 // The largest relative error of the loft's larger principal curvature

@@ -22,10 +22,13 @@ struct OnAndOff {
 OnAndOff SolveWithAndWithout(const char* file, const std::string& key) {
   const Problem problem = LoadProblem(testing::SourcePath(file));
   // The heuristic searches themselves: the proof that would skip them off.
-  OnAndOff out{
-      testing::SolveWith("ceres", problem, {{"search.proof", "false"}}),
-      testing::SolveWith("ceres", problem,
-                         {{"search.proof", "false"}, {key, "false"}})};
+  OnAndOff out{testing::SolveWith(
+                   "ceres", problem,
+                   {{"search.strategy", "search"}, {"search.proof", "false"}}),
+               testing::SolveWith("ceres", problem,
+                                  {{"search.strategy", "search"},
+                                   {"search.proof", "false"},
+                                   {key, "false"}})};
   EXPECT_EQ(out.on.status, SolveStatus::kConverged);
   EXPECT_EQ(out.off.status, SolveStatus::kConverged);
   return out;
@@ -89,11 +92,14 @@ TEST(CeresMergeFinalists, TheStoppedRunnerUpEndsInTheFirstsBasin) {
 TEST(CeresDetourStart, ReachesTheBasinOverTheTrailingEdge) {
   const Problem problem =
       LoadProblem(testing::SourcePath("problems/extra/middle-detour.json"));
-  const SolveResult with =
-      testing::SolveWith("ceres", problem, {{"search.proof", "false"}});
-  const SolveResult without = testing::SolveWith(
+  const SolveResult with = testing::SolveWith(
       "ceres", problem,
-      {{"search.proof", "false"}, {"search.detour_start", "false"}});
+      {{"search.strategy", "search"}, {"search.proof", "false"}});
+  const SolveResult without =
+      testing::SolveWith("ceres", problem,
+                         {{"search.strategy", "search"},
+                          {"search.proof", "false"},
+                          {"search.detour_start", "false"}});
   const std::unique_ptr<Solver> ipopt = MakeSolver("ipopt");
   const SolveResult reference =
       ipopt->Solve(problem, BuildRequest(problem, *ipopt, {}));
@@ -119,8 +125,9 @@ TEST(CeresProjectedChallenger, ReachesTheChordsWindingAfterAMultistart) {
     "start": [0.3753770447824349, -0.040521443085914696, 0.9790644480897627],
     "goal": [-0.20006928048653141, 0.034541836978943266, 3.3517889249914],
     "waypoints": 18, "feasibility": "on_surface"})"));
-  const SolveResult ceres =
-      testing::SolveWith("ceres", problem, {{"search.proof", "false"}});
+  const SolveResult ceres = testing::SolveWith(
+      "ceres", problem,
+      {{"search.strategy", "search"}, {"search.proof", "false"}});
   const SolveResult ipopt = testing::SolveWith("ipopt", problem);
   ASSERT_EQ(ceres.status, SolveStatus::kConverged);
   ASSERT_EQ(ipopt.status, SolveStatus::kConverged);
@@ -145,7 +152,10 @@ TEST(CeresProjectedChallenger, ReachesTheChordsWindingAfterAMultistart) {
 TEST(CeresPolish, SettlesAContinuationThatCrawlsAfterTheShifts) {
   const Problem problem = LoadProblem(
       testing::SourcePath("problems/bench/cambered-s7-18-N30.json"));
-  const SolveResult ceres = testing::SolveWith("ceres", problem);
+  // The shifts and the polish are the search strategy's (auto runs the
+  // branch and bound on a cambered segment).
+  const SolveResult ceres =
+      testing::SolveWith("ceres", problem, {{"search.strategy", "search"}});
   const SolveResult ipopt = testing::SolveWith("ipopt", problem);
   ASSERT_EQ(ceres.status, SolveStatus::kConverged) << ceres.details.dump();
   ASSERT_EQ(ipopt.status, SolveStatus::kConverged);

@@ -255,10 +255,13 @@ TEST(IpoptTwoFaces, CornerMovesLowerTheMiddlePathAtN60) {
     SCOPED_TRACE(feasibility);
     Problem p = LoadPart("middle", feasibility);
     p.num_waypoints = 60;
-    const SolveResult with = SolveIpopt(
-        p, {{"search.proof", "false"}, {"search.discrete_start", "false"}});
+    const SolveResult with =
+        SolveIpopt(p, {{"search.strategy", "search"},
+                       {"search.proof", "false"},
+                       {"search.discrete_start", "false"}});
     const SolveResult without =
-        SolveIpopt(p, {{"search.proof", "false"},
+        SolveIpopt(p, {{"search.strategy", "search"},
+                       {"search.proof", "false"},
                        {"search.cut_search", "false"},
                        {"search.discrete_start", "false"}});
     EXPECT_EQ(with.status, SolveStatus::kConverged);
@@ -281,10 +284,12 @@ struct DetourRuns {
 };
 DetourRuns SolveWithAndWithoutDetours(const std::string& part) {
   const Problem p = LoadPart(part, "outside");
-  DetourRuns out{SolveIpopt(p, {{"search.proof", "false"}}),
-                 SolveIpopt(p, {{"search.proof", "false"},
-                                {"search.detour_start", "false"}}),
-                 testing::SolveWith("ceres", p)};
+  DetourRuns out{
+      SolveIpopt(p, {{"search.strategy", "search"}, {"search.proof", "false"}}),
+      SolveIpopt(p, {{"search.strategy", "search"},
+                     {"search.proof", "false"},
+                     {"search.detour_start", "false"}}),
+      testing::SolveWith("ceres", p)};
   EXPECT_EQ(out.with.status, SolveStatus::kConverged);
   EXPECT_EQ(out.reference.status, SolveStatus::kConverged);
   EXPECT_TRUE(out.with.details.at("detour_start").at("won").get<bool>());
@@ -314,9 +319,11 @@ TEST(IpoptSettledReuse, SamePathFewerIterations) {
            {"extra/middle-detour", "on_surface"}}) {
     SCOPED_TRACE(part + " " + mode);
     const Problem p = LoadPart(part, mode);
-    const SolveResult reused = SolveIpopt(p, {{"search.proof", "false"}});
-    const SolveResult full = SolveIpopt(
-        p, {{"search.proof", "false"}, {"search.reuse_settled", "false"}});
+    const SolveResult reused = SolveIpopt(
+        p, {{"search.strategy", "search"}, {"search.proof", "false"}});
+    const SolveResult full = SolveIpopt(p, {{"search.strategy", "search"},
+                                            {"search.proof", "false"},
+                                            {"search.reuse_settled", "false"}});
     ASSERT_EQ(reused.status, SolveStatus::kConverged);
     ASSERT_EQ(full.status, SolveStatus::kConverged);
     EXPECT_EQ(full.details.at("settled_reuses"), 0);

@@ -20,11 +20,9 @@ namespace {
 
 // Searches and proof off: what comes back is the first stage's own result.
 std::map<std::string, std::string> StageAlone(const std::string& stage) {
-  return {{"search.first_stage", stage},
-          {"search.proof", "false"},
-          {"search.cut_search", "false"},
-          {"search.discrete_start", "false"},
-          {"search.detour_start", "false"}};
+  return {{"search.first_stage", stage},      {"search.strategy", "search"},
+          {"search.proof", "false"},          {"search.cut_search", "false"},
+          {"search.discrete_start", "false"}, {"search.detour_start", "false"}};
 }
 
 TEST(FirstStage, EveryStageReachesTheCylindersOptimum) {
@@ -76,8 +74,8 @@ TEST(FirstStage, BadValueNamesTheKey) {
                    {{"search.first_stage", "coarse"}});
       ADD_FAILURE() << solver << " accepted search.first_stage=coarse";
     } catch (const InputError& e) {
-      // BuildRequest names a bad value under the solver's prefix.
-      EXPECT_EQ(e.field(), solver + ".search.first_stage") << e.what();
+      // A shared option is named as the user spells it.
+      EXPECT_EQ(e.field(), "search.first_stage") << e.what();
     }
   }
   // Options built through the API, past BuildRequest's check.

@@ -33,20 +33,24 @@ class WayRound : public ::testing::TestWithParam<std::string> {};
 TEST_P(WayRound, DetoursFindTheLowerWayRoundWhereTheChordCutsDeep) {
   const std::string backend = GetParam();
   const Problem problem = SeedTwoMiddleZero();
-  const SolveResult with =
-      testing::SolveWith(backend, problem, {{"search.proof", "false"}});
-  const SolveResult without = testing::SolveWith(
+  const SolveResult with = testing::SolveWith(
       backend, problem,
-      {{"search.proof", "false"}, {"search.detour_start", "false"}});
+      {{"search.strategy", "search"}, {"search.proof", "false"}});
+  const SolveResult without =
+      testing::SolveWith(backend, problem,
+                         {{"search.strategy", "search"},
+                          {"search.proof", "false"},
+                          {"search.detour_start", "false"}});
   ASSERT_EQ(with.status, SolveStatus::kConverged);
   ASSERT_EQ(without.status, SolveStatus::kConverged);
   EXPECT_TRUE(with.details.at("detour_start").at("won").get<bool>());
   EXPECT_TRUE(without.details.at("detour_start").at("energies").empty());
   EXPECT_LE(with.metrics.max_penetration, 1e-9);
   EXPECT_LT(with.metrics.energy, 0.9 * without.metrics.energy);
-  // By default the proof search runs first: it reaches the detours' basin
-  // and proves it, so the detours do not run.
-  const SolveResult proof = testing::SolveWith(backend, problem);
+  // Under the search strategy the proof search runs first: it reaches the
+  // detours' basin and proves it, so the detours do not run.
+  const SolveResult proof =
+      testing::SolveWith(backend, problem, {{"search.strategy", "search"}});
   ASSERT_EQ(proof.status, SolveStatus::kConverged);
   EXPECT_TRUE(proof.details.at("proof_search").at("certified").get<bool>());
   EXPECT_TRUE(proof.details.at("detour_start").at("energies").empty());
@@ -55,6 +59,13 @@ TEST_P(WayRound, DetoursFindTheLowerWayRoundWhereTheChordCutsDeep) {
   EXPECT_GE(proof.metrics.energy * (1 + 1e-6), with.metrics.energy);
   EXPECT_LE(proof.lower_bound, with.metrics.energy);
   EXPECT_GE(proof.lower_bound, proof.metrics.energy * (1 - 1e-6));
+  // The default (auto: the branch and bound on a cambered segment) too.
+  const SolveResult global = testing::SolveWith(backend, problem);
+  EXPECT_TRUE(IsSuccess(global.status));
+  EXPECT_TRUE(global.details.contains("search_global"));
+  EXPECT_LE(global.metrics.energy, with.metrics.energy * (1 + 1e-9));
+  EXPECT_LE(global.metrics.max_penetration, 1e-9);
+  EXPECT_GE(global.lower_bound, global.metrics.energy * (1 - 1e-6));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, WayRound,
