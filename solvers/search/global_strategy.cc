@@ -12,6 +12,11 @@
 namespace bladepath::search {
 namespace {
 
+// How far above the branch and bound's path (relative) a polished path may
+// end and still replace it: rounding in the two energies, far below the
+// proof's gap.
+constexpr double kPolishRounding = 1e-10;
+
 // Feasible by the shared metrics, a robot's limits included, as
 // Solver::Solve will judge it.
 bool Feasible(const Problem& problem, const Path& path) {
@@ -87,8 +92,11 @@ class GlobalStrategySolver final : public Solver {
       local.initial_path = proof.best_path;
       SolveResult r = InnerSolve(*backend_, problem, local);
       polished = 1;
+      // A polish that ends at the proof's energy up to rounding keeps the
+      // local solver's word (its tolerance met) for the path.
       if (Feasible(problem, r.waypoints) &&
-          PathEnergy(r.waypoints) <= proof.upper_bound) {
+          PathEnergy(r.waypoints) <=
+              proof.upper_bound * (1.0 + kPolishRounding)) {
         r.iterations = used + std::max(r.iterations, 0);
         best = std::move(r);
       } else {
