@@ -102,9 +102,11 @@ TEST(RoundedSectionTest, ReferenceBladeRootsAreCircles) {
       {"IEA-3.4-130-RWT.windIO1.yaml", "cylinder"},
       {"IEA-15-240-RWT.windIO1.yaml", "circular"},
       {"IEA-15-240-RWT.windIO2.yaml", "circular"}};
-  for (const auto& [file, name] : roots) {
+  for (const auto& [file, section] : roots) {
     const BladeOuterShape blade = ReadWindioBlade(
         std::string(BLADEPATH_SOURCE_DIR) + "/problems/blades/windio/" + file);
+    // C++17 lambdas cannot capture a structured binding.
+    const std::string name = section;
     const auto it =
         std::find_if(blade.airfoils.begin(), blade.airfoils.end(),
                      [&](const AirfoilShape& a) { return a.name == name; });
