@@ -4,6 +4,7 @@
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -292,8 +293,11 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
     }
     // The robot's sets (none without a robot), rebuilt with the rows.
     sets = constraints::RobotSets(problem, *path, /*prune=*/true, &sets);
-    const PathNlp nlp(solid, problem.start, problem.goal,
-                      static_cast<int>(path->rows()), rows, sets);
+    constraints::ConstraintList all = {std::make_shared<constraints::FaceSet>(
+        solid, problem.feasibility, rows)};
+    all.insert(all.end(), sets.begin(), sets.end());
+    const PathNlp nlp(problem.start, problem.goal,
+                      static_cast<int>(path->rows()), std::move(all));
     const SettledLevel* arrived_at = nullptr;
     const PathTnlp::Arrival arrival = [&](const double* x) {
       const Eigen::Map<const Path> iterate(x, path->rows() - 2, 3);
@@ -325,7 +329,7 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
     // (clearance faces) are another NLP: one more round.
     if (UpdateAssignment(solid, problem.feasibility, *path, rows,
                          out.last.lambda, faces) == 0 &&
-        !constraints::ChoicesChanged(problem, nlp.sets(), *path,
+        !constraints::ChoicesChanged(problem, sets, *path,
                                      /*prune=*/true)) {
       // A KKT point of the disjunction. If the edge moves since the last
       // one did not lower the energy, they only cycle: keep the lower one.

@@ -124,7 +124,7 @@ TEST(ConstraintSets, PathNlpAssemblesTheSetsRows) {
   const constraints::ConstraintList sets = constraints::RobotSets(p, path);
   // Reach (4 steps), feet (3 free footprints), clearance (3 x 4 samples).
   ASSERT_EQ(sets.size(), 3u);
-  const ipopt::PathNlp nlp(*p.solid, p.start, p.goal, 5, {}, sets);
+  const ipopt::PathNlp nlp(p.start, p.goal, 5, sets);
   const int n = nlp.num_variables();
   const int m = nlp.num_constraints();
   ASSERT_EQ(m, 4 + 3 + 12);

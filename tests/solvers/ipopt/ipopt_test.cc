@@ -157,7 +157,9 @@ TEST(IpoptDerivatives, JacobianAndHessianMatchFiniteDifferences) {
       rows.push_back({i, k, static_cast<ipopt::ConstraintRow::Kind>(k % 3)});
     }
   }
-  const ipopt::PathNlp nlp(*p.solid, p.start, p.goal, n, rows);
+  const ipopt::PathNlp nlp(p.start, p.goal, n,
+                           {std::make_shared<constraints::FaceSet>(
+                               *p.solid, Feasibility::kOutside, rows)});
   const int nv = nlp.num_variables(), nc = nlp.num_constraints();
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-0.5, 0.5);
