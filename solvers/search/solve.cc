@@ -32,7 +32,7 @@ SolveResult Solve(const Problem& problem, const SolveRequest& request,
                       "warm_start");
   } else if (StraightStart(options)) {
     first = RunLevels(backend, StraightLinePath(problem), {n}, "straight");
-  } else if (ReadSharedOptions(options).surface_path &&
+  } else if (SearchOptionOn(options, "search.surface_path") &&
              (surface_path =
                   ShortestSurfacePath(problem, {backend.SurfacePathCount(n)}))
                  .run) {

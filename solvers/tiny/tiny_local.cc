@@ -3,11 +3,13 @@
 #include <ceres/tiny_solver.h>
 
 #include <algorithm>
+#include <any>
 #include <cmath>
 #include <utility>
 #include <vector>
 
 #include "problems/metrics.h"
+#include "solvers/search/resample.h"
 
 namespace bladepath::tiny {
 namespace {
@@ -388,7 +390,7 @@ LocalRun SolveLocal(const Problem& problem, const LocalSettings& s,
                     search::Budget* budget, const Path& start,
                     bool hold_outside) {
   const Solid& solid = *problem.solid;
-  const int n = problem.num_waypoints;
+  const int n = static_cast<int>(start.rows());
   LocalRun run;
   run.path = start;
   run.path.row(0) = problem.start.transpose();
@@ -437,6 +439,59 @@ search::LocalResult SearchLocal::Resolve(const Path& start,
                             effort == search::Effort::kDetour);
   non_finite_ = non_finite_ || run.non_finite;
   return ToResult(std::move(run));
+}
+
+search::LocalResult SearchLocal::SolveAt(const Path& start, bool* stop) {
+  search::LocalResult r = Resolve(start, search::Effort::kTrial);
+  *stop = !IsSuccess(std::any_cast<const LocalRun&>(r.state).status);
+  return r;
+}
+
+search::LocalResult SearchLocal::RefineTo(const search::LocalResult& coarse,
+                                          int n, bool* stop) {
+  return SolveAt(search::ResampleByIndex(coarse.path, n), stop);
+}
+
+double SearchLocal::Screen(Path* candidate) {
+  const search::LocalResult r = Resolve(*candidate, search::Effort::kTrial);
+  *candidate = r.path;
+  return Failed(r) ? search::Tightened{}.energy : Energy(r);
+}
+
+search::Tightened SearchLocal::Tighten(Path* candidate, const Path*) {
+  search::Tightened t;
+  t.energy = Screen(candidate);
+  return t;
+}
+
+double SearchLocal::Energy(const search::LocalResult& r) const {
+  return PathEnergy(r.path);
+}
+
+bool SearchLocal::Failed(const search::LocalResult& r) const {
+  return std::any_cast<const LocalRun&>(r.state).status ==
+         SolveStatus::kNumericalError;
+}
+
+void SearchLocal::Finish(search::LocalResult chosen, SolveResult* result) {
+  const LocalRun& best = std::any_cast<const LocalRun&>(chosen.state);
+  nlohmann::json& details = result->details;
+  int held = 0;
+  for (int i = 1; i + 1 < best.path.rows(); ++i) {
+    held += best.faces[i].held ? 1 : 0;
+  }
+  details["settled"] = best.settled;
+  details["rounds"] = best.rounds;
+  details["runs"] = best.runs;
+  details["boundary_shifts"] = best.shifts;
+  details["held_waypoints"] = held;
+  details["termination"] = best.termination;
+  details["non_finite_face"] = non_finite_;
+  result->waypoints = best.path;
+  // A face that answered NaN or inf anywhere in the solve: the search may
+  // have settled round it, not at the optimum.
+  result->status = non_finite_ ? SolveStatus::kNumericalError : best.status;
+  result->iterations = budget_->used();
 }
 
 }  // namespace bladepath::tiny

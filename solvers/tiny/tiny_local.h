@@ -5,15 +5,16 @@
 // ceres::TinySolver, each held waypoint moving on its face as a graph over
 // its tangent plane (no penalty, so no weight to continue); active-set
 // rounds then hold waypoints that end inside and release those the path
-// pulls off their face. It is the search phase's LocalSolver as well.
+// pulls off their face. It is search::Solve's backend as well.
 
 #include <string>
+#include <vector>
 
 #include "problems/budget.h"
 #include "problems/problem.h"
 #include "problems/solver.h"
+#include "solvers/search/backend.h"
 #include "solvers/search/face_assignment.h"
-#include "solvers/search/local_solver.h"
 
 namespace bladepath::tiny {
 
@@ -41,14 +42,17 @@ struct LocalRun {
   std::string termination;  // of the last run
 };
 
-// From `start` (N x 3 with the problem's ends): waypoints inside the solid
-// or on its boundary (every waypoint if `hold_outside`) start held on their
-// nearest face. Draws on `budget`.
+// From `start` (the problem's ends set at either end of its rows): waypoints
+// inside the solid or on its boundary (every waypoint if `hold_outside`) start
+// held on their nearest face. Draws on `budget`.
 LocalRun SolveLocal(const Problem& problem, const LocalSettings& s,
                     search::Budget* budget, const Path& start,
                     bool hold_outside);
 
-class SearchLocal final : public search::LocalSolver {
+// The local solve as search::Solve's backend: every solve is at the count
+// of its start (one level), the multistart's screening and tightening are
+// whole local solves, the finish adds the last run's details.
+class SearchLocal final : public search::Backend {
  public:
   SearchLocal(const Problem& problem, const LocalSettings& s,
               search::Budget* budget)
@@ -63,13 +67,23 @@ class SearchLocal final : public search::LocalSolver {
     return result.path;
   }
   int settled_reuses() const override { return 0; }
-  // Some re-solve met a face answering NaN or inf.
-  bool non_finite() const { return non_finite_; }
+
+  search::LocalResult SolveAt(const Path& start, bool* stop) override;
+  search::LocalResult RefineTo(const search::LocalResult& coarse, int n,
+                               bool* stop) override;
+  std::vector<int> LevelCounts(int n) const override { return {n}; }
+  int SurfacePathCount(int n) const override { return n; }
+  double Screen(Path* candidate) override;
+  search::Tightened Tighten(Path* candidate, const Path* merge_with) override;
+  double Energy(const search::LocalResult& r) const override;
+  bool Failed(const search::LocalResult& r) const override;
+  void Finish(search::LocalResult best, SolveResult* result) override;
 
  private:
   const Problem& problem_;
   LocalSettings s_;
   search::Budget* budget_;
+  // Some solve met a face answering NaN or inf.
   bool non_finite_ = false;
 };
 

@@ -1,17 +1,14 @@
-// The tiny backend (docs/tiny.md): the local solve of tiny_local.h from the
-// projected start (or the straight line, or --init), then the shared search
-// phase over it. Outside mode only; small N (the least squares is dense).
+// The tiny backend (docs/tiny.md): search::Solve over the local solve of
+// tiny_local.h, from the projected start by default. Outside mode only;
+// small N (the least squares is dense).
 
-#include <algorithm>
-#include <any>
 #include <string>
 #include <vector>
 
 #include "solvers/registry.h"
 #include "solvers/search/moves.h"
 #include "solvers/search/options.h"
-#include "solvers/search/starts.h"
-#include "solvers/search/strategy.h"
+#include "solvers/search/solve.h"
 #include "solvers/tiny/tiny_local.h"
 
 namespace bladepath {
@@ -42,15 +39,10 @@ std::vector<OptionSpec> TinyOptionSpecs() {
        "largest N accepted: every iteration forms and factors a dense "
        "normal matrix of 2 to 3 (N - 2) unknowns"},
   };
-  // The shared search's options, but for the settled-result cache, the
-  // surface-grid start and the first stages (search::Solve's), which this
-  // backend does not have.
+  // The shared search's options, but for the settled-result cache, which
+  // this backend does not have.
   for (OptionSpec& spec : search::SharedSearchOptionSpecs()) {
-    if (spec.key == "search.reuse_settled" ||
-        spec.key == "search.surface_path" || spec.key == "search.first_stage") {
-      continue;
-    }
-    specs.push_back(std::move(spec));
+    if (spec.key != "search.reuse_settled") specs.push_back(std::move(spec));
   }
   return specs;
 }
@@ -77,52 +69,10 @@ SolveResult SolveTiny(const Problem& problem, const SolveRequest& request) {
                                       " waypoints densely, got " +
                                       std::to_string(n));
   }
-  std::string init = search::LocalSolverAlone(o) ? "straight" : "projected";
-  Path start;
-  if (request.initial_path) {
-    const Path& given = *request.initial_path;
-    if (given.rows() != n || !given.allFinite()) {
-      throw InputError("init", "expected " + std::to_string(n) +
-                                   " finite waypoints, got " +
-                                   std::to_string(given.rows()));
-    }
-    init = "warm_start";
-    start = given;
-  } else if (init == "straight") {
-    start = StraightLinePath(problem);
-  } else {
-    start = search::ProjectedStart(problem, n);
-  }
   search::Budget budget(request.common);
-  SearchLocal local(problem, s, &budget);
-  const search::LocalResult first =
-      local.Resolve(start, search::Effort::kTrial);
-  search::SearchPhaseSettings phase = search::ReadSearchPhaseSettings(o);
-  phase.way_round_given = search::WayRoundGiven(init);
-  const search::SearchPhaseResult searched =
-      search::RunSearchPhase(problem, local, phase, budget, first);
-  SolveResult result;
-  json& details = result.details;
-  details["init"] = init;
-  search::WriteSearchDetails(searched, &details);
-  search::ApplyPhaseBound(searched, &result);
-  const LocalRun& best = std::any_cast<const LocalRun&>(
-      (searched.ran ? searched.best : first).state);
-  int held = 0;
-  for (int i = 1; i + 1 < n; ++i) held += best.faces[i].held ? 1 : 0;
-  details["settled"] = best.settled;
-  details["rounds"] = best.rounds;
-  details["runs"] = best.runs;
-  details["boundary_shifts"] = best.shifts;
-  details["held_waypoints"] = held;
-  details["termination"] = best.termination;
-  result.waypoints = best.path;
-  // A face that answered NaN or inf anywhere in the solve: the search may
-  // have settled round it, not at the optimum.
-  result.status =
-      local.non_finite() ? SolveStatus::kNumericalError : best.status;
-  details["non_finite_face"] = local.non_finite();
-  result.iterations = budget.used();
+  SearchLocal backend(problem, s, &budget);
+  SolveResult result = search::Solve(problem, request, backend,
+                                     {search::FirstStage::kProjected}, budget);
   result.options = o;
   return result;
 }
