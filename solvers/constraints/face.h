@@ -38,7 +38,6 @@ class FaceSet final : public ConstraintSet {
   double upper(int row) const override;
   RowEval Evaluate(int row, const Vec3* points,
                    bool derivatives) const override;
-  const std::vector<FaceRow>& rows() const { return rows_; }
 
  private:
   const Solid* solid_;

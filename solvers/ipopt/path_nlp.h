@@ -25,7 +25,6 @@ class PathNlp {
   int num_waypoints() const { return num_waypoints_; }
   int num_variables() const { return 3 * (num_waypoints_ - 2); }
   int num_constraints() const { return num_rows_; }
-  const constraints::ConstraintList& sets() const { return sets_; }
   int jacobian_nnz() const { return nnz_; }
   // Lower triangle: 6 per diagonal 3x3 block, 3 per sub-diagonal block (9
   // when a set couples neighbouring waypoints).

@@ -424,21 +424,17 @@ LocalRun SolveLocal(const Problem& problem, const LocalSettings& s,
   return run;
 }
 
-search::LocalResult SearchLocal::ToResult(LocalRun run) {
+search::LocalResult SearchLocal::Resolve(const Path& start,
+                                         search::Effort effort) {
+  LocalRun run = SolveLocal(problem_, s_, budget_, start,
+                            effort == search::Effort::kDetour);
+  non_finite_ = non_finite_ || run.non_finite;
   search::LocalResult out;
   out.path = run.path;
   out.settled = run.settled;
   if (out.settled) out.energy = PathEnergy(run.path);
   out.state = std::move(run);
   return out;
-}
-
-search::LocalResult SearchLocal::Resolve(const Path& start,
-                                         search::Effort effort) {
-  LocalRun run = SolveLocal(problem_, s_, budget_, start,
-                            effort == search::Effort::kDetour);
-  non_finite_ = non_finite_ || run.non_finite;
-  return ToResult(std::move(run));
 }
 
 search::LocalResult SearchLocal::SolveAt(const Path& start, bool* stop) {
@@ -459,9 +455,7 @@ double SearchLocal::Screen(Path* candidate) {
 }
 
 search::Tightened SearchLocal::Tighten(Path* candidate, const Path*) {
-  search::Tightened t;
-  t.energy = Screen(candidate);
-  return t;
+  return {Screen(candidate)};
 }
 
 double SearchLocal::Energy(const search::LocalResult& r) const {

@@ -58,8 +58,6 @@ class SearchLocal final : public search::Backend {
               search::Budget* budget)
       : problem_(problem), s_(s), budget_(budget) {}
 
-  static search::LocalResult ToResult(LocalRun run);
-
   search::LocalResult Resolve(const Path& start,
                               search::Effort effort) override;
   // The path is kept on the boundary (held) or outside (released) already.
