@@ -83,6 +83,8 @@ SolveResult SolveTiny(const Problem& problem, const SolveRequest& request) {
 std::unique_ptr<Solver> MakeTinySolver() {
   Capabilities outside_only;
   outside_only.feasibility = {Feasibility::kOutside};
+  // Its least squares has no rows for a robot's constraint sets.
+  outside_only.robot = false;
   return MakeFunctionSolver("tiny", tiny::TinyOptionSpecs, tiny::SolveTiny,
                             outside_only);
 }

@@ -88,5 +88,22 @@ TEST(TinyBackend, WarmStartOfTheWrongSizeIsAnInputErrorNamingInit) {
   }
 }
 
+// The least squares has no rows for a robot's sets: it refuses rather than
+// return a path that keeps the limits only by chance.
+TEST(TinyBackend, RefusesARobotProblemNamingTheRobotField) {
+  Problem p = TinyCylinder();
+  Robot robot;
+  robot.step_max = 0.2;
+  robot.foot_radius = 0.05;
+  robot.foot_tolerance = 0.002;
+  p.robot = robot;
+  try {
+    SolveWith("tiny", p, {});
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.field()), "robot") << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace bladepath
