@@ -4,7 +4,10 @@
 Run from the repository root after scripts/cross_check.py COUNT SEED with
 XC_OUT=FILE (its runs) and XC_DIR (its problem files, default /tmp/xc):
   scripts/certify_cross_check.py FILE [MAX_TIME_S]
-FILE "-" certifies every problem file in XC_DIR with no runs to compare.
+FILE "-" certifies every problem file in XC_DIR with no runs to compare;
+XC_FILTER (optional) keeps the problems whose name contains it; XC_LOG
+(optional) names a file that gets one line per problem (name, status, gap,
+nodes, wall_time_ms), for comparing two builds problem by problem.
 For every problem: `bladepath certify` with each backend's result as the
 upper bound candidate. Prints, per family (cone/middle x mode), how many are
 certified within 1e-6 and within 1e-3, then every problem where the two
@@ -21,7 +24,9 @@ if sys.argv[1] == "-":
 else:
     runs = json.load(open(sys.argv[1]))
 binary = os.environ.get("XC_BIN", "build/apps/bladepath")
-problems = sorted({key.split("/")[0] for key in runs})
+problems = sorted({key.split("/")[0] for key in runs
+                   if os.environ.get("XC_FILTER", "") in key.split("/")[0]})
+log = open(os.environ["XC_LOG"], "w") if os.environ.get("XC_LOG") else None
 count = collections.Counter()
 within6 = collections.Counter()
 within3 = collections.Counter()
@@ -37,6 +42,9 @@ for name in problems:
     gap = cert["gap"] if cert["gap"] is not None else float("inf")
     within6[family] += gap <= 1e-6
     within3[family] += gap <= 1e-3
+    if log:
+        print(name, cert["status"], "%.3g" % gap, cert["nodes"],
+              "%.1f" % cert["wall_time_ms"], file=log, flush=True)
     e = {s: runs[f"{name}/{s}"]["energy"] for s in ("ipopt", "ceres")
          if f"{name}/{s}" in runs and runs[f"{name}/{s}"]["status"] == "converged"}
     if len(e) == 2 and abs(e["ipopt"] - e["ceres"]) > 1e-8 * min(e.values()):

@@ -6,6 +6,7 @@
 #include <queue>
 
 #include "problems/certify/ball.h"
+#include "problems/certify/polish.h"
 #include "problems/metrics.h"
 
 namespace bladepath::certify {
@@ -161,14 +162,26 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       res.best_path = *options.incumbent;
       res.upper_bound = PathEnergy(res.best_path);
     }
-    Path projected;
-    double e;
-    if (MakeFeasible(problem, *options.incumbent, &projected, &e) &&
-        e < res.upper_bound) {
-      res.upper_bound = e;
-      res.best_path = projected;
-    }
   }
+  // A path moved onto the solid and, where that improves the incumbent (or
+  // always, with `polish_anyway`), polished (polish.h).
+  auto offer = [&](const Path& path, bool polish_anyway) {
+    Path feasible;
+    double e;
+    if (!MakeFeasible(problem, path, &feasible, &e)) return;
+    if (!(e < res.upper_bound) && !polish_anyway) return;
+    Path polished;
+    double pe;
+    if (PolishPath(problem, feasible, e, &polished, &pe)) {
+      feasible = polished;
+      e = pe;
+    }
+    if (e < res.upper_bound) {
+      res.upper_bound = e;
+      res.best_path = feasible;
+    }
+  };
+  if (options.incumbent) offer(*options.incumbent, true);
   // Nodes whose bound reaches this are closed.
   // (0.999: closing exactly at the tolerance would leave the gap a rounding
   // above it.)
@@ -237,13 +250,7 @@ BranchBoundResult BranchAndBound(const Problem& problem,
                      cur.lambda, cur.shift, cur.bound};
       }
       if (r.minimiser.rows() == problem.num_waypoints) {
-        Path feasible;
-        double e;
-        if (MakeFeasible(problem, r.minimiser, &feasible, &e) &&
-            e < res.upper_bound) {
-          res.upper_bound = e;
-          res.best_path = feasible;
-        }
+        offer(r.minimiser, false);
       }
       if (proof.bound >= threshold() || !r.sound.valid) {
         if (!r.sound.valid && proof.bound < threshold()) {
@@ -271,6 +278,13 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       continue;
     }
     if (branch < 0) {
+      // The relaxed minimiser satisfies every constraint: part of the gap
+      // may be the incumbent's, which a polish of that path closes.
+      offer(last_minimiser, true);
+      if (proof.bound >= threshold()) {
+        res.leaves.push_back(proof);
+        continue;
+      }
       // Every constraint left out holds at the relaxed minimiser: the
       // gap is a duality gap of this assignment (e.g. a wrap about pi or
       // more round a convex face), which face branching cannot close.

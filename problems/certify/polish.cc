@@ -1,0 +1,133 @@
+#include "problems/certify/polish.h"
+
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+#include <cmath>
+#include <vector>
+
+#include "problems/certify/branch_bound.h"
+#include "problems/metrics.h"
+#include "problems/solid.h"
+
+namespace bladepath::certify {
+namespace {
+
+constexpr int kMaxSteps = 12;
+
+// The face each free waypoint keeps in the next step (-1: free).
+std::vector<int> ActiveFaces(const Problem& problem, const Path& x,
+                             const std::vector<int>& released) {
+  const Solid& solid = *problem.solid;
+  const bool outside = problem.feasibility == Feasibility::kOutside;
+  const double near = 1e-7 * problem.Size();
+  const int m = static_cast<int>(x.rows()) - 2;
+  std::vector<int> active(m, -1);
+  for (int i = 0; i < m; ++i) {
+    const Vec3 p = x.row(i + 1).transpose();
+    if (!outside) {
+      active[i] = solid.NearestFace(p);
+      continue;
+    }
+    if (released[i]) continue;
+    double best = near;
+    for (int f = 0; f < solid.num_faces(); ++f) {
+      const double d = std::abs(SignedDistanceEstimate(solid.face(f), p));
+      if (d <= best) {
+        best = d;
+        active[i] = f;
+      }
+    }
+  }
+  return active;
+}
+
+}  // namespace
+
+bool PolishPath(const Problem& problem, const Path& path, double energy,
+                Path* polished, double* polished_energy) {
+  const Solid& solid = *problem.solid;
+  const bool outside = problem.feasibility == Feasibility::kOutside;
+  const int m = static_cast<int>(path.rows()) - 2;
+  if (m < 1 || !path.allFinite()) return false;
+  const double cap = 0.1 * problem.Size();
+  Path x = path;
+  double best = energy;
+  bool found = false;
+  std::vector<int> released(m, 0);
+  std::vector<double> nu(m, 0.0);
+  for (int step = 0; step < kMaxSteps; ++step) {
+    const std::vector<int> active = ActiveFaces(problem, x, released);
+    std::vector<int> row(m, -1);
+    int k = 0;
+    for (int i = 0; i < m; ++i) {
+      if (active[i] >= 0) row[i] = 3 * m + k++;
+    }
+    // KKT of min E + sum nu_i F_i(x_i): [H J^T; J 0] [dx; nu] = [-grad E;
+    // -F], H = 2 (L (x) I) + sum 2 nu_i A_i with the last step's nu.
+    std::vector<Eigen::Triplet<double>> t;
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(3 * m + k);
+    for (int i = 0; i < m; ++i) {
+      const Vec3 p = x.row(i + 1).transpose();
+      const Vec3 grad_e =
+          2.0 * (2.0 * p - x.row(i).transpose() - x.row(i + 2).transpose());
+      Mat3 h = 4.0 * Mat3::Identity();
+      if (active[i] >= 0) {
+        const Face& face = solid.face(active[i]);
+        h += nu[i] * face.Hessian(p);
+        const Vec3 g = face.Gradient(p);
+        for (int j = 0; j < 3; ++j) {
+          t.emplace_back(3 * i + j, row[i], g[j]);
+          t.emplace_back(row[i], 3 * i + j, g[j]);
+        }
+        rhs[row[i]] = -face.Value(p);
+      }
+      for (int j = 0; j < 3; ++j) {
+        rhs[3 * i + j] = -grad_e[j];
+        for (int l = 0; l < 3; ++l)
+          t.emplace_back(3 * i + j, 3 * i + l, h(j, l));
+        if (i + 1 < m) {
+          t.emplace_back(3 * i + j, 3 * (i + 1) + j, -2.0);
+          t.emplace_back(3 * (i + 1) + j, 3 * i + j, -2.0);
+        }
+      }
+    }
+    Eigen::SparseMatrix<double> kkt(3 * m + k, 3 * m + k);
+    kkt.setFromTriplets(t.begin(), t.end());
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+    lu.compute(kkt);
+    if (lu.info() != Eigen::Success) break;
+    const Eigen::VectorXd sol = lu.solve(rhs);
+    if (lu.info() != Eigen::Success || !sol.allFinite()) break;
+    Path next = x;
+    bool moved = false;
+    for (int i = 0; i < m; ++i) {
+      Vec3 dx = sol.segment<3>(3 * i);
+      if (dx.norm() > cap) dx *= cap / dx.norm();
+      moved = moved || dx.norm() > 0.0;
+      next.row(i + 1) += dx.transpose();
+      nu[i] = active[i] >= 0 ? sol[row[i]] : 0.0;
+      // Outside, a multiplier below 0 pulls the waypoint into the solid:
+      // the face does not hold it there.
+      if (outside && active[i] >= 0 && nu[i] < 0.0) {
+        released[i] = 1;
+        nu[i] = 0.0;
+      }
+    }
+    if (!moved) break;
+    Path feasible;
+    double e;
+    if (!MakeFeasible(problem, next, &feasible, &e)) break;
+    x = feasible;
+    if (e < best) {
+      const bool small = e > best * (1.0 - 1e-15);
+      best = e;
+      *polished = feasible;
+      *polished_energy = e;
+      found = true;
+      if (small) break;
+    }
+  }
+  return found;
+}
+
+}  // namespace bladepath::certify
