@@ -14,9 +14,11 @@ namespace {
 
 constexpr int kMaxSteps = 12;
 
-// The face each free waypoint keeps in the next step (-1: free).
+// The face each free waypoint keeps in the next step (-1: free): the one
+// it kept so far, or one it lies on.
 std::vector<int> ActiveFaces(const Problem& problem, const Path& x,
-                             const std::vector<int>& released) {
+                             const std::vector<int>& released,
+                             const std::vector<int>& kept) {
   const Solid& solid = *problem.solid;
   const bool outside = problem.feasibility == Feasibility::kOutside;
   const double near = 1e-7 * problem.Size();
@@ -29,6 +31,10 @@ std::vector<int> ActiveFaces(const Problem& problem, const Path& x,
       continue;
     }
     if (released[i]) continue;
+    if (kept[i] >= 0) {
+      active[i] = kept[i];
+      continue;
+    }
     double best = near;
     for (int f = 0; f < solid.num_faces(); ++f) {
       const double d = std::abs(SignedDistanceEstimate(solid.face(f), p));
@@ -55,8 +61,9 @@ bool PolishPath(const Problem& problem, const Path& path, double energy,
   bool found = false;
   std::vector<int> released(m, 0);
   std::vector<double> nu(m, 0.0);
+  std::vector<int> active(m, -1);
   for (int step = 0; step < kMaxSteps; ++step) {
-    const std::vector<int> active = ActiveFaces(problem, x, released);
+    active = ActiveFaces(problem, x, released, active);
     std::vector<int> row(m, -1);
     int k = 0;
     for (int i = 0; i < m; ++i) {
@@ -106,10 +113,18 @@ bool PolishPath(const Problem& problem, const Path& path, double energy,
       moved = moved || dx.norm() > 0.0;
       next.row(i + 1) += dx.transpose();
       nu[i] = active[i] >= 0 ? sol[row[i]] : 0.0;
+      // A step along the linearised face ends off a curved face: back
+      // onto it, so that the waypoint stays held there.
+      Vec3 on;
+      if (active[i] >= 0 && solid.face(active[i]).NearestSurfacePoint(
+                                next.row(i + 1).transpose(), &on)) {
+        next.row(i + 1) = on.transpose();
+      }
       // Outside, a multiplier below 0 pulls the waypoint into the solid:
       // the face does not hold it there.
       if (outside && active[i] >= 0 && nu[i] < 0.0) {
         released[i] = 1;
+        active[i] = -1;
         nu[i] = 0.0;
       }
     }
