@@ -163,16 +163,17 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       res.upper_bound = PathEnergy(res.best_path);
     }
   }
-  // A path moved onto the solid and, where that improves the incumbent (or
-  // always, with `polish_anyway`), polished (polish.h).
-  auto offer = [&](const Path& path, bool polish_anyway) {
+  // A path moved onto the solid and, with `polish`, polished (polish.h):
+  // only where the gap may be the incumbent's (the given incumbent, and
+  // nodes about to be split spatially), as a polish costs about as much as
+  // a node's dual ascent.
+  auto offer = [&](const Path& path, bool polish) {
     Path feasible;
     double e;
     if (!MakeFeasible(problem, path, &feasible, &e)) return;
-    if (!(e < res.upper_bound) && !polish_anyway) return;
     Path polished;
     double pe;
-    if (PolishPath(problem, feasible, e, &polished, &pe)) {
+    if (polish && PolishPath(problem, feasible, e, &polished, &pe)) {
       feasible = polished;
       e = pe;
     }

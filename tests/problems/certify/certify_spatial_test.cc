@@ -4,6 +4,7 @@
 // with its splits, cuts or their multipliers is caught.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "problems/certify/certificate.h"
@@ -73,7 +74,9 @@ TEST(CertifySpatial, WrapOfPiMeetsTheClosedForm) {
     EXPECT_EQ(r.status, CertifyStatus::kCertified) << r.reason;
     EXPECT_GT(r.spatial_splits, 0);
     EXPECT_LE(r.lower_bound, closed);
-    EXPECT_NEAR(r.lower_bound, closed, 1e-10 * closed) << tol;
+    // The search stops once the bound is within tol of its incumbent, the
+    // closed form itself here: the bound meets it to tol (1e-10 at most).
+    EXPECT_NEAR(r.lower_bound, closed, std::max(tol, 1e-10) * closed) << tol;
     EXPECT_LE((r.upper_bound - r.lower_bound) / r.upper_bound, tol);
   }
 }
