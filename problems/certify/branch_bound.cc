@@ -163,14 +163,21 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       res.upper_bound = PathEnergy(res.best_path);
     }
   }
-  // A path moved onto the solid and, with `polish`, polished (polish.h):
-  // only where the gap may be the incumbent's (the given incumbent, and
-  // nodes about to be split spatially), as a polish costs about as much as
-  // a node's dual ascent.
+  // A path moved onto the solid and polished (polish.h) where the gap may
+  // be the incumbent's: the given incumbent, nodes about to be split
+  // spatially (`polish`), and the first kEarlyPolishes improvements, whose
+  // early upper bound steers the search; a polish costs several nodes'
+  // dual ascents, so not every improvement gets one.
+  constexpr int kEarlyPolishes = 6;
+  int early_polishes = 0;
   auto offer = [&](const Path& path, bool polish) {
     Path feasible;
     double e;
     if (!MakeFeasible(problem, path, &feasible, &e)) return;
+    if (!polish && e < res.upper_bound && early_polishes < kEarlyPolishes) {
+      ++early_polishes;
+      polish = true;
+    }
     Path polished;
     double pe;
     if (polish && PolishPath(problem, feasible, e, &polished, &pe)) {
