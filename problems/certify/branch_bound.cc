@@ -174,7 +174,9 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     Path feasible;
     double e;
     if (!MakeFeasible(problem, path, &feasible, &e)) return;
-    if (!polish && e < res.upper_bound && early_polishes < kEarlyPolishes) {
+    if (!options.polish) polish = false;
+    if (options.polish && !polish && e < res.upper_bound &&
+        early_polishes < kEarlyPolishes) {
       ++early_polishes;
       polish = true;
     }

@@ -20,6 +20,10 @@ struct BranchBoundOptions {
   long max_newton_steps = std::numeric_limits<long>::max();
   // A path (N x 3) whose energy, if feasible, is the first upper bound.
   std::optional<Path> incumbent;
+  // Polish incumbents on their faces (polish.h). Off where the caller
+  // polishes the proof's path with its own local solver (the search layer's
+  // global strategy and proof search, the per-result bound).
+  bool polish = true;
 };
 
 // One node of the proof tree. The root constrains no waypoint; every other

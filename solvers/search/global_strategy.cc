@@ -63,6 +63,7 @@ class GlobalStrategySolver final : public Solver {
 
     certify::BranchBoundOptions bb;
     bb.tol = gap;
+    bb.polish = false;  // the local solver polishes the proof's path
     if (std::isfinite(request.common.max_time_s)) {
       const double spent =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)

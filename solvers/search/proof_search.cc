@@ -15,6 +15,7 @@ ProofSearchResult RunProofSearch(const Problem& problem, LocalSolver& solver,
   out.run = true;
   certify::BranchBoundOptions bb;
   bb.tol = gap;
+  bb.polish = false;  // the search polishes with its local solver
   bb.max_nodes = kProofMaxNodes;
   bb.max_newton_steps = kProofMaxNewtonSteps;
   bb.max_time_s = budget.RemainingTime();
