@@ -217,8 +217,19 @@ OutlineCurve OutlineOf(const std::vector<double>& t,
              std::cos(kPi / 6.0) * std::hypot(ax, ay) * std::hypot(bx, by);
   }
   if (!smooth) {
-    return {CubicSpline::Smoothing(t, x, sx), CubicSpline::Smoothing(t, y, sy),
-            t, x};
+    if (!closed) {
+      return {CubicSpline::Smoothing(t, x, sx),
+              CubicSpline::Smoothing(t, y, sy), t, x};
+    }
+    // A sharp trailing edge: both ends are its one point, so they are held
+    // there (smoothed apart, the sides could cross at the corner).
+    auto bounds = [&](double b) {
+      std::vector<double> v(n, b);
+      v.front() = v.back() = 1e-6 * b;
+      return v;
+    };
+    return {CubicSpline::Smoothing(t, x, bounds(sx)),
+            CubicSpline::Smoothing(t, y, bounds(sy)), t, x};
   }
   OutlineCurve polar;
   if (PolarSmoothed(t, x, y, sx, sy, &polar)) return polar;

@@ -87,13 +87,17 @@ TrailingEdgeCorners TrailingEdgeCornersOf(const BladeLoftFace& loft, double s0,
     const BladeSurface::Frame f = S.SpanFrame(s);
     const BladeSurface::Curve a = S.EvalCurve(0.0, f);        // suction
     const BladeSurface::Curve b = S.EvalCurve(2.0 * kPi, f);  // pressure
-    // Each side's direction from its corner is the secant to the edge of the
-    // band: at the corner itself the periodic spline turns towards the
-    // segment in a fillet the data do not resolve.
-    const double band = std::acos(1.0 - 2.0 * lattice.te_band);
-    const Eigen::Vector2d into_a = (S.EvalCurve(band, f).p - a.p).normalized();
-    const Eigen::Vector2d into_b =
-        (S.EvalCurve(2.0 * kPi - band, f).p - b.p).normalized();
+    // Each side's own tangent at its corner, pointing into the side: p_phi,
+    // or where the spline is clamped at a corner (p_phi = 0 there, x_a' = 0)
+    // p_phi_phi, the direction p leaves the corner in.
+    auto into = [&](const BladeSurface::Curve& c, double sign) {
+      const Eigen::Vector2d d = c.p_f.norm() > 1e-9 * f.chord.v
+                                    ? Eigen::Vector2d(sign * c.p_f)
+                                    : c.p_ff;
+      return Eigen::Vector2d(d.normalized());
+    };
+    const Eigen::Vector2d into_a = into(a, 1.0);
+    const Eigen::Vector2d into_b = into(b, -1.0);
     const double gap = (a.p - b.p).norm();
     t.gap_min = std::min(t.gap_min, gap);
     t.gap_max = std::max(t.gap_max, gap);

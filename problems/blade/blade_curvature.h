@@ -46,9 +46,9 @@ std::vector<SideCurvature> SideCurvatures(const BladeLoftFace& loft, double s0,
 
 // The trailing edge over s in [s0, s1] on the lattice's stations: its gap
 // (m) and the interior angle (degrees) at each of its corners: between the
-// side (its secant over the lattice's te_band) and the trailing-edge segment
-// if blunt, between the sides if sharp (gap below 1e-3 chords). Curvature is
-// undefined there.
+// side's own tangent there and the trailing-edge segment if blunt, between
+// the sides' tangents if sharp (gap below 1e-3 chords; 180 where the section
+// closes smoothly). Curvature is undefined there.
 struct TrailingEdgeCorners {
   double gap_min = 0.0, gap_max = 0.0;
   double angle_min = 0.0, angle_max = 0.0;  // over both corners

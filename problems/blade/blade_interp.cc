@@ -319,6 +319,33 @@ std::vector<double> PeriodicSecondDerivatives(const std::vector<double>& y,
   return m;
 }
 
+std::vector<double> ClampedSecondDerivatives(const std::vector<double>& y,
+                                             double h, double d0, double d1) {
+  // Row 0: h/3 m_0 + h/6 m_1 = (y_1 - y_0) / h - d0; rows 1..n-2 as in the
+  // periodic solve; row n-1 mirrors row 0 with d1. Diagonally dominant.
+  const int n = static_cast<int>(y.size());
+  std::vector<double> m(n, 0.0);
+  if (n < 2) return m;
+  const double a = h / 6.0, b = 2.0 * h / 3.0;
+  std::vector<double> diag(n, b), rhs(n), c(n);
+  diag[0] = diag[n - 1] = h / 3.0;
+  rhs[0] = (y[1] - y[0]) / h - d0;
+  rhs[n - 1] = d1 - (y[n - 1] - y[n - 2]) / h;
+  for (int k = 1; k + 1 < n; ++k) {
+    rhs[k] = (y[k + 1] - 2.0 * y[k] + y[k - 1]) / h;
+  }
+  c[0] = a / diag[0];
+  rhs[0] /= diag[0];
+  for (int i = 1; i < n; ++i) {
+    const double denom = diag[i] - a * c[i - 1];
+    c[i] = a / denom;
+    rhs[i] = (rhs[i] - a * rhs[i - 1]) / denom;
+  }
+  m[n - 1] = rhs[n - 1];
+  for (int i = n - 2; i >= 0; --i) m[i] = rhs[i] - c[i] * m[i + 1];
+  return m;
+}
+
 NaturalSpline::NaturalSpline(const std::vector<double>& x,
                              const std::vector<double>& y)
     : x_(x), y_(y), m_(NaturalSecondDerivatives(x, y)) {

@@ -91,6 +91,12 @@ std::vector<double> NaturalSecondDerivatives(const std::vector<double>& x,
 std::vector<double> PeriodicSecondDerivatives(const std::vector<double>& y,
                                               double h);
 
+// Second derivatives at the knots of the clamped cubic spline through y_k at
+// k h, k = 0..n-1, with first derivatives d0 at the first knot and d1 at the
+// last (tridiagonal solve; linear in y, d0 and d1).
+std::vector<double> ClampedSecondDerivatives(const std::vector<double>& y,
+                                             double h, double d0, double d1);
+
 // The cubic of one spline interval [x0, x0 + h] from end values y0, y1 and
 // second derivatives m0, m1, at t (any t: the cubic is extended). Inline:
 // the lofted surface evaluates it in its innermost loops.

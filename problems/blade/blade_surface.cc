@@ -14,6 +14,19 @@ namespace bladepath {
 namespace {
 
 constexpr int K = BladeSurface::kKnots;
+constexpr int KP = K + 1;  // knots 0..K stored per station
+
+// A closed section that leaves its trailing-edge point in one direction on
+// both sides (within 30 degrees, as a circle does) is one smooth curve and
+// is splined periodically; any other trailing edge is a corner.
+bool SmoothlyClosed(const std::vector<double>& y,
+                    const std::vector<double>& x) {
+  if (std::abs(y[0] - y[K]) > 1e-9) return false;
+  const double ax = x[1] - x[0], ay = y[1] - y[0];
+  const double bx = x[K] - x[K - 1], by = y[K] - y[K - 1];
+  return ax * bx + ay * by >
+         std::cos(M_PI / 6.0) * std::hypot(ax, ay) * std::hypot(bx, by);
+}
 
 Pchip CurvePchip(const SpanCurve& c, const std::string& field) {
   if (c.grid.empty()) throw InputError(field, "missing or empty");
@@ -54,7 +67,7 @@ std::vector<double> BlendedAtKnots(const ArcBlend& blend, double r, double s,
 std::vector<double> Column(const std::vector<double>& grid, int k,
                            int stations) {
   std::vector<double> c(stations);
-  for (int j = 0; j < stations; ++j) c[j] = grid[j * K + k];
+  for (int j = 0; j < stations; ++j) c[j] = grid[j * KP + k];
   return c;
 }
 
@@ -170,8 +183,8 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
     arc = std::make_unique<ArcBlend>(r_knots, airfoils, field + ": airfoils");
   }
 
-  v_.assign(J * K, 0.0);
-  m_.assign(J * K, 0.0);
+  v_.assign(J * KP, 0.0);
+  m_.assign(J * KP, 0.0);
   std::vector<double> gap(J);
   const double h = 2.0 * M_PI / K;
   for (int j = 0; j < J; ++j) {
@@ -183,23 +196,37 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
       for (int k = 0; k <= K; ++k) y[k] = blend[k](r);
     }
     gap[j] = y[0] - y[K];
-    std::vector<double> yhat(K);
-    for (int k = 0; k < K; ++k) yhat[k] = y[k] - gap[j] * (0.5 - double(k) / K);
-    const std::vector<double> m = PeriodicSecondDerivatives(yhat, h);
-    std::copy(yhat.begin(), yhat.end(), v_.begin() + j * K);
-    std::copy(m.begin(), m.end(), m_.begin() + j * K);
+    std::vector<double> yhat(K + 1);
+    for (int k = 0; k <= K; ++k) {
+      yhat[k] = y[k] - gap[j] * (0.5 - double(k) / K);
+    }
+    std::vector<double> m;
+    if (SmoothlyClosed(y, knot_x_)) {
+      m = PeriodicSecondDerivatives(
+          std::vector<double>(yhat.begin(), yhat.end() - 1), h);
+      m.push_back(m.front());
+      yhat[K] = yhat[0];
+    } else {
+      // A trailing-edge corner: each side reaches it with its own finite
+      // slope dy/dx, so y_a(phi) = y(x_a(phi)) has y_a' = 0 there (x_a' = 0):
+      // the spline is clamped to that, not wrapped round the corner.
+      const double d = gap[j] / (2.0 * M_PI);
+      m = ClampedSecondDerivatives(yhat, h, d, d);
+    }
+    std::copy(yhat.begin(), yhat.end(), v_.begin() + j * KP);
+    std::copy(m.begin(), m.end(), m_.begin() + j * KP);
   }
   gap_ = NaturalSpline(stations_, gap);
-  v_ss_.assign(J * K, 0.0);
-  m_ss_.assign(J * K, 0.0);
-  for (int k = 0; k < K; ++k) {
+  v_ss_.assign(J * KP, 0.0);
+  m_ss_.assign(J * KP, 0.0);
+  for (int k = 0; k <= K; ++k) {
     const std::vector<double> a =
         NaturalSecondDerivatives(stations_, Column(v_, k, J));
     const std::vector<double> b =
         NaturalSecondDerivatives(stations_, Column(m_, k, J));
     for (int j = 0; j < J; ++j) {
-      v_ss_[j * K + k] = a[j];
-      m_ss_[j * K + k] = b[j];
+      v_ss_[j * KP + k] = a[j];
+      m_ss_[j * KP + k] = b[j];
     }
   }
   // Orientation from the signed area of the mid-span section.
@@ -245,7 +272,7 @@ namespace {
 Sample1d SpanSample(const std::vector<double>& v, const std::vector<double>& m,
                     int j, int k, double ds, double s) {
   const double s0 = j * ds;
-  const int a = j * K + k, b = (j + 1) * K + k;
+  const int a = j * KP + k, b = (j + 1) * KP + k;
   const double end = s < 0.0 ? 0.0 : (s > 1.0 ? 1.0 : s);
   Sample1d out = CubicOnInterval(s0, ds, v[a], v[b], m[a], m[b], end);
   if (end != s) {
@@ -260,7 +287,7 @@ inline double SpanValue(const std::vector<double>& v,
                         const std::vector<double>& m, int j, int k, double ds,
                         double s) {
   if (s < 0.0 || s > 1.0) return SpanSample(v, m, j, k, ds, s).v;
-  const int a = j * K + k, b = (j + 1) * K + k;
+  const int a = j * KP + k, b = (j + 1) * KP + k;
   return CubicValueOnInterval(j * ds, ds, v[a], v[b], m[a], m[b], s);
 }
 
@@ -274,8 +301,7 @@ Eigen::Vector2d RotT(double c, double s, const Eigen::Vector2d& w) {
 }  // namespace
 
 Eigen::Vector2d BladeSurface::KnotPoint(const Frame& f, int k) const {
-  const int kk = k % K;
-  const double v = SpanValue(v_, v_ss_, f.station, kk, ds_, f.s);
+  const double v = SpanValue(v_, v_ss_, f.station, k, ds_, f.s);
   const double ya = v + f.gap.v * (0.5 - double(k) / K);
   const Eigen::Vector2d w(ya + f.normal_offset.v, knot_x_[k] - f.pitch_axis.v);
   return Eigen::Vector2d(f.ref_x.v, f.ref_y.v) +
@@ -293,19 +319,18 @@ void BladeSurface::KnotPoints(const Frame& f, int stride,
   // loop (the results are the same to the bit:
   // tests/problems/blade/blade_eval_test.cc).
   const int j = f.station;
-  const double* v0 = v_.data() + j * K;
-  const double* v1 = v0 + K;
-  const double* m0 = v_ss_.data() + j * K;
-  const double* m1 = m0 + K;
+  const double* v0 = v_.data() + j * KP;
+  const double* v1 = v0 + KP;
+  const double* m0 = v_ss_.data() + j * KP;
+  const double* m1 = m0 + KP;
   const double b = (s - j * ds_) / ds_, a = 1.0 - b;
   const double ca = a * a * a - a, cb = b * b * b - b;
   const double gap = f.gap.v, pitch = f.pitch_axis.v, chord = f.chord.v;
   const double normal = f.normal_offset.v;
   const double ct = f.cos_t, st = f.sin_t, rx = f.ref_x.v, ry = f.ref_y.v;
   for (int k = 0, i = 0; k <= K; k += stride, ++i) {
-    const int kk = k % K;
     const double v =
-        a * v0[kk] + b * v1[kk] + (ca * m0[kk] + cb * m1[kk]) * ds_ * ds_ / 6.0;
+        a * v0[k] + b * v1[k] + (ca * m0[k] + cb * m1[k]) * ds_ * ds_ / 6.0;
     const double w0 = v + gap * (0.5 - double(k) / K) + normal;
     const double w1 = knot_x_[k] - pitch;
     out[i] = Eigen::Vector2d(rx + chord * (ct * w0 + st * w1),
@@ -317,7 +342,7 @@ BladeSurface::Section BladeSurface::Eval(double phi, const Frame& f) const {
   const double s = f.s;
   const double h = 2.0 * M_PI / K;
   const int k = std::clamp(static_cast<int>(std::floor(phi / h)), 0, K - 1);
-  const int k1 = (k + 1) % K;
+  const int k1 = k + 1;
   const int j = f.station;
   const Sample1d v0 = SpanSample(v_, v_ss_, j, k, ds_, s);
   const Sample1d v1 = SpanSample(v_, v_ss_, j, k1, ds_, s);
@@ -380,7 +405,7 @@ BladeSurface::Curve BladeSurface::EvalCurve(double phi, const Frame& f) const {
   const double s = f.s;
   const double h = 2.0 * M_PI / K;
   const int k = std::clamp(static_cast<int>(std::floor(phi / h)), 0, K - 1);
-  const int k1 = (k + 1) % K;
+  const int k1 = k + 1;
   const int j = f.station;
   const double v0 = SpanValue(v_, v_ss_, j, k, ds_, s);
   const double v1 = SpanValue(v_, v_ss_, j, k1, ds_, s);

@@ -18,7 +18,10 @@ namespace bladepath {
 // x_a(phi) = (1 + cos phi) / 2 (phi in [0, 2 pi]: trailing edge over the
 // suction side to the leading edge at phi = pi and back over the pressure side)
 // and y_a(phi, s) = yhat(phi, s) + g(s) (1/2 - phi / 2 pi): g is the
-// trailing-edge gap, yhat a periodic cubic spline in phi. Every span quantity
+// trailing-edge gap, yhat a cubic spline in phi on [0, 2 pi], periodic where
+// the section closes smoothly (a circle) and otherwise clamped to y_a' = 0 at
+// both ends (each side's own tangent at its trailing-edge corner: the spline
+// is not wrapped round a corner). Every span quantity
 // is a natural cubic spline over the stations, so the surface is C2 in (phi,
 // s); a straight segment closes each section's blunt trailing edge. The
 // section's plane (Plane) places q in the blade frame: windIO 1.x (and shapes
@@ -128,8 +131,9 @@ class BladeSurface {
   // windIO 2.x: M = Ry(tilt_y) Rx(tilt_x) Rz(roll), angles splined.
   bool tilted_ = false, rolled_ = false;  // rolled_: some roll is not 0
   NaturalSpline tilt_x_, tilt_y_, roll_;
-  // Per station j and knot k (index j * kKnots + k): yhat, its periodic
-  // second derivative in phi, and the span second derivatives of both.
+  // Per station j and knot k = 0..kKnots (index j * (kKnots + 1) + k):
+  // yhat, its second derivative in phi, and the span second derivatives of
+  // both.
   std::vector<double> v_, m_, v_ss_, m_ss_;
   double orientation_ = 1.0;
   double margin_ = kMargin;

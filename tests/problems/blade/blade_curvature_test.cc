@@ -116,17 +116,17 @@ TEST_P(AnalyticSectionTest, Naca0012MatchesItsClosedForm) {
   EXPECT_LE(e.along, 1e-6);
 }
 
-// Trailing edges are reported as corners: a circle closes smoothly (the
-// sides' secants over the last 1 % meet at 180 - 2 asin(0.1) = 168.52
-// degrees), NACA 0012's blunt edge of 2 y_t(1) = 0.00252 chords meets each
-// side at about a right angle.
+// Trailing edges are reported as corners: a circle closes smoothly (its
+// sides' tangents meet at 180 degrees), NACA 0012's blunt edge of 2 y_t(1) =
+// 0.00252 chords meets each side at 90 degrees plus the side's slope angle
+// there, atan(0.14) = 7.99 degrees (y_t'(1) = -0.1403).
 TEST_P(AnalyticSectionTest, TrailingEdgesAreCorners) {
   const auto circle = Loft(Prism(Ellipse(0.5, 120), 2.6, GetParam()));
   const TrailingEdgeCorners c =
       TrailingEdgeCornersOf(*circle, 0.2, 0.8, CurvatureLattice{});
   EXPECT_TRUE(c.sharp_somewhere);
-  EXPECT_NEAR(c.angle_min, 168.52, 0.05);
-  EXPECT_NEAR(c.angle_max, 168.52, 0.05);
+  EXPECT_NEAR(c.angle_min, 180.0, 0.05);
+  EXPECT_NEAR(c.angle_max, 180.0, 0.05);
   EXPECT_LE(c.gap_max, 1e-9);
   const auto naca =
       Loft(Prism(testing::Naca("naca0012", 0.0, 0.4, 0.12), 2.0, GetParam()));
@@ -134,8 +134,8 @@ TEST_P(AnalyticSectionTest, TrailingEdgesAreCorners) {
       TrailingEdgeCornersOf(*naca, 0.2, 0.8, CurvatureLattice{});
   EXPECT_FALSE(n.sharp_somewhere);
   EXPECT_NEAR(n.gap_min, 2.0 * 0.00252, 1e-4);
-  EXPECT_GT(n.angle_min, 80.0);
-  EXPECT_LT(n.angle_max, 100.0);
+  EXPECT_NEAR(n.angle_min, 97.99, 0.2);
+  EXPECT_NEAR(n.angle_max, 97.99, 0.2);
 }
 
 INSTANTIATE_TEST_SUITE_P(WindioVersions, AnalyticSectionTest,
