@@ -156,6 +156,16 @@ ArcBlend::ArcBlend(const std::vector<double>& r,
     for (size_t i = 0; i < r.size(); ++i) {
       xs[i] = x_of_tau_[i](t);
       ys[i] = y_of_tau_[i](t);
+      // A sharp trailing edge given as one point stays one point (smoothed,
+      // its two ends move apart by up to the rounding): both ends take their
+      // mean, as AirfoilAtKnots does.
+      const AirfoilShape& a = *airfoils[i];
+      const bool ends = t == tau_.front() || t == tau_.back();
+      if (ends && a.x.front() == a.x.back() && a.y.front() == a.y.back()) {
+        const double t0 = tau_.front(), t1 = tau_.back();
+        xs[i] = 0.5 * (x_of_tau_[i](t0) + x_of_tau_[i](t1));
+        ys[i] = 0.5 * (y_of_tau_[i](t0) + y_of_tau_[i](t1));
+      }
     }
     x_of_r_.emplace_back(r_, xs);
     y_of_r_.emplace_back(r_, ys);

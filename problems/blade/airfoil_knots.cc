@@ -217,19 +217,8 @@ OutlineCurve OutlineOf(const std::vector<double>& t,
              std::cos(kPi / 6.0) * std::hypot(ax, ay) * std::hypot(bx, by);
   }
   if (!smooth) {
-    if (!closed) {
-      return {CubicSpline::Smoothing(t, x, sx),
-              CubicSpline::Smoothing(t, y, sy), t, x};
-    }
-    // A sharp trailing edge: both ends are its one point, so they are held
-    // there (smoothed apart, the sides could cross at the corner).
-    auto bounds = [&](double b) {
-      std::vector<double> v(n, b);
-      v.front() = v.back() = 1e-6 * b;
-      return v;
-    };
-    return {CubicSpline::Smoothing(t, x, bounds(sx)),
-            CubicSpline::Smoothing(t, y, bounds(sy)), t, x};
+    return {CubicSpline::Smoothing(t, x, sx), CubicSpline::Smoothing(t, y, sy),
+            t, x};
   }
   OutlineCurve polar;
   if (PolarSmoothed(t, x, y, sx, sy, &polar)) return polar;
@@ -292,6 +281,12 @@ std::vector<double> AirfoilAtKnots(const AirfoilShape& a, int knots,
   std::vector<double> out(knots + 1);
   out[0] = sy(t.front());
   out[knots] = sy(t.back());
+  // A sharp trailing edge given as one point stays one point: smoothed, its
+  // two ends move apart by up to the rounding (and may cross), so both take
+  // their mean, which is within the rounding of the given point.
+  if (a.x.front() == a.x.back() && a.y.front() == a.y.back()) {
+    out[0] = out[knots] = 0.5 * (out[0] + out[knots]);
+  }
   for (int k = 1; k < knots; ++k) {
     if (2 * k == knots) {
       out[k] = sy(t_nose);

@@ -87,17 +87,17 @@ TrailingEdgeCorners TrailingEdgeCornersOf(const BladeLoftFace& loft, double s0,
     const BladeSurface::Frame f = S.SpanFrame(s);
     const BladeSurface::Curve a = S.EvalCurve(0.0, f);        // suction
     const BladeSurface::Curve b = S.EvalCurve(2.0 * kPi, f);  // pressure
-    // Each side's own tangent at its corner, pointing into the side: p_phi,
-    // or where the spline is clamped at a corner (p_phi = 0 there, x_a' = 0)
-    // p_phi_phi, the direction p leaves the corner in.
-    auto into = [&](const BladeSurface::Curve& c, double sign) {
-      const Eigen::Vector2d d = c.p_f.norm() > 1e-9 * f.chord.v
-                                    ? Eigen::Vector2d(sign * c.p_f)
-                                    : c.p_ff;
-      return Eigen::Vector2d(d.normalized());
-    };
-    const Eigen::Vector2d into_a = into(a, 1.0);
-    const Eigen::Vector2d into_b = into(b, -1.0);
+    // Each side's own direction from its corner: the secant over an eighth
+    // of the first knot interval (where the spline is clamped, p_phi = 0 at
+    // the corner and the side leaves it along p_phi_phi, the secant's
+    // direction to O(phi^2)). Between a periodic and a clamped station the
+    // span splines leave a tiny p_phi at the corner, a turn over phi ~
+    // |p_phi| / |p_phi_phi| (1e-5 at s = 0.186 on IEA-15 2.0) that the
+    // secant steps over.
+    const double step = BladeSurface::KnotPhi(1) / 8.0;
+    const Eigen::Vector2d into_a = (S.EvalCurve(step, f).p - a.p).normalized();
+    const Eigen::Vector2d into_b =
+        (S.EvalCurve(2.0 * kPi - step, f).p - b.p).normalized();
     const double gap = (a.p - b.p).norm();
     t.gap_min = std::min(t.gap_min, gap);
     t.gap_max = std::max(t.gap_max, gap);

@@ -46,9 +46,11 @@ std::vector<SideCurvature> SideCurvatures(const BladeLoftFace& loft, double s0,
 
 // The trailing edge over s in [s0, s1] on the lattice's stations: its gap
 // (m) and the interior angle (degrees) at each of its corners: between the
-// side's own tangent there and the trailing-edge segment if blunt, between
-// the sides' tangents if sharp (gap below 1e-3 chords; 180 where the section
-// closes smoothly). Curvature is undefined there.
+// side's direction from it (its secant over an eighth of the first knot
+// interval, the side's tangent to O(phi^2)) and the trailing-edge segment
+// if blunt, between the sides if sharp (gap below 1e-3 chords; a section
+// that closes smoothly reads 180 - 360 / 2048 = 179.82). Curvature is
+// undefined there.
 struct TrailingEdgeCorners {
   double gap_min = 0.0, gap_max = 0.0;
   double angle_min = 0.0, angle_max = 0.0;  // over both corners

@@ -160,16 +160,19 @@ TEST(NacaCurvature, FullPrecisionWithinOnePercentToTheTrailingEdge) {
 // 0.95 for d = 6, 5, 4, against NACA's 0.15 per chord there): no spline
 // through or near the points can tell it from the shape. The loft adds no
 // error beyond it: its worst error stays within 5 q / dx^2 on every side and
-// case. The closed edge at four decimals is left out: its printed sides
-// touch (y rounds to 0 on both) within 3e-4 chords of the trailing edge.
+// case. A closed edge stays one point under the smoothing (its sides
+// would otherwise cross there by up to the rounding).
 TEST(NacaCurvature, RoundedErrorIsTheRoundingsNoise) {
   for (const Case& c : kCases) {
     for (int decimals : {6, 5, 4}) {
-      if (decimals == 4 && c.naca.a4 < -0.102) continue;
-      const Worst w = Compare(c.naca, decimals, 1, 0.02, 0.95);
-      std::printf("%s, %d decimals: worst %.3g %% (x_c %.3f), %.2f q/dx^2\n",
-                  c.name, decimals, 100.0 * w.relative, w.x_c, w.noise);
-      EXPECT_LE(w.noise, 5.0) << c.name << ", " << decimals << " decimals";
+      for (int major : {1, 2}) {
+        const Worst w = Compare(c.naca, decimals, major, 0.02, 0.95);
+        std::printf(
+            "%s, %d decimals, windIO %d: worst %.3g %% (x_c %.3f), "
+            "%.2f q/dx^2\n",
+            c.name, decimals, major, 100.0 * w.relative, w.x_c, w.noise);
+        EXPECT_LE(w.noise, 5.0) << c.name << ", " << decimals << " decimals";
+      }
     }
   }
 }

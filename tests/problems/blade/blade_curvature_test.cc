@@ -117,16 +117,17 @@ TEST_P(AnalyticSectionTest, Naca0012MatchesItsClosedForm) {
 }
 
 // Trailing edges are reported as corners: a circle closes smoothly (its
-// sides' tangents meet at 180 degrees), NACA 0012's blunt edge of 2 y_t(1) =
-// 0.00252 chords meets each side at 90 degrees plus the side's slope angle
-// there, atan(0.14) = 7.99 degrees (y_t'(1) = -0.1403).
+// sides' secants over phi = h / 8, h = 2 pi / 256, each turn by h / 16 from
+// the tangent, so they meet at 180 - 360 / 2048 = 179.82 degrees), NACA
+// 0012's blunt edge of 2 y_t(1) = 0.00252 chords meets each side at 90
+// degrees plus the side's slope angle there, atan(0.1403) = 7.99 degrees.
 TEST_P(AnalyticSectionTest, TrailingEdgesAreCorners) {
   const auto circle = Loft(Prism(Ellipse(0.5, 120), 2.6, GetParam()));
   const TrailingEdgeCorners c =
       TrailingEdgeCornersOf(*circle, 0.2, 0.8, CurvatureLattice{});
   EXPECT_TRUE(c.sharp_somewhere);
-  EXPECT_NEAR(c.angle_min, 180.0, 0.05);
-  EXPECT_NEAR(c.angle_max, 180.0, 0.05);
+  EXPECT_NEAR(c.angle_min, 180.0 - 360.0 / 2048.0, 0.01);
+  EXPECT_NEAR(c.angle_max, 180.0 - 360.0 / 2048.0, 0.01);
   EXPECT_LE(c.gap_max, 1e-9);
   const auto naca =
       Loft(Prism(testing::Naca("naca0012", 0.0, 0.4, 0.12), 2.0, GetParam()));
