@@ -22,6 +22,18 @@ constexpr int kStride = 4;  // knots between in-plane coarse samples
 // Inward normal of a unit tangent t for the section's orientation o.
 Vec2 Inward(double o, const Vec2& t) { return o * Vec2(t.y(), -t.x()); }
 
+// At a trailing-edge corner where the phi spline is clamped, p_phi = 0: the
+// side leaves the corner (phi = 0) or reaches it (2 pi) along p_phi_phi.
+bool ClampedCorner(const Vec2& p_f, const Vec2& p_ff) {
+  return p_f.norm() <= 1e-6 * p_ff.norm();
+}
+
+// The side's unit tangent (phi increasing) at its corner at phi = 0 or 2 pi.
+Vec2 CornerTangent(const Vec2& p_f, const Vec2& p_ff, bool at_end) {
+  if (!ClampedCorner(p_f, p_ff)) return p_f.normalized();
+  return (at_end ? -p_ff : p_ff).normalized();
+}
+
 // d/dx of the unit vector v / |v| given dv/dx.
 Vec2 UnitDerivative(const Vec2& unit, double norm, const Vec2& dv) {
   return (dv - unit * unit.dot(dv)) / norm;
@@ -120,8 +132,18 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(
       *dde = sec.p_f.squaredNorm() + r2.dot(sec.p_ff);
       return r2.dot(sec.p_f);
     };
+    // e' at the bracket's ends; at a clamped corner e' = 0 there, and its
+    // sign just inside is that of +-(p - q) . p_phi_phi.
+    auto end_slope = [&](double phi) {
+      const BladeSurface::Curve sec = S.EvalCurve(phi, frame);
+      const Vec2 r2 = sec.p - q;
+      if ((phi == 0.0 || phi == kTwoPi) && ClampedCorner(sec.p_f, sec.p_ff)) {
+        return (phi == 0.0 ? 1.0 : -1.0) * r2.dot(sec.p_ff);
+      }
+      return r2.dot(sec.p_f);
+    };
     double dd;
-    const double g_lo = de(lo, &dd), g_hi = de(hi, &dd);
+    const double g_lo = end_slope(lo), g_hi = end_slope(hi);
     double phi;
     if (g_lo >= 0.0 && g_hi <= 0.0) {  // two endpoint minima: take both
       for (double e : {lo, hi}) {
@@ -169,10 +191,13 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(
     if (tau > 0.0 && tau < 1.0) {
       consider(Kind::kSegment, tau, (b + tau * d - q).norm());
     }
-    if (out.kind == Kind::kSide && out.t == 0.0)
-      out.kind = Kind::kCornerSuction;
-    if (out.kind == Kind::kSide && out.t == kTwoPi) {
-      out.kind = Kind::kCornerPressure;
+  }
+  // A hit on a corner is the corner's: always where the edge is blunt, and
+  // at a sharp edge where the spline is clamped (p_phi = 0, no side normal).
+  if (out.kind == Kind::kSide && (out.t == 0.0 || out.t == kTwoPi)) {
+    const BladeSurface::Curve c = S.EvalCurve(out.t, frame);
+    if (blunt || ClampedCorner(c.p_f, c.p_ff)) {
+      out.kind = out.t == 0.0 ? Kind::kCornerSuction : Kind::kCornerPressure;
     }
   }
   return out;
@@ -232,9 +257,15 @@ BladeLoftFace::PlaneJet BladeLoftFace::ComputeInPlane(
       const Vec2 r = q - c.p;
       const double d = r.norm();
       // A convex corner: outside unless q is on the inner side of both the
-      // side's and the segment's normals.
-      const Vec2 tn = Inward(o, c.p_f.normalized());
-      const Vec2 sn = Inward(o, (ca.p - cb.p).normalized());
+      // side's and the segment's normals (at a sharp edge, of both sides').
+      const bool at_end = hit.kind == Kind::kCornerPressure;
+      const Vec2 tn = Inward(o, CornerTangent(c.p_f, c.p_ff, at_end));
+      const Vec2 seg = ca.p - cb.p;
+      const Vec2 sn =
+          seg.squaredNorm() > 1e-24 * S.max_chord() * S.max_chord()
+              ? Inward(o, seg.normalized())
+              : Inward(o, at_end ? CornerTangent(ca.p_f, ca.p_ff, false)
+                                 : CornerTangent(cb.p_f, cb.p_ff, true));
       const double sign = (r.dot(tn) > 0.0 && r.dot(sn) > 0.0) ? 1.0 : -1.0;
       if (d > 0.0) {
         const Vec2 e = r / d;

@@ -146,7 +146,11 @@ std::vector<BladeLoftFace::Candidate> BladeLoftFace::Starts(
   if (hit.kind == Kind::kCornerPressure) c.a = kTwoPi;
   best = (CandidatePoint(c) - p).norm();
   starts.push_back(c);
-  if (hit.kind == Kind::kCornerSuction || hit.kind == Kind::kCornerPressure) {
+  const bool corner =
+      hit.kind == Kind::kCornerSuction || hit.kind == Kind::kCornerPressure;
+  // The trailing-edge strip next to a corner, unless the edge is sharp.
+  if (corner && (S.Eval(0.0, frame).p - S.Eval(kTwoPi, frame).p).norm() >
+                    1e-12 * S.max_chord()) {
     starts.push_back({true, hit.kind == Kind::kCornerSuction ? 1.0 : 0.0, sp});
   }
   // Coarse grid: only stations within the bound in z can be nearer.
