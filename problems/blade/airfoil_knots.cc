@@ -281,6 +281,12 @@ std::vector<double> AirfoilAtKnots(const AirfoilShape& a, int knots,
   std::vector<double> out(knots + 1);
   out[0] = sy(t.front());
   out[knots] = sy(t.back());
+  // A sharp trailing edge given as one point stays one point: smoothed, its
+  // two ends move apart by up to the rounding (and may cross), so both take
+  // their mean, which is within the rounding of the given point.
+  if (a.x.front() == a.x.back() && a.y.front() == a.y.back()) {
+    out[0] = out[knots] = 0.5 * (out[0] + out[knots]);
+  }
   for (int k = 1; k < knots; ++k) {
     if (2 * k == knots) {
       out[k] = sy(t_nose);

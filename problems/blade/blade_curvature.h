@@ -46,8 +46,10 @@ std::vector<SideCurvature> SideCurvatures(const BladeLoftFace& loft, double s0,
 
 // The trailing edge over s in [s0, s1] on the lattice's stations: its gap
 // (m) and the interior angle (degrees) at each of its corners: between the
-// side (its secant over the lattice's te_band) and the trailing-edge segment
-// if blunt, between the sides if sharp (gap below 1e-3 chords). Curvature is
+// side's direction from it (its secant over an eighth of the first knot
+// interval, the side's tangent to O(phi^2)) and the trailing-edge segment
+// if blunt, between the sides if sharp (gap below 1e-3 chords; a section
+// that closes smoothly reads 180 - 360 / 2048 = 179.82). Curvature is
 // undefined there.
 struct TrailingEdgeCorners {
   double gap_min = 0.0, gap_max = 0.0;
