@@ -2,7 +2,8 @@
 # metrics and the solver interface. Real blades are problems/blade/.
 add_library(bladepath_problems
   json_fields.cc face.cc solid.cc solid_boundary.cc solids.cc solid_registry.cc
-  problem.cc metrics.cc solver.cc budget.cc result_io.cc robot.cc robot_metrics.cc)
+  problem.cc metrics.cc solver.cc budget.cc result_io.cc robot.cc robot_metrics.cc
+  robot_depth.cc)
 add_library(bladepath::problems ALIAS bladepath_problems)
 set_target_properties(bladepath_problems PROPERTIES EXPORT_NAME problems)
 target_include_directories(bladepath_problems PUBLIC

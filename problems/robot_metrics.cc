@@ -8,6 +8,7 @@
 
 #include "problems/metrics.h"
 #include "problems/problem.h"
+#include "problems/robot_depth.h"
 
 namespace bladepath {
 namespace {
@@ -182,6 +183,7 @@ double FootDeviation(const Solid& solid, const Vec3& p, double radius,
 }
 
 double SegmentDepth(const Solid& solid, const Vec3& a, const Vec3& b) {
+  if (AllQuadricFaces(solid)) return QuadricChordDepth(solid, a, b).depth;
   const Vec3 d = b - a;
   const auto depth = [&](double t) { return solid.Penetration(a + t * d); };
   double best = 0.0;

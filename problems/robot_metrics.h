@@ -61,10 +61,12 @@ double FootSampleDeviation(const Solid& solid, const Vec3& p, double rho,
 // gradient of the nearest face there.
 Vec3 OutwardNormal(const Solid& solid, const Vec3& p);
 
-// The largest Solid::Penetration along the segment [a, b]: 33 even samples,
-// then golden section in the interval around the deepest. An estimate from
-// below; exact where the depth is unimodal about a sample's bracket (a
-// chord of a cylinder: R minus its midpoint's distance from the axis).
+// The largest Solid::Penetration along the segment [a, b]. On a solid of
+// quadric faces QuadricChordDepth's certified upper bound (robot_depth.h),
+// within 1e-13 m of the maximum. Otherwise (a lofted blade) sampled: 33 even
+// samples, then golden section in the interval around the deepest, an
+// estimate from below, exact where the depth is unimodal about a sample's
+// bracket.
 double SegmentDepth(const Solid& solid, const Vec3& a, const Vec3& b);
 
 RobotMetrics ComputeRobotMetrics(const Solid& solid, const Robot& robot,

@@ -1,15 +1,27 @@
 #include "solvers/constraints/clearance.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <utility>
 
+#include "problems/robot_depth.h"
+
 namespace bladepath::constraints {
+
+namespace {
+// Two faces' distances this close at the deepest point are an edge's tie.
+constexpr double kTieDistance = 1e-6;  // m
+}  // namespace
 
 ClearanceSet::ClearanceSet(const Solid& solid,
                            const Eigen::Ref<const Path>& path, double clearance,
                            bool prune, const std::vector<int>* keep)
-    : solid_(&solid), clearance_(clearance) {
+    : solid_(&solid),
+      clearance_(clearance),
+      exact_(AllQuadricFaces(solid)),
+      screened_(!prune),
+      samples_(exact_ ? 1 : 3) {
   std::vector<double> depths;
   ChooseFaces(path, &faces_, &depths);
   const bool kept = keep != nullptr && keep->size() == faces_.size();
@@ -28,6 +40,7 @@ std::vector<int> ClearanceSet::choices() const {
 }
 
 int ClearanceSet::Update(const Eigen::Ref<const Path>& path) {
+  if (exact_) return 0;  // the rows find their faces themselves
   std::vector<int> faces;
   std::vector<double> depths;
   ChooseFaces(path, &faces, &depths);
@@ -45,11 +58,16 @@ void ClearanceSet::ChooseFaces(const Eigen::Ref<const Path>& path,
   const int steps = static_cast<int>(path.rows()) - 1;
   faces->clear();
   depths->clear();
-  faces->reserve(kSamples * std::max(steps, 0));
-  depths->reserve(kSamples * std::max(steps, 0));
+  faces->reserve(samples_ * std::max(steps, 0));
+  depths->reserve(samples_ * std::max(steps, 0));
   for (int i = 0; i < steps; ++i) {
     const Vec3 a = path.row(i).transpose();
     const Vec3 b = path.row(i + 1).transpose();
+    if (exact_) {
+      faces->push_back(1);
+      depths->push_back(QuadricChordDepth(solid, a, b).depth);
+      continue;
+    }
     for (double t : kClearanceSamples) {
       const Vec3 q = (1.0 - t) * a + t * b;
       int best = 0;
@@ -68,9 +86,56 @@ void ClearanceSet::ChooseFaces(const Eigen::Ref<const Path>& path,
   }
 }
 
+RowEval ClearanceSet::EvaluateExact(const Vec3* points,
+                                    bool derivatives) const {
+  // Ceres's rows (screened_) stop once the bound is within the clearance:
+  // the penalty and its gradient are zero there.
+  const ChordDepth cd = QuadricChordDepth(
+      *solid_, points[0], points[1],
+      screened_ ? clearance_ : -std::numeric_limits<double>::infinity());
+  RowEval e;
+  e.value = cd.depth - clearance_;
+  if (!derivatives || !(cd.lower > 0.0)) return e;  // outside: flat
+  if (screened_ && e.value <= 0.0) return e;
+  const Vec3 d = points[1] - points[0];
+  const Vec3 q = points[0] + cd.t * d;
+  // Each face's distance at q and its gradient, the two nearest kept.
+  struct Near {
+    double dist;
+    Vec3 n;
+  };
+  Near best[2] = {{std::numeric_limits<double>::infinity(), Vec3::Zero()},
+                  {std::numeric_limits<double>::infinity(), Vec3::Zero()}};
+  for (int m = 0; m < solid_->num_faces(); ++m) {
+    Vec3 x;
+    if (!solid_->face(m).NearestSurfacePoint(q, &x)) continue;
+    const Near n{(q - x).norm(), (q - x).normalized()};
+    if (n.dist < best[0].dist) {
+      best[1] = best[0];
+      best[0] = n;
+    } else if (n.dist < best[1].dist) {
+      best[1] = n;
+    }
+  }
+  const auto one_face = [&](const Vec3& n) {
+    Vec6 g;
+    g << (1.0 - cd.t) * n, cd.t * n;
+    return g;
+  };
+  const double sa = best[0].n.dot(d), sb = best[1].n.dot(d);
+  if (best[1].dist - best[0].dist <= kTieDistance && sa * sb < 0.0) {
+    e.gradient =
+        (sa * one_face(best[1].n) - sb * one_face(best[0].n)) / (sa - sb);
+  } else {
+    e.gradient = one_face(best[0].n);
+  }
+  return e;
+}
+
 RowEval ClearanceSet::Evaluate(int row, const Vec3* points,
                                bool derivatives) const {
-  const double t = kClearanceSamples[rows_[row] % kSamples];
+  if (exact_) return EvaluateExact(points, derivatives);
+  const double t = kClearanceSamples[rows_[row] % samples_];
   const Vec3 q = (1.0 - t) * points[0] + t * points[1];
   const Face& f = solid_->face(faces_[rows_[row]]);
   const Vec3 grad = f.Gradient(q);

@@ -15,6 +15,9 @@ constexpr double kDifferenceStep = 1e-7;  // m
 constexpr FootSampling kSetSampling = {16, 0};
 // A screen is reused while its footprint stays this many foot radii away.
 constexpr double kScreenReuse = 0.1;
+// An exact value inside the bound is reused within this fraction of its
+// margin (foot.h).
+constexpr double kExactReuse = 0.5;
 }  // namespace
 
 FootSet::FootSet(const Solid& solid, const Eigen::Ref<const Path>& path,
@@ -35,7 +38,8 @@ FootSet::FootSet(const Solid& solid, const Eigen::Ref<const Path>& path,
     }
   }
   if (screened_) {
-    cache_.assign(rows_.size(), {Vec3::Zero(), std::nan("")});
+    cache_.assign(rows_.size(),
+                  {Vec3::Zero(), std::nan(""), Vec3::Zero(), std::nan("")});
   }
 }
 
@@ -66,16 +70,32 @@ RowEval FootSet::Evaluate(int row, const Vec3* points, bool derivatives) const {
     ScreenCache& c = cache_[row];
     if (!(std::isfinite(c.value) &&
           (points[0] - c.at).norm() < kScreenReuse * foot_radius_)) {
-      c = {points[0], Screen(points[0])};
+      c = {points[0], Screen(points[0]), Vec3::Zero(), std::nan("")};
     }
     const double screen = c.value;
     if (screen < kFootPruneFraction * foot_tolerance_) {
       e.value = screen;  // well inside the bound: no gradient needed
       return e;
     }
+    // An exact value inside the bound stands while the footprint has moved
+    // less than half its margin (a sample's deviation changes at most as
+    // fast as the footprint moves): the residual is zero either way.
+    if (std::isfinite(c.exact) &&
+        (points[0] - c.exact_at).norm() <
+            kExactReuse * (foot_tolerance_ - c.exact)) {
+      e.value = c.exact;
+      return e;
+    }
   }
   FootSample at;
   e.value = FootDeviation(*solid_, points[0], foot_radius_, &at, kSetSampling);
+  if (screened_) {
+    ScreenCache& c = cache_[row];
+    c.exact_at = points[0];
+    c.exact = e.value < foot_tolerance_ ? e.value : std::nan("");
+    // Inside the bound a penalty residual is zero, its gradient unused.
+    if (e.value <= foot_tolerance_) return e;
+  }
   if (!derivatives) return e;
   for (int k = 0; k < 3; ++k) {
     Vec3 plus = points[0], minus = points[0];

@@ -37,6 +37,13 @@ namespace bladepath::constraints {
 // Each row's screen is cached and reused while its footprint stays within
 // 0.1 foot_radius of where it was taken (the curvature barely changes over
 // 5 mm of a blade; a projection there costs ~10 us, every Ceres evaluation).
+// Above the screen's fraction, an exact value below foot_tolerance is kept
+// with its footprint and returned (zero gradient) while the footprint has
+// moved less than half its margin foot_tolerance - value: a rim sample's
+// deviation moves with the footprint at most about as fast (slope 1: the
+// distance off the part where the disc overhangs an edge, less on a face),
+// so the row stays inside its bound, where its penalty is zero. Inside the
+// bound the gradient (central differences) is not taken either.
 // Either way the metric, not the screen, judges the result.
 inline constexpr double kFootPruneFraction = 0.5;
 
@@ -68,6 +75,11 @@ class FootSet final : public ConstraintSet {
   struct ScreenCache {
     Vec3 at;
     double value;
+    // The last exact value below foot_tolerance and where it was taken
+    // (NaN: none), reused while the footprint moves less than half the
+    // margin foot_tolerance - exact.
+    Vec3 exact_at;
+    double exact;
   };
   mutable std::vector<ScreenCache> cache_;  // per row, when screened_
   std::vector<int> rows_;                   // the waypoints that have a row

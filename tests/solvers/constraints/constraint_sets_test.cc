@@ -61,8 +61,38 @@ TEST(ConstraintSets, ReachDerivativesMatchFiniteDifferences) {
   EXPECT_EQ(set.num_rows(), 4);
 }
 
+// Central differences of an exact clearance row's value (a Gauss-Newton
+// row: no Hessian to check). The value is a branch and bound's, converged to
+// 1e-13 m, so the step is wider than ExpectDerivatives'.
+void ExpectClearanceGradient(const ConstraintSet& set, int row,
+                             const Vec3* points) {
+  const RowEval e = set.Evaluate(row, points, true);
+  EXPECT_TRUE(e.hessian.isZero());
+  const double h = 1e-5;
+  for (int k = 0; k < 6; ++k) {
+    Vec3 plus[2] = {points[0], points[1]};
+    Vec3 minus[2] = {points[0], points[1]};
+    plus[k / 3][k % 3] += h;
+    minus[k / 3][k % 3] -= h;
+    const double fd = (set.Evaluate(row, plus, false).value -
+                       set.Evaluate(row, minus, false).value) /
+                      (2 * h);
+    // The gradient is taken at the deepest sample, within the branch and
+    // bound's last width of t*: to about 1e-6.
+    EXPECT_NEAR(e.gradient[k], fd, 1e-6) << "row " << row << " d/dx" << k;
+  }
+}
+
+// Ipopt's form of the clearance set (pruned, every step kept): exact values
+// and gradients (Ceres's stops at the clearance, where its penalty is zero).
+constraints::ClearanceSet ExactClearance(const Solid& solid, const Path& path,
+                                         double clearance) {
+  const std::vector<int> all(path.rows() - 1, 1);
+  return constraints::ClearanceSet(solid, path, clearance, true, &all);
+}
+
 TEST(ConstraintSets, ClearanceDerivativesMatchFiniteDifferences) {
-  // Cylinder R = 1 (a quadric: the Hessian is exact); a chord inside it.
+  // Unit cylinder (quadric faces: the exact rows), chords inside it.
   const Problem p = Cylinder(0.8, 4,
                              {{"step_max", 1.0},
                               {"foot_radius", 0.05},
@@ -70,23 +100,67 @@ TEST(ConstraintSets, ClearanceDerivativesMatchFiniteDifferences) {
                               {"clearance", 0.02}});
   Path path(4, 3);
   path << 1.0, 0.0, 0.5, 0.8, 0.5, 0.55, 0.4, 0.85, 0.6, 0.0, 1.0, 0.5;
-  const constraints::ClearanceSet set(*p.solid, path, 0.02);
-  ASSERT_EQ(set.num_rows(), 9);
+  const constraints::ClearanceSet set = ExactClearance(*p.solid, path, 0.02);
+  ASSERT_TRUE(set.exact());
+  ASSERT_EQ(set.num_rows(), 3);
   for (int row = 0; row < set.num_rows(); ++row) {
     const int i = set.first_waypoint(row);
+    EXPECT_EQ(i, row);
     const Vec3 pts[2] = {path.row(i).transpose(), path.row(i + 1).transpose()};
-    ExpectDerivatives(set, row, pts, 1e-6);
+    ExpectClearanceGradient(set, row, pts);
+    // The row is the metric's chord depth less the clearance.
+    EXPECT_EQ(set.Evaluate(row, pts, false).value,
+              SegmentDepth(*p.solid, pts[0], pts[1]) - 0.02);
+    // Ceres's form: an upper bound of it, within the clearance or equal.
+    const constraints::ClearanceSet ceres(*p.solid, path, 0.02);
+    const double v = ceres.Evaluate(row, pts, false).value;
+    EXPECT_GE(v, set.Evaluate(row, pts, false).value);
+    EXPECT_TRUE(v <= 0.0 || v == set.Evaluate(row, pts, false).value);
   }
-  // The lateral face (0) holds every sample; its value is F - c |grad F|
-  // with F = R^2 - r^2: at radius r, (1 - r^2) - 0.02 * 2 r.
-  const Vec3 pts[2] = {path.row(0).transpose(), path.row(1).transpose()};
-  const Vec3 q = 0.5 * (pts[0] + pts[1]);
-  const double r = q.head<2>().norm();
-  EXPECT_EQ(set.face(1), 0);
-  EXPECT_NEAR(set.Evaluate(1, pts, false).value, 1 - r * r - 0.04 * r, 1e-14);
+  // The middle chord's closest approach to the axis lies between its ends:
+  // its depth is 1 minus |a x b|_z / |b - a|_xy there.
+  const Vec3 a = path.row(1).transpose(), b = path.row(2).transpose();
+  const double closest =
+      std::abs(a.x() * b.y() - a.y() * b.x()) / (b - a).head<2>().norm();
+  const Vec3 pts[2] = {a, b};
+  EXPECT_NEAR(set.Evaluate(1, pts, false).value, 1.0 - closest - 0.02, 1e-12);
 }
 
-TEST(ConstraintSets, PruningDropsShallowSamplesAndKeepsEarlierRows) {
+// Across the cylinder's top edge, from the side s below the rim to the cap s
+// in from it (y = 0): side distance t s and cap distance s (1 - t) meet at
+// t = 1/2, depth s / 2. Moving either end by e along -x or -z deepens it by
+// e / 4 (the meeting point moves: a hand-derived closed form), so the
+// gradient is -1/4 in x and z at both ends, the envelope theorem's average
+// of the two faces' gradients.
+TEST(ConstraintSets, ClearanceAcrossAnEdgeAveragesTheTwoFaces) {
+  const Problem p = ParseProblem(nlohmann::json{
+      {"name", "edge"},
+      {"solid",
+       {{"type", "cylinder"}, {"radius", 1.0}, {"z_min", 0.0}, {"z_max", 1.0}}},
+      {"start", {1.0, 0.0, 0.5}},
+      {"goal", {0.0, 1.0, 1.0}},
+      {"waypoints", 3},
+      {"feasibility", "outside"},
+      {"robot",
+       {{"step_max", 1.0},
+        {"foot_radius", 0.01},
+        {"foot_tolerance", 0.002},
+        {"clearance", 0.02}}}});
+  const double s = 0.04;
+  Path path(3, 3);
+  path << 1.0, 0.0, 1.0 - s, 1.0 - s, 0.0, 1.0, 0.0, 0.5, 1.0;
+  const constraints::ClearanceSet set = ExactClearance(*p.solid, path, 0.02);
+  ASSERT_TRUE(set.exact());
+  const Vec3 pts[2] = {path.row(0).transpose(), path.row(1).transpose()};
+  const RowEval e = set.Evaluate(0, pts, true);
+  EXPECT_NEAR(e.value, s / 2 - 0.02, 1e-12);
+  Vec6 expected;
+  expected << -0.25, 0.0, -0.25, -0.25, 0.0, -0.25;
+  EXPECT_LT((e.gradient - expected).norm(), 1e-6) << e.gradient.transpose();
+  ExpectClearanceGradient(set, 0, pts);
+}
+
+TEST(ConstraintSets, PruningDropsShallowStepsAndKeepsEarlierRows) {
   const Problem p = Cylinder(0.8, 3,
                              {{"step_max", 2.0},
                               {"foot_radius", 0.05},
@@ -98,17 +172,14 @@ TEST(ConstraintSets, PruningDropsShallowSamplesAndKeepsEarlierRows) {
       std::sin(1.5), 0.5;
   const constraints::ClearanceSet all(*p.solid, path, 0.02);
   const constraints::ClearanceSet pruned(*p.solid, path, 0.02, true);
-  EXPECT_EQ(all.num_rows(), 6);
-  ASSERT_EQ(pruned.num_rows(), 3);
-  for (int row = 0; row < 3; ++row) EXPECT_EQ(pruned.first_waypoint(row), 1);
-  const std::vector<int> choices = pruned.choices();
-  ASSERT_EQ(choices.size(), 6u);
-  for (int k = 0; k < 3; ++k) EXPECT_EQ(choices[k], -1) << k;
-  for (int k = 3; k < 6; ++k) EXPECT_EQ(choices[k], 0) << k;
+  EXPECT_EQ(all.num_rows(), 2);
+  ASSERT_EQ(pruned.num_rows(), 1);
+  EXPECT_EQ(pruned.first_waypoint(0), 1);
+  EXPECT_EQ(pruned.choices(), (std::vector<int>{-1, 1}));
   const std::vector<int> keep = all.choices();
   EXPECT_EQ(
       constraints::ClearanceSet(*p.solid, path, 0.02, true, &keep).num_rows(),
-      6);
+      2);
 }
 
 TEST(ConstraintSets, PathNlpAssemblesTheSetsRows) {
@@ -122,12 +193,12 @@ TEST(ConstraintSets, PathNlpAssemblesTheSetsRows) {
   path(2, 0) += 0.1;
   path(1, 2) += 0.05;
   const constraints::ConstraintList sets = constraints::RobotSets(p, path);
-  // Reach (4 steps), feet (3 free footprints), clearance (3 x 4 samples).
+  // Reach (4 steps), feet (3 free footprints), clearance (4 steps).
   ASSERT_EQ(sets.size(), 3u);
   const ipopt::PathNlp nlp(*p.solid, p.start, p.goal, 5, {}, sets);
   const int n = nlp.num_variables();
   const int m = nlp.num_constraints();
-  ASSERT_EQ(m, 4 + 3 + 12);
+  ASSERT_EQ(m, 4 + 3 + 4);
   std::vector<double> x(path.data() + 3, path.data() + 3 + n);
   // Jacobian against central differences of Constraints.
   std::vector<int> jr(nlp.jacobian_nnz()), jc(nlp.jacobian_nnz());
@@ -149,8 +220,9 @@ TEST(ConstraintSets, PathNlpAssemblesTheSetsRows) {
     }
   }
   // Hessian of the Lagrangian against differences of the Jacobian.
-  // The foot rows (4..6) leave their Hessian out (foot.h): no multiplier.
-  for (int r = 0; r < m; ++r) lambda[r] = r >= 4 && r < 7 ? 0.0 : 0.3 + 0.1 * r;
+  // The foot rows (4..6) and the exact clearance rows (7..10) leave their
+  // Hessian out (foot.h, clearance.h): no multiplier.
+  for (int r = 0; r < m; ++r) lambda[r] = r >= 4 ? 0.0 : 0.3 + 0.1 * r;
   std::vector<int> hr(nlp.hessian_nnz()), hc(nlp.hessian_nnz());
   std::vector<double> hv(nlp.hessian_nnz());
   nlp.HessianStructure(hr.data(), hc.data());
@@ -182,21 +254,22 @@ TEST(ConstraintSets, PathNlpAssemblesTheSetsRows) {
 }
 
 // Round a unit cylinder by 120 degrees in one free waypoint, clearance c.
-// By symmetry P_1 = rho (cos 60, sin 60, z0). The sampled rows bound
-// |q|^2 >= r^2, r = sqrt(c^2 + 1) - c (F / |grad F| <= c on F = 1 - |q|^2).
-// Along the chord from the start, |q(t)|^2 = 1 + t^2 (1 + rho^2 - rho)
-// + t (rho - 2) is smallest near t = 1/3; the t = 1/4 sample binds:
-// rho^2 + 3 rho + 9 - 16 r^2 = 0. (At rho = 1, the face alone, the chord's
-// midpoint lies 0.134 m deep.)
-TEST(ConstraintSets, ClearanceBindsWhereTheQuarterSampleSays) {
+// By symmetry P_1 = rho (cos 60, sin 60, z0). The chord from the start to
+// P_1 comes closest to the axis at rho (sqrt 3 / 2) / sqrt(rho^2 - rho + 1)
+// (inside the chord for these rho), and the exact rows hold its depth, 1
+// minus that, to c: 3 rho^2 / 4 = k (rho^2 - rho + 1), k = (1 - c)^2, the
+// root above 1 (the energy 2 (1 + rho^2 - rho) grows with rho).
+TEST(ConstraintSets, ClearanceBindsAtTheChordsClosestApproach) {
   const double c = 0.05;
   const Problem p = Cylinder(2.0 * M_PI / 3.0, 3,
                              {{"step_max", 2.0},
                               {"foot_radius", 0.05},
                               {"foot_tolerance", 1.0},
                               {"clearance", c}});
-  const double r = std::sqrt(c * c + 1.0) - c;
-  const double rho = 0.5 * (-3.0 + std::sqrt(64.0 * r * r - 27.0));
+  const double k = (1.0 - c) * (1.0 - c);
+  const double qa = 0.75 - k;  // qa rho^2 + k rho - k = 0
+  const double rho = (-k + std::sqrt(k * k + 4.0 * qa * k)) / (2.0 * qa);
+  ASSERT_GT(rho, 1.0);
   const Vec3 expected(rho * 0.5, rho * std::sqrt(3.0) / 2.0, 0.5);
   const double energy = 2.0 * (1.0 + rho * rho - rho);
   for (const char* solver : {"ipopt", "ceres"}) {
@@ -207,7 +280,7 @@ TEST(ConstraintSets, ClearanceBindsWhereTheQuarterSampleSays) {
     EXPECT_LT((res.waypoints.row(1).transpose() - expected).norm(), 1e-6)
         << solver << " " << res.waypoints.row(1);
     EXPECT_NEAR(res.metrics.energy, energy, 1e-7) << solver;
-    EXPECT_LE(res.metrics.robot->max_segment_depth, c) << solver;
+    EXPECT_LE(res.metrics.robot->max_segment_depth, c + 1e-9) << solver;
   }
 }
 

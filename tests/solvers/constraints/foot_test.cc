@@ -67,8 +67,16 @@ TEST(FootSet, ValueIsTheMetricsAndGradientMatchesDifferences) {
   for (int i = 0; i < 5; ++i) {
     path.row(i) = OnCone(0.4 + 0.2 * i, -1.0 + 0.5 * i).transpose();
   }
-  const constraints::FootSet set(*p.solid, path, kFootRadius, kFootTolerance);
+  // Ipopt's form (pruned, every row kept): exact values and gradients.
+  const std::vector<int> all_rows = {-1, 1, 1, 1, -1};
+  const constraints::FootSet set(*p.solid, path, kFootRadius, kFootTolerance,
+                                 true, &all_rows);
+  // Ceres's (screened): the same values, and inside the bound (1.6 and
+  // 1.86 mm < 2 mm) no gradient, which its zero penalty does not use.
+  const constraints::FootSet screened(*p.solid, path, kFootRadius,
+                                      kFootTolerance);
   ASSERT_EQ(set.num_rows(), 3);  // the free footprints 1..3
+  ASSERT_EQ(screened.num_rows(), 3);
   const double h = 1e-5;
   for (int row = 0; row < 3; ++row) {
     EXPECT_EQ(set.first_waypoint(row), row + 1);
@@ -77,6 +85,16 @@ TEST(FootSet, ValueIsTheMetricsAndGradientMatchesDifferences) {
     const constraints::RowEval e = set.Evaluate(row, &p0, true);
     // The set's rim sampling finds the metric's maximum.
     EXPECT_NEAR(e.value, FootDeviation(*p.solid, p0, kFootRadius), 1e-12);
+    const constraints::RowEval es = screened.Evaluate(row, &p0, true);
+    EXPECT_EQ(es.value, e.value) << row;
+    if (es.value <= kFootTolerance) {
+      EXPECT_TRUE(es.gradient.isZero()) << row;
+      // Reused a hair away, still well inside the bound.
+      const Vec3 p1 = p0 + Vec3(1e-6, 0.0, 0.0);
+      EXPECT_EQ(screened.Evaluate(row, &p1, true).value, es.value) << row;
+    } else {
+      EXPECT_EQ(es.gradient, e.gradient) << row;
+    }
     EXPECT_EQ(set.upper(row), kFootTolerance);
     // The deviation grows towards the apex: a nonzero gradient to check.
     EXPECT_GT(e.gradient.head<3>().norm(), 1e-3);

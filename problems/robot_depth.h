@@ -1,0 +1,51 @@
+#pragma once
+
+#include <limits>
+
+#include "problems/solid.h"
+
+namespace bladepath {
+
+// How deep a step's straight chord p(t) = a + t (b - a), t in [0, 1], runs
+// inside a solid of quadric faces: the maximum over t of
+// Solid::Penetration(p(t)) = min over faces m of dist(p(t), F_m = 0).
+//  - Where the chord is inside is exact: along the chord each F_m is the
+//    quadratic F_m(a) + t grad F_m(a).(b - a) + t^2 (b - a)' A_m (b - a), so
+//    the inside set is a union of intervals between the roots, where the
+//    depth is 0 at both ends.
+//  - Inside, the maximum is bracketed by branch and bound. Each sample t_k
+//    gives the nearest surface point q_k, on some face m (F_m = 0, outside
+//    S), so depth(t) <= f_k(t) = |p(t) - q_k| for every t; where face m is
+//    concave (A_m negative semi-definite, {F_m > 0} convex and inside its
+//    tangent half-space at q_k) also <= f_k(t) = n_k . (p(t) - q_k), the
+//    distance to that tangent plane. On [t_0, t_1] the depth is at most the
+//    largest over t of min(f_0, f_1), both convex: at an end or where they
+//    meet (f_0^2 - f_1^2 is a quadratic in t), a closed form, tight to
+//    second order in the width. The interval with the largest bound is
+//    split there until that bound is within kChordDepthTolerance of the
+//    deepest sample (or after kChordDepthMaxSamples: still a bound).
+// `depth` is that bound plus a round-off allowance (the q_k's residual
+// distance off their faces and 1e-15 of the scale): an upper bound on the
+// true maximum, and `lower` the deepest sample, so the maximum lies in
+// [lower, depth].
+struct ChordDepth {
+  double depth = 0.0;  // upper bound on max_t Penetration(p(t))
+  double lower = 0.0;  // Penetration at t, the deepest sample
+  double t = 0.0;
+  bool converged = true;  // depth - lower <= kChordDepthTolerance + round-off
+  int samples = 0;        // Penetration evaluations
+};
+inline constexpr double kChordDepthTolerance = 1e-13;  // m
+inline constexpr int kChordDepthMaxSamples = 400;
+
+// Every face of `solid` is a quadric (Face::quadric() not null).
+bool AllQuadricFaces(const Solid& solid);
+
+// Requires AllQuadricFaces(solid). With `stop_below`, the refinement also
+// stops once the bound is at most that (the answer is then only that upper
+// bound, converged false): what a penalty that is zero below it needs.
+ChordDepth QuadricChordDepth(
+    const Solid& solid, const Vec3& a, const Vec3& b,
+    double stop_below = -std::numeric_limits<double>::infinity());
+
+}  // namespace bladepath
