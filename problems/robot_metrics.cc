@@ -19,13 +19,14 @@ constexpr int kGoldenIterations = 40;
 
 // argmax of f on [lo, hi] by golden section; returns the best value seen.
 template <typename F>
-double GoldenMax(const F& f, double lo, double hi, double* argmax = nullptr) {
+double GoldenMax(const F& f, double lo, double hi, double* argmax = nullptr,
+                 int iterations = kGoldenIterations) {
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
   double f1 = f(x1), f2 = f(x2);
   double best = std::max(f1, f2);
   double best_x = f1 >= f2 ? x1 : x2;
-  for (int k = 0; k < kGoldenIterations; ++k) {
+  for (int k = 0; k < iterations; ++k) {
     if (f1 >= f2) {
       hi = x2;
       x2 = x1;
@@ -173,7 +174,8 @@ double FootDeviation(const Solid& solid, const Vec3& p, double radius,
   double best_theta = arg.theta;
   const double refined =
       GoldenMax([&](double theta) { return sample(radius, theta); },
-                (worst_k - 1) * dtheta, (worst_k + 1) * dtheta, &best_theta);
+                (worst_k - 1) * dtheta, (worst_k + 1) * dtheta, &best_theta,
+                sampling.golden_iterations);
   if (refined > worst) {
     worst = refined;
     arg = {radius, best_theta};

@@ -48,6 +48,9 @@ struct FootSample {
 struct FootSampling {
   int rim_angles = 64;  // the worst is refined by golden section
   int rings = 3;        // inner rings at radius k r / (rings + 1)
+  // Golden-section steps on the worst rim bracket: 40 leave it 1e-8 of its
+  // width; 20 leave 7e-5, a deviation off by its second order, ~1e-9 of it.
+  int golden_iterations = 40;
 };
 double FootDeviation(const Solid& solid, const Vec3& p, double radius,
                      FootSample* worst_sample = nullptr,

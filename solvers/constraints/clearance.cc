@@ -12,6 +12,9 @@ namespace bladepath::constraints {
 namespace {
 // Two faces' distances this close at the deepest point are an edge's tie.
 constexpr double kTieDistance = 1e-6;  // m
+// A sampled row inside its bound is reused while its sample point moves
+// less than this fraction of its margin (clearance.h).
+constexpr double kSampleReuse = 0.5;
 }  // namespace
 
 ClearanceSet::ClearanceSet(const Solid& solid,
@@ -31,6 +34,7 @@ ClearanceSet::ClearanceSet(const Solid& solid,
       rows_.push_back(k);
     }
   }
+  if (screened_ && !exact_) cache_.assign(rows_.size(), SampleCache{});
 }
 
 std::vector<int> ClearanceSet::choices() const {
@@ -137,11 +141,27 @@ RowEval ClearanceSet::Evaluate(int row, const Vec3* points,
   if (exact_) return EvaluateExact(points, derivatives);
   const double t = kClearanceSamples[rows_[row] % samples_];
   const Vec3 q = (1.0 - t) * points[0] + t * points[1];
-  const Face& f = solid_->face(faces_[rows_[row]]);
+  const int face = faces_[rows_[row]];
+  RowEval e;
+  if (screened_) {
+    // One row is evaluated by one thread at a time (a residual block).
+    const SampleCache& c = cache_[row];
+    if (c.face == face && (q - c.at).norm() < kSampleReuse * c.margin) {
+      e.value = c.value;  // inside the bound: no gradient needed
+      return e;
+    }
+  }
+  const Face& f = solid_->face(face);
   const Vec3 grad = f.Gradient(q);
   const double norm = grad.norm();
-  RowEval e;
   e.value = f.Value(q) - clearance_ * norm;
+  if (screened_) {
+    // The first-order depth F / |grad F| moves about as fast as q (its
+    // gradient is grad F / |grad F| to first order).
+    const double margin = clearance_ - f.Value(q) / norm;
+    cache_[row] = {q, e.value, margin > 0.0 ? margin : 0.0, face};
+    if (e.value <= 0.0) return e;  // zero penalty, zero gradient
+  }
   if (!derivatives) return e;
   const Mat3 h = f.Hessian(q);
   const Vec3 hg = h * grad;

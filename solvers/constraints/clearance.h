@@ -33,6 +33,10 @@ namespace bladepath::constraints {
 // i.e. F_a / |grad F_a| <= clearance, the first-order distance to face a,
 // Hessian exact up to the face's third derivatives. max_segment_depth, which
 // samples every chord densely there, judges; the rows hold three points.
+// Without `prune` (Ceres) a row inside its bound is returned with a zero
+// gradient, and reused while its sample point has moved less than half its
+// margin clearance - F / |grad F| (that depth moves about as fast as the
+// point): the penalty is zero there either way.
 //
 // With `prune`, a step (exact) or sample (sampled) whose depth at the path
 // is below kPruneFraction x clearance gets no row; choices() marks it -1, so
@@ -80,6 +84,15 @@ class ClearanceSet final : public ConstraintSet {
   int samples_;    // rows a step may have: 1 exact, 3 sampled
   std::vector<int> faces_;  // per sample
   std::vector<int> rows_;   // the samples that have a row
+  // Ceres's sampled rows: the last value inside the bound, where and with
+  // which face it was taken, and its margin clearance - F / |grad F|.
+  struct SampleCache {
+    Vec3 at = Vec3::Zero();
+    double value = 0.0;
+    double margin = 0.0;  // 0: nothing to reuse
+    int face = -1;
+  };
+  mutable std::vector<SampleCache> cache_;  // per row
 };
 
 }  // namespace bladepath::constraints

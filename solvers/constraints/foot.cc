@@ -12,9 +12,13 @@ constexpr double kDifferenceStep = 1e-7;  // m
 // The rim at 16 angles, the worst refined by golden section as the metric's
 // 64: a quadratic form's maximum over the disc lies on the rim, at one of
 // two opposite angles each a quarter turn wide, which both find alike.
-constexpr FootSampling kSetSampling = {16, 0};
-// A screen is reused while its footprint stays this many foot radii away.
-constexpr double kScreenReuse = 0.1;
+// Twenty golden-section steps instead of the metric's 40: the bracket ends
+// 7e-5 of its width wide, the maximum off by ~1e-9 of itself.
+constexpr FootSampling kSetSampling = {16, 0, 20};
+// A screen is reused while its footprint stays within this many foot radii:
+// the edge test's 2 r leaves r of room, so the disc stays off an edge the
+// screen did not see, and a blade's curvature barely changes over 25 mm.
+constexpr double kScreenReuse = 0.5;
 // An exact value inside the bound is reused within this fraction of its
 // margin (foot.h).
 constexpr double kExactReuse = 0.5;
