@@ -150,15 +150,19 @@ TEST(RobotStatus, ARealSolverRunsAndTheStatusTellsTheTruth) {
 TEST(RobotStatus, TheMiddlePartsStepsAreHeldToStepMax) {
   // The seed's optimum takes the trailing edge in one 0.28 m step; with the
   // reach set no step exceeds 0.2 m, the foot set keeps every footprint, and
-  // the chord across the edge runs deeper than the sampled clearance.
+  // the exact clearance rows hold every chord's depth (the metric's own) to
+  // the clearance: Ceres's path is a plan.
   const Problem p =
       LoadProblem(testing::SourcePath("problems/robot/middle.json"));
   const SolveResult r = testing::SolveWith("ceres", p);
-  EXPECT_EQ(r.status, SolveStatus::kInfeasible);
-  EXPECT_EQ(Violation(r).rfind("max_segment_depth ", 0), 0u) << Violation(r);
+  EXPECT_TRUE(IsSuccess(r.status))
+      << StatusName(r.status) << " " << Violation(r);
   EXPECT_GE(r.metrics.robot->min_foot_margin, -kFeasibilityTolerance);
   EXPECT_LE(r.metrics.robot->max_step, 0.2 * (1.0 + kStepTolerance));
-  EXPECT_LT(r.metrics.robot->max_segment_depth, 0.1);
+  EXPECT_LE(r.metrics.robot->max_segment_depth,
+            *p.robot->clearance + kFeasibilityTolerance);
+  // The clearance binds: some chord runs to it.
+  EXPECT_GT(r.metrics.robot->max_segment_depth, 0.9 * *p.robot->clearance);
 }
 
 }  // namespace
