@@ -149,6 +149,31 @@ std::string CpuModel() {
   return "unknown";
 }
 
+// For `"waypoints": "auto"` runs (a result with waypoints_minimal): per
+// solver, the N its first run found and whether that N is proven minimal.
+std::string FewestFootstepsLines(
+    const std::map<std::string, std::vector<const RunRecord*>>& by_solver) {
+  std::ostringstream out;
+  for (const auto& [label, runs] : by_solver) {
+    const nlohmann::json& j = runs.front()->result;
+    if (!j.contains("waypoints_minimal")) continue;
+    const nlohmann::json& w = j.value("waypoints", nlohmann::json::array());
+    const std::string status = j.value("status", "");
+    out << "- " << label << ": ";
+    if (status == "converged" || status == "acceptable") {
+      out << "fewest footsteps N = " << w.size() << " ("
+          << (w.empty() ? 0 : w.size() - 1) << " segments)";
+    } else {
+      out << "no plan (" << status << ")";
+    }
+    out << ", minimality " << j["waypoints_minimal"].get<std::string>();
+    const std::string reason = j.value("waypoints_minimal_reason", "");
+    if (!reason.empty()) out << ": " << reason;
+    out << "\n";
+  }
+  return out.str().empty() ? "" : out.str() + "\n";
+}
+
 }  // namespace
 
 std::string RunsCsv(const std::vector<RunRecord>& records) {
@@ -181,7 +206,10 @@ double BestKnownEnergy(const std::string& problem_file,
   *closed_form = false;
   try {
     double energy;
-    if (ClosedFormOptimalEnergy(LoadProblem(problem_file), &energy)) {
+    // An auto-N problem's closed form would be at the first N it tries, not
+    // at the N each run found.
+    const Problem problem = LoadProblem(problem_file);
+    if (!problem.auto_waypoints && ClosedFormOptimalEnergy(problem, &energy)) {
       *closed_form = true;
       return energy;
     }
@@ -252,7 +280,7 @@ std::string ReportMarkdown(const std::string& suite_name,
           << Short(*std::min_element(t.begin(), t.end())) << "-"
           << Short(*std::max_element(t.begin(), t.end())) << " |\n";
     }
-    out << "\n";
+    out << "\n" << FewestFootstepsLines(by_solver);
   }
   out << "## Overall\n\nShifted geometric mean of time with a shift of 1 "
          "ms.\n\n"

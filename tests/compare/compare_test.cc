@@ -110,6 +110,34 @@ TEST(Compare, ResumeSkipsFinishedRunsAndGivesTheSameTable) {
   for (const fs::path& f : files) EXPECT_TRUE(fs::exists(f)) << f;
 }
 
+// The robot's auto-N problems: the report gives the N found and whether it
+// is proven minimal (docs/robot.md: root needs 16 segments, proven; tip's
+// start is a forbidden footprint, so no plan), and no closed form at the
+// first N tried stands in for the best known energy.
+TEST(Compare, AutoWaypointRunsReportTheFewestFootsteps) {
+  const std::string dir = FreshDir("auto");
+  ASSERT_EQ(
+      Cli("compare " + testing::SourcePath("compare/suites/robot-auto.json") +
+          " --out " + dir),
+      0);
+  const std::string report = Slurp(dir + "/report.md");
+  for (const char* solver : {"ipopt", "ceres"}) {
+    EXPECT_NE(report.find(std::string("- ") + solver +
+                          ": fewest footsteps N = 17 (16 segments), "
+                          "minimality proven: 13 segments reach"),
+              std::string::npos)
+        << solver << "\n"
+        << report;
+    EXPECT_NE(report.find(std::string("- ") + solver +
+                          ": no plan (infeasible), minimality not proven: "
+                          "no plan: problem infeasible: the start is a "
+                          "forbidden footprint"),
+              std::string::npos)
+        << solver;
+  }
+  EXPECT_EQ(report.find("(closed form)"), std::string::npos) << report;
+}
+
 TEST(Compare, BadSuitesAreInputErrors) {
   const std::string dir = FreshDir("bad");
   fs::create_directories(dir);
