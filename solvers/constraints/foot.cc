@@ -49,13 +49,21 @@ FootSet::FootSet(const Solid& solid, const Eigen::Ref<const Path>& path,
 
 double FootSet::Screen(const Vec3& p) const {
   const Vec3 p0 = solid_->ProjectOntoBoundary(p);
-  const int m = solid_->NearestFace(p0);
+  // p0 lies on its nearest face m0, where |F| / |grad F| is ~0: the face of
+  // the smallest is m0, or another within 2 r of p0, which makes the screen
+  // infinite all the same, so Solid::NearestFace (a projection onto every
+  // face) is not needed.
+  int m = 0, close = 0;
+  double best = kInfinity;
   for (int k = 0; k < solid_->num_faces(); ++k) {
-    if (k != m && std::abs(SignedDistanceEstimate(solid_->face(k), p0)) <
-                      2.0 * foot_radius_) {
-      return kInfinity;  // the disc may reach an edge
+    const double d = std::abs(SignedDistanceEstimate(solid_->face(k), p0));
+    close += d < 2.0 * foot_radius_;
+    if (d < best) {
+      best = d;
+      m = k;
     }
   }
+  if (close > 1) return kInfinity;  // the disc may reach an edge
   const Eigen::Vector2d kappa = PrincipalCurvatures(solid_->face(m), p0);
   const double k = kappa.cwiseAbs().maxCoeff();
   return std::isfinite(k) ? 0.5 * k * foot_radius_ * foot_radius_ : kInfinity;
