@@ -48,6 +48,9 @@ struct FootSample {
 struct FootSampling {
   int rim_angles = 64;  // the worst is refined by golden section
   int rings = 3;        // inner rings at radius k r / (rings + 1)
+  // Golden-section steps on the worst rim bracket: 40 leave it 1e-8 of its
+  // width; 20 leave 7e-5, a deviation off by its second order, ~1e-9 of it.
+  int golden_iterations = 40;
 };
 double FootDeviation(const Solid& solid, const Vec3& p, double radius,
                      FootSample* worst_sample = nullptr,
@@ -61,10 +64,12 @@ double FootSampleDeviation(const Solid& solid, const Vec3& p, double rho,
 // gradient of the nearest face there.
 Vec3 OutwardNormal(const Solid& solid, const Vec3& p);
 
-// The largest Solid::Penetration along the segment [a, b]: 33 even samples,
-// then golden section in the interval around the deepest. An estimate from
-// below; exact where the depth is unimodal about a sample's bracket (a
-// chord of a cylinder: R minus its midpoint's distance from the axis).
+// The largest Solid::Penetration along the segment [a, b]. On a solid of
+// quadric faces QuadricChordDepth's certified upper bound (robot_depth.h),
+// within 1e-13 m of the maximum. Otherwise (a lofted blade) sampled: 33 even
+// samples, then golden section in the interval around the deepest, an
+// estimate from below, exact where the depth is unimodal about a sample's
+// bracket.
 double SegmentDepth(const Solid& solid, const Vec3& a, const Vec3& b);
 
 RobotMetrics ComputeRobotMetrics(const Solid& solid, const Robot& robot,

@@ -12,9 +12,16 @@ constexpr double kDifferenceStep = 1e-7;  // m
 // The rim at 16 angles, the worst refined by golden section as the metric's
 // 64: a quadratic form's maximum over the disc lies on the rim, at one of
 // two opposite angles each a quarter turn wide, which both find alike.
-constexpr FootSampling kSetSampling = {16, 0};
-// A screen is reused while its footprint stays this many foot radii away.
-constexpr double kScreenReuse = 0.1;
+// Twenty golden-section steps instead of the metric's 40: the bracket ends
+// 7e-5 of its width wide, the maximum off by ~1e-9 of itself.
+constexpr FootSampling kSetSampling = {16, 0, 20};
+// A screen is reused while its footprint stays within this many foot radii:
+// the edge test's 2 r leaves r of room, so the disc stays off an edge the
+// screen did not see, and a blade's curvature barely changes over 25 mm.
+constexpr double kScreenReuse = 0.5;
+// An exact value inside the bound is reused within this fraction of its
+// margin (foot.h).
+constexpr double kExactReuse = 0.5;
 }  // namespace
 
 FootSet::FootSet(const Solid& solid, const Eigen::Ref<const Path>& path,
@@ -35,19 +42,28 @@ FootSet::FootSet(const Solid& solid, const Eigen::Ref<const Path>& path,
     }
   }
   if (screened_) {
-    cache_.assign(rows_.size(), {Vec3::Zero(), std::nan("")});
+    cache_.assign(rows_.size(),
+                  {Vec3::Zero(), std::nan(""), Vec3::Zero(), std::nan("")});
   }
 }
 
 double FootSet::Screen(const Vec3& p) const {
   const Vec3 p0 = solid_->ProjectOntoBoundary(p);
-  const int m = solid_->NearestFace(p0);
+  // p0 lies on its nearest face m0, where |F| / |grad F| is ~0: the face of
+  // the smallest is m0, or another within 2 r of p0, which makes the screen
+  // infinite all the same, so Solid::NearestFace (a projection onto every
+  // face) is not needed.
+  int m = 0, close = 0;
+  double best = kInfinity;
   for (int k = 0; k < solid_->num_faces(); ++k) {
-    if (k != m && std::abs(SignedDistanceEstimate(solid_->face(k), p0)) <
-                      2.0 * foot_radius_) {
-      return kInfinity;  // the disc may reach an edge
+    const double d = std::abs(SignedDistanceEstimate(solid_->face(k), p0));
+    close += d < 2.0 * foot_radius_;
+    if (d < best) {
+      best = d;
+      m = k;
     }
   }
+  if (close > 1) return kInfinity;  // the disc may reach an edge
   const Eigen::Vector2d kappa = PrincipalCurvatures(solid_->face(m), p0);
   const double k = kappa.cwiseAbs().maxCoeff();
   return std::isfinite(k) ? 0.5 * k * foot_radius_ * foot_radius_ : kInfinity;
@@ -66,16 +82,32 @@ RowEval FootSet::Evaluate(int row, const Vec3* points, bool derivatives) const {
     ScreenCache& c = cache_[row];
     if (!(std::isfinite(c.value) &&
           (points[0] - c.at).norm() < kScreenReuse * foot_radius_)) {
-      c = {points[0], Screen(points[0])};
+      c = {points[0], Screen(points[0]), Vec3::Zero(), std::nan("")};
     }
     const double screen = c.value;
     if (screen < kFootPruneFraction * foot_tolerance_) {
       e.value = screen;  // well inside the bound: no gradient needed
       return e;
     }
+    // An exact value inside the bound stands while the footprint has moved
+    // less than half its margin (a sample's deviation changes at most as
+    // fast as the footprint moves): the residual is zero either way.
+    if (std::isfinite(c.exact) &&
+        (points[0] - c.exact_at).norm() <
+            kExactReuse * (foot_tolerance_ - c.exact)) {
+      e.value = c.exact;
+      return e;
+    }
   }
   FootSample at;
   e.value = FootDeviation(*solid_, points[0], foot_radius_, &at, kSetSampling);
+  if (screened_) {
+    ScreenCache& c = cache_[row];
+    c.exact_at = points[0];
+    c.exact = e.value < foot_tolerance_ ? e.value : std::nan("");
+    // Inside the bound a penalty residual is zero, its gradient unused.
+    if (e.value <= foot_tolerance_) return e;
+  }
   if (!derivatives) return e;
   for (int k = 0; k < 3; ++k) {
     Vec3 plus = points[0], minus = points[0];
