@@ -179,7 +179,8 @@ TEST(Outputs, KilledCompareResumesToTheSameTable) {
       << "the run finished before it was killed";
   for (const auto& entry : fs::directory_iterator(dir + "/runs")) {
     if (entry.path().extension() != ".json") continue;
-    EXPECT_NO_THROW((void)nlohmann::json::parse(Slurp(entry.path().string())))
+    nlohmann::json run;
+    EXPECT_NO_THROW(run = nlohmann::json::parse(Slurp(entry.path().string())))
         << entry.path();
   }
   ASSERT_EQ(Cli("compare " + suite + " --out " + dir + " --resume --jobs 2"),
