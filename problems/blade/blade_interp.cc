@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace bladepath {
 namespace {
@@ -279,6 +281,28 @@ CubicSpline CubicSpline::Smoothing(const std::vector<double>& x,
   return s;
 }
 
+namespace {
+
+// The Thomas algorithm for a tridiagonal system with main diagonal `diag`
+// and every off-diagonal entry `a`.
+std::vector<double> SolveTridiagonal(const std::vector<double>& diag, double a,
+                                     std::vector<double> d) {
+  const int n = static_cast<int>(diag.size());
+  std::vector<double> c(n), x(n);
+  c[0] = a / diag[0];
+  d[0] /= diag[0];
+  for (int i = 1; i < n; ++i) {
+    const double denom = diag[i] - a * c[i - 1];
+    c[i] = a / denom;
+    d[i] = (d[i] - a * d[i - 1]) / denom;
+  }
+  x[n - 1] = d[n - 1];
+  for (int i = n - 2; i >= 0; --i) x[i] = d[i] - c[i] * x[i + 1];
+  return x;
+}
+
+}  // namespace
+
 std::vector<double> PeriodicSecondDerivatives(const std::vector<double>& y,
                                               double h) {
   // h/6 m_{k-1} + 2h/3 m_k + h/6 m_{k+1} = (y_{k+1} - 2 y_k + y_{k-1}) / h,
@@ -294,24 +318,11 @@ std::vector<double> PeriodicSecondDerivatives(const std::vector<double>& y,
   std::vector<double> diag(n, b);
   diag[0] = b - gamma;
   diag[n - 1] = b - a * a / gamma;
-  auto thomas = [&](std::vector<double> d) {
-    std::vector<double> c(n), x(n);
-    c[0] = a / diag[0];
-    d[0] /= diag[0];
-    for (int i = 1; i < n; ++i) {
-      const double denom = diag[i] - a * c[i - 1];
-      c[i] = a / denom;
-      d[i] = (d[i] - a * d[i - 1]) / denom;
-    }
-    x[n - 1] = d[n - 1];
-    for (int i = n - 2; i >= 0; --i) x[i] = d[i] - c[i] * x[i + 1];
-    return x;
-  };
-  const std::vector<double> x = thomas(rhs);
+  const std::vector<double> x = SolveTridiagonal(diag, a, rhs);
   std::vector<double> u(n, 0.0);
   u[0] = gamma;
   u[n - 1] = a;
-  const std::vector<double> z = thomas(u);
+  const std::vector<double> z = SolveTridiagonal(diag, a, u);
   const double vx = x[0] + a / gamma * x[n - 1];
   const double vz = z[0] + a / gamma * z[n - 1];
   const double f = vx / (1.0 + vz);
@@ -327,23 +338,14 @@ std::vector<double> ClampedSecondDerivatives(const std::vector<double>& y,
   std::vector<double> m(n, 0.0);
   if (n < 2) return m;
   const double a = h / 6.0, b = 2.0 * h / 3.0;
-  std::vector<double> diag(n, b), rhs(n), c(n);
+  std::vector<double> diag(n, b), rhs(n);
   diag[0] = diag[n - 1] = h / 3.0;
   rhs[0] = (y[1] - y[0]) / h - d0;
   rhs[n - 1] = d1 - (y[n - 1] - y[n - 2]) / h;
   for (int k = 1; k + 1 < n; ++k) {
     rhs[k] = (y[k + 1] - 2.0 * y[k] + y[k - 1]) / h;
   }
-  c[0] = a / diag[0];
-  rhs[0] /= diag[0];
-  for (int i = 1; i < n; ++i) {
-    const double denom = diag[i] - a * c[i - 1];
-    c[i] = a / denom;
-    rhs[i] = (rhs[i] - a * rhs[i - 1]) / denom;
-  }
-  m[n - 1] = rhs[n - 1];
-  for (int i = n - 2; i >= 0; --i) m[i] = rhs[i] - c[i] * m[i + 1];
-  return m;
+  return SolveTridiagonal(diag, a, std::move(rhs));
 }
 
 NaturalSpline::NaturalSpline(const std::vector<double>& x,
