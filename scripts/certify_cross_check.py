@@ -46,7 +46,8 @@ for name in problems:
         print(name, cert["status"], "%.3g" % gap, cert["nodes"],
               "%.1f" % cert["wall_time_ms"], file=log, flush=True)
     e = {s: runs[f"{name}/{s}"]["energy"] for s in ("ipopt", "ceres")
-         if f"{name}/{s}" in runs and runs[f"{name}/{s}"]["status"] == "converged"}
+         if f"{name}/{s}" in runs
+         and runs[f"{name}/{s}"]["status"] in ("converged", "acceptable")}
     if len(e) == 2 and abs(e["ipopt"] - e["ceres"]) > 1e-8 * min(e.values()):
         right = [s for s, v in e.items() if (v - lower) / v <= 1e-6]
         disagreements.append((name, e["ipopt"], e["ceres"], lower,
