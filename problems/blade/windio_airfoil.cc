@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "problems/blade/airfoil_nose.h"
+#include "problems/blade/segments_meet.h"
 #include "problems/types.h"
 
 namespace bladepath {
@@ -25,27 +26,8 @@ struct Pt {
   int index;  // in the file
 };
 
-double Orient(const Pt& a, const Pt& b, const Pt& c) {
-  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-}
-
-// c lies on segment ab, given it is collinear with it.
-bool Within(const Pt& a, const Pt& b, const Pt& c) {
-  return std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) &&
-         std::min(a.y, b.y) <= c.y && c.y <= std::max(a.y, b.y);
-}
-
-// Closed segments ab and cd share a point.
-bool Meet(const Pt& a, const Pt& b, const Pt& c, const Pt& d) {
-  const double d1 = Orient(c, d, a), d2 = Orient(c, d, b);
-  const double d3 = Orient(a, b, c), d4 = Orient(a, b, d);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) &&
-      ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) {
-    return true;
-  }
-  return (d1 == 0 && Within(c, d, a)) || (d2 == 0 && Within(c, d, b)) ||
-         (d3 == 0 && Within(a, b, c)) || (d4 == 0 && Within(a, b, d));
-}
+using segments::Meet;
+using segments::Orient;
 
 std::string Num(double v) {
   std::ostringstream s;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "problems/blade/segments_meet.h"
 #include "problems/blade/windio_airfoil.h"
 #include "problems/types.h"
 
@@ -18,25 +19,8 @@ struct P {
   double x, y;
 };
 
-double Orient(const P& a, const P& b, const P& c) {
-  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-}
-
-bool Within(const P& a, const P& b, const P& c) {
-  return std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) &&
-         std::min(a.y, b.y) <= c.y && c.y <= std::max(a.y, b.y);
-}
-
-bool Meet(const P& a, const P& b, const P& c, const P& d) {
-  const double d1 = Orient(c, d, a), d2 = Orient(c, d, b);
-  const double d3 = Orient(a, b, c), d4 = Orient(a, b, d);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) &&
-      ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) {
-    return true;
-  }
-  return (d1 == 0 && Within(c, d, a)) || (d2 == 0 && Within(c, d, b)) ||
-         (d3 == 0 && Within(a, b, c)) || (d4 == 0 && Within(a, b, d));
-}
+using segments::Meet;
+using segments::Orient;
 
 // The quadratic reference: the closed polygon (no repeated neighbours) is
 // simple iff no edge doubles back on the next and no two edges that are not
