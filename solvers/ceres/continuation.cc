@@ -35,7 +35,16 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
         path, merge_with, search::kAnotherBasinDistance * problem.Size());
   }
   double weight = initial_weight;
-  for (int stage = 0; stage < max_stages; ++stage) {
+  // A continuation of several stages with robot rows runs its first stage
+  // without them: from a fresh (interpolated) path the waypoints slide far
+  // along the surface, and every footprint that moves is screened again
+  // (FootSet). The rows come in at the same weight for the stages that
+  // follow, which alone may end the continuation, from a path that is near
+  // the surface and barely moves.
+  bool rows_off = !ls.sets().empty() && max_stages > 1;
+  state.robot_rows = !rows_off;
+  const int stages = max_stages + (rows_off ? 1 : 0);
+  for (int stage = 0; stage < stages; ++stage) {
     if (budget->Exhausted() || budget->RemainingTime() < build_cost) {
       out.status = MapTermination(
           ceres::NO_CONVERGENCE,
@@ -44,9 +53,10 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
     }
     state.sqrt_weight = std::sqrt(weight);
     out.weight = weight;
-    const ceres::Solver::Summary summary = ls.Run(s, n, budget, merge.get());
+    const ceres::Solver::Summary summary =
+        ls.Run(s, n, budget, rows_off ? nullptr : merge.get());
     ++out.stages;
-    if (merge != nullptr && merge->reached()) {
+    if (!rows_off && merge != nullptr && merge->reached()) {
       out.merged = true;
       out.status = SolveStatus::kConverged;
       break;
@@ -95,6 +105,11 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
     }
     out.violation = violation;
     out.reassignments += changes;
+    if (rows_off) {  // no verdict on a path the rows did not see
+      rows_off = false;
+      state.robot_rows = true;
+      continue;
+    }
     if (settled != nullptr && summary.termination_type == ceres::CONVERGENCE &&
         budget->used() - used_before <= kPolishAfterIterations &&
         (*settled)(state, *path)) {
@@ -118,6 +133,7 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
       weight = std::min(s.max_weight, weight * factor);
     }
   }
+  state.robot_rows = true;
   out.state = state;
   return out;
 }

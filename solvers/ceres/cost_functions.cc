@@ -76,6 +76,16 @@ ConstraintRowCost::ConstraintRowCost(const constraints::ConstraintSet* set,
 bool ConstraintRowCost::Evaluate(double const* const* parameters,
                                  double* residuals, double** jacobians) const {
   const int span = set_->span();
+  if (!state_->robot_rows) {
+    residuals[0] = 0.0;
+    if (jacobians != nullptr) {
+      for (int u = 0; u < span; ++u) {
+        if (jacobians[u] != nullptr)
+          std::fill(jacobians[u], jacobians[u] + 3, 0.0);
+      }
+    }
+    return true;
+  }
   Vec3 points[2];
   for (int u = 0; u < span; ++u) {
     points[u] = Vec3(parameters[u][0], parameters[u][1], parameters[u][2]);

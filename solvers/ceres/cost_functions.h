@@ -28,6 +28,8 @@ class SegmentCost final : public ceres::SizedCostFunction<3, 3, 3> {
 // faces[i].held: outside mode, an active waypoint (see below).
 struct PenaltyState {
   double sqrt_weight = 1.0;
+  // false: the robot's rows (ConstraintRowCost) are zero, see Continue.
+  bool robot_rows = true;
   search::FaceAssignment faces;
 };
 
