@@ -38,12 +38,16 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
   // A continuation of several stages with robot rows runs its first stage
   // without them: from a fresh (interpolated) path the waypoints slide far
   // along the surface, and every footprint that moves is screened again
-  // (FootSet). The rows come in at the same weight for the stages that
-  // follow, which alone may end the continuation, from a path that is near
-  // the surface and barely moves.
+  // (FootSet). Where that path keeps the rows to `tol`, they come in at the
+  // same weight for the stages that follow, from a path that barely moves;
+  // where it does not (the rows' optimum lies elsewhere, e.g. across a
+  // forbidden footprint), the stage is undone and the rows solved from the
+  // given path as without it.
   bool rows_off = !ls.sets().empty() && max_stages > 1;
   state.robot_rows = !rows_off;
   const int stages = max_stages + (rows_off ? 1 : 0);
+  const Path given = rows_off ? *path : Path();
+  const search::FaceAssignment given_faces = state.faces;
   for (int stage = 0; stage < stages; ++stage) {
     if (budget->Exhausted() || budget->RemainingTime() < build_cost) {
       out.status = MapTermination(
@@ -97,19 +101,26 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
     }
     // The robot's rows count as the faces do (RowDistance, metres), and
     // their choices (clearance faces) follow the path as the faces do.
+    double row_violation = 0.0;
     for (const auto& set : ls.sets()) {
       changes += set->Update(*path);
       for (int r = 0; r < set->num_rows(); ++r) {
-        violation = std::max(violation, RowDistance(*set, r, *path));
+        row_violation = std::max(row_violation, RowDistance(*set, r, *path));
       }
     }
-    out.violation = violation;
-    out.reassignments += changes;
+    violation = std::max(violation, row_violation);
     if (rows_off) {  // no verdict on a path the rows did not see
       rows_off = false;
       state.robot_rows = true;
+      if (row_violation > tol) {
+        path->noalias() = given;  // in place: Ceres's blocks point into it
+        state.faces = given_faces;
+        for (const auto& set : ls.sets()) set->Update(*path);
+      }
       continue;
     }
+    out.violation = violation;
+    out.reassignments += changes;
     if (settled != nullptr && summary.termination_type == ceres::CONVERGENCE &&
         budget->used() - used_before <= kPolishAfterIterations &&
         (*settled)(state, *path)) {
