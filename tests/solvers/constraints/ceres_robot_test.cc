@@ -1,0 +1,51 @@
+// Ceres's continuation with the robot's rows (solvers/ceres/continuation.cc):
+// a first stage without them where its path keeps them, undone where it does
+// not. Judged by the shared metrics, against Ipopt on the same problem.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "problems/robot_metrics.h"
+#include "tests/test_util.h"
+
+namespace bladepath {
+namespace {
+
+// Every robot limit kept by the shared metrics (RobotViolation, with their
+// tolerances), not by the solver's flag.
+void ExpectRobotKept(const Problem& p, const SolveResult& res,
+                     const std::string& solver) {
+  ASSERT_TRUE(res.metrics.robot.has_value()) << solver;
+  EXPECT_EQ(RobotViolation(*p.robot, *res.metrics.robot), "") << solver;
+}
+
+// Root to tip on the IEA-15 blade: the rows-off stage's path keeps the rows,
+// and the two backends end at the same energy.
+TEST(CeresRobot, Iea15RootToTipAgreesWithIpopt) {
+  const Problem p =
+      LoadProblem(testing::SourcePath("problems/robot/iea15-root-to-tip.json"));
+  const SolveResult ceres = testing::SolveWith("ceres", p);
+  const SolveResult ipopt = testing::SolveWith("ipopt", p);
+  ASSERT_EQ(ceres.status, SolveStatus::kConverged) << StatusName(ceres.status);
+  ASSERT_EQ(ipopt.status, SolveStatus::kConverged) << StatusName(ipopt.status);
+  ExpectRobotKept(p, ceres, "ceres");
+  ExpectRobotKept(p, ipopt, "ipopt");
+  EXPECT_LT(std::abs(testing::RelativeError(ceres.metrics.energy,
+                                            ipopt.metrics.energy)),
+            1e-8)
+      << ceres.metrics.energy << " vs " << ipopt.metrics.energy;
+}
+
+// middle: the path of a stage without rows crosses a forbidden footprint;
+// the stage is undone and Ceres still finds a plan that keeps every limit.
+TEST(CeresRobot, MiddleUndoesTheRowsOffStage) {
+  const Problem p =
+      LoadProblem(testing::SourcePath("problems/robot/middle.json"));
+  const SolveResult ceres = testing::SolveWith("ceres", p);
+  ASSERT_EQ(ceres.status, SolveStatus::kConverged) << StatusName(ceres.status);
+  ExpectRobotKept(p, ceres, "ceres");
+}
+
+}  // namespace
+}  // namespace bladepath
