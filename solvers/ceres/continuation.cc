@@ -48,6 +48,14 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
   const int stages = max_stages + (rows_off ? 1 : 0);
   const Path given = rows_off ? *path : Path();
   const search::FaceAssignment given_faces = state.faces;
+  const auto end_rows_off = [&](bool undo) {
+    rows_off = false;
+    state.robot_rows = true;
+    if (!undo) return;
+    path->noalias() = given;  // in place: Ceres's blocks point into it
+    state.faces = given_faces;
+    for (const auto& set : ls.sets()) set->Update(*path);
+  };
   for (int stage = 0; stage < stages; ++stage) {
     if (budget->Exhausted() || budget->RemainingTime() < build_cost) {
       out.status = MapTermination(
@@ -70,6 +78,10 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
         ceres::LinearSolverTypeToString(summary.linear_solver_type_used);
     if (summary.termination_type == ceres::FAILURE ||
         summary.termination_type == ceres::USER_FAILURE) {
+      if (rows_off) {  // solved with the rows from the given path instead
+        end_rows_off(true);
+        continue;
+      }
       out.status = SolveStatus::kNumericalError;
       break;
     }
@@ -110,13 +122,7 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
     }
     violation = std::max(violation, row_violation);
     if (rows_off) {  // no verdict on a path the rows did not see
-      rows_off = false;
-      state.robot_rows = true;
-      if (row_violation > tol) {
-        path->noalias() = given;  // in place: Ceres's blocks point into it
-        state.faces = given_faces;
-        for (const auto& set : ls.sets()) set->Update(*path);
-      }
+      end_rows_off(row_violation > tol);
       continue;
     }
     out.violation = violation;
