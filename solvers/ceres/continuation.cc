@@ -35,7 +35,28 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
         path, merge_with, search::kAnotherBasinDistance * problem.Size());
   }
   double weight = initial_weight;
-  for (int stage = 0; stage < max_stages; ++stage) {
+  // A continuation of several stages with robot rows runs its first stage
+  // without them: from a fresh (interpolated) path the waypoints slide far
+  // along the surface, and every footprint that moves is screened again
+  // (FootSet). Where that path keeps the rows to `tol`, they come in at the
+  // same weight for the stages that follow, from a path that barely moves;
+  // where it does not (the rows' optimum lies elsewhere, e.g. across a
+  // forbidden footprint), the stage is undone and the rows solved from the
+  // given path as without it.
+  bool rows_off = !ls.sets().empty() && max_stages > 1;
+  state.robot_rows = !rows_off;
+  const int stages = max_stages + (rows_off ? 1 : 0);
+  const Path given = rows_off ? *path : Path();
+  const search::FaceAssignment given_faces = state.faces;
+  const auto end_rows_off = [&](bool undo) {
+    rows_off = false;
+    state.robot_rows = true;
+    if (!undo) return;
+    path->noalias() = given;  // in place: Ceres's blocks point into it
+    state.faces = given_faces;
+    for (const auto& set : ls.sets()) set->Update(*path);
+  };
+  for (int stage = 0; stage < stages; ++stage) {
     if (budget->Exhausted() || budget->RemainingTime() < build_cost) {
       out.status = MapTermination(
           ceres::NO_CONVERGENCE,
@@ -44,9 +65,10 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
     }
     state.sqrt_weight = std::sqrt(weight);
     out.weight = weight;
-    const ceres::Solver::Summary summary = ls.Run(s, n, budget, merge.get());
+    const ceres::Solver::Summary summary =
+        ls.Run(s, n, budget, rows_off ? nullptr : merge.get());
     ++out.stages;
-    if (merge != nullptr && merge->reached()) {
+    if (!rows_off && merge != nullptr && merge->reached()) {
       out.merged = true;
       out.status = SolveStatus::kConverged;
       break;
@@ -56,6 +78,10 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
         ceres::LinearSolverTypeToString(summary.linear_solver_type_used);
     if (summary.termination_type == ceres::FAILURE ||
         summary.termination_type == ceres::USER_FAILURE) {
+      if (rows_off) {  // solved with the rows from the given path instead
+        end_rows_off(true);
+        continue;
+      }
       out.status = SolveStatus::kNumericalError;
       break;
     }
@@ -87,11 +113,17 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
     }
     // The robot's rows count as the faces do (RowDistance, metres), and
     // their choices (clearance faces) follow the path as the faces do.
+    double row_violation = 0.0;
     for (const auto& set : ls.sets()) {
       changes += set->Update(*path);
       for (int r = 0; r < set->num_rows(); ++r) {
-        violation = std::max(violation, RowDistance(*set, r, *path));
+        row_violation = std::max(row_violation, RowDistance(*set, r, *path));
       }
+    }
+    violation = std::max(violation, row_violation);
+    if (rows_off) {  // no verdict on a path the rows did not see
+      end_rows_off(row_violation > tol);
+      continue;
     }
     out.violation = violation;
     out.reassignments += changes;
@@ -118,6 +150,7 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
       weight = std::min(s.max_weight, weight * factor);
     }
   }
+  state.robot_rows = true;
   out.state = state;
   return out;
 }
