@@ -151,7 +151,9 @@ TEST(RobotStatus, TheMiddlePartsStepsAreHeldToStepMax) {
   // The seed's optimum takes the trailing edge in one 0.28 m step; with the
   // reach set no step exceeds 0.2 m, the foot set keeps every footprint, and
   // the exact clearance rows hold every chord's depth (the metric's own) to
-  // the clearance: Ceres's path is a plan.
+  // the clearance: Ceres's path is a plan. (Its continuation's first stage
+  // without the robot's rows crosses a forbidden footprint here and is
+  // undone.)
   const Problem p =
       LoadProblem(testing::SourcePath("problems/robot/middle.json"));
   const SolveResult r = testing::SolveWith("ceres", p);

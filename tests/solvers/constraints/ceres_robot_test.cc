@@ -1,6 +1,8 @@
 // Ceres's continuation with the robot's rows (solvers/ceres/continuation.cc):
-// a first stage without them where its path keeps them, undone where it does
-// not. Judged by the shared metrics, against Ipopt on the same problem.
+// a first stage without them where its path keeps them (here), undone where
+// it does not (the middle part:
+// RobotStatus.TheMiddlePartsStepsAreHeldToStepMax). Judged by the shared
+// metrics, against Ipopt on the same problem.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -35,16 +37,6 @@ TEST(CeresRobot, Iea15RootToTipAgreesWithIpopt) {
                                             ipopt.metrics.energy)),
             1e-8)
       << ceres.metrics.energy << " vs " << ipopt.metrics.energy;
-}
-
-// middle: the path of a stage without rows crosses a forbidden footprint;
-// the stage is undone and Ceres still finds a plan that keeps every limit.
-TEST(CeresRobot, MiddleUndoesTheRowsOffStage) {
-  const Problem p =
-      LoadProblem(testing::SourcePath("problems/robot/middle.json"));
-  const SolveResult ceres = testing::SolveWith("ceres", p);
-  ASSERT_EQ(ceres.status, SolveStatus::kConverged) << StatusName(ceres.status);
-  ExpectRobotKept(p, ceres, "ceres");
 }
 
 }  // namespace
