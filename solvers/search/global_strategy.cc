@@ -17,6 +17,14 @@ namespace {
 // proof's gap.
 constexpr double kPolishRounding = 1e-10;
 
+// The branch and bound's effort under search.strategy=auto, in dual-ascent
+// Newton steps (a count, so results do not depend on the machine): 1.7
+// times the most any of the cross-check's 479 certifying cambered segments
+// of seeds 1-12 uses (11 671), so those still certify; the one that does
+// not stops at it in about 2 s instead of running to the time limit
+// (docs/certify.md).
+constexpr long kAutoNewtonSteps = 20000;
+
 // Feasible by the shared metrics, a robot's limits included, as
 // Solver::Solve will judge it.
 bool Feasible(const Problem& problem, const Path& path) {
@@ -64,6 +72,7 @@ class GlobalStrategySolver final : public Solver {
     certify::BranchBoundOptions bb;
     bb.tol = gap;
     bb.polish = false;  // the local solver polishes the proof's path
+    if (strategy == "auto") bb.max_newton_steps = kAutoNewtonSteps;
     if (std::isfinite(request.common.max_time_s)) {
       const double spent =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
