@@ -248,8 +248,22 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       DualOptions dopt;
       dopt.stop_above = threshold();
       dopt.stop_if_unreachable = early && std::isfinite(dopt.stop_above);
-      const DualResult r = MaximiseDual(qp, cur.sigma, cur.cuts, warm, dopt);
+      DualResult r = MaximiseDual(qp, cur.sigma, cur.cuts, warm, dopt);
       res.newton_steps += r.newton_steps;
+      // A warm start can stall the ascent short of a bound a cold start
+      // reaches (on_surface, the free-sign multipliers of the parent leave
+      // the new waypoint's no room): where it does not prune, retry cold
+      // and keep the higher verified bound. Either bound is sound.
+      if (early && warm.size() > 0 &&
+          !(r.sound.valid && r.sound.bound > cur.bound)) {
+        DualResult cold =
+            MaximiseDual(qp, cur.sigma, cur.cuts, Eigen::VectorXd(), dopt);
+        res.newton_steps += cold.newton_steps;
+        if (cold.sound.valid &&
+            (!r.sound.valid || cold.sound.bound > r.sound.bound)) {
+          r = std::move(cold);
+        }
+      }
       warm = r.lambda;
       last_lambda = r.lambda;
       last_minimiser = r.minimiser;

@@ -94,7 +94,9 @@ TEST(CertifySpatial, CertificateWithSplitsChecks) {
 }
 
 TEST(CertifySpatial, RejectsTamperedSplitsAndCuts) {
-  const CertifyResult r = CertifyWrap(1e-6);
+  // At 1e-10 the splits' children need dual solves of their own, whose
+  // leaves carry positive cut multipliers to tamper with.
+  const CertifyResult r = CertifyWrap(1e-10);
   ASSERT_EQ(r.status, CertifyStatus::kCertified) << r.reason;
   const nlohmann::json& c = r.certificate;
   // A changed cut multiplier.
