@@ -250,10 +250,12 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       dopt.stop_if_unreachable = early && std::isfinite(dopt.stop_above);
       DualResult r = MaximiseDual(qp, cur.sigma, cur.cuts, warm, dopt);
       res.newton_steps += r.newton_steps;
-      // A warm start can stall the ascent short of a bound a cold start
-      // reaches (on_surface, the free-sign multipliers of the parent leave
-      // the new waypoint's no room): where it does not prune, retry cold
-      // and keep the higher verified bound. Either bound is sound.
+      // A warm start from the parent's multipliers can stall the ascent at
+      // the parent's bound where a cold start proves far more (cross-check
+      // seed 10, middle9 on_surface: 0.126 against 0.635 above an optimum
+      // of 0.129): where the warm ascent does not rise above the parent's
+      // bound, retry cold and keep the higher verified bound; either is
+      // sound.
       if (early && warm.size() > 0 &&
           !(r.sound.valid && r.sound.bound > cur.bound)) {
         DualResult cold =

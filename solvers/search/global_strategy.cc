@@ -18,12 +18,12 @@ namespace {
 constexpr double kPolishRounding = 1e-10;
 
 // The branch and bound's effort under search.strategy=auto, in dual-ascent
-// Newton steps (a count, so results do not depend on the machine): 1.7
-// times the most any of the cross-check's 479 certifying cambered segments
-// of seeds 1-12 uses (11 671), so those still certify; the one that does
-// not stops at it in about 2 s instead of running to the time limit
-// (docs/certify.md).
-constexpr long kAutoNewtonSteps = 20000;
+// Newton steps (a count, so results do not depend on the machine): about 3
+// times the most any of the cross-check's 480 cambered segments of seeds
+// 1-12 uses (1749, Ceres), as in the proof search (proof_search.h). A proof
+// that does not close within it ends time_limit with the bound it reached;
+// the path is still the local solver's (docs/certify.md).
+constexpr long kAutoNewtonSteps = 5000;
 
 // Feasible by the shared metrics, a robot's limits included, as
 // Solver::Solve will judge it.
