@@ -248,8 +248,24 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       DualOptions dopt;
       dopt.stop_above = threshold();
       dopt.stop_if_unreachable = early && std::isfinite(dopt.stop_above);
-      const DualResult r = MaximiseDual(qp, cur.sigma, cur.cuts, warm, dopt);
+      DualResult r = MaximiseDual(qp, cur.sigma, cur.cuts, warm, dopt);
       res.newton_steps += r.newton_steps;
+      // A warm start from the parent's multipliers can stall the ascent at
+      // the parent's bound where a cold start proves far more (cross-check
+      // seed 10, middle9 on_surface: 0.126 against 0.635 above an optimum
+      // of 0.129): where the warm ascent does not rise above the parent's
+      // bound, retry cold and keep the higher verified bound; either is
+      // sound.
+      if (early && warm.size() > 0 &&
+          !(r.sound.valid && r.sound.bound > cur.bound)) {
+        DualResult cold =
+            MaximiseDual(qp, cur.sigma, cur.cuts, Eigen::VectorXd(), dopt);
+        res.newton_steps += cold.newton_steps;
+        if (cold.sound.valid &&
+            (!r.sound.valid || cold.sound.bound > r.sound.bound)) {
+          r = std::move(cold);
+        }
+      }
       warm = r.lambda;
       last_lambda = r.lambda;
       last_minimiser = r.minimiser;

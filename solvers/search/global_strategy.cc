@@ -17,6 +17,14 @@ namespace {
 // proof's gap.
 constexpr double kPolishRounding = 1e-10;
 
+// The branch and bound's effort under search.strategy=auto, in dual-ascent
+// Newton steps (a count, so results do not depend on the machine): about 3
+// times the most any of the cross-check's 480 cambered segments of seeds
+// 1-12 uses (1749, Ceres), as in the proof search (proof_search.h). A proof
+// that does not close within it ends time_limit with the bound it reached;
+// the path is still the local solver's (docs/certify.md).
+constexpr long kAutoNewtonSteps = 5000;
+
 // Feasible by the shared metrics, a robot's limits included, as
 // Solver::Solve will judge it.
 bool Feasible(const Problem& problem, const Path& path) {
@@ -64,6 +72,7 @@ class GlobalStrategySolver final : public Solver {
     certify::BranchBoundOptions bb;
     bb.tol = gap;
     bb.polish = false;  // the local solver polishes the proof's path
+    if (strategy == "auto") bb.max_newton_steps = kAutoNewtonSteps;
     if (std::isfinite(request.common.max_time_s)) {
       const double spent =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
