@@ -305,11 +305,14 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     }
     if (branch < 0) {
       // The relaxed minimiser satisfies every constraint: part of the gap
-      // may be the incumbent's, which a polish of that path closes.
-      offer(last_minimiser, true);
-      if (proof.bound >= threshold()) {
-        res.leaves.push_back(proof);
-        continue;
+      // may be the incumbent's, which a polish of that path closes. (Without
+      // the polish it was offered above as it is: nothing to redo.)
+      if (options.polish) {
+        offer(last_minimiser, true);
+        if (proof.bound >= threshold()) {
+          res.leaves.push_back(proof);
+          continue;
+        }
       }
       // Every constraint left out holds at the relaxed minimiser: the
       // gap is a duality gap of this assignment (e.g. a wrap about pi or
