@@ -111,9 +111,9 @@ TEST(Compare, ResumeSkipsFinishedRunsAndGivesTheSameTable) {
 }
 
 // The robot's auto-N problems: the report gives the N found and whether it
-// is proven minimal (docs/robot.md: root needs 16 segments, proven; tip's
-// start is a forbidden footprint, so no plan), and no closed form at the
-// first N tried stands in for the best known energy.
+// is proven minimal (docs/robot.md: root needs 16 segments, tip 14, both
+// proven), and no closed form at the first N tried stands in for the best
+// known energy.
 TEST(Compare, AutoWaypointRunsReportTheFewestFootsteps) {
   const std::string dir = FreshDir("auto");
   ASSERT_EQ(
@@ -129,9 +129,8 @@ TEST(Compare, AutoWaypointRunsReportTheFewestFootsteps) {
         << solver << "\n"
         << report;
     EXPECT_NE(report.find(std::string("- ") + solver +
-                          ": no plan (infeasible), minimality not proven: "
-                          "no plan: problem infeasible: the start is a "
-                          "forbidden footprint"),
+                          ": fewest footsteps N = 15 (14 segments), "
+                          "minimality proven: 13 segments reach"),
               std::string::npos)
         << solver;
   }
