@@ -1,8 +1,10 @@
 #include "solvers/constraints/foot.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "problems/face.h"
+#include "problems/problem.h"
 #include "problems/robot_metrics.h"
 
 namespace bladepath::constraints {
@@ -64,9 +66,26 @@ double FootSet::Screen(const Vec3& p) const {
     }
   }
   if (close > 1) return kInfinity;  // the disc may reach an edge
-  const Eigen::Vector2d kappa = PrincipalCurvatures(solid_->face(m), p0);
+  const Face& face = solid_->face(m);
+  const Eigen::Vector2d kappa = PrincipalCurvatures(face, p0);
   const double k = kappa.cwiseAbs().maxCoeff();
-  return std::isfinite(k) ? 0.5 * k * foot_radius_ * foot_radius_ : kInfinity;
+  if (!std::isfinite(k)) return kInfinity;
+  double screen = 0.5 * k * foot_radius_ * foot_radius_;
+  // The curvature at p0 does not see a disc that overhangs a sharp turn of
+  // the same face (a blunt trailing edge of the loft, flat across its
+  // thickness): the rim's first-order distance off the face does, and on a
+  // smooth patch it is about the normal curvature's sagitta, below the above.
+  const Vec3 grad = face.Gradient(p0);
+  if (!(grad.norm() > 0.0)) return kInfinity;
+  Vec3 u, v;
+  PerpendicularPair(grad.normalized(), &u, &v);
+  for (const Vec3& w : {u, v, Vec3(-u), Vec3(-v)}) {
+    const double d =
+        std::abs(SignedDistanceEstimate(face, p0 + foot_radius_ * w));
+    if (!std::isfinite(d)) return kInfinity;
+    screen = std::max(screen, d);
+  }
+  return screen;
 }
 
 std::vector<int> FootSet::choices() const {

@@ -177,5 +177,36 @@ TEST(FootSet, AForbiddenStartMakesTheProblemInfeasible) {
   }
 }
 
+// IEA-15 across the trailing edge (problems/robot/iea15-round-trailing-edge
+// .json): a footprint on the blunt trailing edge, where Ceres's path once put
+// a foot, its normal along the chord. The loft is one face and flat across the
+// edge's thickness, so the curvature there is small, but the disc overhangs
+// both sides: FootDeviation is metres (the normal lines from the rim meet the
+// blade far up the chord). The screen must not stand below the pruning
+// fraction there, else the row is blind to it.
+TEST(FootSet, TheScreenSeesADiscOverhangingTheTrailingEdge) {
+  const Problem p = LoadProblem(
+      testing::SourcePath("problems/robot/iea15-round-trailing-edge.json"));
+  const Vec3 edge(-0.029677265003857659, 2.8887297445218194,
+                  60.620154373665201);
+  const double deviation = FootDeviation(*p.solid, edge, kFootRadius);
+  EXPECT_GT(deviation, 1.0);
+  Path path(3, 3);
+  path.row(0) = p.start.transpose();
+  path.row(1) = edge.transpose();
+  path.row(2) = p.goal.transpose();
+  const constraints::FootSet screened(*p.solid, path, kFootRadius,
+                                      kFootTolerance);
+  EXPECT_GE(screened.Screen(edge),
+            constraints::kFootPruneFraction * kFootTolerance);
+  const constraints::RowEval e = screened.Evaluate(0, &edge, true);
+  EXPECT_GT(e.value, kFootTolerance);
+  EXPECT_GT(e.gradient.norm(), 0.0);
+  // Ipopt's pruned set gives it a row.
+  const constraints::FootSet pruned(*p.solid, path, kFootRadius, kFootTolerance,
+                                    true);
+  EXPECT_EQ(pruned.num_rows(), 1);
+}
+
 }  // namespace
 }  // namespace bladepath
