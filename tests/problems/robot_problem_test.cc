@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "problems/robot_metrics.h"
 #include "tests/test_util.h"
 
 namespace bladepath {
@@ -133,8 +134,21 @@ TEST(RobotProblem, ThePapersPartsCarryTheDefaultRobot) {
     const Problem seed = LoadProblem(
         testing::SourcePath(std::string("problems/") + part + ".json"));
     EXPECT_EQ(p.num_waypoints, seed.num_waypoints) << part;
-    EXPECT_EQ(p.start, seed.start) << part;
-    EXPECT_EQ(p.goal, seed.goal) << part;
+    const double tol = p.robot->foot_tolerance, r = p.robot->foot_radius;
+    if (std::string(part) != "tip") {
+      EXPECT_EQ(p.start, seed.start) << part;
+      EXPECT_EQ(p.goal, seed.goal) << part;
+      continue;
+    }
+    // The seed's tip start and goal are forbidden footprints (margins
+    // -0.0173 and -0.0011 m); the robot's lie on the flatter side.
+    EXPECT_GT(FootDeviation(*seed.solid, seed.start, r), tol + 0.01);
+    EXPECT_GT(FootDeviation(*seed.solid, seed.goal, r), tol);
+    EXPECT_LT(FootDeviation(*p.solid, p.start, r), tol);
+    EXPECT_LT(FootDeviation(*p.solid, p.goal, r), tol);
+    // On the cone's side (face 0), not off it.
+    EXPECT_NEAR(p.solid->face(0).Value(p.start), 0.0, 1e-12);
+    EXPECT_NEAR(p.solid->face(0).Value(p.goal), 0.0, 1e-12);
   }
 }
 
