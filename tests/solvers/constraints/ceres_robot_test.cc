@@ -39,5 +39,23 @@ TEST(CeresRobot, Iea15RootToTipAgreesWithIpopt) {
       << ceres.metrics.energy << " vs " << ipopt.metrics.energy;
 }
 
+// The tip (problems/robot/tip.json, docs/robot.md "The tip problem"): its
+// ends on admissible footprints, both backends plan it and agree.
+TEST(CeresRobot, TipAgreesWithIpopt) {
+  const Problem p = LoadProblem(testing::SourcePath("problems/robot/tip.json"));
+  const SolveResult ceres = testing::SolveWith("ceres", p);
+  const SolveResult ipopt = testing::SolveWith("ipopt", p);
+  ASSERT_EQ(ceres.status, SolveStatus::kConverged) << StatusName(ceres.status);
+  ASSERT_EQ(ipopt.status, SolveStatus::kConverged) << StatusName(ipopt.status);
+  ExpectRobotKept(p, ceres, "ceres");
+  ExpectRobotKept(p, ipopt, "ipopt");
+  EXPECT_GE(ceres.metrics.robot->start_foot_margin, 0.0);
+  EXPECT_GE(ceres.metrics.robot->goal_foot_margin, 0.0);
+  EXPECT_LT(std::abs(testing::RelativeError(ceres.metrics.energy,
+                                            ipopt.metrics.energy)),
+            1e-8)
+      << ceres.metrics.energy << " vs " << ipopt.metrics.energy;
+}
+
 }  // namespace
 }  // namespace bladepath
