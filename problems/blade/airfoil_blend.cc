@@ -61,6 +61,20 @@ double DropFolds(AirfoilShape& a, const std::string& field) {
 
 }  // namespace
 
+BlendWeight BlendWeights(const std::vector<double>& r, double at) {
+  BlendWeight w;
+  if (r.size() < 2 || !(at > r.front())) return w;
+  if (!(at < r.back())) {
+    w.lo = r.size() - 1;
+    return w;
+  }
+  w.lo = std::upper_bound(r.begin(), r.end(), at) - r.begin() - 1;
+  const double u = (at - r[w.lo]) / (r[w.lo + 1] - r[w.lo]);
+  w.w_hi = u * u * (3.0 - 2.0 * u);
+  w.w_lo = 1.0 - w.w_hi;
+  return w;
+}
+
 std::vector<double> CommonArcGrid(const std::vector<double>& nose_tau) {
   const int m = kArcRefine, ends = 4, nose = 16;
   std::vector<double> tau;
@@ -151,11 +165,15 @@ ArcBlend::ArcBlend(const std::vector<double>& r,
     noses.push_back(t[std::min_element(x.begin(), x.end()) - x.begin()]);
   }
   tau_ = CommonArcGrid(noses);
-  std::vector<double> xs(r.size()), ys(r.size());
-  for (double t : tau_) {
+  x_.assign(r.size(), std::vector<double>(tau_.size()));
+  y_.assign(r.size(), std::vector<double>(tau_.size()));
+  for (size_t j = 0; j < tau_.size(); ++j) {
+    const double t = tau_[j];
     for (size_t i = 0; i < r.size(); ++i) {
-      xs[i] = x_of_tau_[i](t);
-      ys[i] = y_of_tau_[i](t);
+      double& xs = x_[i][j];
+      double& ys = y_[i][j];
+      xs = x_of_tau_[i](t);
+      ys = y_of_tau_[i](t);
       // A sharp trailing edge given as one point stays one point (smoothed,
       // its two ends move apart by up to the rounding): both ends take their
       // mean, as AirfoilAtKnots does.
@@ -163,20 +181,19 @@ ArcBlend::ArcBlend(const std::vector<double>& r,
       const bool ends = t == tau_.front() || t == tau_.back();
       if (ends && a.x.front() == a.x.back() && a.y.front() == a.y.back()) {
         const double t0 = tau_.front(), t1 = tau_.back();
-        xs[i] = 0.5 * (x_of_tau_[i](t0) + x_of_tau_[i](t1));
-        ys[i] = 0.5 * (y_of_tau_[i](t0) + y_of_tau_[i](t1));
+        xs = 0.5 * (x_of_tau_[i](t0) + x_of_tau_[i](t1));
+        ys = 0.5 * (y_of_tau_[i](t0) + y_of_tau_[i](t1));
       }
     }
-    x_of_r_.emplace_back(r_, xs);
-    y_of_r_.emplace_back(r_, ys);
   }
 }
 
 double ArcBlend::BlendAt(const std::vector<CubicSpline>& sides, double tau,
                          double r) const {
-  std::vector<double> v(r_.size());
-  for (size_t i = 0; i < r_.size(); ++i) v[i] = sides[i](tau);
-  return Pchip(r_, v)(r);
+  const BlendWeight w = BlendWeights(r_, r);
+  double v = w.w_lo * sides[w.lo](tau);
+  if (w.w_hi != 0.0) v += w.w_hi * sides[w.lo + 1](tau);
+  return v;
 }
 
 AirfoilShape ArcBlend::Blend(double r) const {
@@ -185,11 +202,13 @@ AirfoilShape ArcBlend::Blend(double r) const {
   a.relative_thickness = r;
   a.x.resize(tau_.size());
   a.y.resize(tau_.size());
+  const BlendWeight w = BlendWeights(r_, r);
+  const size_t hi = w.w_hi != 0.0 ? w.lo + 1 : w.lo;
   for (size_t j = 0; j < tau_.size(); ++j) {
     // A spline may overshoot the trailing edge's x = 1 by a little where
     // the outline's last points are steep: the chord ends there.
-    a.x[j] = std::min(1.0, x_of_r_[j](r));
-    a.y[j] = y_of_r_[j](r);
+    a.x[j] = std::min(1.0, w.w_lo * x_[w.lo][j] + w.w_hi * x_[hi][j]);
+    a.y[j] = w.w_lo * y_[w.lo][j] + w.w_hi * y_[hi][j];
   }
   return a;
 }

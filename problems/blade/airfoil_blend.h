@@ -11,8 +11,9 @@ namespace bladepath {
 // windIO 2.x's section shapes (docs/blades.md, "Sections"): each airfoil is
 // resampled on one common grid of normalised arc length tau (0 at the
 // suction side's trailing-edge point, 1 at the pressure side's), and a
-// section is blended point-wise at each tau across relative thickness with
-// PCHIP. Messages name `field`.
+// section is blended point-wise at each tau from the two airfoils whose
+// relative thicknesses bracket its r, with one pair of weights for every
+// point (BlendWeights). Messages name `field`.
 
 // The common grid: tau = j / kArcIntervals (a multiple of the loft's 256
 // knots), each interval split in kArcRefine where the loft's knots lie
@@ -41,14 +42,29 @@ struct ArcCurve {
 };
 ArcCurve ArcLengthCurve(const AirfoilShape& a, const std::string& field);
 
+// The weights of the airfoils (strictly increasing r_i) at r: 1 - S(u) and
+// S(u) for the two that bracket r, u = (r - r_k) / (r_k+1 - r_k), S(u) =
+// 3 u^2 - 2 u^3 (C1 in r, what PCHIP gives each airfoil's own indicator data
+// 1 at r_i, 0 elsewhere, between interior airfoils); the end airfoil's alone
+// beyond the range. Point-wise PCHIP of the coordinates limits each point's
+// slopes on its own, so neighbouring points get different weights where the
+// airfoils' values cross (next to the trailing edge, where every x is near
+// 1) and the blended outline wiggles; one pair of weights blends smooth
+// curves into a smooth curve.
+struct BlendWeight {
+  size_t lo = 0;
+  double w_lo = 1.0, w_hi = 0.0;  // of airfoils lo and lo + 1
+};
+BlendWeight BlendWeights(const std::vector<double>& r, double at);
+
 // Airfoils of strictly increasing relative thickness r, blended at any r.
 class ArcBlend {
  public:
   ArcBlend(const std::vector<double>& r,
            const std::vector<const AirfoilShape*>& airfoils,
            const std::string& field);
-  // The point sequence at the common grid's tau: x and y each PCHIP across
-  // the airfoils' r at their resampled points.
+  // The point sequence at the common grid's tau: the airfoils' resampled
+  // points blended with BlendWeights(r).
   AirfoilShape Blend(double r) const;
   const std::vector<double>& tau() const { return tau_; }
   // Blend(r) as an outline the loft can take: its nose (the least x of the
@@ -69,7 +85,7 @@ class ArcBlend {
 
   std::vector<double> r_, tau_;
   std::vector<CubicSpline> x_of_tau_, y_of_tau_;  // per airfoil
-  std::vector<Pchip> x_of_r_, y_of_r_;            // per grid point
+  std::vector<std::vector<double>> x_, y_;        // per airfoil, at tau_
 };
 
 }  // namespace bladepath

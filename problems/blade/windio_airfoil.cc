@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "problems/blade/airfoil_closing_segment.h"
 #include "problems/blade/airfoil_nose.h"
 #include "problems/blade/segments_meet.h"
 #include "problems/types.h"
@@ -225,6 +226,7 @@ void CheckAndOrientAirfoil(AirfoilShape& airfoil, const std::string& field) {
     std::reverse(x.begin(), x.end());
     std::reverse(y.begin(), y.end());
   }
+  (void)OpenDrawnTrailingEdge(airfoil);
 }
 
 }  // namespace bladepath
