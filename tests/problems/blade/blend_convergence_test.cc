@@ -36,16 +36,17 @@ AirfoilShape DrawnTrailingEdge(const AirfoilShape& naca, double corner) {
 }
 
 // The root circle into a drawn 35 % section at s = 0.5 and a 25 % one at
-// the tip, read as the windIO reader reads airfoils.
-BladeOuterShape CircleToNacaBlade() {
+// the tip (NACA m4xx with camber m), read as the windIO reader reads
+// airfoils.
+BladeOuterShape CircleToNacaBlade(double m) {
   BladeOuterShape b;
   b.windio_major = 2;
   b.airfoils = {testing::Circle(),
-                DrawnTrailingEdge(Naca("naca4435", 0.04, 0.4, 0.35), 0.9994),
-                Naca("naca4425", 0.04, 0.4, 0.25)};
+                DrawnTrailingEdge(Naca("naca35", m, 0.4, 0.35), 0.9994),
+                Naca("naca25", m, 0.4, 0.25)};
   for (AirfoilShape& a : b.airfoils) CheckAndOrientAirfoil(a, a.name);
   b.airfoil_span = {0.0, 0.5, 1.0};
-  b.airfoil_names = {"circle", "naca4435", "naca4425"};
+  b.airfoil_names = {"circle", "naca35", "naca25"};
   b.chord = Curve({0.0, 0.5, 1.0}, {4.0, 5.0, 3.0});
   b.twist = Curve({0.0, 1.0}, {0.2, 0.0});
   b.pitch_axis = Curve({0.0, 0.5, 1.0}, {0.5, 0.35, 0.3});
@@ -84,9 +85,14 @@ TEST(DrawnTrailingEdge, OpensToTheCornersAtXOne) {
 // Each side's k_min and k_max over the circle-to-35 % blends (s 0.1 to
 // 0.45) with 48, 96, 192 and 384 points a side: the last doubling moves
 // them by under 1 % of the window's curvature scale, and no more than the
-// one before (plus that 1 %).
-TEST(BlendConvergence, CircleToNacaRangesConverge) {
-  const auto loft = testing::Loft(CircleToNacaBlade());
+// one before (plus that 1 %). With point-wise PCHIP across thickness and
+// the drawn edge kept (WISDEM's blend, airfoils as given), the symmetric
+// blade's k_min ran -0.088, -0.218, -0.218, -0.233 1/m (at x_c 0.80-0.82), and
+// the cambered blade did not load (a fold of 1.6e-4 chord at s = 0.12).
+class BlendConvergence : public ::testing::TestWithParam<double> {};
+
+TEST_P(BlendConvergence, CircleToNacaRangesConverge) {
+  const auto loft = testing::Loft(CircleToNacaBlade(GetParam()));
   std::vector<std::vector<SideCurvature>> runs;
   for (int r = 0; r < 4; ++r) {
     CurvatureLattice l;
@@ -118,6 +124,11 @@ TEST(BlendConvergence, CircleToNacaRangesConverge) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Camber, BlendConvergence, ::testing::Values(0.0, 0.04),
+                         [](const ::testing::TestParamInfo<double>& info) {
+                           return info.param == 0.0 ? "naca00" : "naca44";
+                         });
 
 }  // namespace
 }  // namespace bladepath
