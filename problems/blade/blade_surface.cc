@@ -16,12 +16,14 @@ namespace {
 constexpr int K = BladeSurface::kKnots;
 constexpr int KP = K + 1;  // knots 0..K stored per station
 
-// A closed section that leaves its trailing-edge point in one direction on
-// both sides (within 30 degrees, as a circle does) is one smooth curve and
-// is splined periodically; any other trailing edge is a corner.
+// A section whose sides leave their trailing-edge points in one direction
+// (within 30 degrees over the first knot interval, as a circle's do) is one
+// smooth curve, its gap (if any) taken out linearly, and is splined
+// periodically: a blend next to the root circle has a blunt edge narrower
+// than a knot interval, whose side y(x) the clamp (y_a' = 0 at phi = 0)
+// cannot follow. Any other trailing edge is a corner.
 bool SmoothlyClosed(const std::vector<double>& y,
                     const std::vector<double>& x) {
-  if (std::abs(y[0] - y[K]) > 1e-9) return false;
   const double ax = x[1] - x[0], ay = y[1] - y[0];
   const double bx = x[K] - x[K - 1], by = y[K] - y[K - 1];
   return ax * bx + ay * by >
