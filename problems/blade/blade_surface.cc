@@ -17,17 +17,20 @@ constexpr int K = BladeSurface::kKnots;
 constexpr int KP = K + 1;  // knots 0..K stored per station
 
 // A section whose sides leave their trailing-edge points in one direction
-// (within 30 degrees over the first knot interval, as a circle's do) is one
-// smooth curve, its gap (if any) taken out linearly, and is splined
-// periodically: a blend next to the root circle has a blunt edge narrower
-// than a knot interval, whose side y(x) the clamp (y_a' = 0 at phi = 0)
-// cannot follow. Any other trailing edge is a corner.
+// (within 30 degrees over the first knot interval, as a circle's do) across
+// a gap no longer than either side's first knot interval is one smooth
+// curve, its gap (if any) taken out linearly, and is splined periodically:
+// a blend next to the root circle has such a blunt edge, whose side y(x)
+// the clamp (y_a' = 0 at phi = 0) cannot follow. Any other trailing edge is
+// a corner (a wider blunt edge drawn with steep ends, as FX77-W-400's,
+// included).
 bool SmoothlyClosed(const std::vector<double>& y,
                     const std::vector<double>& x) {
   const double ax = x[1] - x[0], ay = y[1] - y[0];
   const double bx = x[K] - x[K - 1], by = y[K] - y[K - 1];
-  return ax * bx + ay * by >
-         std::cos(M_PI / 6.0) * std::hypot(ax, ay) * std::hypot(bx, by);
+  const double la = std::hypot(ax, ay), lb = std::hypot(bx, by);
+  if (!(std::abs(y[0] - y[K]) <= std::min(la, lb))) return false;
+  return ax * bx + ay * by > std::cos(M_PI / 6.0) * la * lb;
 }
 
 Pchip CurvePchip(const SpanCurve& c, const std::string& field) {
