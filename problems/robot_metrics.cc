@@ -105,9 +105,12 @@ Vec3 OutwardNormal(const Solid& solid, const Vec3& p) {
 
 namespace {
 
-// The disc of a foot at p: its centre on the boundary, its face and frame.
+// The disc of a foot at p: its centre on the boundary, its face and frame,
+// and the footprint's own offset h along n (the foot plane passes through p,
+// not p0: a foot that does not touch cannot seal).
 struct FootFrame {
   Vec3 p0, n, u, v;
+  double h = 0.0;
   int face = -1;
 };
 
@@ -118,6 +121,11 @@ bool MakeFootFrame(const Solid& solid, const Vec3& p, FootFrame* f) {
   if (!(g.norm() > kMinFaceGradient)) return false;
   f->n = -g.normalized();
   PerpendicularPair(f->n, &f->u, &f->v);
+  // |p - p0| whole, so that the centre's deviation is the footprint's
+  // distance off the surface even where p0 lies on an edge (p - p0 then not
+  // along n); signed by the side along n.
+  const Vec3 off = p - f->p0;
+  f->h = std::copysign(off.norm(), off.dot(f->n));
   return true;
 }
 
@@ -128,9 +136,13 @@ double FrameSample(const Solid& solid, const FootFrame& f, double rho,
   const Vec3 q = f.p0 + rho * (std::cos(theta) * f.u + std::sin(theta) * f.v);
   double s = 0.0;
   const bool hit = NormalRoot(face, q, f.n, &s);
-  if (hit && OnOtherFaces(solid, q + s * f.n, f.face, tol)) return std::abs(s);
+  // The foot plane's point above q is q + h n; the surface's is q + s n.
+  if (hit && OnOtherFaces(solid, q + s * f.n, f.face, tol)) {
+    return std::abs(s - f.h);
+  }
   // Over an edge or off the face: how far the foot is from the part.
-  return std::max(hit ? std::abs(s) : 0.0, solid.BoundaryDistance(q));
+  return std::max(hit ? std::abs(s - f.h) : 0.0,
+                  solid.BoundaryDistance(q + f.h * f.n));
 }
 
 }  // namespace
@@ -179,6 +191,13 @@ double FootDeviation(const Solid& solid, const Vec3& p, double radius,
   if (refined > worst) {
     worst = refined;
     arg = {radius, best_theta};
+  }
+  // The centre: the footprint's own distance off the surface, the maximum
+  // where the surface curves towards the foot (concave) less than that.
+  const double centre = sample(0.0, 0.0);
+  if (centre > worst) {
+    worst = centre;
+    arg = {0.0, 0.0};
   }
   if (worst_sample != nullptr) *worst_sample = arg;
   return std::max(worst, 0.0);

@@ -18,7 +18,9 @@ struct RobotMetrics {
   int steps = 0;          // N - 1 segments between consecutive footprints
   double max_step = 0.0;  // largest |P_{i+1} - P_i|
   double min_step = 0.0;  // smallest |P_{i+1} - P_i|
-  double min_foot_margin = 0.0;  // foot_tolerance - worst FootDeviation
+  // foot_tolerance - worst FootDeviation (which counts the footprint's
+  // distance off the surface)
+  double min_foot_margin = 0.0;
   // foot_tolerance - FootDeviation at the fixed start and goal: where either
   // is negative no path exists.
   double start_foot_margin = 0.0;
@@ -26,18 +28,23 @@ struct RobotMetrics {
   double max_segment_depth = 0.0;  // worst SegmentDepth
 };
 
-// How far the boundary of S leaves the tangent plane of a foot of radius r
-// at p (first projected onto the boundary), the largest distance along the
-// outward normal n of the nearest face from a point p0 + w of the disc
-// (w ⟂ n, |w| <= r) to that face's surface. Each sample is exact (the root
-// of a quadratic for quadric faces, Newton on F otherwise); the disc is
-// sampled at 64 angles on its rim and on three inner rings, and the worst
-// rim angle refined by golden section, so the maximum is an estimate from
-// below, exact where it lies on a sampled direction (a cylinder's: along the
-// curvature direction). To first order it is kappa_max r^2 / 2. Where the
-// surface point found is not on S (the disc overhangs an edge of the part)
-// or the normal line misses the face, the sample's distance to S's boundary
-// counts instead, if larger.
+// How far the boundary of S leaves the plane of a foot of radius r placed at
+// the footprint p: p0 is p projected onto the boundary, n the outward normal
+// of the nearest face there, and the foot plane passes through p with normal
+// n, h = |p - p0| off the surface (signed by the side along n; 0 on the
+// surface). A sample of the disc at w (w ⟂ n, |w| <= r) is |s - h|, s the
+// distance along n from p0 + w to that face's surface, so the centre's is the
+// footprint's own distance off the surface and a footprint that floats off
+// by h deviates by at least h: a vacuum foot that does not touch cannot seal.
+// Each sample is exact (the root of a quadratic for quadric faces, Newton on
+// F otherwise); the disc is sampled at its centre, at 64 angles on its rim
+// and on three inner rings, and the worst rim angle refined by golden
+// section, so the maximum is an estimate from below, exact where it lies on
+// a sampled direction (a cylinder's: along the curvature direction). On the
+// surface (h = 0) it is to first order kappa_max r^2 / 2; h off a convex
+// face, h more. Where the surface point found is not on S (the disc
+// overhangs an edge of the part) or the normal line misses the face, the
+// plane point's distance to S's boundary counts instead, if larger.
 // `worst_sample`, if given, receives the disc sample the maximum was found at
 // (what FootSet differentiates, after Danskin's theorem).
 struct FootSample {

@@ -22,18 +22,21 @@ constexpr FootSampling kSetSampling = {16, 0, 20};
 // screen did not see, and a blade's curvature barely changes over 25 mm.
 constexpr double kScreenReuse = 0.5;
 // An exact value inside the bound is reused within this fraction of its
-// margin (foot.h).
+// margin (foot.h): on the surface a rim sample moves at most about as fast
+// as the footprint; off it the offset moves as fast again.
 constexpr double kExactReuse = 0.5;
+constexpr double kExactReuseOffsets = 0.25;
 }  // namespace
 
 FootSet::FootSet(const Solid& solid, const Eigen::Ref<const Path>& path,
                  double foot_radius, double foot_tolerance, bool prune,
-                 const std::vector<int>* keep)
+                 const std::vector<int>* keep, bool offsets)
     : solid_(&solid),
       foot_radius_(foot_radius),
       foot_tolerance_(foot_tolerance),
       num_waypoints_(static_cast<int>(path.rows())),
-      screened_(!prune) {
+      screened_(!prune),
+      offsets_(offsets) {
   const bool kept =
       keep != nullptr && static_cast<int>(keep->size()) == num_waypoints_;
   for (int i = 1; i + 1 < num_waypoints_; ++i) {
@@ -50,7 +53,18 @@ FootSet::FootSet(const Solid& solid, const Eigen::Ref<const Path>& path,
 }
 
 double FootSet::Screen(const Vec3& p) const {
+  Vec3 p0;
+  const double shape = ShapeScreen(p, &p0);
+  return offsets_ ? shape + (p - p0).norm() : shape;
+}
+
+double FootSet::Offset(const Vec3& p) const {
+  return offsets_ ? solid_->BoundaryDistance(p) : 0.0;
+}
+
+double FootSet::ShapeScreen(const Vec3& p, Vec3* p0_out) const {
   const Vec3 p0 = solid_->ProjectOntoBoundary(p);
+  *p0_out = p0;
   // p0 lies on its nearest face m0, where |F| / |grad F| is ~0: the face of
   // the smallest is m0, or another within 2 r of p0, which makes the screen
   // infinite all the same, so Solid::NearestFace (a projection onto every
@@ -99,11 +113,15 @@ RowEval FootSet::Evaluate(int row, const Vec3* points, bool derivatives) const {
   if (screened_) {
     // One row is evaluated by one thread at a time (a residual block).
     ScreenCache& c = cache_[row];
+    double screen = 0.0;
     if (!(std::isfinite(c.value) &&
           (points[0] - c.at).norm() < kScreenReuse * foot_radius_)) {
-      c = {points[0], Screen(points[0]), Vec3::Zero(), std::nan("")};
+      Vec3 p0;
+      c = {points[0], ShapeScreen(points[0], &p0), Vec3::Zero(), std::nan("")};
+      screen = c.value + (offsets_ ? (points[0] - p0).norm() : 0.0);
+    } else {
+      screen = c.value + Offset(points[0]);
     }
-    const double screen = c.value;
     if (screen < kFootPruneFraction * foot_tolerance_) {
       e.value = screen;  // well inside the bound: no gradient needed
       return e;
@@ -113,7 +131,8 @@ RowEval FootSet::Evaluate(int row, const Vec3* points, bool derivatives) const {
     // fast as the footprint moves): the residual is zero either way.
     if (std::isfinite(c.exact) &&
         (points[0] - c.exact_at).norm() <
-            kExactReuse * (foot_tolerance_ - c.exact)) {
+            (offsets_ ? kExactReuseOffsets : kExactReuse) *
+                (foot_tolerance_ - c.exact)) {
       e.value = c.exact;
       return e;
     }

@@ -45,13 +45,21 @@ namespace bladepath::constraints {
 // so the row stays inside its bound, where its penalty is zero. Inside the
 // bound the gradient (central differences) is not taken either.
 // Either way the metric, not the screen, judges the result.
+// FootDeviation counts the footprint's own distance h off the surface (the
+// foot plane passes through the footprint), so the row keeps a foot on the
+// blade. With `offsets` (feasibility `outside`, where a footprint may leave
+// its face) the screen adds h, taken afresh at every evaluation (the cached
+// part is the shape's), and an exact value is reused within a quarter of its
+// margin (h moves as fast as the footprint, the rim sample about as fast
+// again). Without (`on_surface`: the face rows hold h at 0) the screen is the
+// shape's alone.
 inline constexpr double kFootPruneFraction = 0.5;
 
 class FootSet final : public ConstraintSet {
  public:
   FootSet(const Solid& solid, const Eigen::Ref<const Path>& path,
           double foot_radius, double foot_tolerance, bool prune = false,
-          const std::vector<int>* keep = nullptr);
+          const std::vector<int>* keep = nullptr, bool offsets = true);
   std::string name() const override { return "foot"; }
   std::string metric() const override { return "min_foot_margin"; }
   int num_rows() const override { return static_cast<int>(rows_.size()); }
@@ -67,14 +75,20 @@ class FootSet final : public ConstraintSet {
   double Screen(const Vec3& p) const;
 
  private:
+  // Screen's part from the surface's shape; *p0 gets p's boundary point.
+  double ShapeScreen(const Vec3& p, Vec3* p0) const;
+  // The footprint's distance off the surface where `offsets_`, else 0.
+  double Offset(const Vec3& p) const;
+
   const Solid* solid_;
   double foot_radius_;
   double foot_tolerance_;
   int num_waypoints_;
   bool screened_;  // Evaluate uses Screen below the fraction
+  bool offsets_;   // the screen counts the footprint's offset
   struct ScreenCache {
     Vec3 at;
-    double value;
+    double value;  // ShapeScreen at `at`
     // The last exact value below foot_tolerance and where it was taken
     // (NaN: none), reused while the footprint moves less than half the
     // margin foot_tolerance - exact.

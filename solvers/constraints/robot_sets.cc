@@ -29,7 +29,8 @@ ConstraintList RobotSets(const Problem& problem,
   const std::vector<int> feet = kept("foot");
   sets.push_back(std::make_shared<FootSet>(
       *problem.solid, path, robot.foot_radius, robot.foot_tolerance, prune,
-      feet.empty() ? nullptr : &feet));
+      feet.empty() ? nullptr : &feet,
+      problem.feasibility == Feasibility::kOutside));
   if (robot.clearance) {
     const std::vector<int> keep = kept("clearance");
     sets.push_back(
