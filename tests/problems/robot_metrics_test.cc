@@ -1,4 +1,6 @@
 // The robot's shared metrics against closed forms on a cylinder.
+#include "problems/robot_metrics.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -90,6 +92,60 @@ TEST(RobotMetrics, AFootOverAnEdgeDeviatesByItsOverhang) {
   const std::shared_ptr<const Solid> solid = Cylinder(1.0);
   EXPECT_NEAR(FootDeviation(*solid, Vec3(0.0, 0.0, 10.0), 0.05), 0.0, 1e-12);
   EXPECT_GT(FootDeviation(*solid, Vec3(0.99, 0.0, 10.0), 0.05), 0.01);
+}
+
+// The foot plane passes through the footprint: d off a cylinder of radius R
+// (outside, along the radius) the rim along the circle is the sagitta
+// sigma = R - sqrt(R^2 - r^2) below the surface's tangent plane, so d + sigma
+// below the foot; along the axis d. Over the flat top face, d exactly.
+TEST(RobotMetrics, AFootprintOffTheSurfaceDeviatesByItsDistance) {
+  const double R = 0.95, r = 0.05;
+  const double sigma = R - std::sqrt(R * R - r * r);
+  const std::shared_ptr<const Solid> solid = Cylinder(R);
+  for (double d : {1e-4, 0.002, 0.02, 0.06}) {
+    EXPECT_NEAR(FootDeviation(*solid, OnSide(R + d, 0.7, 4.0), r), d + sigma,
+                1e-12)
+        << d;
+    EXPECT_NEAR(FootDeviation(*solid, Vec3(0.1, -0.2, 10.0 + d), r), d, 1e-12)
+        << d;
+  }
+  // Its margin: tolerance 0.002 m, 1 mm off the side.
+  Robot robot;
+  robot.step_max = 1.0;
+  robot.foot_radius = r;
+  robot.foot_tolerance = 0.002;
+  Path path(3, 3);
+  path.row(0) = OnSide(R, 0.0, 4.0).transpose();
+  path.row(1) = OnSide(R + 0.001, 0.05, 4.0).transpose();
+  path.row(2) = OnSide(R, 0.1, 4.0).transpose();
+  const RobotMetrics m = ComputeRobotMetrics(*solid, robot, path);
+  EXPECT_NEAR(m.min_foot_margin, 0.002 - 0.001 - sigma, 1e-12);
+  EXPECT_NEAR(m.start_foot_margin, 0.002 - sigma, 1e-12);
+  // 3 mm off: the footprint is forbidden, and the status rule names it.
+  path.row(1) = OnSide(R + 0.003, 0.05, 4.0).transpose();
+  const RobotMetrics off = ComputeRobotMetrics(*solid, robot, path);
+  EXPECT_NEAR(off.min_foot_margin, 0.002 - 0.003 - sigma, 1e-12);
+  EXPECT_EQ(RobotViolation(robot, off).rfind("min_foot_margin", 0), 0u)
+      << RobotViolation(robot, off);
+}
+
+// Inside a spherical cavity of radius R (the solid is the shell out to 3 R)
+// the wall curves towards the foot: a sample at rho from the centre of a
+// foot d off the wall is |sigma(rho) - d| < d for sigma(rho) < 2 d, so the
+// centre's d is the deviation.
+TEST(RobotMetrics, OffAConcaveWallTheCentreCounts) {
+  const double R = 1.0, r = 0.05, d = 0.005;
+  const nlohmann::json A = {{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+  const std::shared_ptr<const Solid> solid = MakeSolid(
+      {{"type", "quadrics"},
+       {"faces",
+        {{{"name", "cavity"}, {"A", A}, {"b", {0.0, 0.0, 0.0}}, {"c", -R * R}},
+         {{"name", "outer"},
+          {"A", {{-1.0, 0.0, 0.0}, {0.0, -1.0, 0.0}, {0.0, 0.0, -1.0}}},
+          {"b", {0.0, 0.0, 0.0}},
+          {"c", 9.0}}}}});
+  ASSERT_LT(R - std::sqrt(R * R - r * r), 2.0 * d);
+  EXPECT_NEAR(FootDeviation(*solid, Vec3(0.0, 0.0, R - d), r), d, 1e-12);
 }
 
 TEST(RobotMetrics, StepsAndMarginsOfAPath) {

@@ -72,7 +72,7 @@ TEST(FootSet, ValueIsTheMetricsAndGradientMatchesDifferences) {
   const constraints::FootSet set(*p.solid, path, kFootRadius, kFootTolerance,
                                  true, &all_rows);
   // Ceres's (screened): the same values, and inside the bound (1.6 and
-  // 1.86 mm < 2 mm) no gradient, which its zero penalty does not use.
+  // 1.9 mm < 2 mm) no gradient, which its zero penalty does not use.
   const constraints::FootSet screened(*p.solid, path, kFootRadius,
                                       kFootTolerance);
   ASSERT_EQ(set.num_rows(), 3);  // the free footprints 1..3
@@ -80,8 +80,9 @@ TEST(FootSet, ValueIsTheMetricsAndGradientMatchesDifferences) {
   const double h = 1e-5;
   for (int row = 0; row < 3; ++row) {
     EXPECT_EQ(set.first_waypoint(row), row + 1);
-    // Off the surface a little: the metric projects first.
-    const Vec3 p0 = path.row(row + 1).transpose() + Vec3(1e-3, -2e-3, 1e-3);
+    // Off the surface a little (24 um, counted in the deviation): the
+    // metric projects first.
+    const Vec3 p0 = path.row(row + 1).transpose() + Vec3(1e-5, -2e-5, 1e-5);
     const constraints::RowEval e = set.Evaluate(row, &p0, true);
     // The set's rim sampling finds the metric's maximum.
     EXPECT_NEAR(e.value, FootDeviation(*p.solid, p0, kFootRadius), 1e-12);
@@ -156,6 +157,73 @@ TEST(FootSet, ConeFootprintsKeepToTheWideEnd) {
     sharpest = std::min(sharpest, NormalRadius(res.waypoints.row(i)));
   }
   EXPECT_LT(sharpest, 0.95 * kCriticalRadius);
+}
+
+// A footprint d off a cylinder of radius R (along the radius): the foot
+// plane passes through it, so the row is d + sigma, sigma = R - sqrt(R^2 -
+// r^2) the rim's sagitta, by hand: R = 1 m, r = 0.05 m, sigma = 1.2508 mm;
+// d = 0.5 mm leaves the tolerance 2 mm a margin of 0.249 mm, d = 1 mm breaks
+// it by 0.251 mm. Its gradient is the outward normal (the offset's), as
+// differences of the metric give, and both backends' forms agree.
+TEST(FootSet, AFootprintOffTheSurfaceBreaksItsRow) {
+  const double R = 1.0;
+  const double sigma = R - std::sqrt(R * R - kFootRadius * kFootRadius);
+  nlohmann::json j = testing::CylinderProblemJson(R, 0.4, 0.3, 3);
+  j["robot"] = {{"step_max", 1.0},
+                {"foot_radius", kFootRadius},
+                {"foot_tolerance", kFootTolerance}};
+  const Problem p = ParseProblem(j);
+  const double phi = 0.2;
+  const Vec3 n(std::cos(phi), std::sin(phi), 0.0);
+  Path path(3, 3);
+  path.row(0) = p.start.transpose();
+  path.row(1) = (R * n + Vec3(0.0, 0.0, 0.6)).transpose();
+  path.row(2) = p.goal.transpose();
+  const std::vector<int> all_rows = {-1, 1, -1};
+  const constraints::FootSet set(*p.solid, path, kFootRadius, kFootTolerance,
+                                 true, &all_rows);
+  const constraints::FootSet screened(*p.solid, path, kFootRadius,
+                                      kFootTolerance);
+  for (double d : {0.0005, 0.001}) {
+    const Vec3 at = (R + d) * n + Vec3(0.0, 0.0, 0.6);
+    const constraints::RowEval e = set.Evaluate(0, &at, true);
+    EXPECT_NEAR(e.value, d + sigma, 1e-12) << d;
+    EXPECT_NEAR(kFootTolerance - e.value,
+                d == 0.0005 ? 0.000249218 : -0.000250782, 1e-9)
+        << d;
+    const double h = 1e-5;
+    for (int k = 0; k < 3; ++k) {
+      Vec3 plus = at, minus = at;
+      plus[k] += h;
+      minus[k] -= h;
+      const double fd = (FootDeviation(*p.solid, plus, kFootRadius) -
+                         FootDeviation(*p.solid, minus, kFootRadius)) /
+                        (2 * h);
+      EXPECT_NEAR(e.gradient[k], fd, 1e-6) << d << " d/dx" << k;
+      EXPECT_NEAR(e.gradient[k], n[k], 1e-6) << d << " d/dx" << k;
+    }
+    // The screen counts the offset: above the pruning fraction at once.
+    EXPECT_GE(set.Screen(at), d + 0.5 * sigma);
+    const constraints::RowEval es = screened.Evaluate(0, &at, true);
+    EXPECT_EQ(es.value, e.value) << d;
+    if (es.value > kFootTolerance) EXPECT_EQ(es.gradient, e.gradient);
+  }
+  // Pruned at twice the tolerance (rows from a screen of 2 mm): on the
+  // surface the screen is the sagitta, 1.25 mm, no row; 2 mm off, a row.
+  EXPECT_EQ(constraints::FootSet(*p.solid, path, kFootRadius,
+                                 2.0 * kFootTolerance, true)
+                .num_rows(),
+            0);
+  path.row(1) = ((R + 0.002) * n + Vec3(0.0, 0.0, 0.6)).transpose();
+  EXPECT_EQ(constraints::FootSet(*p.solid, path, kFootRadius,
+                                 2.0 * kFootTolerance, true)
+                .num_rows(),
+            1);
+  // On the surface (feasibility on_surface: the face rows hold the offset)
+  // the screen is the shape's alone.
+  const constraints::FootSet on_surface(
+      *p.solid, path, kFootRadius, 2.0 * kFootTolerance, true, nullptr, false);
+  EXPECT_EQ(on_surface.num_rows(), 0);
 }
 
 // A cylinder of radius 0.5 m < 0.625 m: every footprint, the start among
