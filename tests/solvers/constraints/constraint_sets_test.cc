@@ -295,7 +295,10 @@ TEST(ConstraintSets, StepMinForcesEqualStepsOfItsLength) {
                 {"foot_tolerance", 0.002}};
   const Problem p = ParseProblem(j);
   Path init(4, 3);
-  init << 1.0, 0.0, 0.5, 1.3, 0.0, 0.83, 1.3, 0.0, 1.17, 1.0, 0.0, 1.5;
+  // A zigzag on the side (the feet must touch it: a footprint off the
+  // surface deviates by its distance), 0.25 rad either way.
+  init << 1.0, 0.0, 0.5, std::cos(0.25), std::sin(0.25), 0.83, std::cos(0.25),
+      -std::sin(0.25), 1.17, 1.0, 0.0, 1.5;
   // Ipopt only: Ceres ends on the straight line of equal 1/3 m steps
   // (docs/robot.md, what falls short).
   for (const char* solver : {"ipopt"}) {
