@@ -10,25 +10,26 @@ namespace bladepath::constraints {
 // The robot's feet: one row per free footprint i (1..N-2; the fixed start and
 // goal are the problem's, judged by RobotViolation),
 //   g = FootDeviation(solid, P_i, foot_radius) <= foot_tolerance,
-// the function min_foot_margin takes the worst of, sampled on the rim only
-// (16 angles and golden section; the metric adds 48 angles and three inner
-// rings: 1.06 ms against 0.24 ms a footprint on the lofted blade): on a face
-// the deviation is, to second order, a quadratic form on the disc, largest on
-// the rim, where both find the same maximum (the tests compare them), so a path
-// that keeps the rows keeps the metric; where the disc overhangs an edge the
-// metric's extra samples may find more, and the metric judges. FootDeviation is
-// a maximum over samples of the foot's disc; its gradient is, after Danskin's
-// theorem, the gradient of the sample that attains it (FootSample), which is
-// taken by central differences of that one sample (h = 1e-7 m; the sample is
-// the exact root of a quadratic on quadric faces, Newton on the blade, so no
-// closed form is worth its frame derivatives). The Hessian is left zero: a
-// Gauss-Newton row, the solver's own linearisation of g each iteration.
-// Even so a row is costly on the lofted blade (exact samples, Newton on the
-// loft), so a cheap screen stands in for it well inside the bound:
-// kappa_max r^2 / 2 at the nearest boundary point (the sagitta to first
-// order; not a bound), or infinity where another face is within 2 r of it
-// (the disc may overhang an edge). With `prune` (Ipopt, which rebuilds the
-// set until choices() settle), a footprint whose screen is below
+// the function min_foot_margin takes the worst of, sampled at the centre and
+// on the rim only (16 angles and golden section; the metric adds 48 angles and
+// three inner rings: 1.06 ms against 0.24 ms a footprint on the lofted blade):
+// on a face the surface's height over the disc is, to second order, a
+// quadratic form, and its distance from the foot plane largest on the rim or,
+// off a concave face, at the centre, where both find the same maximum (the
+// tests compare them), so a path that keeps the rows keeps the metric; where
+// the disc overhangs an edge the metric's extra samples may find more, and the
+// metric judges. FootDeviation is a maximum over samples of the foot's disc;
+// its gradient is, after Danskin's theorem, the gradient of the sample that
+// attains it (FootSample), which is taken by central differences of that one
+// sample (h = 1e-7 m; the sample is the exact root of a quadratic on quadric
+// faces, Newton on the blade, so no closed form is worth its frame
+// derivatives). The Hessian is left zero: a Gauss-Newton row, the solver's own
+// linearisation of g each iteration. Even so a row is costly on the lofted
+// blade (exact samples, Newton on the loft), so a cheap screen stands in for it
+// well inside the bound: kappa_max r^2 / 2 at the nearest boundary point (the
+// sagitta to first order; not a bound), or infinity where another face is
+// within 2 r of it (the disc may overhang an edge). With `prune` (Ipopt, which
+// rebuilds the set until choices() settle), a footprint whose screen is below
 // kFootPruneFraction x foot_tolerance gets no row; choices() marks it -1 and
 // a row in `keep` (a previous build's choices()) is kept, as ClearanceSet.
 // Without (Ceres, which keeps its rows), every free footprint has a row and
