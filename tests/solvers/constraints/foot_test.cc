@@ -206,7 +206,9 @@ TEST(FootSet, AFootprintOffTheSurfaceBreaksItsRow) {
     EXPECT_GE(set.Screen(at), d + 0.5 * sigma);
     const constraints::RowEval es = screened.Evaluate(0, &at, true);
     EXPECT_EQ(es.value, e.value) << d;
-    if (es.value > kFootTolerance) EXPECT_EQ(es.gradient, e.gradient);
+    if (es.value > kFootTolerance) {
+      EXPECT_EQ(es.gradient, e.gradient) << d;
+    }
   }
   // Pruned at twice the tolerance (rows from a screen of 2 mm): on the
   // surface the screen is the sagitta, 1.25 mm, no row; 2 mm off, a row.
