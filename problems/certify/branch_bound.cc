@@ -14,6 +14,13 @@ namespace {
 
 constexpr double kFeasibleTol = 1e-9;
 
+// The full ascent of a node that is then split spatially only picks the
+// split and proves a bound its children inherit; past a few dozen Newton
+// steps it gains digits that do not matter (on the cross-check's thin
+// cones it often ran to its 400-step limit for a gain of 1e-9 relative),
+// and a node's cost is its steps.
+constexpr int kFullAscentSteps = 25;
+
 struct Pending {
   int node;
   Assignment sigma;
@@ -248,6 +255,7 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       DualOptions dopt;
       dopt.stop_above = threshold();
       dopt.stop_if_unreachable = early && std::isfinite(dopt.stop_above);
+      if (!early) dopt.max_newton = kFullAscentSteps;
       DualResult r = MaximiseDual(qp, cur.sigma, cur.cuts, warm, dopt);
       res.newton_steps += r.newton_steps;
       // A warm start from the parent's multipliers can stall the ascent at
@@ -264,6 +272,21 @@ BranchBoundResult BranchAndBound(const Problem& problem,
         if (cold.sound.valid &&
             (!r.sound.valid || cold.sound.bound > r.sound.bound)) {
           r = std::move(cold);
+        }
+      }
+      // The reverse for a node with cuts: a cold ascent can stall below
+      // the parent's bound (its multipliers prove the parent's bound here
+      // too), so retry from them, moved off the boundary of positive
+      // definiteness, and keep the higher verified bound.
+      if (early && !cur.cuts.empty() && std::isfinite(cur.bound) &&
+          !(r.sound.valid && r.sound.bound > cur.bound)) {
+        Eigen::VectorXd from_parent = 0.999 * cur.lambda;
+        DualResult again =
+            MaximiseDual(qp, cur.sigma, cur.cuts, from_parent, dopt);
+        res.newton_steps += again.newton_steps;
+        if (again.sound.valid &&
+            (!r.sound.valid || again.sound.bound > r.sound.bound)) {
+          r = std::move(again);
         }
       }
       warm = r.lambda;
