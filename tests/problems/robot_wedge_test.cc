@@ -17,10 +17,10 @@ namespace bladepath {
 namespace {
 
 // The default robot (docs/robot.md).
-constexpr double kR = 0.05;    // foot_radius
-constexpr double kT = 0.002;   // foot_tolerance
-constexpr double kC = 0.02;    // clearance
-constexpr double kZ = 1.5;     // a cross-section mid-span
+constexpr double kR = 0.05;      // foot_radius
+constexpr double kT = 0.002;     // foot_tolerance
+constexpr double kC = 0.02;      // clearance
+constexpr double kZ = 1.5;       // a cross-section mid-span
 constexpr double kThick = 0.12;  // pressure_drop: the blunt edges' height
 
 std::shared_ptr<const Solid> Middle() {
@@ -35,7 +35,7 @@ std::shared_ptr<const Solid> Middle() {
 
 // The section's circles (solids.cc, MakeCamberedSegment).
 const double kR1 = (1.0 + 0.3 * 0.3) / (2 * 0.3);     // suction radius
-const double kY1 = 0.3 - kR1;                          // its centre's y
+const double kY1 = 0.3 - kR1;                         // its centre's y
 const double kR2 = (1.0 + 0.06 * 0.06) / (2 * 0.06);  // pressure radius
 const double kY2 = -0.12 + 0.06 - kR2;
 
@@ -61,6 +61,15 @@ const Side kSuction{SuctionAt, 2 * kR}, kPressure{PressureAt, 2 * kR};
 // The flat trailing edge is 0.12 m high: its middle is 0.06 m from both.
 const Side kTrailingFromTop{TopAt, kThick / 2};
 const Side kTrailingFromBottom{BottomAt, kThick / 2};
+// The span plane z = 3 and the pressure face at mid-chord (x = 0, y = -0.06).
+const Side kPressureBelowCap{[](double d) { return Vec3(0, -0.06, 3.0 - d); },
+                             2 * kR};
+const Side kCapAbovePressure{[](double d) { return Vec3(0, -0.06 + d, 3.0); },
+                             2 * kR};
+const Side kSuctionBelowCap{[](double d) { return Vec3(0, 0.3, 3.0 - d); },
+                            2 * kR};
+const Side kCapBelowSuction{[](double d) { return Vec3(0, 0.3 - d, 3.0); },
+                            2 * kR};
 
 // The footprint at d lifted h off the face along its outward normal.
 Vec3 Lift(const Solid& solid, const Side& side, double d, double h) {
@@ -71,11 +80,12 @@ Vec3 Lift(const Solid& solid, const Side& side, double d, double h) {
 
 // The smallest d (to 1e-12 m) at which a footprint lifted h keeps the
 // tolerance, by bisection on the metric's FootDeviation (falling in d near
-// the edge: the disc overhangs it less).
+// the edge: the disc overhangs it less); NaN where even side.far does not
+// (the lift and the face's own sagitta exceed the tolerance).
 double DMin(const Solid& solid, const Side& side, double h) {
   double lo = 0.0, hi = side.far;
   EXPECT_GT(FootDeviation(solid, Lift(solid, side, lo, h), kR), kT);
-  EXPECT_LE(FootDeviation(solid, Lift(solid, side, hi, h), kR), kT);
+  if (FootDeviation(solid, Lift(solid, side, hi, h), kR) > kT) return NAN;
   while (hi - lo > 1e-12) {
     const double mid = 0.5 * (lo + hi);
     (FootDeviation(solid, Lift(solid, side, mid, h), kR) > kT ? lo : hi) = mid;
@@ -141,32 +151,54 @@ TEST(RobotWedge, ChordAcrossTheSuctionCornerMatchesItsTwoFaces) {
             << " depth " << expected << "\n";
 }
 
-// The least chord depth over footprint pairs across one edge: each foot at
-// lift h in [0, t] (a lifted foot deviates by at least h) and at d from
-// d_min(h) to d_min(h) + span, chords within step_max 0.2 m.
+// Flat trailing edge over the pressure corner: the interior angle is below
+// 90 degrees, so a rim point e beyond it is e from the solid (the edge is its
+// nearest point) and d_min = r - t there; the pressure arc (radius 8.36 m)
+// is nearly flat, so the chord's depth is the flat wedge's d1 d2 sin(theta) /
+// (d1 + d2) to the arc's sagitta over d, d^2 / (2 r2) = 1.4e-4 m.
+TEST(RobotWedge, ChordAcrossThePressureCornerIsTheFlatWedges) {
+  const std::shared_ptr<const Solid> solid = Middle();
+  const double dt = kR - kT;
+  EXPECT_NEAR(FootDeviation(*solid, BottomAt(dt), kR), kT, 1e-12);
+  EXPECT_NEAR(DMin(*solid, kTrailingFromBottom, 0.0), dt, 1e-11);
+  const double dp = DMin(*solid, kPressure, 0.0);
+  const double theta = M_PI / 2 - std::atan(1.0 / (-kThick - kY2));
+  const double flat = dt * dp * std::sin(theta) / (dt + dp);
+  const double depth = SegmentDepth(*solid, BottomAt(dt), PressureAt(dp));
+  EXPECT_NEAR(depth, flat, dp * dp / (2 * kR2));
+  EXPECT_GT(depth, kC);
+  std::cout << "pressure corner: theta " << theta * 180 / M_PI << " d_min "
+            << dt << " " << dp << " depth " << depth << " flat " << flat
+            << "\n";
+}
+
+// The least chord depth over footprint pairs across one edge, each foot at
+// lift h in [0, 0.95 t] (nh levels, or h = 0 if nh is 1; a lifted foot
+// deviates by at least h)
+// and at d from d_min(h) to d_min(h) + span (nd + 1 points), chords within
+// step_max 0.2 m. A pair off the grid is within half a d spacing and half
+// an h spacing (plus 0.05 t) of a grid pair, and the depth is 1-Lipschitz in
+// the chord's ends, so the true least is at most that much below.
 double LeastDepth(const Solid& solid, const Side& sa, const Side& sb,
                   double span, int nd, int nh) {
   double least = INFINITY;
+  double last_da = 0.0;
   for (int ia = 0; ia < nh; ++ia) {
-    const double ha = 0.95 * kT * ia / (nh - 1);
+    const double ha = nh > 1 ? 0.95 * kT * ia / (nh - 1) : 0.0;
     const double da0 = DMin(solid, sa, ha);
+    if (std::isnan(da0)) continue;
+    EXPECT_GE(da0, last_da);  // a lifted foot needs more room: d_min rises
+    last_da = da0;
     for (int ib = 0; ib < nh; ++ib) {
-      const double hb = 0.95 * kT * ib / (nh - 1);
+      const double hb = nh > 1 ? 0.95 * kT * ib / (nh - 1) : 0.0;
       const double db0 = DMin(solid, sb, hb);
+      if (std::isnan(db0)) continue;
       for (int ja = 0; ja <= nd; ++ja) {
         for (int jb = 0; jb <= nd; ++jb) {
           const Vec3 a = Lift(solid, sa, da0 + span * ja / nd, ha);
           const Vec3 b = Lift(solid, sb, db0 + span * jb / nd, hb);
           if ((a - b).norm() > 0.2) continue;
-          const double depth = SegmentDepth(solid, a, b);
-          if (depth < least) {
-            least = depth;
-            std::cout << "  ha " << ha << " da " << da0 + span * ja / nd
-                      << " hb " << hb << " db " << db0 + span * jb / nd
-                      << " depth " << depth << " devs "
-                      << FootDeviation(solid, a, kR) << " "
-                      << FootDeviation(solid, b, kR) << "\n";
-          }
+          least = std::min(least, SegmentDepth(solid, a, b));
         }
       }
     }
@@ -174,25 +206,54 @@ double LeastDepth(const Solid& solid, const Side& sa, const Side& sb,
   return least;
 }
 
-TEST(RobotWedge, EveryStepRoundMiddlesTrailingEdgeBreaksTheClearance) {
+// The grid's bound below: half the d spacing, half the h spacing, 0.05 t.
+double GridSlack(double span, int nd, int nh) {
+  return 0.5 * span / nd + 0.5 * 0.95 * kT / (nh - 1) + 0.05 * kT;
+}
+
+// The goal is on the pressure face, the start is not: some step lands on it
+// from another face. Across each of its edges (the flat trailing edge, by
+// symmetry the leading edge, the span planes at mid-chord) and from the
+// suction face straight over the trailing edge, every admissible pair runs
+// deeper than the clearance, grid slack taken off: no plan at any N.
+TEST(RobotWedge, NoStepOntoMiddlesPressureFaceKeepsTheClearance) {
   const std::shared_ptr<const Solid> solid = Middle();
   struct Edge {
     const char* name;
     Side a, b;
   };
   const Edge edges[] = {
-      {"suction | trailing edge", kSuction, kTrailingFromTop},
       {"trailing edge | pressure", kTrailingFromBottom, kPressure},
       {"suction | pressure", kSuction, kPressure},
+      {"span plane | pressure", kCapAbovePressure, kPressureBelowCap},
   };
   for (const Edge& e : edges) {
-    for (int nh : {1, 5}) {
-      const double least =
-          nh == 1 ? LeastDepth(*solid, e.a, e.b, 0.1, 40, 2)
-                  : LeastDepth(*solid, e.a, e.b, 0.02, 10, 5);
-      std::cout << e.name << " nh " << nh << " least depth " << least << "\n";
-    }
+    // Near the edge finely; farther out coarsely (two lifts, 0 and 0.95 t).
+    const double fine = LeastDepth(*solid, e.a, e.b, 0.02, 10, 5);
+    const double coarse = LeastDepth(*solid, e.a, e.b, 0.1, 40, 2);
+    EXPECT_GT(fine - GridSlack(0.02, 10, 5), kC) << e.name;
+    EXPECT_GT(coarse - GridSlack(0.1, 40, 2), kC) << e.name;
+    std::cout << e.name << ": least depth " << fine << " (fine), " << coarse
+              << " (coarse)\n";
   }
+}
+
+// The suction corner alone is no obstacle: on the surface the least depth
+// is just over the clearance, but feet lifted off it (which `outside`
+// allows while the deviation stays within t) give a chord that keeps it.
+TEST(RobotWedge, TheSuctionCornerAloneRulesNothingOut) {
+  const std::shared_ptr<const Solid> solid = Middle();
+  const double on_surface =
+      LeastDepth(*solid, kSuction, kTrailingFromTop, 0.02, 10, 1);
+  const double lifted =
+      LeastDepth(*solid, kSuction, kTrailingFromTop, 0.02, 10, 5);
+  const double span_edge =
+      LeastDepth(*solid, kSuctionBelowCap, kCapBelowSuction, 0.02, 10, 5);
+  EXPECT_GT(on_surface, kC);  // at both d_min: 0.19 mm over, within the slack
+  EXPECT_LT(lifted, kC);
+  std::cout << "suction | trailing edge: least depth " << on_surface
+            << " (on the surface), " << lifted << " (lifted)\n"
+            << "suction | span plane: " << span_edge << "\n";
 }
 
 }  // namespace
