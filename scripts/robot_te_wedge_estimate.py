@@ -10,7 +10,7 @@ by max(h, distance to the section of its rim points beyond the corner), as
 FootDeviation does on flat faces; d_min(h) by bisection. The sides'
 curvature is left out. Prints per station the least depth over lifts h in
 [0, 0.95 t] of the chord between the two sides' footprints at d_min(h).
-Usage: python3 tests/problems/robot_te_wedge_estimate.py
+Usage: python3 scripts/robot_te_wedge_estimate.py
 """
 import itertools
 import math
