@@ -142,9 +142,10 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
             CurvePchip(shape.ref_z, field + ": reference_axis.z"), field);
   }
 
-  // Airfoils: at the knots, then blended by relative thickness with PCHIP
-  // (WISDEM's convention for windIO 1.x); windIO 2.x blends them by arc
-  // length instead (airfoil_blend.h), then takes the section to the knots.
+  // Airfoils: at the knots, then blended by relative thickness at each
+  // knot's fixed x (chord-wise, WISDEM's convention for windIO 1.x) with one
+  // pair of weights per section; windIO 2.x blends them by arc length
+  // instead (airfoil_blend.h), then takes the section to the knots.
   if (shape.airfoil_span.empty() ||
       shape.airfoil_span.size() != shape.airfoil_names.size()) {
     throw InputError(field + ": airfoil_position",
@@ -179,8 +180,6 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
     r_knots.push_back(r);
     for (int k = 0; k <= K; ++k) y_knots[k].push_back(ys[k]);
   }
-  std::vector<Pchip> blend;
-  for (int k = 0; k <= K; ++k) blend.emplace_back(r_knots, y_knots[k]);
   std::unique_ptr<ArcBlend> arc;
   if (shape.windio_major == 2) {
     std::vector<const AirfoilShape*> airfoils;
@@ -198,7 +197,16 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
     if (arc) {
       y = BlendedAtKnots(*arc, r, stations_[j], field);
     } else {
-      for (int k = 0; k <= K; ++k) y[k] = blend[k](r);
+      // One pair of weights for every knot (BlendWeights, as in 2.x): PCHIP
+      // per knot limits each knot's slopes in r on its own, and where the
+      // airfoils' values cross (the root circle's y = 0 at x = 1 against a
+      // blunt edge) neighbouring knots get different weights: IEA-15 1.x's
+      // suction side then dents at knot 1 (a 13 deg corner at s = 0.174).
+      const BlendWeight w = BlendWeights(r_knots, r);
+      for (int k = 0; k <= K; ++k) {
+        y[k] = w.w_lo * y_knots[k][w.lo];
+        if (w.w_hi != 0.0) y[k] += w.w_hi * y_knots[k][w.lo + 1];
+      }
     }
     gap[j] = y[0] - y[K];
     std::vector<double> yhat(K + 1);

@@ -193,8 +193,9 @@ TEST(AirfoilBlend, Version2SectionIsThePointwiseArcLengthBlend) {
   EXPECT_LE(WorstAtKnots(SectionY(v2, 0.0), root), kKnotTolerance);
 }
 
-// windIO 1.x: every knot's y is PCHIP across relative thickness of the
-// airfoils' own y at that knot (each a blade of one airfoil), at fixed x.
+// windIO 1.x: every knot's y is the airfoils' own y at that knot (each a
+// blade of one airfoil), at fixed x, blended across relative thickness with
+// one pair of weights for the section (BlendWeights).
 TEST(AirfoilBlend, Version1SectionIsTheChordwiseBlend) {
   const std::vector<AirfoilShape> airfoils = {
       Thick(), Naca("mid", 0.03, 0.4, 0.21), Thin()};
@@ -210,9 +211,14 @@ TEST(AirfoilBlend, Version1SectionIsTheChordwiseBlend) {
   const Pchip r_of_s({0.0, 0.4, 1.0}, {0.30, 0.21, 0.12});
   for (double s : {0.1, 0.4, 0.55, 0.8}) {
     const std::vector<double> y = SectionY(surface, s);
+    const double at = r_of_s(s);
+    // The smoothstep by hand: u within the bracketing pair.
+    const size_t lo = at < r[1] ? 0 : 1;
+    const double u = (at - r[lo]) / (r[lo + 1] - r[lo]);
+    const double w = u * u * (3.0 - 2.0 * u);
     for (int k = 0; k <= K; ++k) {
-      const Pchip across(r, {alone[0][k], alone[1][k], alone[2][k]});
-      EXPECT_NEAR(y[k], across(r_of_s(s)), 1e-13) << s << " " << k;
+      const double want = (1.0 - w) * alone[lo][k] + w * alone[lo + 1][k];
+      EXPECT_NEAR(y[k], want, 1e-13) << s << " " << k;
     }
   }
 }
