@@ -10,8 +10,10 @@
 #include <functional>
 #include <iostream>
 
+#include "problems/problem.h"
 #include "problems/robot_metrics.h"
 #include "problems/solid.h"
+#include "tests/test_util.h"
 
 namespace bladepath {
 namespace {
@@ -23,14 +25,9 @@ constexpr double kC = 0.02;      // clearance
 constexpr double kZ = 1.5;       // a cross-section mid-span
 constexpr double kThick = 0.12;  // pressure_drop: the blunt edges' height
 
+// The paper's middle part, as problems/middle.json defines it.
 std::shared_ptr<const Solid> Middle() {
-  return MakeSolid({{"type", "cambered_segment"},
-                    {"chord", 2.0},
-                    {"suction_rise", 0.3},
-                    {"pressure_drop", 0.12},
-                    {"pressure_sag", 0.06},
-                    {"z_min", 0.0},
-                    {"z_max", 3.0}});
+  return LoadProblem(testing::SourcePath("problems/middle.json")).solid;
 }
 
 // The section's circles (solids.cc, MakeCamberedSegment).

@@ -22,39 +22,37 @@ void ExpectRobotKept(const Problem& p, const SolveResult& res,
   EXPECT_EQ(RobotViolation(*p.robot, *res.metrics.robot), "") << solver;
 }
 
-// Root to tip on the IEA-15 blade: the rows-off stage's path keeps the rows,
-// and the two backends end at the same energy.
-TEST(CeresRobot, Iea15RootToTipAgreesWithIpopt) {
-  const Problem p =
-      LoadProblem(testing::SourcePath("problems/robot/iea15-root-to-tip.json"));
+// Both backends plan the problem within every limit and agree to 1e-8;
+// returns Ceres's result.
+SolveResult ExpectBothPlanAndAgree(const Problem& p) {
   const SolveResult ceres = testing::SolveWith("ceres", p);
   const SolveResult ipopt = testing::SolveWith("ipopt", p);
-  ASSERT_EQ(ceres.status, SolveStatus::kConverged) << StatusName(ceres.status);
-  ASSERT_EQ(ipopt.status, SolveStatus::kConverged) << StatusName(ipopt.status);
+  EXPECT_EQ(ceres.status, SolveStatus::kConverged) << StatusName(ceres.status);
+  EXPECT_EQ(ipopt.status, SolveStatus::kConverged) << StatusName(ipopt.status);
   ExpectRobotKept(p, ceres, "ceres");
   ExpectRobotKept(p, ipopt, "ipopt");
   EXPECT_LT(std::abs(testing::RelativeError(ceres.metrics.energy,
                                             ipopt.metrics.energy)),
             1e-8)
       << ceres.metrics.energy << " vs " << ipopt.metrics.energy;
+  return ceres;
+}
+
+// Root to tip on the IEA-15 blade: the rows-off stage's path keeps the rows,
+// and the two backends end at the same energy.
+TEST(CeresRobot, Iea15RootToTipAgreesWithIpopt) {
+  ExpectBothPlanAndAgree(LoadProblem(
+      testing::SourcePath("problems/robot/iea15-root-to-tip.json")));
 }
 
 // The tip (problems/robot/tip.json, docs/robot.md "The tip problem"): its
 // ends on admissible footprints, both backends plan it and agree.
 TEST(CeresRobot, TipAgreesWithIpopt) {
-  const Problem p = LoadProblem(testing::SourcePath("problems/robot/tip.json"));
-  const SolveResult ceres = testing::SolveWith("ceres", p);
-  const SolveResult ipopt = testing::SolveWith("ipopt", p);
-  ASSERT_EQ(ceres.status, SolveStatus::kConverged) << StatusName(ceres.status);
-  ASSERT_EQ(ipopt.status, SolveStatus::kConverged) << StatusName(ipopt.status);
-  ExpectRobotKept(p, ceres, "ceres");
-  ExpectRobotKept(p, ipopt, "ipopt");
+  const SolveResult ceres = ExpectBothPlanAndAgree(
+      LoadProblem(testing::SourcePath("problems/robot/tip.json")));
+  ASSERT_TRUE(ceres.metrics.robot.has_value());
   EXPECT_GE(ceres.metrics.robot->start_foot_margin, 0.0);
   EXPECT_GE(ceres.metrics.robot->goal_foot_margin, 0.0);
-  EXPECT_LT(std::abs(testing::RelativeError(ceres.metrics.energy,
-                                            ipopt.metrics.energy)),
-            1e-8)
-      << ceres.metrics.energy << " vs " << ipopt.metrics.energy;
 }
 
 }  // namespace
