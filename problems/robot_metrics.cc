@@ -49,8 +49,11 @@ double GoldenMax(const F& f, double lo, double hi, double* argmax = nullptr,
   return best;
 }
 
-// The root s nearest 0 of F(q + s n) = 0 on `face`; false if none found.
-bool NormalRoot(const Face& face, const Vec3& q, const Vec3& n, double* s) {
+// The root s nearest 0 of F(q + s n) = 0 on `face`; false if none found
+// within |s| <= max_s (a Newton iterate beyond it has left the part: a face
+// such as the loft's is not defined far from it).
+bool NormalRoot(const Face& face, const Vec3& q, const Vec3& n, double max_s,
+                double* s) {
   if (const QuadricCoefficients* quad = face.quadric()) {
     // F(q + s n) = c + b s + a s^2 exactly.
     const double a = n.dot(quad->A * n);
@@ -77,6 +80,7 @@ bool NormalRoot(const Face& face, const Vec3& q, const Vec3& n, double* s) {
     if (!(std::abs(d) > 0.0)) return false;
     const double step = face.Value(x) / d;
     t -= step;
+    if (!(std::abs(t) <= max_s)) return false;
     if (std::abs(step) <= 1e-14 * (1.0 + std::abs(t))) {
       *s = t;
       return std::isfinite(t);
@@ -132,10 +136,11 @@ bool MakeFootFrame(const Solid& solid, const Vec3& p, FootFrame* f) {
 double FrameSample(const Solid& solid, const FootFrame& f, double rho,
                    double theta) {
   const Face& face = solid.face(f.face);
-  const double tol = 1e-9 * solid.bounding_box().Diagonal();
+  const double size = solid.bounding_box().Diagonal();
+  const double tol = 1e-9 * size;
   const Vec3 q = f.p0 + rho * (std::cos(theta) * f.u + std::sin(theta) * f.v);
   double s = 0.0;
-  const bool hit = NormalRoot(face, q, f.n, &s);
+  const bool hit = NormalRoot(face, q, f.n, size, &s);
   // The foot plane's point above q is q + h n; the surface's is q + s n.
   if (hit && OnOtherFaces(solid, q + s * f.n, f.face, tol)) {
     return std::abs(s - f.h);

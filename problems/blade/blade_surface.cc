@@ -263,8 +263,11 @@ BladeSurface::Frame BladeSurface::SpanFrame(double s) const {
   f.ref_y = ref_y_.Eval(s);
   f.ref_z = ref_z_.Eval(s);
   f.gap = gap_.Eval(s);
-  f.station =
-      std::clamp(static_cast<int>(std::floor(s / ds_)), 0, kStations - 2);
+  // Clamped in double: a far or NaN s must not reach the int conversion.
+  const double station = std::floor(s / ds_);
+  f.station = station >= kStations - 2 ? kStations - 2
+              : station > 0.0          ? static_cast<int>(station)
+                                       : 0;
   f.cos_t = std::cos(f.twist.v);
   f.sin_t = std::sin(f.twist.v);
   if (tilted_) {
