@@ -190,10 +190,7 @@ ArcBlend::ArcBlend(const std::vector<double>& r,
 
 double ArcBlend::BlendAt(const std::vector<CubicSpline>& sides, double tau,
                          double r) const {
-  const BlendWeight w = BlendWeights(r_, r);
-  double v = w.w_lo * sides[w.lo](tau);
-  if (w.w_hi != 0.0) v += w.w_hi * sides[w.lo + 1](tau);
-  return v;
+  return BlendWeights(r_, r).Of([&](size_t i) { return sides[i](tau); });
 }
 
 AirfoilShape ArcBlend::Blend(double r) const {
@@ -203,12 +200,11 @@ AirfoilShape ArcBlend::Blend(double r) const {
   a.x.resize(tau_.size());
   a.y.resize(tau_.size());
   const BlendWeight w = BlendWeights(r_, r);
-  const size_t hi = w.w_hi != 0.0 ? w.lo + 1 : w.lo;
   for (size_t j = 0; j < tau_.size(); ++j) {
     // A spline may overshoot the trailing edge's x = 1 by a little where
     // the outline's last points are steep: the chord ends there.
-    a.x[j] = std::min(1.0, w.w_lo * x_[w.lo][j] + w.w_hi * x_[hi][j]);
-    a.y[j] = w.w_lo * y_[w.lo][j] + w.w_hi * y_[hi][j];
+    a.x[j] = std::min(1.0, w.Of([&](size_t i) { return x_[i][j]; }));
+    a.y[j] = w.Of([&](size_t i) { return y_[i][j]; });
   }
   return a;
 }

@@ -54,6 +54,13 @@ ArcCurve ArcLengthCurve(const AirfoilShape& a, const std::string& field);
 struct BlendWeight {
   size_t lo = 0;
   double w_lo = 1.0, w_hi = 0.0;  // of airfoils lo and lo + 1
+  // The blend of one value per airfoil, `value(i)` for airfoil i.
+  template <class Value>
+  double Of(const Value& value) const {
+    double v = w_lo * value(lo);
+    if (w_hi != 0.0) v += w_hi * value(lo + 1);
+    return v;
+  }
 };
 BlendWeight BlendWeights(const std::vector<double>& r, double at);
 

@@ -204,8 +204,7 @@ BladeSurface::BladeSurface(const BladeOuterShape& shape,
       // suction side then dents at knot 1 (a 13 deg corner at s = 0.174).
       const BlendWeight w = BlendWeights(r_knots, r);
       for (int k = 0; k <= K; ++k) {
-        y[k] = w.w_lo * y_knots[k][w.lo];
-        if (w.w_hi != 0.0) y[k] += w.w_hi * y_knots[k][w.lo + 1];
+        y[k] = w.Of([&](size_t i) { return y_knots[k][i]; });
       }
     }
     gap[j] = y[0] - y[K];
