@@ -37,6 +37,20 @@ Vec3 OnCone(double z, double phi) {
   return Vec3(rho * std::cos(phi), rho * std::sin(phi), z);
 }
 
+// Central differences of the metric's FootDeviation at `at`, step h.
+Vec3 FootDeviationFd(const Solid& solid, const Vec3& at, double h) {
+  Vec3 fd;
+  for (int k = 0; k < 3; ++k) {
+    Vec3 plus = at, minus = at;
+    plus[k] += h;
+    minus[k] -= h;
+    fd[k] = (FootDeviation(solid, plus, kFootRadius) -
+             FootDeviation(solid, minus, kFootRadius)) /
+            (2 * h);
+  }
+  return fd;
+}
+
 // From one side of the cone to the other at z = 0.7 (normal radius 0.727 m):
 // the unconstrained path climbs towards the apex, where the cone is too
 // sharp for the foot.
@@ -99,14 +113,9 @@ TEST(FootSet, ValueIsTheMetricsAndGradientMatchesDifferences) {
     EXPECT_EQ(set.upper(row), kFootTolerance);
     // The deviation grows towards the apex: a nonzero gradient to check.
     EXPECT_GT(e.gradient.head<3>().norm(), 1e-3);
+    const Vec3 fd = FootDeviationFd(*p.solid, p0, h);
     for (int k = 0; k < 3; ++k) {
-      Vec3 plus = p0, minus = p0;
-      plus[k] += h;
-      minus[k] -= h;
-      const double fd = (FootDeviation(*p.solid, plus, kFootRadius) -
-                         FootDeviation(*p.solid, minus, kFootRadius)) /
-                        (2 * h);
-      EXPECT_NEAR(e.gradient[k], fd, 1e-6 + 1e-4 * std::abs(fd))
+      EXPECT_NEAR(e.gradient[k], fd[k], 1e-6 + 1e-4 * std::abs(fd[k]))
           << "row " << row << " d/dx" << k;
     }
   }
@@ -192,14 +201,9 @@ TEST(FootSet, AFootprintOffTheSurfaceBreaksItsRow) {
                 d == 0.0005 ? 0.000249218 : -0.000250782, 1e-9)
         << d;
     const double h = 1e-5;
+    const Vec3 fd = FootDeviationFd(*p.solid, at, h);
     for (int k = 0; k < 3; ++k) {
-      Vec3 plus = at, minus = at;
-      plus[k] += h;
-      minus[k] -= h;
-      const double fd = (FootDeviation(*p.solid, plus, kFootRadius) -
-                         FootDeviation(*p.solid, minus, kFootRadius)) /
-                        (2 * h);
-      EXPECT_NEAR(e.gradient[k], fd, 1e-6) << d << " d/dx" << k;
+      EXPECT_NEAR(e.gradient[k], fd[k], 1e-6) << d << " d/dx" << k;
       EXPECT_NEAR(e.gradient[k], n[k], 1e-6) << d << " d/dx" << k;
     }
     // The screen counts the offset: above the pruning fraction at once.
