@@ -12,7 +12,7 @@ BUILD_TYPE="${BUILD_TYPE:-Release}"
 PACKAGES=(build-essential cmake pkg-config coinor-libipopt-dev libceres-dev
   libeigen3-dev libsuitesparse-dev nlohmann-json3-dev libcli11-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
-  libyaml-cpp-dev)
+  libyaml-dev)
 # shellcheck disable=SC2206
 PACKAGES+=(${EXTRA_PACKAGES:-})  # e.g. clang for the sanitizer and fuzz build
 

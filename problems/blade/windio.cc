@@ -1,10 +1,11 @@
 #include "problems/blade/windio.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include "problems/blade/windio_airfoil.h"
+#include "problems/blade/yaml_tree.h"
 #include "problems/json_fields.h"
 #include "problems/types.h"
 
@@ -22,13 +24,14 @@ constexpr double kPi = 3.14159265358979323846;
 // Grid ends this close to 0 or 1 are taken as 0 or 1 (rounding in files).
 constexpr double kGridEndTolerance = 1e-9;
 // Input sizes beyond any real blade's (the reference files are 0.15-0.26
-// MB, their grids at most a few hundred points, their airfoils 400).
-// yaml-cpp's own parse is the floor (docs/blades.md): about 1.2 s per MB of
-// text and 35-38 bytes of memory per byte, so the file size bounds time and
-// memory before parsing (a 2 MiB file: about 2.4 s and 80 MB).
-constexpr std::uintmax_t kMaxFileBytes = 2u << 20;
+// MB, their grids at most a few hundred points, their airfoils 400). The
+// file size bounds time and memory before parsing (docs/blades.md, "Checks"):
+// a 2e6-point airfoil, 55 MB of text, loads in about 2 s and 370 MB; 1e6
+// points in 17 digits take 44 MB. Span grids stay far below: each point
+// costs the loft, not just the reader.
+constexpr std::uintmax_t kMaxFileBytes = 64u << 20;
 constexpr size_t kMaxGridPoints = 10000;
-constexpr size_t kMaxAirfoilPoints = 100000;
+constexpr size_t kMaxAirfoilPoints = 2000000;
 
 // Text with every byte outside printable ASCII as \xHH: a message stays one
 // readable line whatever the file holds (binary data, stray control bytes).
@@ -60,15 +63,15 @@ std::string Quote(const std::string& text) {
          (text.size() > 40 ? "...'" : "'");
 }
 
-std::string Kind(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null:
+std::string Kind(const yaml::Node& n) {
+  switch (n.kind()) {
+    case yaml::Kind::kNull:
       return "null";
-    case YAML::NodeType::Scalar:
-      return "the scalar " + Quote(n.Scalar());
-    case YAML::NodeType::Sequence:
+    case yaml::Kind::kScalar:
+      return "the scalar " + Quote(std::string(n.Scalar()));
+    case yaml::Kind::kSequence:
       return "a list";
-    case YAML::NodeType::Map:
+    case yaml::Kind::kMap:
       return "a map";
     default:
       return "nothing";
@@ -79,54 +82,97 @@ std::string Index(const std::string& field, size_t i) {
   return field + "[" + std::to_string(i) + "]";
 }
 
-void RequireMap(const YAML::Node& n, const std::string& field) {
+void RequireMap(const yaml::Node& n, const std::string& field) {
   if (!n.IsMap()) {
     throw InputError(field.empty() ? "(top level)" : field,
                      "expected a map, got " + Kind(n));
   }
 }
 
-bool Has(const YAML::Node& map, const std::string& key) {
+bool Has(const yaml::Node& map, const std::string& key) {
   return map.IsMap() && map[key].IsDefined();
 }
 
-YAML::Node Child(const YAML::Node& map, const std::string& key,
+yaml::Node Child(const yaml::Node& map, const std::string& key,
                  const std::string& field) {
   RequireMap(map, field);
-  const YAML::Node child = map[key];
+  const yaml::Node child = map[key];
   if (!child.IsDefined()) throw InputError(Join(field, key), "missing key");
   return child;
 }
 
-void RequireList(const YAML::Node& n, const std::string& field,
+void RequireList(const yaml::Node& n, const std::string& field,
                  const std::string& what) {
   if (!n.IsSequence()) {
     throw InputError(field, "expected a list of " + what + ", got " + Kind(n));
   }
 }
 
-double Number(const YAML::Node& n, const std::string& field) {
+// The scalar as yaml-cpp 0.7's convert<double> read it: the whole text,
+// bar trailing white space, a decimal number as std::istream reads one
+// (an optional sign, no hexadecimal, no overflow), or one of YAML's
+// .inf/.nan spellings. Correctly rounded, as strtod.
+bool Decode(const yaml::Node& n, double& v) {
+  const std::string_view text = n.Scalar();
+  std::string_view t = text;
+  while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) {
+    t.remove_suffix(1);
+  }
+  const bool decimal = !t.empty() &&
+                       t.find_first_not_of("0123456789.eE+-") == t.npos &&
+                       t.find_first_of("0123456789") != t.npos &&
+                       t.front() != 'e' && t.front() != 'E';
+  if (decimal) {
+    const char* first = t.data();
+    if (*first == '+' && t.size() > 1 && first[1] != '+' && first[1] != '-') {
+      ++first;  // from_chars takes no '+'
+    }
+    const char* last = t.data() + t.size();
+    const std::from_chars_result r = std::from_chars(first, last, v);
+    if (r.ec == std::errc() && r.ptr == last) return true;
+    if (r.ec == std::errc::result_out_of_range && r.ptr == last) {
+      // Underflow reads as strtod's denormal or zero; overflow is refused.
+      v = std::strtod(std::string(t).c_str(), nullptr);
+      return std::isfinite(v);
+    }
+    return false;
+  }
+  for (const char* s : {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF"}) {
+    if (text == s) return (v = HUGE_VAL), true;
+  }
+  for (const char* s : {"-.inf", "-.Inf", "-.INF"}) {
+    if (text == s) return (v = -HUGE_VAL), true;
+  }
+  for (const char* s : {".nan", ".NaN", ".NAN"}) {
+    if (text == s) return (v = std::nan("")), true;
+  }
+  return false;
+}
+
+double Number(const yaml::Node& n, const std::string& field) {
   double v = 0.0;
   if (!n.IsScalar()) {
     throw InputError(field, "expected a number, got " + Kind(n));
   }
-  if (!YAML::convert<double>::decode(n, v)) {
-    throw InputError(field, "expected a number, got " + Quote(n.Scalar()));
+  if (!Decode(n, v)) {
+    throw InputError(
+        field, "expected a number, got " + Quote(std::string(n.Scalar())));
   }
   if (!std::isfinite(v)) {
-    throw InputError(field, "must be finite, got " + Quote(n.Scalar()));
+    throw InputError(field,
+                     "must be finite, got " + Quote(std::string(n.Scalar())));
   }
   return v;
 }
 
-std::string String(const YAML::Node& n, const std::string& field) {
+std::string String(const yaml::Node& n, const std::string& field) {
   if (!n.IsScalar()) {
     throw InputError(field, "expected a string, got " + Kind(n));
   }
-  return n.Scalar();
+  return std::string(n.Scalar());
 }
 
-std::vector<double> Numbers(const YAML::Node& n, const std::string& field,
+std::vector<double> Numbers(const yaml::Node& n, const std::string& field,
                             size_t limit) {
   RequireList(n, field, "numbers");
   if (n.size() > limit) {
@@ -134,7 +180,13 @@ std::vector<double> Numbers(const YAML::Node& n, const std::string& field,
                                 std::to_string(limit));
   }
   std::vector<double> v(n.size());
-  for (size_t i = 0; i < v.size(); ++i) v[i] = Number(n[i], Index(field, i));
+  for (size_t i = 0; i < v.size(); ++i) {
+    const yaml::Node item = n[i];
+    // The field's name only for a message: an airfoil has 1e6 items.
+    if (!item.IsScalar() || !Decode(item, v[i]) || !std::isfinite(v[i])) {
+      v[i] = Number(item, Index(field, i));
+    }
+  }
   return v;
 }
 
@@ -165,10 +217,10 @@ void CheckGrid(std::vector<double>& g,
   g.back() = 1.0;
 }
 
-SpanCurve ReadCurve(const YAML::Node& parent, const std::string& key,
+SpanCurve ReadCurve(const yaml::Node& parent, const std::string& key,
                     const std::string& parent_field) {
   const std::string f = Join(parent_field, key);
-  const YAML::Node node = Child(parent, key, parent_field);
+  const yaml::Node node = Child(parent, key, parent_field);
   SpanCurve c;
   c.grid = Numbers(Child(node, "grid", f), f + ".grid", kMaxGridPoints);
   c.values = Numbers(Child(node, "values", f), f + ".values", kMaxGridPoints);
@@ -269,10 +321,10 @@ SpanCurve OffsetOverChord(const SpanCurve& offset, const SpanCurve& chord) {
 // Reads the library entries the blade names, in order of first use, each
 // checked and oriented. `labels[k]` was read at `label_fields[k]`.
 std::vector<AirfoilShape> ReadAirfoils(
-    const YAML::Node& root, const std::vector<std::string>& labels,
+    const yaml::Node& root, const std::vector<std::string>& labels,
     const std::vector<std::string>& label_fields,
     const std::string& thickness_key) {
-  const YAML::Node lib = Child(root, "airfoils", "");
+  const yaml::Node lib = Child(root, "airfoils", "");
   RequireList(lib, "airfoils", "airfoils");
   std::map<std::string, size_t> by_name;
   for (size_t i = 0; i < lib.size(); ++i) {
@@ -297,7 +349,7 @@ std::vector<AirfoilShape> ReadAirfoils(
                        "no airfoil named " + Quote(name) + " in airfoils");
     }
     const std::string f = Index("airfoils", it->second);
-    const YAML::Node entry = lib[it->second];
+    const yaml::Node entry = lib[it->second];
     AirfoilShape a;
     a.name = name;
     const std::string tf = Join(f, thickness_key);
@@ -307,7 +359,7 @@ std::vector<AirfoilShape> ReadAirfoils(
                                Num(a.relative_thickness));
     }
     const std::string cf = f + ".coordinates";
-    const YAML::Node coords = Child(entry, "coordinates", f);
+    const yaml::Node coords = Child(entry, "coordinates", f);
     a.x = Numbers(Child(coords, "x", cf), cf + ".x", kMaxAirfoilPoints);
     a.y = Numbers(Child(coords, "y", cf), cf + ".y", kMaxAirfoilPoints);
     CheckAndOrientAirfoil(a, cf);
@@ -316,24 +368,24 @@ std::vector<AirfoilShape> ReadAirfoils(
   return used;
 }
 
-void ReadReferenceAxis(const YAML::Node& parent, const std::string& field,
+void ReadReferenceAxis(const yaml::Node& parent, const std::string& field,
                        BladeOuterShape& b) {
   const std::string f = Join(field, "reference_axis");
-  const YAML::Node axis = Child(parent, "reference_axis", field);
+  const yaml::Node axis = Child(parent, "reference_axis", field);
   b.ref_x = ReadCurve(axis, "x", f);
   b.ref_y = ReadCurve(axis, "y", f);
   b.ref_z = ReadCurve(axis, "z", f);
 }
 
-void ReadVersion1(const YAML::Node& root, const YAML::Node& blade,
+void ReadVersion1(const yaml::Node& root, const yaml::Node& blade,
                   BladeOuterShape& b) {
   const std::string f = "components.blade.outer_shape_bem";
-  const YAML::Node shape = Child(blade, "outer_shape_bem", "components.blade");
+  const yaml::Node shape = Child(blade, "outer_shape_bem", "components.blade");
   const std::string pf = f + ".airfoil_position";
-  const YAML::Node position = Child(shape, "airfoil_position", f);
+  const yaml::Node position = Child(shape, "airfoil_position", f);
   b.airfoil_span =
       Numbers(Child(position, "grid", pf), pf + ".grid", kMaxGridPoints);
-  const YAML::Node labels = Child(position, "labels", pf);
+  const yaml::Node labels = Child(position, "labels", pf);
   RequireList(labels, pf + ".labels", "airfoil names");
   std::vector<std::string> label_fields;
   for (size_t i = 0; i < labels.size(); ++i) {
@@ -370,12 +422,12 @@ void ReadVersion1(const YAML::Node& root, const YAML::Node& blade,
       ReadAirfoils(root, b.airfoil_names, label_fields, "relative_thickness");
 }
 
-void ReadVersion2(const YAML::Node& root, const YAML::Node& blade,
+void ReadVersion2(const yaml::Node& root, const yaml::Node& blade,
                   BladeOuterShape& b) {
   const std::string f = "components.blade.outer_shape";
-  const YAML::Node shape = Child(blade, "outer_shape", "components.blade");
+  const yaml::Node shape = Child(blade, "outer_shape", "components.blade");
   const std::string af = f + ".airfoils";
-  const YAML::Node list = Child(shape, "airfoils", f);
+  const yaml::Node list = Child(shape, "airfoils", f);
   RequireList(list, af, "airfoil entries");
   if (list.size() > kMaxGridPoints) {
     throw InputError(af, std::to_string(list.size()) + " entries, more than " +
@@ -419,7 +471,7 @@ void ReadVersion2(const YAML::Node& root, const YAML::Node& blade,
   b.airfoils = ReadAirfoils(root, b.airfoil_names, name_fields, "rthick");
 }
 
-int Version(const YAML::Node& root, const YAML::Node& blade) {
+int Version(const yaml::Node& root, const yaml::Node& blade) {
   if (Has(root, "windIO_version")) {
     const std::string v = String(root["windIO_version"], "windIO_version");
     const std::string major = v.substr(0, v.find('.'));
@@ -434,8 +486,8 @@ int Version(const YAML::Node& root, const YAML::Node& blade) {
                    "(windIO 2.x)");
 }
 
-BladeOuterShape FromRoot(const YAML::Node& root, const std::string& source) {
-  const YAML::Node blade =
+BladeOuterShape FromRoot(const yaml::Node& root, const std::string& source) {
+  const yaml::Node blade =
       Child(Child(root, "components", ""), "blade", "components");
   RequireMap(blade, "components.blade");
   BladeOuterShape b;
@@ -449,8 +501,8 @@ BladeOuterShape FromRoot(const YAML::Node& root, const std::string& source) {
   return b;
 }
 
-std::string Where(const std::string& source, const YAML::Mark& mark) {
-  return mark.is_null() ? source : source + ":" + std::to_string(mark.line + 1);
+std::string Where(const std::string& source, size_t line) {
+  return line == 0 ? source : source + ":" + std::to_string(line);
 }
 
 }  // namespace
@@ -458,19 +510,22 @@ std::string Where(const std::string& source, const YAML::Mark& mark) {
 BladeOuterShape ParseWindioBlade(const std::string& text,
                                  const std::string& source) {
   const std::string where = Printable(source);
-  YAML::Node root;
+  yaml::Tree tree;
   try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(Where(where, e.mark),
-                     "YAML syntax error: " + Printable(e.msg));
+    // A top level that is not a map is the file's first fault, even when
+    // the text after it is malformed.
+    tree = yaml::Tree::Parse(
+        text, [](const yaml::Node& root) { RequireMap(root, ""); });
+  } catch (const yaml::SyntaxError& e) {
+    throw InputError(Where(where, e.line()),
+                     "YAML syntax error: " + Printable(e.what()));
+  } catch (const InputError& e) {
+    throw InputError(where, Printable(e.what()));
   }
   try {
-    return FromRoot(root, source);
+    return FromRoot(tree.Root(), source);
   } catch (const InputError& e) {  // the field's fault, in the file
     throw InputError(where, Printable(e.what()));
-  } catch (const YAML::Exception& e) {  // none expected: the reader checks
-    throw InputError(Where(where, e.mark), Printable(e.msg));  // types first
   }
 }
 
@@ -489,12 +544,20 @@ BladeOuterShape ReadWindioBlade(const std::string& path) {
                                std::to_string(kMaxFileBytes) +
                                " a windIO blade file may have");
   }
-  std::stringstream text;
-  text << in.rdbuf();
-  if (text.str().find_first_not_of(" \t\r\n") == std::string::npos) {
+  // One read into a string of the file's size, not a stream's copies.
+  std::string text;
+  if (!ec) text.resize(static_cast<size_t>(size));
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(in.gcount()));
+  if (in.peek() != std::char_traits<char>::eof()) {  // size unknown or grown
+    std::stringstream rest;
+    rest << in.rdbuf();
+    text += rest.str();
+  }
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
     throw InputError(name, "empty file");
   }
-  return ParseWindioBlade(text.str(), path);
+  return ParseWindioBlade(text, path);
 }
 
 }  // namespace bladepath

@@ -45,9 +45,11 @@ bool LexLess(const Pt& a, const Pt& b) {
   return a.x < b.x || (a.x == b.x && a.y < b.y);
 }
 
-// An edge of the closed outline from its lexicographically smaller end l.
+// An edge of the closed outline from its lexicographically smaller end l:
+// pointers into the outline, a sixth of two copies' memory.
 struct Edge2 {
-  Pt l, r;
+  const Pt* l;
+  const Pt* r;
 };
 
 // Whether b lies above a along the sweep line, for edges active together of
@@ -56,10 +58,57 @@ struct Edge2 {
 // Collinear edges overlap (or share an end), which the neighbour checks
 // report; any fixed order does for them.
 bool AboveOf(const Edge2& a, const Edge2& b, int ia, int ib) {
-  double o = Orient(a.l, a.r, b.l);
-  if (o == 0) o = Orient(a.l, a.r, b.r);
+  double o = Orient(*a.l, *a.r, *b.l);
+  if (o == 0) o = Orient(*a.l, *a.r, *b.r);
   if (o == 0) return ib > ia;
   return o > 0;
+}
+
+// The indices of p in (x, y) order. The outline splits into runs monotone in
+// that order (an airfoil's two sides, give or take a few), each already
+// sorted, so a k-way merge sorts it in O(n log k): an airfoil's k is small,
+// and a sort's median-of-3 pivots are at their worst on its V-shaped x.
+std::vector<size_t> LexOrder(const std::vector<Pt>& p) {
+  const size_t m = p.size();
+  auto up = [&](size_t i) { return LexLess(p[i], p[(i + 1) % m]); };
+  // A vertex where the direction turns; a closed outline has one.
+  size_t s = 0;
+  while (s < m && up((s + m - 1) % m) == up(s)) ++s;
+  struct Run {
+    size_t next, left;  // next vertex in (x, y) order, vertices left
+    bool up;
+  };
+  // Each run holds its vertices from a turn up to the next turn, that one
+  // excluded, so each vertex is in one run.
+  std::vector<Run> runs;
+  for (size_t k = 0; k < m;) {
+    const size_t a = (s + k) % m;
+    const bool dir = up(a);
+    size_t len = 1;
+    while (k + len < m && up((s + k + len) % m) == dir) ++len;
+    runs.push_back({dir ? a : (a + len - 1) % m, len, dir});
+    k += len;
+  }
+  auto later = [&](size_t a, size_t b) {  // heap order: smallest head first
+    return LexLess(p[runs[b].next], p[runs[a].next]);
+  };
+  std::vector<size_t> heap(runs.size());
+  for (size_t r = 0; r < runs.size(); ++r) heap[r] = r;
+  std::make_heap(heap.begin(), heap.end(), later);
+  std::vector<size_t> order;
+  order.reserve(m);
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), later);
+    Run& r = runs[heap.back()];
+    order.push_back(r.next);
+    if (--r.left == 0) {
+      heap.pop_back();
+    } else {
+      r.next = r.up ? (r.next + 1) % m : (r.next + m - 1) % m;
+      std::push_heap(heap.begin(), heap.end(), later);
+    }
+  }
+  return order;
 }
 
 // The outline closed by its trailing-edge segment must be a simple polygon:
@@ -80,10 +129,7 @@ void CheckSimple(const std::vector<Pt>& p, const std::string& field) {
   }
   // A vertex visited twice is a touch the sweep would see only as shared
   // ends.
-  std::vector<size_t> order(m);
-  for (size_t i = 0; i < m; ++i) order[i] = i;
-  std::sort(order.begin(), order.end(),
-            [&](size_t a, size_t b) { return LexLess(p[a], p[b]); });
+  const std::vector<size_t> order = LexOrder(p);
   for (size_t k = 0; k + 1 < m; ++k) {
     const Pt& a = p[order[k]];
     const Pt& b = p[order[k + 1]];
@@ -98,7 +144,7 @@ void CheckSimple(const std::vector<Pt>& p, const std::string& field) {
   for (size_t i = 0; i < m; ++i) {
     const Pt& a = p[i];
     const Pt& b = p[(i + 1) % m];
-    edges[i] = LexLess(a, b) ? Edge2{a, b} : Edge2{b, a};
+    edges[i] = LexLess(a, b) ? Edge2{&a, &b} : Edge2{&b, &a};
   }
   auto neighbours = [&](size_t i, size_t j) {
     return (i + 1) % m == j || (j + 1) % m == i;
@@ -107,7 +153,7 @@ void CheckSimple(const std::vector<Pt>& p, const std::string& field) {
     if (neighbours(i, j)) return;
     const Edge2& a = edges[i];
     const Edge2& b = edges[j];
-    if (Meet(a.l, a.r, b.l, b.r)) {
+    if (Meet(*a.l, *a.r, *b.l, *b.r)) {
       const size_t lo = std::min(i, j), hi = std::max(i, j);
       throw InputError(field, "the outline crosses itself (segment " +
                                   Edge(p, lo) + " meets segment " +
@@ -118,45 +164,40 @@ void CheckSimple(const std::vector<Pt>& p, const std::string& field) {
     if (a == b) return false;
     const Edge2& ea = edges[a];
     const Edge2& eb = edges[b];
-    if (!LexLess(eb.l, ea.l)) return AboveOf(ea, eb, a, b);
+    if (!LexLess(*eb.l, *ea.l)) return AboveOf(ea, eb, a, b);
     return !AboveOf(eb, ea, b, a);
   };
   std::set<int, decltype(below)> status(below);
-  // Events: each edge's left end (insert) and right end (remove); at one
-  // point inserts come first, so closed edges touching there are both
-  // active.
-  struct Event {
-    const Pt* at;
-    int edge;
-    bool insert;
-  };
-  std::vector<Event> events;
-  events.reserve(2 * m);
-  for (size_t i = 0; i < m; ++i) {
-    events.push_back({&edges[i].l, static_cast<int>(i), true});
-    events.push_back({&edges[i].r, static_cast<int>(i), false});
-  }
-  std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) {
-    if (LexLess(*a.at, *b.at)) return true;
-    if (LexLess(*b.at, *a.at)) return false;
-    if (a.insert != b.insert) return a.insert;
-    return a.edge < b.edge;
-  });
   std::vector<std::set<int, decltype(below)>::iterator> where(m);
-  for (const Event& e : events) {
-    if (e.insert) {
-      const auto [it, inserted] = status.insert(e.edge);
-      if (!inserted) check(*it, e.edge);  // order lost: only a crossing does
-      where[e.edge] = it;
-      if (it != status.begin()) check(*std::prev(it), e.edge);
-      if (std::next(it) != status.end()) check(*std::next(it), e.edge);
-    } else {
-      const auto it = where[e.edge];
-      if (it != status.begin() && std::next(it) != status.end()) {
-        check(*std::prev(it), *std::next(it));
-      }
-      status.erase(it);
+  auto insert = [&](int edge) {
+    const auto [it, inserted] = status.insert(edge);
+    if (!inserted) check(*it, edge);  // order lost: only a crossing does
+    where[edge] = it;
+    if (it != status.begin()) check(*std::prev(it), edge);
+    if (std::next(it) != status.end()) check(*std::next(it), edge);
+  };
+  auto remove = [&](int edge) {
+    const auto it = where[edge];
+    if (it != status.begin() && std::next(it) != status.end()) {
+      check(*std::prev(it), *std::next(it));
     }
+    status.erase(it);
+  };
+  // Events: each edge's left end (insert) and right end (remove), in the
+  // vertices' (x, y) order; the vertices are distinct (checked above), so
+  // a vertex's events are those of its two edges. At one point inserts
+  // come first, so closed edges touching there are both active; then edge
+  // order.
+  for (const size_t v : order) {
+    const int before = static_cast<int>((v + m - 1) % m),
+              after = static_cast<int>(v);
+    const int lo = std::min(before, after), hi = std::max(before, after);
+    const bool lo_starts = edges[lo].l == &p[v];
+    const bool hi_starts = edges[hi].l == &p[v];
+    if (lo_starts) insert(lo);
+    if (hi_starts) insert(hi);
+    if (!lo_starts) remove(lo);
+    if (!hi_starts) remove(hi);
   }
 }
 

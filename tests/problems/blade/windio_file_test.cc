@@ -3,6 +3,7 @@
 // file, in printable text, before a large input is parsed.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -30,11 +31,8 @@ TEST(Windio, FileFaultsNameTheFile) {
     grid += ", " + std::to_string(i / 10000.0);
     values += ", 3";
   }
-  std::string airfoil_x = "[1", airfoil_y = "[0";
-  for (int i = 1; i <= 100000; ++i) {
-    airfoil_x += ", 0.5";
-    airfoil_y += ", 0";
-  }
+  std::string airfoil_x = "[1";
+  for (int i = 1; i <= 2000000; ++i) airfoil_x += ", 0.5";
   struct FileFault {
     std::string name, text, message;
   };
@@ -55,12 +53,15 @@ TEST(Windio, FileFaultsNameTheFile) {
                "x: [1, 0.93301, 0.75, 0.5, 0.25, 0.066987, 0, 0.066987, 0.25, "
                "0.5, 0.75, 0.93301, 1]",
                "x: " + airfoil_x + "]"),
-       "airfoils[0].coordinates.x: 100001 values, more than 100000"},
-      {"too_large", minimal + std::string(2u << 20, ' '),
-       "bytes, more than the 2097152"},
+       "airfoils[0].coordinates.x: 2000001 values, more than 2000000"},
+      {"too_large", minimal, "67108865 bytes, more than the 67108864"},
   };
   for (const FileFault& f : faults) {
     const std::string path = WriteTemp("file_" + f.name, f.text);
+    // Past the cap by one byte of trailing NULs: a sparse file, no 64 MiB
+    // written.
+    if (f.name == "too_large")
+      std::filesystem::resize_file(path, 64u << 20 | 1);
     try {
       ReadWindioBlade(path);
       ADD_FAILURE() << f.name << ": no error";
