@@ -32,6 +32,11 @@ constexpr double kGridEndTolerance = 1e-9;
 constexpr std::uintmax_t kMaxFileBytes = 64u << 20;
 constexpr size_t kMaxGridPoints = 10000;
 constexpr size_t kMaxAirfoilPoints = 2000000;
+// Nodes of the YAML tree (numbers, strings, lists, maps): the airfoil cap's
+// 4e6 numbers and room for the rest. It bounds the tree's memory (about 20
+// bytes a node beyond the text) and the parse's time when the text is
+// dense: 64 MiB of one-digit numbers is 3.4e7 nodes.
+constexpr size_t kMaxYamlNodes = 5000000;
 
 // Text with every byte outside printable ASCII as \xHH: a message stays one
 // readable line whatever the file holds (binary data, stray control bytes).
@@ -514,11 +519,17 @@ BladeOuterShape ParseWindioBlade(const std::string& text,
   try {
     // A top level that is not a map is the file's first fault, even when
     // the text after it is malformed.
-    tree = yaml::Tree::Parse(
-        text, [](const yaml::Node& root) { RequireMap(root, ""); });
+    tree = yaml::Tree::Parse(text, kMaxYamlNodes, [](const yaml::Node& root) {
+      RequireMap(root, "");
+    });
   } catch (const yaml::SyntaxError& e) {
     throw InputError(Where(where, e.line()),
                      "YAML syntax error: " + Printable(e.what()));
+  } catch (const yaml::NodeLimitError& e) {
+    throw InputError(Where(where, e.line()),
+                     Printable(e.what()) +
+                         ", more than a windIO blade file "
+                         "may have");
   } catch (const InputError& e) {
     throw InputError(where, Printable(e.what()));
   }

@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <string>
 
 namespace bladepath::yaml {
 
@@ -57,8 +58,9 @@ Node Node::operator[](std::string_view key) const {
 // children's indices on one stack, moved into children_ when they close.
 class Builder {
  public:
-  Builder(std::string_view text, const std::function<void(Node)>& on_root)
-      : text_(text), on_root_(on_root) {
+  Builder(std::string_view text, std::size_t max_nodes,
+          const std::function<void(Node)>& on_root)
+      : text_(text), max_nodes_(max_nodes), on_root_(on_root) {
     yaml_parser_initialize(&parser_);
     yaml_parser_set_input_string(
         &parser_, reinterpret_cast<const unsigned char*>(text.data()),
@@ -130,13 +132,22 @@ class Builder {
 
   void Check(std::size_t size, std::size_t line) const {
     if (size >= std::numeric_limits<std::uint32_t>::max()) {
-      throw SyntaxError("document too large", line);
+      throw NodeLimitError("more than 4 GB of nodes", line);
+    }
+  }
+
+  void Count(std::size_t line) {
+    if (++nodes_ > max_nodes_) {
+      throw NodeLimitError("more than " + std::to_string(max_nodes_) +
+                               " YAML nodes (numbers, strings, lists, maps)",
+                           line);
     }
   }
 
   // A new node as the next child of the open container (or the root).
   std::uint32_t Add(Tree::Item item, const unsigned char* anchor,
                     std::size_t line) {
+    Count(line);
     Check(tree_.items_.size(), line);
     const std::uint32_t index = static_cast<std::uint32_t>(tree_.items_.size());
     tree_.items_.push_back(item);
@@ -209,10 +220,13 @@ class Builder {
                             " names no anchor defined before it",
                         line);
     }
+    Count(line);
     Attach(it->second);
   }
 
   std::string_view text_;
+  const std::size_t max_nodes_;
+  std::size_t nodes_ = 0;
   const std::function<void(Node)>& on_root_;
   yaml_parser_t parser_;
   Tree tree_;
@@ -221,9 +235,9 @@ class Builder {
   std::map<std::string, std::uint32_t> anchors_;
 };
 
-Tree Tree::Parse(std::string_view text,
+Tree Tree::Parse(std::string_view text, std::size_t max_nodes,
                  const std::function<void(Node)>& on_root) {
-  return Builder(text, on_root).Build();
+  return Builder(text, max_nodes, on_root).Build();
 }
 
 }  // namespace bladepath::yaml

@@ -6,6 +6,7 @@
 // the text (docs/blades.md, "Checks"). Anchors and aliases are supported
 // (an alias is the anchored node itself); merge keys (`<<`) are refused.
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -17,15 +18,25 @@ namespace bladepath::yaml {
 
 enum class Kind : std::uint8_t { kUndefined, kNull, kScalar, kSequence, kMap };
 
-// Malformed YAML: the parser's message and the 1-based line (0: unknown).
-class SyntaxError : public std::runtime_error {
+// A document Parse refuses: the message and the 1-based line (0: unknown).
+class ParseError : public std::runtime_error {
  public:
-  SyntaxError(const std::string& message, std::size_t line)
+  ParseError(const std::string& message, std::size_t line)
       : std::runtime_error(message), line_(line) {}
   std::size_t line() const { return line_; }
 
  private:
   std::size_t line_;
+};
+
+// Malformed YAML, in the parser's words.
+class SyntaxError : public ParseError {
+  using ParseError::ParseError;
+};
+
+// More nodes than the caller allows.
+class NodeLimitError : public ParseError {
+  using ParseError::ParseError;
 };
 
 class Tree;
@@ -60,10 +71,12 @@ class Node {
 
 class Tree {
  public:
-  // The first document of `text` (none: a null root). Throws SyntaxError.
+  // The first document of `text` (none: a null root). Throws SyntaxError,
+  // or NodeLimitError past `max_nodes` nodes and aliases, which bounds the
+  // tree's memory and the parse's time whatever the text's density.
   // `on_root` sees the root as soon as it starts (a container still
-  // empty), so a check of its kind comes before any later syntax error.
-  static Tree Parse(std::string_view text,
+  // empty), so a check of its kind comes before any later error.
+  static Tree Parse(std::string_view text, std::size_t max_nodes = SIZE_MAX,
                     const std::function<void(Node)>& on_root = nullptr);
   Node Root() const { return Node(this, root_); }
 

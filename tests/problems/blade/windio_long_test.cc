@@ -1,15 +1,17 @@
 // A 1e6-point airfoil loads through the whole reader (parse, caps, outline
-// checks), in 9 and in 17 significant digits: the caps admit it. The time
-// it takes is measured outside the tests (docs/blades.md, "Checks").
+// checks), in 9 and in 17 significant digits: the caps admit it. The test
+// prints the read's wall time and asserts none (docs/blades.md, "Checks").
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "problems/blade/windio.h"
+#include "problems/types.h"
 #include "tests/problems/blade/windio_test_util.h"
 
 namespace bladepath {
@@ -66,7 +68,11 @@ TEST(WindioLong, MillionPointAirfoilLoads) {
   for (int digits : {9, 17}) {
     const std::string path = WriteTemp("airfoil_1e6_" + std::to_string(digits),
                                        BigAirfoilBlade(kPoints, digits));
+    const auto start = std::chrono::steady_clock::now();
     const BladeOuterShape b = ReadWindioBlade(path);
+    const std::chrono::duration<double> took =
+        std::chrono::steady_clock::now() - start;
+    std::printf("ReadWindioBlade, %d digits: %.3f s\n", digits, took.count());
     ASSERT_EQ(b.airfoils.size(), 3u);
     const AirfoilShape& a = b.airfoils[2];
     EXPECT_EQ(a.name, "thin");
@@ -85,6 +91,25 @@ TEST(WindioLong, MillionPointAirfoilLoads) {
     EXPECT_NEAR(0.5 * twice, area, 1e-6) << digits;
     // The other airfoils read as in the minimal file.
     EXPECT_EQ(b.airfoils[0].x.size(), 13u);
+  }
+}
+
+// 5e6 nodes and one more, in a key the reader ignores: refused at the line
+// of the node past the cap, naming the file.
+TEST(WindioLong, NodeCapNamesTheFile) {
+  std::string text = ReadText(Data("tests/data/windio_minimal.yaml"));
+  text += "extra:\n  - [0";
+  for (int i = 1; i < 5000000; ++i) text += i % 100000 ? ",0" : ",0]\n  - [0";
+  text += "]\n";
+  const std::string path = WriteTemp("node_cap", text);
+  try {
+    ReadWindioBlade(path);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(path + ":", 0), 0u) << what;
+    EXPECT_NE(what.find("more than 5000000 YAML nodes"), std::string::npos)
+        << what;
   }
 }
 

@@ -134,5 +134,20 @@ TEST(WindioYaml, TreeLookups) {
   EXPECT_EQ(root["b"][0].c_str(), std::string("x"));
 }
 
+// The node cap counts every node and alias, and names the line it is
+// passed on.
+TEST(WindioYaml, NodeLimit) {
+  const std::string text = "a: &x [1, 2]\nb: *x\n";  // 6 nodes, 1 alias
+  EXPECT_NO_THROW(yaml::Tree::Parse(text, 7));
+  try {
+    yaml::Tree::Parse(text, 6);
+    ADD_FAILURE() << "no error";
+  } catch (const yaml::NodeLimitError& e) {
+    EXPECT_EQ(e.line(), 2u);
+    EXPECT_STREQ(e.what(),
+                 "more than 6 YAML nodes (numbers, strings, lists, maps)");
+  }
+}
+
 }  // namespace
 }  // namespace bladepath
