@@ -526,10 +526,9 @@ BladeOuterShape ParseWindioBlade(const std::string& text,
     throw InputError(Where(where, e.line()),
                      "YAML syntax error: " + Printable(e.what()));
   } catch (const yaml::NodeLimitError& e) {
-    throw InputError(Where(where, e.line()),
-                     Printable(e.what()) +
-                         ", more than a windIO blade file "
-                         "may have");
+    throw InputError(
+        Where(where, e.line()),
+        Printable(e.what()) + ", the most a windIO blade file may have");
   } catch (const InputError& e) {
     throw InputError(where, Printable(e.what()));
   }
