@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """Writes a windIO blade whose thin airfoil has N points, for timing the reader.
 
-Usage: scripts/windio_big_airfoil.py N DIR
+Usage: scripts/windio_big_airfoil.py N DIR [DIGITS]
 
 DIR/blade.yaml is tests/data/windio_minimal.yaml with the airfoil `thin`
 replaced by a NACA 0012 outline (closed trailing edge) of N points: the
 suction side from x = 1 to 0 and the pressure side back, each at even x
-steps, written with 9 significant digits (N = 1e6: 27.4 MB). DIR/problem.json
-is a blade problem on it for `bladepath describe` or `solve`.
+steps, written with DIGITS significant digits (default 9; N = 1e6: 25.9 MB,
+in 17 digits 42.6 MB). DIR/problem.json is a blade problem on it for
+`bladepath describe` or `solve`.
 tests/problems/blade/windio_long_test.cc builds the same outline.
 """
 import json
@@ -39,6 +40,7 @@ def outline(n):
 
 def main():
     n, out = int(sys.argv[1]), sys.argv[2]
+    digits = int(sys.argv[3]) if len(sys.argv) > 3 else 9
     root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
     with open(os.path.join(root, "tests/data/windio_minimal.yaml")) as f:
         text = f.read()
@@ -48,7 +50,7 @@ def main():
     x1 = text.index("\n", x0)
     y0 = text.index("y: [", x1)
     y1 = text.index("\n", y0)
-    fmt = lambda v: ", ".join("%.9g" % e for e in v)
+    fmt = lambda v: ", ".join("%.*g" % (digits, e) for e in v)
     text = (text[:x0] + "x: [" + fmt(xs) + "]" + text[x1:y0] + "y: [" +
             fmt(ys) + "]" + text[y1:])
     os.makedirs(out, exist_ok=True)

@@ -410,7 +410,7 @@ TEST(Windio, FaultsNameTheField) {
   EXPECT_GE(checked, 42);
 }
 
-// yaml-cpp's own errors become one line naming file and line.
+// The YAML parser's own errors become one line naming file and line.
 TEST(Windio, SyntaxErrorNamesFileAndLine) {
   const std::string text =
       Replace(ReadText(Data("tests/data/windio_minimal.yaml")),
