@@ -113,10 +113,11 @@ void RequireList(const yaml::Node& n, const std::string& field,
   }
 }
 
-// The scalar as yaml-cpp 0.7's convert<double> read it: the whole text,
+// The scalar as yaml-cpp 0.7's convert<double> reads it: the whole text,
 // bar trailing white space, a decimal number as std::istream reads one
 // (an optional sign, no hexadecimal, no overflow), or one of YAML's
-// .inf/.nan spellings. Correctly rounded, as strtod.
+// .inf/.nan spellings. Correctly rounded, as strtod. These rules keep the
+// values of the files results/ was made from.
 bool Decode(const yaml::Node& n, double& v) {
   const std::string_view text = n.Scalar();
   std::string_view t = text;
