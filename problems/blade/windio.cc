@@ -1,11 +1,8 @@
 #include "problems/blade/windio.h"
 
 #include <algorithm>
-#include <cctype>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -13,6 +10,7 @@
 #include <sstream>
 
 #include "problems/blade/windio_airfoil.h"
+#include "problems/blade/windio_text.h"
 #include "problems/blade/yaml_tree.h"
 #include "problems/json_fields.h"
 #include "problems/types.h"
@@ -37,24 +35,6 @@ constexpr size_t kMaxAirfoilPoints = 2000000;
 // bytes a node beyond the text) and the parse's time when the text is
 // dense: 64 MiB of one-digit numbers is 3.4e7 nodes.
 constexpr size_t kMaxYamlNodes = 5000000;
-
-// Text with every byte outside printable ASCII as \xHH: a message stays one
-// readable line whatever the file holds (binary data, stray control bytes).
-std::string Printable(const std::string& text) {
-  static const char kHex[] = "0123456789abcdef";
-  std::string out;
-  for (char c : text) {
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (u >= 0x20 && u < 0x7f) {
-      out += c;
-    } else {
-      out += "\\x";
-      out += kHex[u >> 4];
-      out += kHex[u & 15];
-    }
-  }
-  return out;
-}
 
 std::string Num(double v) {
   std::ostringstream s;
@@ -113,54 +93,12 @@ void RequireList(const yaml::Node& n, const std::string& field,
   }
 }
 
-// The scalar as yaml-cpp 0.7's convert<double> reads it: the whole text,
-// bar trailing white space, a decimal number as std::istream reads one
-// (an optional sign, no hexadecimal, no overflow), or one of YAML's
-// .inf/.nan spellings. Correctly rounded, as strtod. These rules keep the
-// values of the files results/ was made from.
-bool Decode(const yaml::Node& n, double& v) {
-  const std::string_view text = n.Scalar();
-  std::string_view t = text;
-  while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) {
-    t.remove_suffix(1);
-  }
-  const bool decimal = !t.empty() &&
-                       t.find_first_not_of("0123456789.eE+-") == t.npos &&
-                       t.find_first_of("0123456789") != t.npos &&
-                       t.front() != 'e' && t.front() != 'E';
-  if (decimal) {
-    const char* first = t.data();
-    if (*first == '+' && t.size() > 1 && first[1] != '+' && first[1] != '-') {
-      ++first;  // from_chars takes no '+'
-    }
-    const char* last = t.data() + t.size();
-    const std::from_chars_result r = std::from_chars(first, last, v);
-    if (r.ec == std::errc() && r.ptr == last) return true;
-    if (r.ec == std::errc::result_out_of_range && r.ptr == last) {
-      // Underflow reads as strtod's denormal or zero; overflow is refused.
-      v = std::strtod(std::string(t).c_str(), nullptr);
-      return std::isfinite(v);
-    }
-    return false;
-  }
-  for (const char* s : {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF"}) {
-    if (text == s) return (v = HUGE_VAL), true;
-  }
-  for (const char* s : {"-.inf", "-.Inf", "-.INF"}) {
-    if (text == s) return (v = -HUGE_VAL), true;
-  }
-  for (const char* s : {".nan", ".NaN", ".NAN"}) {
-    if (text == s) return (v = std::nan("")), true;
-  }
-  return false;
-}
-
 double Number(const yaml::Node& n, const std::string& field) {
   double v = 0.0;
   if (!n.IsScalar()) {
     throw InputError(field, "expected a number, got " + Kind(n));
   }
-  if (!Decode(n, v)) {
+  if (!DecodeNumber(n.Scalar(), v)) {
     throw InputError(
         field, "expected a number, got " + Quote(std::string(n.Scalar())));
   }
@@ -189,7 +127,8 @@ std::vector<double> Numbers(const yaml::Node& n, const std::string& field,
   for (size_t i = 0; i < v.size(); ++i) {
     const yaml::Node item = n[i];
     // The field's name only for a message: an airfoil has 1e6 items.
-    if (!item.IsScalar() || !Decode(item, v[i]) || !std::isfinite(v[i])) {
+    if (!item.IsScalar() || !DecodeNumber(item.Scalar(), v[i]) ||
+        !std::isfinite(v[i])) {
       v[i] = Number(item, Index(field, i));
     }
   }
