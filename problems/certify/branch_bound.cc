@@ -7,6 +7,7 @@
 
 #include "problems/certify/ball.h"
 #include "problems/certify/polish.h"
+#include "problems/certify/range.h"
 #include "problems/metrics.h"
 
 namespace bladepath::certify {
@@ -341,10 +342,30 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       // gap is a duality gap of this assignment (e.g. a wrap about pi or
       // more round a convex face), which face branching cannot close.
       // Split the waypoint where it lives: two slabs, each child's with
-      // its own multiplier.
+      // its own multiplier. Where this node's own proof gives a narrower
+      // range at that waypoint and direction (range.h), a range split comes
+      // first: its two half-spaces are closed by their own proofs and the
+      // spatial split divides its slab, which joins with multiplier 0 (the
+      // node's proof holds there).
+      Pending at = cur;
       SpatialSplit split;
-      if (!ChooseSplit(qp, cur.sigma, cur.cuts, last_lambda, last_minimiser,
-                       threshold(), &split)) {
+      bool chosen = ChooseSplit(qp, at.sigma, at.cuts, last_lambda,
+                                last_minimiser, threshold(), &split);
+      RangeSplit rs;
+      if (chosen && options.ranges &&
+          LagrangianRange(qp, at.sigma, at.cuts, proof.lambda, proof.shift,
+                          threshold(), split.waypoint, split.a, &rs) &&
+          rs.cut.hi - rs.cut.lo < 0.9 * (split.hi - split.lo)) {
+        ++res.range_splits;
+        at.node = AppendRangeSplit(rs, at.node, at.sigma, &at.cuts, &res.tree,
+                                   &res.leaves);
+        proof.lambda.conservativeResize(proof.lambda.size() + 1);
+        proof.lambda[proof.lambda.size() - 1] = 0.0;
+        proof.node = at.node;
+        proof.cuts = at.cuts;
+        chosen = NarrowSplit(at.cuts, last_minimiser, &split);
+      }
+      if (!chosen) {
         stuck = true;
         stuck_reason =
             "duality gap at a node whose relaxed minimiser satisfies every "
@@ -353,16 +374,16 @@ BranchBoundResult BranchAndBound(const Problem& problem,
         continue;
       }
       ++res.spatial_splits;
-      TreeNode& node = res.tree[cur.node];
+      TreeNode& node = res.tree[at.node];
       node.branch = split.waypoint;
       node.spatial = true;
       node.split = split;
       for (int side = 0; side < 2; ++side) {
         const int id = static_cast<int>(res.tree.size());
         res.tree.push_back(
-            TreeNode{cur.node, split.waypoint, -1, -1, {}, false, {}});
-        res.tree[cur.node].children.push_back(id);
-        Pending child{id,          cur.sigma,   cur.cuts, proof.lambda,
+            TreeNode{at.node, split.waypoint, -1, -1, {}, false, {}});
+        res.tree[at.node].children.push_back(id);
+        Pending child{id,          at.sigma,    at.cuts, proof.lambda,
                       proof.shift, proof.bound, 0.0};
         child.cuts.push_back(Cut{split.waypoint, split.a,
                                  side == 0 ? split.lo : split.at,

@@ -24,6 +24,9 @@ struct BranchBoundOptions {
   // polishes the proof's path with its own local solver (the search layer's
   // global strategy and proof search, the per-result bound).
   bool polish = true;
+  // Range splits from a node's own Lagrangian (range.h) before each
+  // spatial split.
+  bool ranges = true;
 };
 
 // One node of the proof tree. The root constrains no waypoint; every other
@@ -32,7 +35,9 @@ struct BranchBoundOptions {
 // gives it. A branched node's children fix `branch` to every face, once
 // each; a spatially split node (`spatial`) has two children, the first
 // confining `branch` to a.p in [split.lo, split.at], the second to
-// [split.at, split.hi].
+// [split.at, split.hi]. A range split (`range`, range.h) has three: the
+// half-space a.p <= split.lo, the slab [split.lo, split.hi] and the
+// half-space a.p >= split.hi.
 struct TreeNode {
   int parent = -1;
   int waypoint = -1;
@@ -41,6 +46,7 @@ struct TreeNode {
   std::vector<int> children;
   bool spatial = false;
   SpatialSplit split;
+  bool range = false;
 };
 
 // A leaf's proof: the dual bound of its assignment at these multipliers,
@@ -66,6 +72,7 @@ struct BranchBoundResult {
   double lower_bound = -std::numeric_limits<double>::infinity();
   double upper_bound = std::numeric_limits<double>::infinity();
   long spatial_splits = 0;  // nodes split spatially
+  long range_splits = 0;    // range splits (range.h)
   Path best_path;           // the upper bound's path (empty if none found)
   long nodes = 0;           // dual bounds computed
   long newton_steps = 0;    // over all nodes

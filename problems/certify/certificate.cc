@@ -26,6 +26,11 @@ nlohmann::json MakeCertificate(const Problem& problem,
     nlohmann::json node = {
         {"id", k},        {"parent", n.parent}, {"waypoint", n.waypoint},
         {"face", n.face}, {"branch", n.branch}, {"children", n.children}};
+    if (n.range) {
+      const SpatialSplit& s = n.split;
+      node["range"] = {
+          {"direction", {s.a[0], s.a[1], s.a[2]}}, {"lo", s.lo}, {"hi", s.hi}};
+    }
     if (n.spatial) {
       const SpatialSplit& s = n.split;
       node["split"] = {

@@ -66,6 +66,7 @@ double Check(const nlohmann::json& c, int* leaf_count) {
   std::vector<int> branch(count, -1);
   std::vector<std::vector<int>> children(count);
   std::vector<bool> spatial(count, false);
+  std::vector<bool> range(count, false);
   std::vector<SpatialSplit> split(count);
   double lower = std::numeric_limits<double>::infinity();
   for (int k = 0; k < count; ++k) {
@@ -80,6 +81,23 @@ double Check(const nlohmann::json& c, int* leaf_count) {
     for (const nlohmann::json& x : ch) {
       if (!x.is_number_integer()) throw Reject{where + ".children: integers"};
       children[k].push_back(x.get<int>());
+    }
+    if (n.contains("range")) {
+      if (branch[k] < 0 || n.contains("split")) {
+        throw Reject{where + ": a range needs a branch and no split"};
+      }
+      const nlohmann::json& rg = n.at("range");
+      const std::string wr = where + ".range";
+      SpatialSplit& s = split[k];
+      range[k] = true;
+      s.waypoint = branch[k];
+      const nlohmann::json& dir = Field(rg, "direction", wr);
+      if (!dir.is_array() || dir.size() != 3) {
+        throw Reject{wr + ".direction: expected 3 numbers"};
+      }
+      for (int j = 0; j < 3; ++j) s.a[j] = Real(dir[j], wr + ".direction");
+      s.lo = Real(Field(rg, "lo", wr), wr + ".lo");
+      s.hi = Real(Field(rg, "hi", wr), wr + ".hi");
     }
     if (n.contains("split")) {
       if (branch[k] < 0) throw Reject{where + ": a split without a branch"};
@@ -113,6 +131,20 @@ double Check(const nlohmann::json& c, int* leaf_count) {
     }
     sigma[k] = sigma[parent];
     cuts[k] = cuts[parent];
+    if (range[parent]) {
+      // Children: a.p <= lo, the slab [lo, hi], a.p >= hi.
+      const std::vector<int>& sib = children[parent];
+      int side = -2;
+      for (int j = 0; j < 3 && sib.size() == 3; ++j) {
+        if (sib[j] == k) side = j - 1;
+      }
+      if (f != -1 || side == -2) {
+        throw Reject{where + ": not one of its range parent's three parts"};
+      }
+      const SpatialSplit& s = split[parent];
+      cuts[k].push_back(Cut{s.waypoint, s.a, s.lo, s.hi, side});
+      continue;
+    }
     if (spatial[parent]) {
       // The first child takes [lo, at], the second [at, hi].
       const std::vector<int>& sib = children[parent];
@@ -142,10 +174,28 @@ double Check(const nlohmann::json& c, int* leaf_count) {
       if (!children[k].empty()) throw Reject{where + ": a leaf with children"};
       continue;
     }
-    for (int ch : children[k]) {
+    for (size_t j = 0; j < children[k].size(); ++j) {
+      const int ch = children[k][j];
       if (ch <= k || ch >= count || Int(tree[ch], "parent", where) != k) {
         throw Reject{where + ": child " + std::to_string(ch) + " is not its"};
       }
+      // A child listed twice would stand for two parts and leave one out.
+      for (size_t i = 0; i < j; ++i) {
+        if (children[k][i] == ch) throw Reject{where + ": a child twice"};
+      }
+    }
+    if (range[k]) {
+      // Every a.p lies in one of the three parts: coverage needs exact
+      // quadrics only.
+      const SpatialSplit& s = split[k];
+      QuadricCoefficients q;
+      if (children[k].size() != 3 ||
+          !CutQuadric(Cut{s.waypoint, s.a, s.lo, s.hi, 0}, &q) ||
+          !CutQuadric(Cut{s.waypoint, s.a, s.lo, s.hi, -1}, &q) ||
+          !CutQuadric(Cut{s.waypoint, s.a, s.lo, s.hi, 1}, &q)) {
+        throw Reject{where + ": a range needs three parts and exact cuts"};
+      }
+      continue;
     }
     if (spatial[k]) {
       const SpatialSplit& s = split[k];

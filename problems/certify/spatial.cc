@@ -34,8 +34,16 @@ bool ExactSum(double x, double y, double* z) {
 
 bool CutQuadric(const Cut& cut, QuadricCoefficients* q) {
   if (!cut.a.allFinite() || !std::isfinite(cut.lo) || !std::isfinite(cut.hi) ||
-      !(cut.lo < cut.hi) || cut.a.isZero(0.0)) {
+      !(cut.lo < cut.hi) || cut.a.isZero(0.0) || cut.side < -1 ||
+      cut.side > 1) {
     return false;
+  }
+  if (cut.side != 0) {
+    // Negation is exact: the half-space's coefficients are stored values.
+    q->A.setZero();
+    q->b = cut.side < 0 ? cut.a : Vec3(-cut.a);
+    q->c = cut.side < 0 ? -cut.lo : cut.hi;
+    return true;
   }
   double sum;
   if (!ExactSum(cut.lo, cut.hi, &sum)) return false;
@@ -70,18 +78,13 @@ bool GridInterval(double* lo, double* hi, double* at) {
   return *lo < *at && *at < *hi;
 }
 
-bool GapDirection(const std::vector<Mat3>& diag, double off,
-                  const std::vector<Mat3>& concave, int* waypoint,
-                  Vec3* direction) {
-  // The diagonal blocks S_w of H^{-1} (Meurant's two Schur sweeps): near
-  // the dual optimum they are the relaxation's spread of each waypoint up
-  // to the barrier's scale. The gap is the faces' terms taken over that
-  // spread, tr(C_w S_w) with C_w = -sum lambda A: the waypoint and
-  // direction of the largest eigenvalue of S^1/2 C S^1/2.
+std::vector<Mat3> InverseDiagonalBlocks(const std::vector<Mat3>& diag,
+                                        double off) {
+  // Meurant's two Schur sweeps: S_i = D_i - off^2 S_{i-1}^{-1},
+  // T_i = D_i - off^2 T_{i+1}^{-1}, [H^{-1}]_ii = (S_i + T_i - D_i)^{-1}.
   const int m = static_cast<int>(diag.size());
-  if (m == 0 || static_cast<int>(concave.size()) != m) return false;
   const double off2 = off * off;
-  std::vector<Mat3> s_fwd(m), t_bwd(m);
+  std::vector<Mat3> s_fwd(m), t_bwd(m), out(m);
   for (int i = 0; i < m; ++i) {
     s_fwd[i] = i == 0 ? diag[0] : Mat3(diag[i] - off2 * s_fwd[i - 1].inverse());
   }
@@ -89,30 +92,62 @@ bool GapDirection(const std::vector<Mat3>& diag, double off,
     t_bwd[i] =
         i == m - 1 ? diag[i] : Mat3(diag[i] - off2 * t_bwd[i + 1].inverse());
   }
-  int best = -1;
-  double best_value = 0.0;
-  Vec3 best_vector = Vec3::Zero();
+  for (int i = 0; i < m; ++i)
+    out[i] = (s_fwd[i] + t_bwd[i] - diag[i]).inverse();
+  return out;
+}
+
+bool GapDirections(const std::vector<Mat3>& spread,
+                   const std::vector<Mat3>& concave, std::vector<double>* value,
+                   std::vector<Vec3>* direction) {
+  // Near the dual optimum S_w = [H^{-1}]_ww is the relaxation's spread of
+  // waypoint w up to the barrier's scale. The gap is the faces' terms
+  // taken over that spread, tr(C_w S_w) with C_w = -sum lambda A: per
+  // waypoint, the largest eigenvalue of S^1/2 C S^1/2 and its direction.
+  const int m = static_cast<int>(spread.size());
+  if (m == 0 || static_cast<int>(concave.size()) != m) return false;
+  value->assign(m, 0.0);
+  direction->assign(m, Vec3::Zero());
   for (int i = 0; i < m; ++i) {
-    const Mat3 block = (s_fwd[i] + t_bwd[i] - diag[i]).inverse();
+    const Mat3& block = spread[i];
     if (!block.allFinite()) return false;
-    const Eigen::SelfAdjointEigenSolver<Mat3> spread(
-        0.5 * (block + block.transpose()));
-    const Vec3 root = spread.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-    const Mat3 half = spread.eigenvectors() * root.asDiagonal() *
-                      spread.eigenvectors().transpose();
+    const Eigen::SelfAdjointEigenSolver<Mat3> sp(0.5 *
+                                                 (block + block.transpose()));
+    const Vec3 root = sp.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+    const Mat3 half =
+        sp.eigenvectors() * root.asDiagonal() * sp.eigenvectors().transpose();
     const Mat3 weighted = half * concave[i] * half;
     const Eigen::SelfAdjointEigenSolver<Mat3> eig(
         0.5 * (weighted + weighted.transpose()));
-    const double value = eig.eigenvalues()[2];
-    if (value > best_value) {
-      best_value = value;
-      best = i;
-      best_vector = half * eig.eigenvectors().col(2);
+    const Vec3 v = half * eig.eigenvectors().col(2);
+    if (eig.eigenvalues()[2] > 0.0 && v.norm() > 0.0) {
+      (*value)[i] = eig.eigenvalues()[2];
+      (*direction)[i] = v.normalized();
     }
   }
-  if (best < 0 || !(best_vector.norm() > 0.0)) return false;
+  return true;
+}
+
+bool GapDirection(const std::vector<Mat3>& diag, double off,
+                  const std::vector<Mat3>& concave, int* waypoint,
+                  Vec3* direction) {
+  std::vector<double> value;
+  std::vector<Vec3> dirs;
+  if (!GapDirections(InverseDiagonalBlocks(diag, off), concave, &value,
+                     &dirs)) {
+    return false;
+  }
+  int best = -1;
+  double best_value = 0.0;
+  for (int i = 0; i < static_cast<int>(value.size()); ++i) {
+    if (value[i] > best_value) {
+      best_value = value[i];
+      best = i;
+    }
+  }
+  if (best < 0) return false;
   *waypoint = best;
-  *direction = best_vector.normalized();
+  *direction = dirs[best];
   return true;
 }
 
@@ -120,7 +155,7 @@ bool CutRange(const std::vector<Cut>& cuts, int waypoint, const Vec3& a,
               double* lo, double* hi) {
   bool found = false;
   for (const Cut& c : cuts) {
-    if (c.waypoint != waypoint || c.a != a) continue;
+    if (c.waypoint != waypoint || c.a != a || c.side != 0) continue;
     *lo = found ? std::max(*lo, c.lo) : c.lo;
     *hi = found ? std::min(*hi, c.hi) : c.hi;
     found = true;
@@ -151,7 +186,8 @@ bool ChooseSplit(const QuadricPath& qp, const Assignment& sigma,
   s.waypoint = w;
   s.from_ball = true;
   for (const Cut& c : cuts) {
-    if (c.waypoint == w && std::abs(c.a.dot(dir)) >= 0.95 * c.a.norm()) {
+    if (c.side == 0 && c.waypoint == w &&
+        std::abs(c.a.dot(dir)) >= 0.95 * c.a.norm()) {
       s.a = c.a;
       s.from_ball = false;
       break;
@@ -171,6 +207,25 @@ bool ChooseSplit(const QuadricPath& qp, const Assignment& sigma,
   QuadricCoefficients q;
   if (!CutQuadric(Cut{w, s.a, s.lo, s.at}, &q) ||
       !CutQuadric(Cut{w, s.a, s.at, s.hi}, &q)) {
+    return false;
+  }
+  *split = s;
+  return true;
+}
+
+bool NarrowSplit(const std::vector<Cut>& cuts, const Path& minimiser,
+                 SpatialSplit* split) {
+  SpatialSplit s = *split;
+  if (!CutRange(cuts, s.waypoint, s.a, &s.lo, &s.hi)) return false;
+  s.from_ball = false;
+  s.range_energy = 0.0;
+  const double width = s.hi - s.lo;
+  const double x = s.a.dot(minimiser.row(s.waypoint + 1).transpose());
+  s.at = std::clamp(x, s.lo + 0.2 * width, s.hi - 0.2 * width);
+  if (!GridInterval(&s.lo, &s.hi, &s.at)) return false;
+  QuadricCoefficients q;
+  if (!CutQuadric(Cut{s.waypoint, s.a, s.lo, s.at}, &q) ||
+      !CutQuadric(Cut{s.waypoint, s.a, s.at, s.hi}, &q)) {
     return false;
   }
   *split = s;

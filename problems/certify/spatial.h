@@ -16,11 +16,16 @@ struct Cut {
   Vec3 a = Vec3::Zero();
   double lo = 0.0;
   double hi = 0.0;
+  // 0: the slab lo <= a.p <= hi; -1: the half-space a.p <= lo; +1: the
+  // half-space a.p >= hi (the outer children of a range split, range.h).
+  int side = 0;
 };
 
-// The cut's quadric: A = a a^T, b = -(lo + hi) a, c = lo hi. False unless
-// every coefficient is the exact value (no rounding, no underflow): the
-// sound bound treats the stored doubles as the constraint itself.
+// The cut's quadric: A = a a^T, b = -(lo + hi) a, c = lo hi for a slab;
+// A = 0, b = a, c = -lo (side -1) or b = -a, c = hi (side +1) for a
+// half-space. False unless every coefficient is the exact value (no
+// rounding, no underflow): the sound bound treats the stored doubles as the
+// constraint itself.
 bool CutQuadric(const Cut& cut, QuadricCoefficients* q);
 
 // a.p as a direction with components on the grid 2^-20 (|a| about 1), so
@@ -40,6 +45,18 @@ bool GapDirection(const std::vector<Mat3>& diag, double off,
                   const std::vector<Mat3>& concave, int* waypoint,
                   Vec3* direction);
 
+// The diagonal blocks [H^{-1}]_ii of the block-tridiagonal H (diagonal
+// blocks `diag`, off-diagonal blocks off * I), as computed (no proof rests
+// on them).
+std::vector<Mat3> InverseDiagonalBlocks(const std::vector<Mat3>& diag,
+                                        double off);
+// GapDirection's value and direction at every waypoint (value 0 and a zero
+// direction where no eigenvalue is positive), from `spread` =
+// InverseDiagonalBlocks. False if a block is not finite.
+bool GapDirections(const std::vector<Mat3>& spread,
+                   const std::vector<Mat3>& concave, std::vector<double>* value,
+                   std::vector<Vec3>* direction);
+
 struct QuadricPath;
 using Assignment = std::vector<int>;
 
@@ -55,8 +72,8 @@ struct SpatialSplit {
   bool from_ball = true;
 };
 
-// The range [lo, hi] of a.p at `waypoint` that the node's cuts along a
-// (bitwise the same direction) prove; false if there is none.
+// The range [lo, hi] of a.p at `waypoint` that the node's slab cuts along
+// a (bitwise the same direction) prove; false if there is none.
 bool CutRange(const std::vector<Cut>& cuts, int waypoint, const Vec3& a,
               double* lo, double* hi);
 
@@ -67,5 +84,11 @@ bool CutRange(const std::vector<Cut>& cuts, int waypoint, const Vec3& a,
 bool ChooseSplit(const QuadricPath& qp, const Assignment& sigma,
                  const std::vector<Cut>& cuts, const Eigen::VectorXd& lambda,
                  const Path& minimiser, double energy, SpatialSplit* split);
+
+// The split's interval narrowed to the node's slab cuts along its
+// direction (CutRange), split at the relaxed minimiser's (N x 3) waypoint
+// within its middle 60 %; false if no exact split results.
+bool NarrowSplit(const std::vector<Cut>& cuts, const Path& minimiser,
+                 SpatialSplit* split);
 
 }  // namespace bladepath::certify
