@@ -128,29 +128,6 @@ bool GapDirections(const std::vector<Mat3>& spread,
   return true;
 }
 
-bool GapDirection(const std::vector<Mat3>& diag, double off,
-                  const std::vector<Mat3>& concave, int* waypoint,
-                  Vec3* direction) {
-  std::vector<double> value;
-  std::vector<Vec3> dirs;
-  if (!GapDirections(InverseDiagonalBlocks(diag, off), concave, &value,
-                     &dirs)) {
-    return false;
-  }
-  int best = -1;
-  double best_value = 0.0;
-  for (int i = 0; i < static_cast<int>(value.size()); ++i) {
-    if (value[i] > best_value) {
-      best_value = value[i];
-      best = i;
-    }
-  }
-  if (best < 0) return false;
-  *waypoint = best;
-  *direction = dirs[best];
-  return true;
-}
-
 bool CutRange(const std::vector<Cut>& cuts, int waypoint, const Vec3& a,
               double* lo, double* hi) {
   bool found = false;
@@ -168,38 +145,67 @@ bool ChooseSplit(const QuadricPath& qp, const Assignment& sigma,
                  const Path& minimiser, double energy, SpatialSplit* split) {
   internal::Terms terms;
   std::string why;
-  if (minimiser.rows() != qp.num_free + 2 ||
-      lambda.size() != qp.num_free + static_cast<int>(cuts.size()) ||
+  const int m = qp.num_free;
+  if (minimiser.rows() != m + 2 ||
+      lambda.size() != m + static_cast<int>(cuts.size()) ||
       !internal::MakeTerms(qp, sigma, cuts, &terms, &why)) {
     return false;
   }
   std::vector<Mat3> diag;
   internal::BuildDiag(qp, terms, lambda, &diag, nullptr);
-  std::vector<Mat3> concave(qp.num_free, Mat3::Zero());
+  std::vector<Mat3> concave(m, Mat3::Zero());
   for (const internal::Row& r : terms.rows) {
-    if (r.index < qp.num_free) concave[r.waypoint] -= lambda[r.index] * r.q.A;
+    if (r.index < m) concave[r.waypoint] -= lambda[r.index] * r.q.A;
   }
-  int w;
-  Vec3 dir;
-  if (!GapDirection(diag, internal::kOff, concave, &w, &dir)) return false;
-  SpatialSplit s;
-  s.waypoint = w;
-  s.from_ball = true;
-  for (const Cut& c : cuts) {
-    if (c.side == 0 && c.waypoint == w &&
-        std::abs(c.a.dot(dir)) >= 0.95 * c.a.norm()) {
-      s.a = c.a;
-      s.from_ball = false;
-      break;
+  const std::vector<Mat3> spread = InverseDiagonalBlocks(diag, internal::kOff);
+  std::vector<double> value;
+  std::vector<Vec3> dirs;
+  if (!GapDirections(spread, concave, &value, &dirs)) return false;
+  double l_star, error;
+  internal::SoundLagrangian(qp, terms, lambda, minimiser, &l_star, &error);
+  const double slack = std::max(energy - l_star, 0.0);
+  // A waypoint's gap value, discounted where its present range along the
+  // direction is narrower than the relaxation's reach there (the half-width
+  // sqrt(2 slack a^T S_w a) of L's ellipsoid at `energy`) by their ratio: a
+  // waypoint already confined to a thin slab gains little from another
+  // split, and splitting it again and again left the gap elsewhere.
+  SpatialSplit best;
+  double best_score = 0.0;
+  for (int w = 0; w < m; ++w) {
+    if (!(value[w] > 0.0)) continue;
+    SpatialSplit s;
+    s.waypoint = w;
+    s.from_ball = true;
+    for (const Cut& c : cuts) {
+      if (c.side == 0 && c.waypoint == w &&
+          std::abs(c.a.dot(dirs[w])) >= 0.95 * c.a.norm()) {
+        s.a = c.a;
+        s.from_ball = false;
+        break;
+      }
+    }
+    if (s.from_ball) {
+      if (!GridDirection(dirs[w], &s.a) ||
+          !BallRange(qp, w, s.a, energy, &s.lo, &s.hi)) {
+        continue;
+      }
+      s.range_energy = energy;
+    } else if (!CutRange(cuts, w, s.a, &s.lo, &s.hi)) {
+      continue;
+    }
+    const double a2 = s.a.squaredNorm();
+    const double reach2 = 2.0 * slack * s.a.dot(spread[w] * s.a) / a2;
+    const double half = 0.5 * (s.hi - s.lo);
+    const double score =
+        half * half < reach2 ? value[w] * (half / std::sqrt(reach2)) : value[w];
+    if (score > best_score) {
+      best_score = score;
+      best = s;
     }
   }
-  if (s.from_ball) {
-    if (!GridDirection(dir, &s.a)) return false;
-    if (!BallRange(qp, w, s.a, energy, &s.lo, &s.hi)) return false;
-    s.range_energy = energy;
-  } else if (!CutRange(cuts, w, s.a, &s.lo, &s.hi)) {
-    return false;
-  }
+  if (best.waypoint < 0) return false;
+  SpatialSplit s = best;
+  const int w = s.waypoint;
   const double width = s.hi - s.lo;
   const double x = s.a.dot(minimiser.row(w + 1).transpose());
   s.at = std::clamp(x, s.lo + 0.2 * width, s.hi - 0.2 * width);

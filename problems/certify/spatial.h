@@ -37,22 +37,16 @@ bool GridDirection(const Vec3& direction, Vec3* a);
 // after rounding.
 bool GridInterval(double* lo, double* hi, double* at);
 
-// Where the duality gap of a node lives: with S_w the diagonal blocks of
-// H(lambda)^{-1} (the relaxation's spread of each waypoint) and C_w the
-// faces' concave curvature -sum lambda A there, the waypoint and direction
-// of the largest eigenvalue of S^1/2 C S^1/2. False if none is positive.
-bool GapDirection(const std::vector<Mat3>& diag, double off,
-                  const std::vector<Mat3>& concave, int* waypoint,
-                  Vec3* direction);
-
 // The diagonal blocks [H^{-1}]_ii of the block-tridiagonal H (diagonal
 // blocks `diag`, off-diagonal blocks off * I), as computed (no proof rests
 // on them).
 std::vector<Mat3> InverseDiagonalBlocks(const std::vector<Mat3>& diag,
                                         double off);
-// GapDirection's value and direction at every waypoint (value 0 and a zero
-// direction where no eigenvalue is positive), from `spread` =
-// InverseDiagonalBlocks. False if a block is not finite.
+// Where the duality gap of a node lives: with S_w = spread[w] the diagonal
+// blocks of H(lambda)^{-1} (the relaxation's spread of each waypoint) and
+// C_w the faces' concave curvature -sum lambda A there, per waypoint the
+// largest eigenvalue of S^1/2 C S^1/2 and its direction (value 0 and a
+// zero direction where none is positive). False if a block is not finite.
 bool GapDirections(const std::vector<Mat3>& spread,
                    const std::vector<Mat3>& concave, std::vector<double>* value,
                    std::vector<Vec3>* direction);
@@ -77,10 +71,14 @@ struct SpatialSplit {
 bool CutRange(const std::vector<Cut>& cuts, int waypoint, const Vec3& a,
               double* lo, double* hi);
 
-// The split where the node's duality gap lives (GapDirection at its final
-// multipliers), through the relaxed minimiser's waypoint (N x 3), kept in
-// the middle 60 % of the range; a cut direction within 18 degrees is
-// reused, so its range narrows. False if no exact split is found.
+// The split where the node's duality gap lives, at its final multipliers:
+// per waypoint its gap direction (GapDirections; a cut direction within 18
+// degrees reused, so its range narrows) and the waypoint of the largest
+// gap value, each discounted by the ratio of its present range's
+// half-width to the relaxation's reach there (the half-width of L's
+// ellipsoid at `energy`) where that is below 1. Split through the relaxed
+// minimiser's (N x 3) waypoint, kept in the middle 60 % of the range.
+// False if no exact split is found.
 bool ChooseSplit(const QuadricPath& qp, const Assignment& sigma,
                  const std::vector<Cut>& cuts, const Eigen::VectorXd& lambda,
                  const Path& minimiser, double energy, SpatialSplit* split);
