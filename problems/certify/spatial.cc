@@ -140,6 +140,12 @@ bool CutRange(const std::vector<Cut>& cuts, int waypoint, const Vec3& a,
   return found;
 }
 
+// Splits of one waypoint before the choice turns to the discounted gap
+// value (ChooseSplit): with the discount from the first split, cones of the
+// cross-check that certified without it took up to 50 times longer, and
+// some no longer certified within 10 s.
+constexpr int kSlabsBeforeDiscount = 8;
+
 bool ChooseSplit(const QuadricPath& qp, const Assignment& sigma,
                  const std::vector<Cut>& cuts, const Eigen::VectorXd& lambda,
                  const Path& minimiser, double energy, SpatialSplit* split) {
@@ -164,13 +170,14 @@ bool ChooseSplit(const QuadricPath& qp, const Assignment& sigma,
   double l_star, error;
   internal::SoundLagrangian(qp, terms, lambda, minimiser, &l_star, &error);
   const double slack = std::max(energy - l_star, 0.0);
-  // A waypoint's gap value, discounted where its present range along the
-  // direction is narrower than the relaxation's reach there (the half-width
-  // sqrt(2 slack a^T S_w a) of L's ellipsoid at `energy`) by their ratio: a
-  // waypoint already confined to a thin slab gains little from another
-  // split, and splitting it again and again left the gap elsewhere.
-  SpatialSplit best;
-  double best_score = 0.0;
+  // The waypoint of the largest gap value; once that waypoint carries
+  // kSlabsBeforeDiscount slabs, the largest gap value discounted where a
+  // waypoint's present range along its direction is narrower than the
+  // relaxation's reach there (the half-width sqrt(2 slack a^T S_w a) of
+  // L's ellipsoid at `energy`) by their ratio: a waypoint already confined
+  // to a thin slab gains little from another split.
+  SpatialSplit best, plain;
+  double best_score = 0.0, plain_score = 0.0;
   for (int w = 0; w < m; ++w) {
     if (!(value[w] > 0.0)) continue;
     SpatialSplit s;
@@ -196,12 +203,23 @@ bool ChooseSplit(const QuadricPath& qp, const Assignment& sigma,
     const double a2 = s.a.squaredNorm();
     const double reach2 = 2.0 * slack * s.a.dot(spread[w] * s.a) / a2;
     const double half = 0.5 * (s.hi - s.lo);
-    const double score =
-        half * half < reach2 ? value[w] * (half / std::sqrt(reach2)) : value[w];
-    if (score > best_score) {
-      best_score = score;
+    const double discounted =
+        value[w] * std::min(1.0, half / std::sqrt(reach2));
+    if (discounted > best_score) {
+      best_score = discounted;
       best = s;
     }
+    if (value[w] > plain_score) {
+      plain_score = value[w];
+      plain = s;
+    }
+  }
+  if (plain.waypoint >= 0) {
+    int slabs = 0;
+    for (const Cut& c : cuts) {
+      slabs += c.side == 0 && c.waypoint == plain.waypoint;
+    }
+    if (slabs < kSlabsBeforeDiscount) best = plain;
   }
   if (best.waypoint < 0) return false;
   SpatialSplit s = best;
