@@ -20,8 +20,7 @@ namespace bladepath::certify {
 
 // One range split: the slab `cut` (side 0) and the verified proofs of its
 // two half-spaces (index 0: a.p <= lo, 1: a.p >= hi), each over the node's
-// cuts, the slabs of the ranges before it, and the half-space, in that
-// order (multipliers likewise).
+// cuts and then the half-space (multipliers likewise).
 struct RangeSplit {
   Cut cut;
   Eigen::VectorXd lambda[2];
