@@ -80,7 +80,8 @@ for family in (cone, middle):
                     r = json.loads(out.stdout)
                     runs[f"s{SEED}-{name}/{s}"] = {
                         "energy": r["energy"], "status": r["status"],
-                        "iterations": r["iterations"]}
+                        "iterations": r["iterations"],
+                        "wall_time_ms": r.get("wall_time_ms")}
                     ok = r["max_penetration"] <= 1e-9 and r["status"] == "converged"
                     if mode == "on_surface":
                         ok = ok and r.get("max_surface_gap", 0.0) <= 1e-9
