@@ -9,6 +9,7 @@
 #include "problems/json_fields.h"
 #include "solvers/search/global_strategy.h"
 #include "solvers/search/moves.h"
+#include "solvers/search/options.h"
 
 namespace bladepath {
 namespace {
@@ -122,6 +123,7 @@ SolveRequest BuildRequest(const Problem& problem, const Solver& solver,
       }
       // The shared search block applies to every solver that runs it.
       const std::string key = "search." + kv.key();
+      search::RejectRemovedSearchOption(key, "options." + key);
       if (!is_shared(key)) {
         throw InputError("options." + key, "unknown shared search option");
       }
@@ -147,6 +149,7 @@ SolveRequest BuildRequest(const Problem& problem, const Solver& solver,
       if (searches && is_shared(key)) {
         raw[solver.name()][key] = value;
       } else if (searches) {
+        search::RejectRemovedSearchOption(key, key);
         throw InputError(key, "unknown shared search option");
       } else if (!(key == "search.strategy" && value == "none")) {
         throw InputError(key, "solver '" + solver.name() +

@@ -35,7 +35,7 @@ search::LocalResult SearchLocal::ToResult(Refined r) {
   return out;
 }
 
-search::LocalResult SearchLocal::Resolve(const Path& start, search::Effort) {
+search::LocalResult SearchLocal::Resolve(const Path& start) {
   return ToResult(RefineAtN(problem_, s_, budget_, start, true, reuse_));
 }
 
@@ -61,7 +61,7 @@ Continuation SearchLocal::Coarse(Path* path, bool screen,
 
 search::LocalResult SearchLocal::SolveAt(const Path& start, bool* stop) {
   *stop = false;
-  if (start.rows() == problem_.num_waypoints) return Resolve(start, {});
+  if (start.rows() == problem_.num_waypoints) return Resolve(start);
   // Tightened at the coarse count first: at N a continuation from a chord
   // or a grid path crawls.
   Refined r;
@@ -75,8 +75,7 @@ search::LocalResult SearchLocal::RefineTo(const search::LocalResult& coarse,
   *stop = false;
   return Resolve(coarse.path.rows() == n
                      ? coarse.path
-                     : search::ResampleByIndex(coarse.path, n),
-                 {});
+                     : search::ResampleByIndex(coarse.path, n));
 }
 
 std::vector<int> SearchLocal::LevelCounts(int n) const {

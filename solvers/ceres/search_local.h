@@ -25,7 +25,7 @@ class SearchLocal final : public search::Backend {
   // A refinement's result; its state is the Refined.
   static search::LocalResult ToResult(Refined r);
 
-  search::LocalResult Resolve(const Path& start, search::Effort) override;
+  search::LocalResult Resolve(const Path& start) override;
   Path OnBoundary(const search::LocalResult& result) const override;
   int settled_reuses() const override { return known_.reuses; }
 

@@ -29,10 +29,6 @@ inline constexpr int kIpoptDefaultMaxIter = 3000;
 // Ipopt iterations allowed to each exploratory re-solve (the searches'
 // trials).
 inline constexpr int kTrialCap = 60;
-// ... and to each detour start (search::Effort::kDetour). A detour that goes
-// round the far side can need many assignment rounds before it settles in
-// its basin (docs/ipopt.md has a case).
-inline constexpr int kDetourStartCap = 500;
 
 // Ipopt's tol is absolute. Below about sqrt(eps E) the energy cannot resolve
 // a Newton step's decrease and the line search stalls, so the default is

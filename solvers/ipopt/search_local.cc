@@ -126,17 +126,14 @@ bool SearchLocal::Failed(const search::LocalResult& r) const {
          SolveStatus::kNumericalError;
 }
 
-search::LocalResult SearchLocal::Resolve(const Path& start,
-                                         search::Effort effort) {
+search::LocalResult SearchLocal::Resolve(const Path& start) {
   search::LocalResult r;
   r.path = start;
   SearchState state;
   state.faces = AssignFromPath(*problem_.solid, r.path, problem_.feasibility);
-  const int cap =
-      effort == search::Effort::kDetour ? kDetourStartCap : kTrialCap;
   const LevelOutcome o =
       SolveLevel(*app_, problem_, settings_, budget_, &r.path, &state.faces,
-                 cap, settings_.shared.reuse_settled ? &known_ : nullptr);
+                 kTrialCap, settings_.shared.reuse_settled ? &known_ : nullptr);
   total_rounds_ += o.rounds;
   state.status = o.status;
   state.last = o.last;

@@ -34,8 +34,7 @@ class SearchLocal final : public search::Backend {
   SearchLocal(const Problem& problem, const SolveSettings& settings,
               search::Budget* budget, Clock::time_point t0);
 
-  search::LocalResult Resolve(const Path& start,
-                              search::Effort effort) override;
+  search::LocalResult Resolve(const Path& start) override;
   Path OnBoundary(const search::LocalResult& result) const override;
   int settled_reuses() const override { return known_.reuses; }
 

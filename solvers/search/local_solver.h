@@ -12,14 +12,6 @@
 
 namespace bladepath::search {
 
-// How much a re-solve may spend. Backends with a per-run cap give a start
-// from far away (a detour round the part) more room than a trial next to a
-// known optimum; the others ignore it.
-enum class Effort {
-  kTrial,   // a move of the cut search, a discrete program's path, a re-spacing
-  kDetour,  // a detour start (DetourPaths)
-};
-
 // One local optimum, as a backend's re-solve left it.
 struct LocalResult {
   // The path as the backend holds it (not necessarily on the boundary); a
@@ -42,7 +34,7 @@ class LocalSolver {
 
   // A re-solve from `start` (same waypoint count as the problem). Draws on
   // the solve's shared budget.
-  virtual LocalResult Resolve(const Path& start, Effort effort) = 0;
+  virtual LocalResult Resolve(const Path& start) = 0;
 
   // `result`'s path on the boundary (the backend's final projection or
   // polish): what its energy and the distances between basins refer to.

@@ -162,8 +162,7 @@ std::vector<OptionSpec> SharedSearchOptionSpecs() {
        "the local solver alone, then a branch and bound over face "
        "assignments that proves a global lower bound to search.gap "
        "(docs/certify.md); none: the local solver alone from the straight "
-       "line of eq. 15 (or --init), with no multi-start, searches or "
-       "detours"},
+       "line of eq. 15 (or --init), with no multi-start or searches"},
       {"search.gap",
        T::kDouble,
        1e-6,
@@ -175,7 +174,7 @@ std::vector<OptionSpec> SharedSearchOptionSpecs() {
        T::kBool,
        true,
        {},
-       "before the cut search, discrete start and detours, run the branch "
+       "before the cut search and discrete start, run the branch "
        "and bound over face assignments from the incumbent; where it proves "
        "the incumbent within search.gap of the global optimum they are "
        "skipped (docs/certify.md)"},
@@ -191,13 +190,6 @@ std::vector<OptionSpec> SharedSearchOptionSpecs() {
        {},
        "re-solve from the best path over boundary samples (a dynamic "
        "program) if it lies in another basin (docs/cut_search.md)"},
-      {"search.detour_start",
-       T::kBool,
-       true,
-       {},
-       "re-solve from four detours round the part where the solved path "
-       "jumps through the solid (each also evenly spaced) or the chord "
-       "from start to goal cuts deep (docs/cut_search.md)"},
       {"search.reuse_settled",
        T::kBool,
        true,

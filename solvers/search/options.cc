@@ -32,13 +32,21 @@ SearchPhaseSettings ReadSearchPhaseSettings(const nlohmann::json& options) {
   SearchPhaseSettings s = DefaultSearchPhaseSettings();
   s.cut_search = SearchOptionOn(options, "search.cut_search");
   s.discrete_start = SearchOptionOn(options, "search.discrete_start");
-  s.detour_start = SearchOptionOn(options, "search.detour_start");
   s.proof_search = SearchOptionOn(options, "search.proof");
   s.proof_gap = options.at("search.gap").get<double>();
   if (!(s.proof_gap > 0 && s.proof_gap < 1)) {
     throw InputError("search.gap", "must lie in (0, 1)");
   }
   return s;
+}
+
+void RejectRemovedSearchOption(const std::string& key,
+                               const std::string& field) {
+  if (key == "search.detour_start") {
+    throw InputError(field,
+                     "removed; the branch and bound (search.proof) finds "
+                     "the way round it searched for (docs/cut_search.md)");
+  }
 }
 
 }  // namespace bladepath::search

@@ -1,8 +1,7 @@
 #pragma once
 
-// The shared search options (declared by SharedSearchOptionSpecs and each
-// backend's detour_start), read once for every backend that runs the
-// shared strategy.
+// The shared search options (declared by SharedSearchOptionSpecs), read
+// once for every backend that runs the shared strategy.
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -33,8 +32,13 @@ SharedOptions ReadSharedOptions(const nlohmann::json& options);
 FirstStage ReadFirstStage(const nlohmann::json& options, FirstStage fallback);
 
 // The search phase's settings from a backend's resolved options: the
-// defaults, with cut_search, discrete_start and detour_start as set (all
-// off when the local solver runs alone).
+// defaults, with proof, gap, cut_search and discrete_start as set (the
+// searches off when the local solver runs alone).
 SearchPhaseSettings ReadSearchPhaseSettings(const nlohmann::json& options);
+
+// Throws InputError naming `field` if `key` (search.<option>) is a shared
+// search option that no longer exists, with what covers it; else returns.
+void RejectRemovedSearchOption(const std::string& key,
+                               const std::string& field);
 
 }  // namespace bladepath::search

@@ -28,7 +28,7 @@ ProofSearchResult RunProofSearch(const Problem& problem, LocalSolver& solver,
   // The proof found a lower basin: the local solver settles it.
   if (proof.best_path.rows() == problem.num_waypoints &&
       proof.upper_bound < best->energy && !budget.Exhausted()) {
-    LocalResult polished = solver.Resolve(proof.best_path, Effort::kTrial);
+    LocalResult polished = solver.Resolve(proof.best_path);
     if (polished.settled && polished.energy < best->energy) {
       *best = std::move(polished);
       out.won = true;

@@ -54,7 +54,7 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   if (!best.settled || best.path.rows() != n ||
       n > CutSearchSettings{}.max_waypoints ||
       !(settings.cut_search || settings.discrete_start ||
-        settings.detour_start) ||
+        settings.proof_search) ||
       budget.Exhausted()) {
     out.settled_reuses = solver.settled_reuses();
     return out;
@@ -90,8 +90,8 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   std::vector<Path> solved;  // every settled re-solve, for the challengers
   LocalResult trial;         // the last re-solve
   // The judged energy of a re-solve from `start`, +inf if it did not settle.
-  const auto resolve = [&](const Path& start, Effort effort) {
-    trial = solver.Resolve(start, effort);
+  const auto resolve = [&](const Path& start) {
+    trial = solver.Resolve(start);
     if (!trial.settled) return std::numeric_limits<double>::infinity();
     solved.push_back(settings.solved_on_boundary ? solver.OnBoundary(trial)
                                                  : trial.path);
@@ -103,7 +103,7 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
     const CutSearchResult r = SearchCuts(
         problem, CutSearchSettings{}, branch->energy, &start,
         [&](Path* p) {
-          const double e = resolve(*p, Effort::kTrial);
+          const double e = resolve(*p);
           *p = trial.path;
           return e;
         },
@@ -115,13 +115,9 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   // A re-solve from another basin's start: a result within
   // kChallengerSearchMargin of `reference` gets the cut search too, and
   // replaces the best if lower. Returns the re-solve's energy (null if it
-  // did not settle); `resolved` (optional) gets its path on the boundary.
-  const auto challenge = [&](Path start, double reference, Effort effort,
-                             bool* won, Path* resolved) {
-    const double e = resolve(start, effort);
-    if (resolved != nullptr && std::isfinite(e)) {
-      *resolved = solver.OnBoundary(trial);
-    }
+  // did not settle).
+  const auto challenge = [&](const Path& start, double reference, bool* won) {
+    const double e = resolve(start);
     if (e <= reference * (1.0 + kChallengerSearchMargin)) {
       LocalResult challenger = std::move(trial);
       search(&challenger);
@@ -132,16 +128,6 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
     }
     return std::isfinite(e) ? json(e) : json(nullptr);
   };
-  // The detours' trigger: a segment far longer than the mean that cuts
-  // the solid.
-  const auto splits = [&](const LocalResult& r) {
-    if (!settings.detour_start) return false;
-    const Path path =
-        settings.split_on_boundary ? solver.OnBoundary(r) : r.path;
-    return HasSplit(*problem.solid, path, kSplitLengthRatio,
-                    settings.split_depth_ratio);
-  };
-
   const Path on_boundary = solver.OnBoundary(best);
   best.energy = PathEnergy(on_boundary);
   // Which way round the part the path goes is a question where the chord
@@ -150,19 +136,13 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   const bool way_round_asked =
       !settings.way_round_given && ChordCutsDeep(problem);
   // No path round the other side can beat the incumbent (way_round.h).
-  // Only a lower incumbent can turn a "no" into a "yes": checked again
-  // only then.
-  const double checked_at = best.energy;
-  bool certified =
+  const bool certified =
       way_round_asked && (settings.way_round_settled ||
                           !OtherSideWithin(problem, on_boundary, best.energy));
-  // Then the detours have nothing to find, and where the incumbent nowhere
-  // cuts through the solid its basin is clear (WayRoundSettled): neither
-  // has the discrete program.
+  // Then, where the incumbent nowhere cuts through the solid, its basin is
+  // clear (WayRoundSettled): the discrete program has nothing to find.
   const bool basin_clear =
       certified && CutSegments(problem, on_boundary).empty();
-  // Checked before the cut search moves the jump.
-  const bool split = splits(best);
   search(&best);
   if (settings.discrete_start && !basin_clear && !budget.Exhausted()) {
     const Path incumbent_path = solver.OnBoundary(best);
@@ -186,56 +166,12 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
             return structure == Structure(problem, p);
           });
       if (known) continue;
-      out.resolved_energies.push_back(challenge(d.path, incumbent_energy,
-                                                Effort::kTrial,
-                                                &out.discrete_won, nullptr));
-    }
-  }
-  // The path jumps through the solid: going round on some side may be
-  // cheaper, in a basin the first stage did not reach. From a detour a
-  // fixed face assignment can settle with its waypoints bunched on one
-  // face, a count the local solver cannot change, so each detour's result
-  // may also be re-solved evenly spaced (docs/cut_search.md §3).
-  // Which way round the part the path goes is a question whenever the
-  // chord from start to goal cuts deep through the solid. The discrete
-  // program's coarse answer misses the better way round on cambered parts
-  // (docs/cut_search.md §3), and it has no answer where it cannot sample
-  // the boundary (faces that are not quadrics), so the detours always give
-  // a second opinion then, unless the start has already answered the
-  // question (the surface path, a warm start).
-  // No question, though, where no path round the other side can be
-  // lower than the incumbent.
-  const bool detours_on = settings.discrete_start && settings.detour_start;
-  if (detours_on && way_round_asked && !certified && best.energy < checked_at) {
-    certified = !OtherSideWithin(problem, solver.OnBoundary(best), best.energy);
-  }
-  const bool which_way_round = detours_on && way_round_asked && !certified;
-  const bool split_found = split || (settings.recheck_split && splits(best));
-  if (split_found || which_way_round) {
-    const double incumbent_energy = best.energy;
-    for (Path& start : DetourPaths(problem, n)) {
-      if (budget.Exhausted()) break;
-      Path resolved;
-      // (Only for a path that jumps: the respacing fixes the bunching of a
-      // detour that settled on the jump's far side.)
-      const bool respace = settings.respace_detours && split_found;
-      out.detour_energies.push_back(
-          challenge(std::move(start), incumbent_energy, Effort::kDetour,
-                    &out.detour_won, respace ? &resolved : nullptr));
-      if (resolved.rows() != n || budget.Exhausted()) continue;
-      Path spaced = EvenlySpaced(problem, resolved);
-      // Re-solved only if it lies in another basin than the detour's own.
-      if (LargestWaypointDistance(spaced, resolved) <=
-          kAnotherBasinDistance * problem.Size()) {
-        continue;
-      }
-      out.detour_energies.push_back(challenge(std::move(spaced),
-                                              incumbent_energy, Effort::kTrial,
-                                              &out.detour_won, nullptr));
+      out.resolved_energies.push_back(
+          challenge(d.path, incumbent_energy, &out.discrete_won));
     }
   }
   if (settings.projected_challenger && !budget.Exhausted()) {
-    const double e = resolve(ProjectedStart(problem, n), Effort::kTrial);
+    const double e = resolve(ProjectedStart(problem, n));
     if (std::isfinite(e)) {
       out.projected_energy = e;
       LocalResult challenger = std::move(trial);
@@ -269,8 +205,6 @@ void WriteSearchDetails(const SearchPhaseResult& r, json* details) {
       {"energy", d.run ? json(d.energy) : json(nullptr)},
       {"resolved_energies", r.resolved_energies},
       {"won", r.discrete_won}};
-  (*details)["detour_start"] = {{"energies", r.detour_energies},
-                                {"won", r.detour_won}};
   (*details)["projected_start"] = {{"energy", r.projected_energy},
                                    {"won", r.projected_won}};
   (*details)["proof_search"] = ProofSearchDetails(r.proof);

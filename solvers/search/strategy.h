@@ -1,9 +1,9 @@
 #pragma once
 
 // The search phase every constrained backend runs after its own first
-// stage, written once over a LocalSolver (docs/cut_search.md): the cut
-// search over the incumbent, the discrete program's challengers, the
-// detours round the part and their evenly spaced re-solves.
+// stage, written once over a LocalSolver (docs/cut_search.md): the proof
+// from the incumbent, the cut search over it and the discrete program's
+// challengers.
 
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -29,25 +29,14 @@ struct SearchPhaseSettings {
   double proof_gap = 1e-6;
   bool cut_search = true;
   bool discrete_start = true;
-  bool detour_start = true;
-  // The detours' trigger: HasSplit with this depth ratio, on the
-  // incumbent's path on the boundary (else the path as the backend holds
-  // it), before the cut search and, if `recheck_split`, after it too (the
-  // cut search can move a jump to where it splits the path).
-  double split_depth_ratio = kCutDepthRatio;
-  bool split_on_boundary = true;
-  bool recheck_split = true;
-  // Each detour's result is also re-solved evenly spaced (EvenlySpaced) if
-  // that lies in another basin: from a detour a fixed face assignment can
-  // settle with its waypoints bunched on one face.
-  bool respace_detours = true;
   // The re-solves a discrete program's path must lie away from, to be
   // worth a re-solve, are taken on the boundary (else as held).
   bool solved_on_boundary = true;
   // The first stage began from a start that already says which way round
   // the part the path goes: the surface grid's shortest path
   // (surface_path.h, a global opinion) or the caller's warm start (the
-  // caller's choice). The detours do not give their second opinion then.
+  // caller's choice). The way-round certificate is not asked then, so it
+  // cannot skip the discrete program.
   bool way_round_given = false;
   // The first stage has shown WayRoundSettled (way_round.h) for the
   // incumbent it hands over (Ceres stops at its projected start then), so
@@ -75,8 +64,6 @@ struct SearchPhaseResult {
   DiscreteStart discrete;
   nlohmann::json resolved_energies = nlohmann::json::array();
   bool discrete_won = false;
-  nlohmann::json detour_energies = nlohmann::json::array();
-  bool detour_won = false;
   nlohmann::json projected_energy;  // null: not run or did not settle
   bool projected_won = false;
   int settled_reuses = 0;
@@ -103,8 +90,8 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
                                  const SearchPhaseSettings& settings,
                                  const Budget& budget, LocalResult incumbent);
 
-// The details keys cut_search, discrete_start, detour_start,
-// projected_start and settled_reuses, written into `details`.
+// The details keys cut_search, discrete_start, projected_start,
+// settled_reuses, proof_search and certified_stop, written into `details`.
 void WriteSearchDetails(const SearchPhaseResult& r, nlohmann::json* details);
 
 // The phase's proven bound on the global optimum (its early stop's or its

@@ -6,9 +6,9 @@
 // bound on the energy of paths through it (the straight bound of each half,
 // plus the cost of keeping each half's own middle waypoint outside the
 // solid) is at most E. If no such point lies beyond the chord from a path's
-// own middle waypoint, no path round the other side can reach E: the
-// detours that would ask (strategy.h) have nothing to find there
-// (docs/cut_search.md §3).
+// own middle waypoint, no path round the other side can reach E: neither
+// the multistart (first_stage.h) nor the discrete program (strategy.h) need
+// look there (docs/cut_search.md §3).
 
 #include "problems/problem.h"
 

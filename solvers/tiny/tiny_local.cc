@@ -387,8 +387,7 @@ void ShiftBoundaries(const Problem& problem, const LocalSettings& s,
 }  // namespace
 
 LocalRun SolveLocal(const Problem& problem, const LocalSettings& s,
-                    search::Budget* budget, const Path& start,
-                    bool hold_outside) {
+                    search::Budget* budget, const Path& start) {
   const Solid& solid = *problem.solid;
   const int n = static_cast<int>(start.rows());
   LocalRun run;
@@ -398,7 +397,7 @@ LocalRun SolveLocal(const Problem& problem, const LocalSettings& s,
   run.faces.assign(n, {0, false});
   for (int i = 1; i + 1 < n; ++i) {
     const Vec3 p = run.path.row(i).transpose();
-    if (hold_outside || solid.Inside(p) ||
+    if (solid.Inside(p) ||
         solid.BoundaryDistance(p) <= kOnBoundary * problem.Size()) {
       Hold(solid, i, solid.NearestFace(p), &run);
     }
@@ -424,10 +423,8 @@ LocalRun SolveLocal(const Problem& problem, const LocalSettings& s,
   return run;
 }
 
-search::LocalResult SearchLocal::Resolve(const Path& start,
-                                         search::Effort effort) {
-  LocalRun run = SolveLocal(problem_, s_, budget_, start,
-                            effort == search::Effort::kDetour);
+search::LocalResult SearchLocal::Resolve(const Path& start) {
+  LocalRun run = SolveLocal(problem_, s_, budget_, start);
   non_finite_ = non_finite_ || run.non_finite;
   search::LocalResult out;
   out.path = run.path;
@@ -438,7 +435,7 @@ search::LocalResult SearchLocal::Resolve(const Path& start,
 }
 
 search::LocalResult SearchLocal::SolveAt(const Path& start, bool* stop) {
-  search::LocalResult r = Resolve(start, search::Effort::kTrial);
+  search::LocalResult r = Resolve(start);
   *stop = !IsSuccess(std::any_cast<const LocalRun&>(r.state).status);
   return r;
 }
@@ -449,7 +446,7 @@ search::LocalResult SearchLocal::RefineTo(const search::LocalResult& coarse,
 }
 
 double SearchLocal::Screen(Path* candidate) {
-  const search::LocalResult r = Resolve(*candidate, search::Effort::kTrial);
+  const search::LocalResult r = Resolve(*candidate);
   *candidate = r.path;
   return Failed(r) ? search::Tightened{}.energy : Energy(r);
 }

@@ -43,11 +43,10 @@ struct LocalRun {
 };
 
 // From `start` (the problem's ends set at either end of its rows): waypoints
-// inside the solid or on its boundary (every waypoint if `hold_outside`) start
-// held on their nearest face. Draws on `budget`.
+// inside the solid or on its boundary start held on their nearest face.
+// Draws on `budget`.
 LocalRun SolveLocal(const Problem& problem, const LocalSettings& s,
-                    search::Budget* budget, const Path& start,
-                    bool hold_outside);
+                    search::Budget* budget, const Path& start);
 
 // The local solve as search::Solve's backend: every solve is at the count
 // of its start (one level), the multistart's screening and tightening are
@@ -58,8 +57,7 @@ class SearchLocal final : public search::Backend {
               search::Budget* budget)
       : problem_(problem), s_(s), budget_(budget) {}
 
-  search::LocalResult Resolve(const Path& start,
-                              search::Effort effort) override;
+  search::LocalResult Resolve(const Path& start) override;
   // The path is kept on the boundary (held) or outside (released) already.
   Path OnBoundary(const search::LocalResult& result) const override {
     return result.path;

@@ -1,7 +1,6 @@
 // Paths on a real blade (IEA-15's loft) through the shared search: the two
 // constrained backends reach the same optimum where the path has to choose
-// which way round the section to go, and the detours that stand in for the
-// discrete program on a loft run only where that choice exists.
+// which way round the section to go.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,14 +19,11 @@ Problem Blade(const std::string& name) {
 
 // The chord from suction to pressure side cuts through the section: Ipopt's
 // projected start settles round the trailing edge, 52 % longer, unless it
-// starts from the surface path (by default) or, without that, the search
-// tries going round the other way (the detours).
+// starts from the surface path (the default).
 TEST(BladePaths, RoundTheLeadingEdgeBothBackendsAgree) {
   const Problem p = Blade("round-leading-edge");
   const SolveResult ipopt = testing::SolveWith("ipopt", p);
   const SolveResult ceres = testing::SolveWith("ceres", p);
-  const SolveResult detours =
-      testing::SolveWith("ipopt", p, {{"search.surface_path", "false"}});
   ASSERT_TRUE(IsSuccess(ipopt.status)) << StatusName(ipopt.status);
   ASSERT_TRUE(IsSuccess(ceres.status)) << StatusName(ceres.status);
   const double best = std::min(ipopt.metrics.energy, ceres.metrics.energy);
@@ -36,17 +32,6 @@ TEST(BladePaths, RoundTheLeadingEdgeBothBackendsAgree) {
   EXPECT_LE(ipopt.metrics.max_penetration, 1e-9);
   EXPECT_LE(ceres.metrics.max_penetration, 1e-9);
   EXPECT_EQ(ipopt.details.at("init"), "surface_path");
-  EXPECT_TRUE(ipopt.details.at("detour_start").at("energies").empty());
-  ASSERT_TRUE(IsSuccess(detours.status)) << StatusName(detours.status);
-  EXPECT_FALSE(detours.details.at("detour_start").at("energies").empty());
-  EXPECT_LE(detours.metrics.energy, best * (1 + kOptimumGap));
-}
-
-// Along one side the chord only grazes the convex face: no detours.
-TEST(BladePaths, AlongOneSideNoDetours) {
-  const SolveResult r = testing::SolveWith("ipopt", Blade("suction-side-N50"));
-  ASSERT_TRUE(IsSuccess(r.status)) << StatusName(r.status);
-  EXPECT_TRUE(r.details.at("detour_start").at("energies").empty());
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // The searches the Ceres backend runs over its refinement: settled-result
-// reuse, merged multi-start finalists and the detour starts, each judged
+// reuse and merged multi-start finalists, each judged
 // against the same solve with the option off (the defaults: ceres_test.cc).
 #include <gtest/gtest.h>
 
@@ -83,33 +83,6 @@ TEST(CeresMergeFinalists, TheStoppedRunnerUpEndsInTheFirstsBasin) {
     EXPECT_LE(merged.iterations, full.iterations);
   }
   EXPECT_GT(merges, 0);
-}
-
-// problems/extra/middle-detour.json: Ceres's multi-start and the discrete
-// start both end in the basin that jumps through the part next to the goal;
-// the detours reach the one 27 % lower that crosses over the trailing edge,
-// where Ipopt's own first level ends.
-TEST(CeresDetourStart, ReachesTheBasinOverTheTrailingEdge) {
-  const Problem problem =
-      LoadProblem(testing::SourcePath("problems/extra/middle-detour.json"));
-  const SolveResult with = testing::SolveWith(
-      "ceres", problem,
-      {{"search.strategy", "search"}, {"search.proof", "false"}});
-  const SolveResult without =
-      testing::SolveWith("ceres", problem,
-                         {{"search.strategy", "search"},
-                          {"search.proof", "false"},
-                          {"search.detour_start", "false"}});
-  const std::unique_ptr<Solver> ipopt = MakeSolver("ipopt");
-  const SolveResult reference =
-      ipopt->Solve(problem, BuildRequest(problem, *ipopt, {}));
-  ASSERT_EQ(with.status, SolveStatus::kConverged);
-  ASSERT_EQ(reference.status, SolveStatus::kConverged);
-  EXPECT_TRUE(with.details.at("detour_start").at("won").get<bool>());
-  EXPECT_LE(with.metrics.max_surface_gap, 1e-9);
-  EXPECT_NEAR(with.metrics.energy, reference.metrics.energy,
-              1e-8 * reference.metrics.energy);
-  EXPECT_GT(without.metrics.energy, 1.3 * with.metrics.energy);
 }
 
 // Cross-check seed 1, cone18: start and goal almost opposite on a thin

@@ -210,7 +210,7 @@ TEST(IpoptTwoFaces, LensPathWrapsOverTheEdgeAndIsStationary) {
         SolveIpopt(p, {{"ipopt.init", "straight"},
                        {"search.cut_search", "false"},
                        {"search.discrete_start", "false"},
-                       {"search.detour_start", "false"}});
+                       {"search.proof", "false"}});
     EXPECT_GT(straight.metrics.energy, 2 * r.metrics.energy);
     // ...and the shared discrete program finds the wrap from there too (the
     // cut search then settles how many waypoints lie on each face).
@@ -276,46 +276,13 @@ TEST(IpoptTwoFaces, CornerMovesLowerTheMiddlePathAtN60) {
   }
 }
 
-// Ipopt's heuristic searches (the proof that would skip them off) with and
-// without the detours, on a part in outside mode, and Ceres's default
-// result as the reference; the first two must converge and the detours win.
-struct DetourRuns {
-  SolveResult with, without, reference;
-};
-DetourRuns SolveWithAndWithoutDetours(const std::string& part) {
-  const Problem p = LoadPart(part, "outside");
-  DetourRuns out{
-      SolveIpopt(p, {{"search.strategy", "search"}, {"search.proof", "false"}}),
-      SolveIpopt(p, {{"search.strategy", "search"},
-                     {"search.proof", "false"},
-                     {"search.detour_start", "false"}}),
-      testing::SolveWith("ceres", p)};
-  EXPECT_EQ(out.with.status, SolveStatus::kConverged);
-  EXPECT_EQ(out.reference.status, SolveStatus::kConverged);
-  EXPECT_TRUE(out.with.details.at("detour_start").at("won").get<bool>());
-  return out;
-}
-
-// problems/extra/middle-detour.json in outside mode: the projected start
-// splits across the part, and the detour round the far side needs more than
-// 60 iterations to settle in the basin 27 % below the jump next to the goal
-// that the other starts reach. Ceres's detours end there too.
-TEST(IpoptTwoFaces, FarDetourSettlesInTheLowerBasin) {
-  const auto [r, one_start, reference] =
-      SolveWithAndWithoutDetours("extra/middle-detour");
-  EXPECT_LE(r.metrics.max_penetration, 1e-9);
-  EXPECT_LT(r.metrics.energy, 0.8 * one_start.metrics.energy);
-  EXPECT_NEAR(r.metrics.energy, reference.metrics.energy,
-              1e-8 * reference.metrics.energy);
-}
-
 // A search trial whose iterate reaches a settled result (the incumbent, or
 // an earlier trial's) on that result's face assignment takes it: the same
 // path to the bit, fewer iterations.
 TEST(IpoptSettledReuse, SamePathFewerIterations) {
   for (const auto& [part, mode] :
        std::vector<std::pair<std::string, std::string>>{
-           {"extra/middle-round-edge", "outside"},
+           {"extra/middle-flatback", "on_surface"},
            {"extra/middle-detour", "on_surface"}}) {
     SCOPED_TRACE(part + " " + mode);
     const Problem p = LoadPart(part, mode);
@@ -331,23 +298,6 @@ TEST(IpoptSettledReuse, SamePathFewerIterations) {
     EXPECT_TRUE(reused.waypoints == full.waypoints);
     EXPECT_LT(reused.iterations, full.iterations);
   }
-}
-
-// problems/extra/middle-round-edge.json: Ipopt's solved path jumps through
-// the part half-way, 7.2 % above the optimum round the trailing edge. From
-// the search phase's detours its outer loop settles with waypoints bunched
-// on the edge; evenly spaced, one of them reaches the optimum, where Ceres's
-// continuation ends from every detour.
-TEST(IpoptTwoFaces, SearchPhaseDetoursGoRoundTheTrailingEdge) {
-  const auto [r, without, reference] =
-      SolveWithAndWithoutDetours("extra/middle-round-edge");
-  EXPECT_TRUE(without.details.at("detour_start").at("energies").empty());
-  EXPECT_LE(r.metrics.max_penetration, 1e-9);
-  EXPECT_GT(r.details.at("waypoints_per_face").at("trailing_edge").get<int>(),
-            0);
-  EXPECT_NEAR(r.metrics.energy, reference.metrics.energy,
-              1e-8 * reference.metrics.energy);
-  EXPECT_GT(without.metrics.energy, 1.05 * r.metrics.energy);
 }
 
 }  // namespace

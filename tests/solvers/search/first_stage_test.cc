@@ -20,9 +20,11 @@ namespace {
 
 // Searches and proof off: what comes back is the first stage's own result.
 std::map<std::string, std::string> StageAlone(const std::string& stage) {
-  return {{"search.first_stage", stage},      {"search.strategy", "search"},
-          {"search.proof", "false"},          {"search.cut_search", "false"},
-          {"search.discrete_start", "false"}, {"search.detour_start", "false"}};
+  return {{"search.first_stage", stage},
+          {"search.strategy", "search"},
+          {"search.proof", "false"},
+          {"search.cut_search", "false"},
+          {"search.discrete_start", "false"}};
 }
 
 TEST(FirstStage, EveryStageReachesTheCylindersOptimum) {

@@ -40,7 +40,7 @@ TEST(SearchOptions, ReadOnceForEveryBackend) {
     const SolveRequest r =
         BuildRequest(problem, *solver, {{"search.cut_search", "false"}});
     EXPECT_FALSE(r.options.at("search.cut_search").get<bool>()) << name;
-    EXPECT_TRUE(r.options.at("search.detour_start").get<bool>()) << name;
+    EXPECT_TRUE(r.options.at("search.proof").get<bool>()) << name;
     const std::string old =
         Rejection(problem, name, {{name + ".cut_search", "false"}});
     EXPECT_EQ(old.rfind(name + ".cut_search: ", 0), 0u) << old;
@@ -61,6 +61,23 @@ TEST(SearchOptions, ReadOnceForEveryBackend) {
   j["options"] = {{"ipopt", {{"surface_path", false}}}};
   EXPECT_EQ(
       Rejection(ParseProblem(j), "ceres").rfind("ipopt.surface_path: ", 0), 0u);
+}
+
+// A search the branch and bound replaced is an error that names its key, on
+// the command line and in a problem file.
+TEST(SearchOptions, RemovedSearchesNameTheirKey) {
+  const Problem problem =
+      LoadProblem(testing::SourcePath("problems/root.json"));
+  nlohmann::json j = nlohmann::json::parse(
+      std::ifstream(testing::SourcePath("problems/root.json")));
+  const std::string set =
+      Rejection(problem, "ipopt", {{"search.detour_start", "false"}});
+  EXPECT_EQ(set.rfind("search.detour_start: removed; ", 0), 0u) << set;
+  EXPECT_NE(set.find("search.proof"), std::string::npos) << set;
+  j["options"] = {{"search", {{"detour_start", false}}}};
+  const std::string file = Rejection(ParseProblem(j), "ceres");
+  EXPECT_EQ(file.rfind("options.search.detour_start: removed; ", 0), 0u)
+      << file;
 }
 
 // search.strategy=auto, the default, is the branch and bound on a cambered

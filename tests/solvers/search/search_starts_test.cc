@@ -1,7 +1,7 @@
 // The shared starts (solvers/search/starts.h) on the default parts: every
 // kind has N rows from the start to the goal, the projected start lies on the
-// boundary where it had to move, the push-outs differ from each other and
-// leave the solid, and EvenlySpaced gives equal segments along one face.
+// boundary where it had to move, and the push-outs differ from each other
+// and leave the solid.
 
 #include <gtest/gtest.h>
 
@@ -119,87 +119,6 @@ TEST(SearchStarts, PushOutsAreDistinctAndLeaveTheSolid) {
     }
     ExpectDistinct(p, paths);
   }
-}
-
-// Four detours, apart from each other. On the surface every interior
-// waypoint is put on the nearest point of its nearest face's surface
-// (|F / |grad F|| of some face below 1e-9 m). That point need not bound the
-// solid: on the middle part some lie on a face's continuation beyond the
-// part, so the boundary distance is not what is asserted here.
-TEST(SearchStarts, DetoursGoRoundOnFourDistinctSides) {
-  ForEachPartAndMode([](const Problem& p) {
-    const Solid& solid = *p.solid;
-    const std::vector<Path> detours = DetourPaths(p, p.num_waypoints);
-    ASSERT_EQ(detours.size(), 4u);
-    for (size_t k = 0; k < detours.size(); ++k) {
-      ExpectStartToGoal(p, detours[k], "detour " + std::to_string(k));
-      if (p.feasibility != Feasibility::kOnSurface) continue;
-      for (int i = 1; i + 1 < p.num_waypoints; ++i) {
-        const Vec3 q = detours[k].row(i).transpose();
-        double nearest = std::numeric_limits<double>::infinity();
-        for (int m = 0; m < solid.num_faces(); ++m) {
-          nearest = std::min(
-              nearest, std::abs(SignedDistanceEstimate(solid.face(m), q)));
-        }
-        EXPECT_LT(nearest, kOnBoundary) << "detour " << k << " waypoint " << i;
-      }
-    }
-    ExpectDistinct(p, detours);
-  });
-}
-
-TEST(SearchStarts, EvenlySpacedProjectedStartRunsFromStartToGoal) {
-  ForEachPartAndMode([](const Problem& p) {
-    ExpectStartToGoal(p, EvenlySpaced(p, ProjectedStart(p, p.num_waypoints)),
-                      "spaced");
-  });
-}
-
-// On one face, a plane, where the projection moves nothing: the bottom cap
-// z = z_min. A bunched polyline across it (between the straight line's
-// first and last inside waypoints, dropped onto the cap: inside the cross-
-// section, which is convex or, for the cone, widest there) comes out with
-// the same ends, on the cap, and with segments equal to 1e-9 relative.
-TEST(SearchStarts, EvenlySpacedGivesEqualSegmentsOnOneFace) {
-  ForEachPartAndMode([](const Problem& p) {
-    const Solid& solid = *p.solid;
-    const double z_min = solid.parameters().at("z_min").get<double>();
-    const Path straight = StraightLinePath(p);
-    int first = -1, last = -1;
-    for (int i = 0; i < p.num_waypoints; ++i) {
-      if (!solid.Inside(straight.row(i).transpose())) continue;
-      if (first < 0) first = i;
-      last = i;
-    }
-    ASSERT_LT(first, last);
-    Vec3 a = straight.row(first).transpose();
-    Vec3 b = straight.row(last).transpose();
-    a.z() = z_min;
-    b.z() = z_min;
-    const int n = p.num_waypoints;
-    Path bunched(n, 3);
-    for (int i = 0; i < n; ++i) {
-      const double t = std::pow(static_cast<double>(i) / (n - 1), 3);
-      bunched.row(i) = (a + t * (b - a)).transpose();
-    }
-    bunched.row(n - 1) = b.transpose();
-    const Path spaced = EvenlySpaced(p, bunched);
-    ASSERT_EQ(spaced.rows(), n);
-    EXPECT_TRUE(spaced.row(0) == bunched.row(0));
-    EXPECT_TRUE(spaced.row(n - 1) == bunched.row(n - 1));
-    EXPECT_TRUE(spaced.allFinite());
-    const double segment = (b - a).norm() / (n - 1);
-    for (int i = 0; i < n; ++i) {
-      const Vec3 q = spaced.row(i).transpose();
-      EXPECT_LT(std::abs(q.z() - z_min), kOnBoundary) << i;
-      EXPECT_LT(solid.BoundaryDistance(q), kOnBoundary) << i;
-      if (i == 0) continue;
-      const double length = (spaced.row(i) - spaced.row(i - 1)).norm();
-      EXPECT_NEAR(length / segment, 1.0, 1e-9) << i;
-    }
-    // The input was not already evenly spaced.
-    EXPECT_GT(LargestWaypointDistance(spaced, bunched), 0.1 * segment);
-  });
 }
 
 }  // namespace

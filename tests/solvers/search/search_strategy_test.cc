@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -40,8 +41,7 @@ class FakeLocalSolver final : public LocalSolver {
   FakeLocalSolver(Budget* budget, std::deque<Canned> canned)
       : budget_(budget), canned_(std::move(canned)) {}
 
-  LocalResult Resolve(const Path& start, Effort effort) override {
-    efforts.push_back(effort);
+  LocalResult Resolve(const Path& start) override {
     starts.push_back(start);
     budget_->Add(1);
     Canned c{1e9, true};
@@ -50,7 +50,7 @@ class FakeLocalSolver final : public LocalSolver {
       canned_.pop_front();
     }
     LocalResult r;
-    r.path = bunch ? Bunched(start) : start;
+    r.path = start;
     r.settled = c.settled;
     r.energy = c.settled ? c.energy : kInf;
     r.state = static_cast<int>(starts.size());  // which re-solve
@@ -61,16 +61,6 @@ class FakeLocalSolver final : public LocalSolver {
   }
   int settled_reuses() const override { return 7; }
 
-  // Every inside waypoint at the first inside one's place: far from evenly
-  // spaced.
-  static Path Bunched(const Path& start) {
-    Path p = start;
-    for (int i = 2; i + 1 < p.rows(); ++i) p.row(i) = p.row(1);
-    return p;
-  }
-
-  bool bunch = false;
-  std::vector<Effort> efforts;
   std::vector<Path> starts;
 
  private:
@@ -95,13 +85,15 @@ class SearchStrategyTest : public ::testing::Test {
     incumbent_.state = 0;
   }
 
-  // Only the detours, not re-spaced.
-  static SearchPhaseSettings DetoursOnly() {
-    SearchPhaseSettings s = Heuristics();
-    s.cut_search = false;
-    s.discrete_start = false;
-    s.respace_detours = false;
-    return s;
+  // Round the lateral face from the start to the goal, no segment cutting
+  // the solid and no corner: the cut search has no move to try.
+  static Path Helix() {
+    Path p(kN, 3);
+    for (int i = 0; i < kN; ++i) {
+      const double phi = kPi * i / (kN - 1);
+      p.row(i) << std::cos(phi), std::sin(phi), 0.5;
+    }
+    return p;
   }
 
   double IncumbentEnergy() const { return PathEnergy(incumbent_.path); }
@@ -109,71 +101,6 @@ class SearchStrategyTest : public ::testing::Test {
   Problem problem_;
   LocalResult incumbent_;
 };
-
-TEST_F(SearchStrategyTest, IncumbentJumpsThroughTheSolid) {
-  // The fixture's premise: the detours' trigger fires on its path.
-  EXPECT_TRUE(HasSplit(*problem_.solid, incumbent_.path, kSplitLengthRatio,
-                       kCutDepthRatio));
-  EXPECT_EQ(DetourPaths(problem_, kN).size(), 4u);
-}
-
-TEST_F(SearchStrategyTest, LowerSettledDetourWinsUnsettledNever) {
-  const double e0 = IncumbentEnergy();
-  Budget budget{CommonOptions{}};
-  FakeLocalSolver fake(&budget, {{0.5 * e0, false},
-                                 {0.95 * e0, true},
-                                 {0.97 * e0, true},
-                                 {1.5 * e0, true}});
-  const SearchPhaseResult r =
-      RunSearchPhase(problem_, fake, DetoursOnly(), budget, incumbent_);
-  ASSERT_TRUE(r.ran);
-  ASSERT_EQ(fake.starts.size(), 4u);
-  for (Effort e : fake.efforts) EXPECT_EQ(e, Effort::kDetour);
-  // The second detour (the lowest settled one) is kept, as it came back.
-  EXPECT_EQ(std::any_cast<int>(r.best.state), 2);
-  EXPECT_DOUBLE_EQ(r.best.energy, 0.95 * e0);
-  EXPECT_EQ(LargestWaypointDistance(r.best.path, fake.starts[1]), 0.0);
-  EXPECT_TRUE(r.detour_won);
-  ASSERT_EQ(r.detour_energies.size(), 4u);
-  EXPECT_TRUE(r.detour_energies[0].is_null());
-  EXPECT_DOUBLE_EQ(r.detour_energies[1].get<double>(), 0.95 * e0);
-  EXPECT_DOUBLE_EQ(r.detour_energies[3].get<double>(), 1.5 * e0);
-  EXPECT_EQ(r.settled_reuses, 7);
-  EXPECT_EQ(r.cuts.trials, 0);
-}
-
-TEST_F(SearchStrategyTest, NothingLowerKeepsTheIncumbent) {
-  const double e0 = IncumbentEnergy();
-  Budget budget{CommonOptions{}};
-  // A tie within the 1e-12 margin does not replace the incumbent.
-  FakeLocalSolver fake(&budget, {{e0 * (1 - 1e-14), true},
-                                 {0.1 * e0, false},
-                                 {1.01 * e0, true},
-                                 {2.0 * e0, true}});
-  const SearchPhaseResult r =
-      RunSearchPhase(problem_, fake, DetoursOnly(), budget, incumbent_);
-  ASSERT_TRUE(r.ran);
-  EXPECT_EQ(fake.starts.size(), 4u);
-  EXPECT_FALSE(r.detour_won);
-  EXPECT_EQ(std::any_cast<int>(r.best.state), 0);
-  EXPECT_DOUBLE_EQ(r.best.energy, e0);
-}
-
-TEST_F(SearchStrategyTest, SpentBudgetStopsTheDetours) {
-  const double e0 = IncumbentEnergy();
-  CommonOptions common;
-  common.max_iterations = 2;
-  Budget budget(common);
-  FakeLocalSolver fake(
-      &budget,
-      {{1.2 * e0, true}, {1.1 * e0, true}, {0.5 * e0, true}, {0.4 * e0, true}});
-  const SearchPhaseResult r =
-      RunSearchPhase(problem_, fake, DetoursOnly(), budget, incumbent_);
-  EXPECT_EQ(fake.starts.size(), 2u);
-  EXPECT_EQ(r.detour_energies.size(), 2u);
-  EXPECT_FALSE(r.detour_won);
-  EXPECT_DOUBLE_EQ(r.best.energy, e0);
-}
 
 TEST_F(SearchStrategyTest, SpentBudgetOrUnsettledIncumbentSkipsThePhase) {
   CommonOptions common;
@@ -197,39 +124,12 @@ TEST_F(SearchStrategyTest, SpentBudgetOrUnsettledIncumbentSkipsThePhase) {
   EXPECT_EQ(r2.settled_reuses, 7);
 }
 
-TEST_F(SearchStrategyTest, BunchedDetourResultsAreReSolvedEvenlySpaced) {
-  const double e0 = IncumbentEnergy();
-  Budget budget{CommonOptions{}};
-  FakeLocalSolver fake(&budget, {{2 * e0, true},
-                                 {0.9 * e0, true},  // the first re-spacing
-                                 {3 * e0, false}});
-  fake.bunch = true;
-  SearchPhaseSettings s = DetoursOnly();
-  s.respace_detours = true;
-  const SearchPhaseResult r =
-      RunSearchPhase(problem_, fake, s, budget, incumbent_);
-  // A settled detour is followed by its re-spacing; an unsettled one
-  // (the second detour) is not.
-  const std::vector<Effort> expected = {
-      Effort::kDetour, Effort::kTrial,  Effort::kDetour, Effort::kDetour,
-      Effort::kTrial,  Effort::kDetour, Effort::kTrial};
-  EXPECT_EQ(fake.efforts, expected);
-  EXPECT_EQ(r.detour_energies.size(), expected.size());
-  EXPECT_EQ(std::any_cast<int>(r.best.state), 2);
-  EXPECT_TRUE(r.detour_won);
-  // The re-spaced start is the first detour's result evenly spaced.
-  const Path spaced =
-      EvenlySpaced(problem_, FakeLocalSolver::Bunched(fake.starts[0]));
-  EXPECT_LT(LargestWaypointDistance(fake.starts[1], spaced), 1e-15);
-}
-
 TEST_F(SearchStrategyTest, CutSearchKeepsTheLowerMove) {
   const double e0 = IncumbentEnergy();
   Budget budget{CommonOptions{}};
   FakeLocalSolver fake(&budget, {{1.1 * e0, true}, {0.8 * e0, true}});
-  SearchPhaseSettings s = DetoursOnly();
-  s.cut_search = true;
-  s.detour_start = false;
+  SearchPhaseSettings s = Heuristics();
+  s.discrete_start = false;
   const SearchPhaseResult r =
       RunSearchPhase(problem_, fake, s, budget, incumbent_);
   EXPECT_EQ(r.cuts.accepted, 1);
@@ -255,7 +155,6 @@ CutTrials RunCutsOnly(const Problem& problem, const Path& path, int j) {
   FakeLocalSolver fake(&budget, {});
   SearchPhaseSettings s = Heuristics();
   s.discrete_start = false;
-  s.detour_start = false;
   LocalResult incumbent;
   incumbent.path = path;
   incumbent.settled = true;
@@ -323,7 +222,6 @@ int StartsFrom(const std::vector<Path>& starts, const Path& path) {
 TEST_F(SearchStrategyTest, DiscretePathOfAKnownStructureIsNotReSolved) {
   SearchPhaseSettings s = Heuristics();
   s.cut_search = false;
-  s.detour_start = false;
   const auto program = [&](double bound) {
     return DiscretePaths(problem_, DiscreteStartSettings{}, bound).front();
   };
@@ -369,39 +267,46 @@ TEST_F(SearchStrategyTest, DiscretePathOfAKnownStructureIsNotReSolved) {
   EXPECT_EQ(StartsFrom(fake.starts, d.path), 0);
 }
 
-// After a multistart the projected start at N is one more challenger, the
-// last re-solve; it replaces the incumbent only if lower.
-TEST_F(SearchStrategyTest, ProjectedChallengerIsTheLastReSolve) {
-  const double e0 = IncumbentEnergy();
+// After a multistart the projected start at N is one more challenger; it
+// replaces the incumbent only if lower. From a helix the cut search has
+// nothing to try, so it is the first re-solve.
+TEST_F(SearchStrategyTest, ProjectedChallengerWinsOnlyIfLower) {
+  LocalResult helix = incumbent_;
+  helix.path = Helix();
+  ASSERT_TRUE(CutMoves(problem_, helix.path).empty());
+  const double e0 = PathEnergy(helix.path);
+  SearchPhaseSettings s = Heuristics();
+  s.discrete_start = false;
+  const SearchPhaseSettings off = s;
+  s.projected_challenger = true;
   for (const double projected : {0.9 * e0, 1.1 * e0}) {
     Budget budget{CommonOptions{}};
-    FakeLocalSolver fake(&budget, {{2 * e0, true},
-                                   {2 * e0, true},
-                                   {2 * e0, true},
-                                   {2 * e0, true},
-                                   {projected, true}});
-    SearchPhaseSettings s = DetoursOnly();
-    s.projected_challenger = true;
+    FakeLocalSolver fake(&budget, {{projected, true}});
     const SearchPhaseResult r =
-        RunSearchPhase(problem_, fake, s, budget, incumbent_);
-    ASSERT_EQ(r.detour_energies.size(), 4u);
-    ASSERT_EQ(fake.starts.size(), 5u);
-    EXPECT_TRUE(fake.starts.back() == ProjectedStart(problem_, kN));
+        RunSearchPhase(problem_, fake, s, budget, helix);
+    ASSERT_TRUE(r.ran);
+    ASSERT_FALSE(fake.starts.empty());
+    EXPECT_TRUE(fake.starts.front() == ProjectedStart(problem_, kN));
     EXPECT_DOUBLE_EQ(r.projected_energy.get<double>(), projected);
     EXPECT_EQ(r.projected_won, projected < e0);
-    EXPECT_EQ(std::any_cast<int>(r.best.state), projected < e0 ? 5 : 0);
+    EXPECT_EQ(std::any_cast<int>(r.best.state), projected < e0 ? 1 : 0);
+    EXPECT_DOUBLE_EQ(r.best.energy, std::min(projected, e0));
+    // Above the incumbent by more than the margin: not searched further.
+    if (projected > e0) {
+      EXPECT_EQ(fake.starts.size(), 1u);
+    }
     nlohmann::json details;
     WriteSearchDetails(r, &details);
     EXPECT_EQ(details.at("projected_start").at("energy"), r.projected_energy);
     EXPECT_EQ(details.at("projected_start").at("won").get<bool>(),
               r.projected_won);
   }
-  // Off by default: no sixth re-solve, a null energy.
+  // Off by default: no re-solve at all, a null energy.
   Budget budget{CommonOptions{}};
   FakeLocalSolver fake(&budget, {});
   const SearchPhaseResult r =
-      RunSearchPhase(problem_, fake, DetoursOnly(), budget, incumbent_);
-  EXPECT_EQ(fake.starts.size(), r.detour_energies.size());
+      RunSearchPhase(problem_, fake, off, budget, helix);
+  EXPECT_TRUE(fake.starts.empty());
   EXPECT_TRUE(r.projected_energy.is_null());
   EXPECT_FALSE(r.projected_won);
 }
@@ -428,13 +333,10 @@ TEST_F(SearchStrategyTest, DetailsHoldEveryKeyOfThePhase) {
   for (const char* key : {"waypoints", "samples", "candidates"}) {
     EXPECT_TRUE(d.at(key).is_number_integer()) << key;
   }
-  EXPECT_EQ(details.at("detour_start").at("energies"), r.detour_energies);
-  EXPECT_EQ(details.at("detour_start").at("won").get<bool>(), r.detour_won);
-  EXPECT_FALSE(r.detour_energies.empty());
-  // Every re-solve is accounted for in one of the lists or the cut search.
+  EXPECT_FALSE(details.contains("detour_start"));
+  // Every re-solve is accounted for in the list or the cut search.
   EXPECT_EQ(static_cast<int>(fake.starts.size()),
-            r.cuts.trials + static_cast<int>(r.resolved_energies.size()) +
-                static_cast<int>(r.detour_energies.size()));
+            r.cuts.trials + static_cast<int>(r.resolved_energies.size()));
 }
 
 }  // namespace

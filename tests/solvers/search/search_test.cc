@@ -271,44 +271,6 @@ TEST(DiscreteStart, NotRunAboveItsWaypointCap) {
   EXPECT_FALSE(DiscretePath(p, DiscreteStartSettings{}, 10.0).run);
 }
 
-// ------------------------------------------------ detour starts
-
-// Near-antipodal on a cylinder the projected straight line splits across the
-// solid and the helix does not; each detour keeps the end points, stays
-// outside (or on the surface) and passes a different side of the chord.
-TEST(DetourStart, SplitOnlyWhereTheProjectionJumpsAndDetoursAreFeasible) {
-  for (const char* mode : {"outside", "on_surface"}) {
-    SCOPED_TRACE(mode);
-    const Problem p =
-        Parse(testing::CylinderProblemJson(1.0, 0.99 * kPi, 0.5, 21, mode));
-    Path projected = StraightLinePath(p);
-    ProjectOntoNearestFaces(p, &projected);
-    EXPECT_TRUE(HasSplit(*p.solid, projected));
-    const SolveResult helix = MakeSolver("ipopt")->Solve(
-        p, BuildRequest(p, *MakeSolver("ipopt"), {}));
-    ASSERT_EQ(helix.status, SolveStatus::kConverged);
-    EXPECT_FALSE(HasSplit(*p.solid, helix.waypoints));
-    const std::vector<Path> detours = DetourPaths(p, p.num_waypoints);
-    ASSERT_EQ(detours.size(), 4u);
-    const Vec3 mid = 0.5 * (p.start + p.goal);
-    std::vector<Vec3> sides;
-    for (const Path& d : detours) {
-      ASSERT_EQ(d.rows(), p.num_waypoints);
-      EXPECT_EQ(Vec3(d.row(0).transpose()), p.start);
-      EXPECT_EQ(Vec3(d.row(d.rows() - 1).transpose()), p.goal);
-      const Metrics m = ComputeMetrics(*p.solid, d);
-      EXPECT_LE(m.max_penetration, 1e-9);
-      if (std::string(mode) == "on_surface") {
-        EXPECT_LE(m.max_surface_gap, 1e-9);
-      }
-      sides.push_back(Vec3(d.row(d.rows() / 2).transpose()) - mid);
-    }
-    // +-u and +-v: opposite pairs point opposite ways.
-    EXPECT_LT(sides[0].dot(sides[1]), 0.0);
-    EXPECT_LT(sides[2].dot(sides[3]), 0.0);
-  }
-}
-
 // ------------------------------------------------ agreement of backends
 
 // Random thin cones and middle segments (fixed seed), both modes: Ipopt and
@@ -358,35 +320,6 @@ TEST(BackendAgreement, RandomConesAndMiddles) {
   EXPECT_EQ(cases, 12);
 }
 
-// Evenly spaced: the waypoints move along the same polyline to equal arc
-// length and the ends stay (outside the solid nothing is projected).
-TEST(DetourStart, EvenlySpacedKeepsThePolylineAndItsEnds) {
-  Problem far = Parse(testing::CylinderProblemJson(1.0, 1.0, 1.0, 9));
-  // Far outside the cylinder: two legs, 4 and 3 long, with the waypoints
-  // bunched at the corner.
-  const Vec3 a(5, 0, 0), b(5, 4, 0), c(8, 4, 0);
-  far.start = a;
-  far.goal = c;
-  const double t[9] = {0, 0.9, 0.95, 0.97, 1.0, 1.2, 1.5, 1.8, 2.0};
-  Path bunched(9, 3);
-  for (int i = 0; i < 9; ++i) {
-    const Vec3 q =
-        t[i] <= 1 ? Vec3(a + t[i] * (b - a)) : Vec3(b + (t[i] - 1) * (c - b));
-    bunched.row(i) = q.transpose();
-  }
-  const Path spaced = EvenlySpaced(far, bunched);
-  EXPECT_TRUE(spaced.row(0) == bunched.row(0));
-  EXPECT_TRUE(spaced.row(8) == bunched.row(8));
-  for (int i = 0; i < 9; ++i) {
-    const Vec3 q = spaced.row(i).transpose();
-    // On one of the two legs, at arc length 7 i / 8 from the start.
-    const bool first_leg = std::abs(q.x() - 5) < 1e-12;
-    EXPECT_TRUE(first_leg || std::abs(q.y() - 4) < 1e-12) << i;
-    const double arc = first_leg ? q.y() : 4 + (q.x() - 5);
-    EXPECT_NEAR(arc, 7.0 * i / 8, 1e-12) << i;
-  }
-}
-
 // ---- search.strategy=none: the local solver alone -------------------------
 
 SolveResult SolveWith(const Problem& problem, const std::string& name,
@@ -412,8 +345,6 @@ TEST(SearchStrategyNone, LocalSolverAloneFromTheStraightLine) {
     EXPECT_EQ(alone.details.at("init"), "straight") << name;
     EXPECT_EQ(alone.details.at("cut_search").at("trials"), 0) << name;
     EXPECT_FALSE(alone.details.at("discrete_start").at("run").get<bool>())
-        << name;
-    EXPECT_TRUE(alone.details.at("detour_start").at("energies").empty())
         << name;
     const SolveResult with = SolveWith(problem, name, {});
     EXPECT_NEAR(with.metrics.energy, optimum, 1e-8 * optimum) << name;

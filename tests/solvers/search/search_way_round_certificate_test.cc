@@ -65,8 +65,8 @@ INSTANTIATE_TEST_SUITE_P(Turns, CertificateSoundness,
 
 // On the root part (a turn of 0.75 pi) the certificate settles the way
 // round and the path nowhere cuts through the solid, so its basin is clear:
-// neither the detours nor the discrete program run, Ceres stops at its
-// projected start, and the optimum is the closed form's.
+// the discrete program does not run, Ceres stops at its projected start,
+// and the optimum is the closed form's.
 class RootWayRound : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(RootWayRound, BasinIsClear) {
@@ -75,7 +75,6 @@ TEST_P(RootWayRound, BasinIsClear) {
   const SolveResult r = testing::SolveWith(GetParam(), problem);
   double closed_form = 0.0;
   ASSERT_TRUE(ClosedFormOptimalEnergy(problem, &closed_form));
-  EXPECT_TRUE(r.details.at("detour_start").at("energies").empty());
   EXPECT_EQ(r.details.at("discrete_start").at("samples"), 0);  // not run
   if (GetParam() == "ceres") {
     EXPECT_EQ(r.details.at("init"), "projected");

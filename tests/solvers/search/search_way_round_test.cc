@@ -1,6 +1,6 @@
-// The detours' second opinion on which way round the part the path goes,
-// given whenever the chord cuts deep (docs/cut_search.md §3), on the real
-// backends.
+// Which way round the part the path goes where the chord cuts deep: the
+// branch and bound finds the lower way round that the local solves miss
+// (docs/cut_search.md §0), on the real backends.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -14,8 +14,8 @@ namespace {
 
 // Cross-check seed 2, middle0-outside: start on the suction side, goal on
 // the pressure side. The discrete program's coarse path and every re-solve
-// of the first stages go round the trailing edge; the detour over the
-// leading edge is 13 % lower.
+// of the first stages and the cut search go round the trailing edge; the
+// path over the leading edge is 13 % lower.
 Problem SeedTwoMiddleZero() {
   return ParseProblem(nlohmann::json::parse(R"({
     "name": "middle0-outside",
@@ -30,40 +30,28 @@ Problem SeedTwoMiddleZero() {
 
 class WayRound : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(WayRound, DetoursFindTheLowerWayRoundWhereTheChordCutsDeep) {
+TEST_P(WayRound, TheProofFindsTheLowerWayRoundWhereTheChordCutsDeep) {
   const std::string backend = GetParam();
   const Problem problem = SeedTwoMiddleZero();
-  const SolveResult with = testing::SolveWith(
+  const SolveResult without = testing::SolveWith(
       backend, problem,
       {{"search.strategy", "search"}, {"search.proof", "false"}});
-  const SolveResult without =
-      testing::SolveWith(backend, problem,
-                         {{"search.strategy", "search"},
-                          {"search.proof", "false"},
-                          {"search.detour_start", "false"}});
-  ASSERT_EQ(with.status, SolveStatus::kConverged);
   ASSERT_EQ(without.status, SolveStatus::kConverged);
-  EXPECT_TRUE(with.details.at("detour_start").at("won").get<bool>());
-  EXPECT_TRUE(without.details.at("detour_start").at("energies").empty());
-  EXPECT_LE(with.metrics.max_penetration, 1e-9);
-  EXPECT_LT(with.metrics.energy, 0.9 * without.metrics.energy);
   // Under the search strategy the proof search runs first: it reaches the
-  // detours' basin and proves it, so the detours do not run.
+  // other way round's basin and proves it.
   const SolveResult proof =
       testing::SolveWith(backend, problem, {{"search.strategy", "search"}});
   ASSERT_EQ(proof.status, SolveStatus::kConverged);
   EXPECT_TRUE(proof.details.at("proof_search").at("certified").get<bool>());
-  EXPECT_TRUE(proof.details.at("detour_start").at("energies").empty());
-  EXPECT_LE(proof.metrics.energy, with.metrics.energy * (1 + 1e-9));
+  EXPECT_LT(proof.metrics.energy, 0.9 * without.metrics.energy);
   EXPECT_LE(proof.metrics.max_penetration, 1e-9);
-  EXPECT_GE(proof.metrics.energy * (1 + 1e-6), with.metrics.energy);
-  EXPECT_LE(proof.lower_bound, with.metrics.energy);
+  EXPECT_LE(proof.lower_bound, proof.metrics.energy);
   EXPECT_GE(proof.lower_bound, proof.metrics.energy * (1 - 1e-6));
   // The default (auto: the branch and bound on a cambered segment) too.
   const SolveResult global = testing::SolveWith(backend, problem);
   EXPECT_TRUE(IsSuccess(global.status));
   EXPECT_TRUE(global.details.contains("search_global"));
-  EXPECT_LE(global.metrics.energy, with.metrics.energy * (1 + 1e-9));
+  EXPECT_LE(global.metrics.energy, proof.metrics.energy * (1 + 1e-9));
   EXPECT_LE(global.metrics.max_penetration, 1e-9);
   EXPECT_GE(global.lower_bound, global.metrics.energy * (1 - 1e-6));
 }
@@ -80,13 +68,12 @@ TEST(WayRoundAgreement, BothBackendsReachTheSameWayRound) {
 }
 
 // A warm start has already chosen the way round: from the optimum the
-// detours do not run again.
+// solve stays there.
 TEST(WayRoundWarmStart, KeepsItsWayRound) {
   const Problem problem = SeedTwoMiddleZero();
   const SolveResult cold = testing::SolveWith("ipopt", problem);
   const SolveResult warm =
       testing::SolveWith("ipopt", problem, {}, cold.waypoints);
-  EXPECT_TRUE(warm.details.at("detour_start").at("energies").empty());
   EXPECT_NEAR(warm.metrics.energy, cold.metrics.energy,
               1e-9 * cold.metrics.energy);
 }
