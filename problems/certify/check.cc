@@ -38,6 +38,18 @@ double Real(const nlohmann::json& v, const std::string& where) {
   return v.get<double>();
 }
 
+// A split's or a range's plane normal and bounds.
+void ReadSlab(const nlohmann::json& j, const std::string& where,
+              SpatialSplit* s) {
+  const nlohmann::json& dir = Field(j, "direction", where);
+  if (!dir.is_array() || dir.size() != 3) {
+    throw Reject{where + ".direction: expected 3 numbers"};
+  }
+  for (int k = 0; k < 3; ++k) s->a[k] = Real(dir[k], where + ".direction");
+  s->lo = Real(Field(j, "lo", where), where + ".lo");
+  s->hi = Real(Field(j, "hi", where), where + ".hi");
+}
+
 double Check(const nlohmann::json& c, int* leaf_count) {
   if (Field(c, "format", "certificate") != kCertificateFormat ||
       Int(c, "version", "certificate") != kCertificateVersion) {
@@ -86,18 +98,10 @@ double Check(const nlohmann::json& c, int* leaf_count) {
       if (branch[k] < 0 || n.contains("split")) {
         throw Reject{where + ": a range needs a branch and no split"};
       }
-      const nlohmann::json& rg = n.at("range");
-      const std::string wr = where + ".range";
       SpatialSplit& s = split[k];
       range[k] = true;
       s.waypoint = branch[k];
-      const nlohmann::json& dir = Field(rg, "direction", wr);
-      if (!dir.is_array() || dir.size() != 3) {
-        throw Reject{wr + ".direction: expected 3 numbers"};
-      }
-      for (int j = 0; j < 3; ++j) s.a[j] = Real(dir[j], wr + ".direction");
-      s.lo = Real(Field(rg, "lo", wr), wr + ".lo");
-      s.hi = Real(Field(rg, "hi", wr), wr + ".hi");
+      ReadSlab(n.at("range"), where + ".range", &s);
     }
     if (n.contains("split")) {
       if (branch[k] < 0) throw Reject{where + ": a split without a branch"};
@@ -106,14 +110,8 @@ double Check(const nlohmann::json& c, int* leaf_count) {
       SpatialSplit& s = split[k];
       spatial[k] = true;
       s.waypoint = branch[k];
-      const nlohmann::json& dir = Field(sp, "direction", ws);
-      if (!dir.is_array() || dir.size() != 3) {
-        throw Reject{ws + ".direction: expected 3 numbers"};
-      }
-      for (int j = 0; j < 3; ++j) s.a[j] = Real(dir[j], ws + ".direction");
-      s.lo = Real(Field(sp, "lo", ws), ws + ".lo");
+      ReadSlab(sp, ws, &s);
       s.at = Real(Field(sp, "at", ws), ws + ".at");
-      s.hi = Real(Field(sp, "hi", ws), ws + ".hi");
       const nlohmann::json& re = Field(sp, "range_energy", ws);
       s.from_ball = !re.is_null();
       if (s.from_ball) s.range_energy = Real(re, ws + ".range_energy");
