@@ -102,15 +102,7 @@ TEST(WindioLong, NodeCapNamesTheFile) {
   for (int i = 1; i < 5000000; ++i) text += i % 100000 ? ",0" : ",0]\n  - [0";
   text += "]\n";
   const std::string path = WriteTemp("node_cap", text);
-  try {
-    ReadWindioBlade(path);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind(path + ":", 0), 0u) << what;
-    EXPECT_NE(what.find("more than 5000000 YAML nodes"), std::string::npos)
-        << what;
-  }
+  testing::ExpectReadError(path, "more than 5000000 YAML nodes");
 }
 
 }  // namespace

@@ -416,15 +416,7 @@ TEST(Windio, SyntaxErrorNamesFileAndLine) {
       Replace(ReadText(Data("tests/data/windio_minimal.yaml")),
               "labels: [circle, thick, thin]", "labels: [circle, thick, thin");
   const std::string path = WriteTemp("syntax", text);
-  try {
-    ReadWindioBlade(path);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind(path + ":", 0), 0u) << what;
-    EXPECT_NE(what.find("YAML syntax error"), std::string::npos) << what;
-    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-  }
+  testing::ExpectReadError(path, "YAML syntax error");
   EXPECT_THROW(ReadWindioBlade(::testing::TempDir() + "no_such_blade.yaml"),
                InputError);
 }

@@ -7,6 +7,9 @@
 #include <sstream>
 #include <string>
 
+#include "problems/blade/windio.h"
+#include "problems/types.h"
+
 namespace bladepath::testing {
 
 inline std::string Data(const std::string& name) {
@@ -35,6 +38,21 @@ inline std::string WriteTemp(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + "windio_" + name + ".yaml";
   std::ofstream(path) << text;
   return path;
+}
+
+// ReadWindioBlade(path) fails with one line that starts with the file's name
+// and holds `needle`.
+inline void ExpectReadError(const std::string& path,
+                            const std::string& needle) {
+  try {
+    ReadWindioBlade(path);
+    ADD_FAILURE() << path << ": no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(path + ":", 0), 0u) << what;
+    EXPECT_NE(what.find(needle), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
 }
 
 }  // namespace bladepath::testing
