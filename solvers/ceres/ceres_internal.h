@@ -13,14 +13,6 @@
 
 namespace bladepath::ceres_backend {
 
-// phi = SignedDistanceEstimate (problems/solid.h) and grad = d(phi)/dp, for
-// the penalty residuals' Jacobians.
-struct NormalisedValue {
-  double phi = 0.0;
-  Vec3 grad = Vec3::Zero();
-};
-NormalisedValue Normalised(const Face& face, const Vec3& p);
-
 // How far a waypoint is from feasible if it is held by face m, per face:
 // outside: max(0, phi_m); on the surface: max(|phi_m|, max_{b != m} -phi_b).
 std::vector<double> FaceViolations(const Solid& solid, const Vec3& p,

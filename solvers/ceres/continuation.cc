@@ -100,7 +100,7 @@ Continuation Continue(const Problem& problem, Path* path, const Settings& s,
       }
       if (problem.feasibility == Feasibility::kOutside) {
         const double phi =
-            Normalised(problem.solid->face(state.faces[i].face), p).phi;
+            SignedDistanceEstimate(problem.solid->face(state.faces[i].face), p);
         if (state.faces[i].held && phi < -kReleaseFactor * tol) {
           state.faces[i].held = false;
           ++changes;

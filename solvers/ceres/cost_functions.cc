@@ -24,50 +24,11 @@ bool SegmentCost::Evaluate(double const* const* parameters, double* residuals,
   return true;
 }
 
-bool OutsideCost::Evaluate(double const* const* parameters, double* residuals,
-                           double** jacobians) const {
-  const Vec3 p(parameters[0][0], parameters[0][1], parameters[0][2]);
-  const Face& face = solid_->face(state_->faces[waypoint_].face);
-  const NormalisedValue v = Normalised(face, p);
-  const double s = state_->sqrt_weight;
-  const bool active = state_->faces[waypoint_].held || v.phi > 0.0;
-  residuals[0] = active ? s * v.phi : 0.0;
-  if (jacobians != nullptr && jacobians[0] != nullptr) {
-    for (int k = 0; k < 3; ++k) jacobians[0][k] = active ? s * v.grad[k] : 0.0;
-  }
-  return std::isfinite(residuals[0]);
-}
-
-OnSurfaceCost::OnSurfaceCost(const Solid* solid, const PenaltyState* state,
-                             int waypoint)
-    : WaypointPenaltyCost(solid, state, waypoint) {
-  set_num_residuals(solid->num_faces());
-  mutable_parameter_block_sizes()->push_back(3);
-}
-
-bool OnSurfaceCost::Evaluate(double const* const* parameters, double* residuals,
-                             double** jacobians) const {
-  const Vec3 p(parameters[0][0], parameters[0][1], parameters[0][2]);
-  const int assigned = state_->faces[waypoint_].face;
-  const double s = state_->sqrt_weight;
-  double* jac = jacobians != nullptr ? jacobians[0] : nullptr;
-  bool finite = true;
-  for (int m = 0; m < solid_->num_faces(); ++m) {
-    const NormalisedValue v = Normalised(solid_->face(m), p);
-    const bool active = m == assigned || v.phi < 0.0;
-    residuals[m] = active ? s * v.phi : 0.0;
-    finite = finite && std::isfinite(residuals[m]);
-    if (jac != nullptr) {
-      for (int k = 0; k < 3; ++k) jac[3 * m + k] = active ? s * v.grad[k] : 0.0;
-    }
-  }
-  return finite;
-}
-
 ConstraintRowCost::ConstraintRowCost(const constraints::ConstraintSet* set,
-                                     int row, const PenaltyState* state)
-    : set_(set), row_(row), state_(state) {
-  set_num_residuals(1);
+                                     int first_row, int num_rows,
+                                     const PenaltyState* state, bool robot)
+    : set_(set), first_row_(first_row), state_(state), robot_(robot) {
+  set_num_residuals(num_rows);
   for (int u = 0; u < set->span(); ++u) {
     mutable_parameter_block_sizes()->push_back(3);
   }
@@ -75,36 +36,52 @@ ConstraintRowCost::ConstraintRowCost(const constraints::ConstraintSet* set,
 
 bool ConstraintRowCost::Evaluate(double const* const* parameters,
                                  double* residuals, double** jacobians) const {
-  const int span = set_->span();
-  if (!state_->robot_rows) {
-    residuals[0] = 0.0;
-    if (jacobians != nullptr) {
-      for (int u = 0; u < span; ++u) {
-        if (jacobians[u] != nullptr)
-          std::fill(jacobians[u], jacobians[u] + 3, 0.0);
-      }
-    }
-    return true;
-  }
+  return set_->span() == 1 ? EvaluateRows<1>(parameters, residuals, jacobians)
+                           : EvaluateRows<2>(parameters, residuals, jacobians);
+}
+
+// Fixed sizes: a span-1 row's arithmetic is that of Vec3 and Mat3.
+template <int kSpan>
+bool ConstraintRowCost::EvaluateRows(double const* const* parameters,
+                                     double* residuals,
+                                     double** jacobians) const {
+  using Vec = Eigen::Matrix<double, 3 * kSpan, 1>;
+  using Mat = Eigen::Matrix<double, 3 * kSpan, 3 * kSpan>;
+  const bool off = robot_ && !state_->robot_rows;
   Vec3 points[2];
-  for (int u = 0; u < span; ++u) {
+  for (int u = 0; u < kSpan; ++u) {
     points[u] = Vec3(parameters[u][0], parameters[u][1], parameters[u][2]);
   }
-  const constraints::RowEval e = set_->Evaluate(row_, points, true);
-  const double v = constraints::RowViolation(*set_, row_, e.value);
-  const double norm = e.gradient.head(3 * span).norm();
-  const double scale =
-      v != 0.0 && norm > 0.0 ? state_->sqrt_weight / norm : 0.0;
-  residuals[0] = scale * v;
-  if (jacobians != nullptr) {
-    for (int u = 0; u < span; ++u) {
-      if (jacobians[u] == nullptr) continue;
-      for (int k = 0; k < 3; ++k) {
-        jacobians[u][k] = scale * e.gradient[3 * u + k];
+  const double s = state_->sqrt_weight;
+  bool finite = true;
+  for (int k = 0; k < num_residuals(); ++k) {
+    const int row = first_row_ + k;
+    Vec d = Vec::Zero();
+    residuals[k] = 0.0;
+    if (!off) {
+      const constraints::RowEval e = set_->Evaluate(row, points, true);
+      const double v = constraints::RowViolation(*set_, row, e.value);
+      if (v != 0.0 || set_->lower(row) == set_->upper(row)) {
+        const Vec g = e.gradient.template head<3 * kSpan>();
+        const double n = g.norm();
+        if (n < kMinFaceGradient) {
+          residuals[k] = s * (v / kMinFaceGradient);
+        } else {
+          residuals[k] = s * (v / n);
+          const Mat h =
+              e.hessian.template topLeftCorner<3 * kSpan, 3 * kSpan>();
+          d = g / n - (v / (n * n * n)) * (h * g);
+        }
       }
     }
+    finite = finite && std::isfinite(residuals[k]);
+    if (jacobians == nullptr) continue;
+    for (int u = 0; u < kSpan; ++u) {
+      if (jacobians[u] == nullptr) continue;
+      for (int c = 0; c < 3; ++c) jacobians[u][3 * k + c] = s * d[3 * u + c];
+    }
   }
-  return std::isfinite(residuals[0]);
+  return finite;
 }
 
 double RowDistance(const constraints::ConstraintSet& set, int row,

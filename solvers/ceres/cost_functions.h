@@ -25,7 +25,7 @@ class SegmentCost final : public ceres::SizedCostFunction<3, 3, 3> {
 
 // Mutable state shared by the feasibility residuals; the solver changes it
 // between Ceres runs (continuation stages, face re-assignment).
-// faces[i].held: outside mode, an active waypoint (see below).
+// faces[i].held: outside mode, an active waypoint (see ConstraintRowCost).
 struct PenaltyState {
   double sqrt_weight = 1.0;
   // false: the robot's rows (ConstraintRowCost) are zero, see Continue.
@@ -33,63 +33,38 @@ struct PenaltyState {
   search::FaceAssignment faces;
 };
 
-// What a feasibility residual reads: the solid, the state the solver
-// changes between runs, and the waypoint it belongs to.
-template <typename Base>
-class WaypointPenaltyCost : public Base {
- public:
-  WaypointPenaltyCost(const Solid* solid, const PenaltyState* state,
-                      int waypoint)
-      : solid_(solid), state_(state), waypoint_(waypoint) {}
-
- protected:
-  const Solid* solid_;
-  const PenaltyState* state_;
-  int waypoint_;
-};
-
-// Outside mode, on the assigned face a: an inactive waypoint has the hinge
-// r = sqrt(w) max(0, phi_a(P)); an active one (its constraint binds) has
-// r = sqrt(w) phi_a(P), which pulls it onto the face from either side. Where
-// phi_a > 0 the two agree. The two-sided form gives Gauss-Newton the
-// curvature the hinge lacks on its flat side (a pure hinge makes LM
-// alternate between stepping deep inside and rejecting the step); the solver
-// releases active waypoints that the penalty pulls in from outside.
-class OutsideCost final
-    : public WaypointPenaltyCost<ceres::SizedCostFunction<1, 3>> {
- public:
-  using WaypointPenaltyCost::WaypointPenaltyCost;
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override;
-};
-
-// On-surface mode, M residuals: sqrt(w) phi_a(P) on the assigned face (an
-// equality) and sqrt(w) min(0, phi_b(P)) on every other face (stay on the
-// part of face a that bounds the solid).
-class OnSurfaceCost final : public WaypointPenaltyCost<ceres::CostFunction> {
- public:
-  OnSurfaceCost(const Solid* solid, const PenaltyState* state, int waypoint);
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override;
-};
-
-// One row of a constraint set (constraint_set.h) as a penalty: with v the
-// row's distance outside its bounds (RowViolation), r = sqrt(w) v / |grad g|,
-// about the distance in metres the waypoints must move to meet the row, so
-// that one weight serves the face and the robot's rows. Zero inside the
-// bounds; the Jacobian drops the derivative of 1 / |grad g|, which vanishes
-// where v does. Parameter blocks: the span's waypoints.
+// Rows first_row .. first_row + num_rows - 1 of a constraint set
+// (constraint_set.h), all reading the same waypoints, as penalty residuals,
+// one per row. With v the row's distance outside its bounds (RowViolation)
+// and n = max(|grad g|, kMinFaceGradient), r = sqrt(w) v / n: about the
+// distance in metres the waypoints must move to meet the row, so that one
+// weight serves the face and the robot's rows. The Jacobian is the exact
+// derivative of that quotient, grad g / n - v H grad g / n^3 (zero below
+// the floor, where the direction is undefined). An inequality row is a
+// hinge, zero inside its bounds; an equality row is two-sided, which gives
+// Gauss-Newton the curvature a hinge lacks on its flat side: the face set's
+// held waypoints (outside: r = sqrt(w) phi_a pulls them onto face a from
+// either side; a pure hinge makes LM alternate between stepping deep inside
+// and rejecting the step; Continue releases those the penalty pulls in from
+// outside) and assigned faces (on_surface, with kAtLeast guards on the
+// others). Parameter blocks: the rows' span of waypoints. A robot row
+// (`robot`) is zero while PenaltyState::robot_rows is false.
 class ConstraintRowCost final : public ceres::CostFunction {
  public:
-  ConstraintRowCost(const constraints::ConstraintSet* set, int row,
-                    const PenaltyState* state);
+  ConstraintRowCost(const constraints::ConstraintSet* set, int first_row,
+                    int num_rows, const PenaltyState* state, bool robot);
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
  private:
+  template <int kSpan>
+  bool EvaluateRows(double const* const* parameters, double* residuals,
+                    double** jacobians) const;
+
   const constraints::ConstraintSet* set_;
-  int row_;
+  int first_row_;
   const PenaltyState* state_;
+  bool robot_;
 };
 
 // The distance (m) `path` lies outside row `row` of `set`: |v| / |grad g|,

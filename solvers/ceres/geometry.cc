@@ -1,4 +1,4 @@
-// Geometry helpers of the Ceres backend: normalised face values and face
+// Geometry helpers of the Ceres backend: face violations and face
 // assignment (its multi-start paths are search::PushOutPaths).
 
 #include <Eigen/Geometry>
@@ -11,21 +11,6 @@
 #include "solvers/ceres/ceres_internal.h"
 
 namespace bladepath::ceres_backend {
-
-NormalisedValue Normalised(const Face& face, const Vec3& p) {
-  NormalisedValue v;
-  const double f = face.Value(p);
-  const Vec3 g = face.Gradient(p);
-  const double n = g.norm();
-  if (n < kMinFaceGradient) {
-    v.phi = f / kMinFaceGradient;  // on an axis: deep, direction undefined
-    return v;
-  }
-  v.phi = f / n;
-  // d(F/|g|) = g/|g| - F H g / |g|^3.
-  v.grad = g / n - (f / (n * n * n)) * (face.Hessian(p) * g);
-  return v;
-}
 
 namespace {
 

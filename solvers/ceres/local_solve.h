@@ -21,6 +21,7 @@
 #include "problems/solver.h"
 #include "solvers/ceres/ceres_internal.h"
 #include "solvers/ceres/cost_functions.h"
+#include "solvers/constraints/face.h"
 #include "solvers/constraints/robot_sets.h"
 #include "solvers/search/options.h"
 #include "solvers/search/settled_cache.h"
@@ -154,29 +155,14 @@ class PathLeastSquares {
     for (int i = 1; i + 1 < n; ++i) {
       const Vec3 p = path->row(i).transpose();
       state_.faces[i].face = AssignFace(*problem.solid, p, problem.feasibility);
-      if (problem.feasibility == Feasibility::kOutside) {
-        costs_.push_back(
-            std::make_unique<OutsideCost>(problem.solid.get(), &state_, i));
-      } else {
-        costs_.push_back(
-            std::make_unique<OnSurfaceCost>(problem.solid.get(), &state_, i));
-      }
-      problem_.AddResidualBlock(costs_.back().get(), nullptr, Block(path, i));
     }
-    // The robot's constraint sets (none without a robot), one penalty
-    // residual per row, under the same weight as the faces'.
+    // The face set's rows per waypoint, then the robot's sets (none without
+    // a robot), all read by one cost under one weight.
+    face_ = std::make_shared<constraints::FaceSet>(
+        *problem.solid, problem.feasibility, state_.faces);
+    AddRows(*face_, false, path);
     sets_ = constraints::RobotSets(problem, *path);
-    for (const auto& set : sets_) {
-      for (int r = 0; r < set->num_rows(); ++r) {
-        costs_.push_back(
-            std::make_unique<ConstraintRowCost>(set.get(), r, &state_));
-        std::vector<double*> blocks;
-        for (int u = 0; u < set->span(); ++u) {
-          blocks.push_back(Block(path, set->first_waypoint(r) + u));
-        }
-        problem_.AddResidualBlock(costs_.back().get(), nullptr, blocks);
-      }
-    }
+    for (const auto& set : sets_) AddRows(*set, true, path);
   }
 
   // Energy mode: segments plus sqrt(C_i) per free waypoint.
@@ -192,6 +178,7 @@ class PathLeastSquares {
     }
   }
 
+  // The face rows follow state().faces from the next Run on.
   PenaltyState& state() { return state_; }
   const constraints::ConstraintList& sets() const { return sets_; }
 
@@ -233,6 +220,7 @@ class PathLeastSquares {
       options.callbacks.push_back(stop);
       options.update_state_every_iteration = true;
     }
+    if (face_ != nullptr) face_->Assign(state_.faces);
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem_, &summary);
     // summary.iterations holds iteration 0 (the start) as well.
@@ -252,6 +240,24 @@ class PathLeastSquares {
   }
   static double* Block(Path* path, int i) { return path->data() + 3 * i; }
 
+  // A residual block per run of consecutive rows that read the same
+  // waypoints (on_surface: a waypoint's faces).
+  void AddRows(const constraints::ConstraintSet& set, bool robot, Path* path) {
+    for (int r = 0; r < set.num_rows();) {
+      const int first = set.first_waypoint(r);
+      int end = r + 1;
+      while (end < set.num_rows() && set.first_waypoint(end) == first) ++end;
+      costs_.push_back(std::make_unique<ConstraintRowCost>(&set, r, end - r,
+                                                           &state_, robot));
+      std::vector<double*> blocks;
+      for (int u = 0; u < set.span(); ++u) {
+        blocks.push_back(Block(path, first + u));
+      }
+      problem_.AddResidualBlock(costs_.back().get(), nullptr, blocks);
+      r = end;
+    }
+  }
+
   void AddWaypoints(Path* path) {
     const int n = static_cast<int>(path->rows());
     for (int i = 0; i < n; ++i) problem_.AddParameterBlock(Block(path, i), 3);
@@ -265,6 +271,7 @@ class PathLeastSquares {
 
   // Cost functions outlive problem_ (members are destroyed in reverse).
   SegmentCost segment_;
+  std::shared_ptr<constraints::FaceSet> face_;  // null in energy mode
   constraints::ConstraintList sets_;
   std::vector<std::unique_ptr<ceres::CostFunction>> costs_;
   PenaltyState state_;

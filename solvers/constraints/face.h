@@ -6,6 +6,7 @@
 #include "problems/problem.h"
 #include "problems/solid.h"
 #include "solvers/constraints/constraint_set.h"
+#include "solvers/search/face_assignment.h"
 
 namespace bladepath::constraints {
 
@@ -29,6 +30,19 @@ class FaceSet final : public ConstraintSet {
  public:
   FaceSet(const Solid& solid, Feasibility feasibility,
           std::vector<FaceRow> rows);
+  // The rows of `faces` with every face guarded, for a solver that keeps
+  // one problem while the assignment changes (Ceres's continuation): outside,
+  // one row per free waypoint on its face, kEqual if held, else kAtMost;
+  // on_surface, a row per face of the solid at each free waypoint, in face
+  // order, kEqual on the assigned face and kAtLeast on the others. Entries
+  // 0 and N-1 of `faces` (the fixed ends) are not read.
+  FaceSet(const Solid& solid, Feasibility feasibility,
+          const search::FaceAssignment& faces);
+  // Rewrites the rows' faces and kinds for `faces`, as the constructor
+  // above does; the rows' count and waypoints stay, so a problem built on
+  // them stays valid. Throws std::invalid_argument if `faces` has another
+  // number of waypoints.
+  void Assign(const search::FaceAssignment& faces);
   std::string name() const override { return "face"; }
   std::string metric() const override;
   int num_rows() const override { return static_cast<int>(rows_.size()); }

@@ -17,6 +17,7 @@
 #include "problems/problem.h"
 #include "solvers/ceres/ceres_internal.h"
 #include "solvers/ceres/cost_functions.h"
+#include "solvers/constraints/face.h"
 #include "solvers/registry.h"
 #include "tests/test_util.h"
 
@@ -42,9 +43,11 @@ Vec3 EnergyGradient(const Path& path, int i) {
 // ---- Analytic Jacobians
 // ------------------------------------------------------
 
-// Central differences of every residual of the feasibility and energy cost
-// functions at points spread over each default part's box (either side of
-// every face, both activity states).
+// Central differences of every residual of the face set's rows read by
+// ConstraintRowCost (outside: kAtMost or kEqual on the assigned face;
+// on_surface: kEqual on it, kAtLeast on the others) and of the energy cost,
+// at points spread over each default part's box (either side of every face,
+// every face assigned, both activity states).
 TEST(CeresJacobians, MatchCentralDifferences) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -59,20 +62,25 @@ TEST(CeresJacobians, MatchCentralDifferences) {
     t.faces = Eigen::VectorXd::Constant(solid.num_faces(), 0.2);
     ceres_backend::PenaltyState state;
     state.sqrt_weight = 7.0;
-    state.faces.assign(1, {0, false});
+    state.faces.assign(3, {0, false});  // waypoint 1 between fixed ends
+    constraints::FaceSet outside(solid, Feasibility::kOutside, state.faces);
+    constraints::FaceSet on_surface(solid, Feasibility::kOnSurface,
+                                    state.faces);
     std::vector<std::unique_ptr<ceres::CostFunction>> costs;
-    costs.push_back(
-        std::make_unique<ceres_backend::OutsideCost>(&solid, &state, 0));
-    costs.push_back(
-        std::make_unique<ceres_backend::OnSurfaceCost>(&solid, &state, 0));
+    costs.push_back(std::make_unique<ceres_backend::ConstraintRowCost>(
+        &outside, 0, outside.num_rows(), &state, false));
+    costs.push_back(std::make_unique<ceres_backend::ConstraintRowCost>(
+        &on_surface, 0, on_surface.num_rows(), &state, false));
     costs.push_back(
         std::make_unique<ceres_backend::NetworkPenaltyCost>(&network, &t));
     for (int trial = 0; trial < 60; ++trial) {
       const Vec3 p =
           box.min - 0.2 * (box.max - box.min) +
           1.4 * Vec3(u(rng), u(rng), u(rng)).cwiseProduct(box.max - box.min);
-      state.faces[0].face = trial % solid.num_faces();
-      state.faces[0].held = trial % 2 == 1;
+      state.faces[1].face = trial % solid.num_faces();
+      state.faces[1].held = trial % 2 == 1;
+      outside.Assign(state.faces);
+      on_surface.Assign(state.faces);
       for (const auto& cost : costs) {
         const int m = cost->num_residuals();
         std::vector<double> r(m), jac(3 * m), rp(m), rm(m);
@@ -195,9 +203,7 @@ void ExpectStationary(const Problem& problem, const Path& path,
     int face = -1;
     int faces_through = 0;
     for (int m = 0; m < solid.num_faces(); ++m) {
-      const ceres_backend::NormalisedValue v =
-          ceres_backend::Normalised(solid.face(m), p);
-      if (std::abs(v.phi) < 1e-7) {
+      if (std::abs(SignedDistanceEstimate(solid.face(m), p)) < 1e-7) {
         face = m;
         ++faces_through;
       }

@@ -1,6 +1,7 @@
 // The face constraint as a constraint set: its bounds and metric per row
 // kind and mode, its rows' values and derivatives against the face's own,
-// and PathNlp's assembly of them.
+// the rows of a face assignment and their reassignment (Ceres), and
+// PathNlp's assembly of them.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -46,7 +47,8 @@ TEST(FaceSet, BoundsAndMetricFollowTheRowKindAndMode) {
   EXPECT_EQ(outside.lower(2), 0.0);
   EXPECT_EQ(outside.upper(2), constraints::kInfinity);
   EXPECT_EQ(outside.first_waypoint(2), 3);
-  const FaceSet on_surface(*p.solid, Feasibility::kOnSurface, {});
+  const FaceSet on_surface(*p.solid, Feasibility::kOnSurface,
+                           std::vector<FaceRow>{});
   EXPECT_EQ(on_surface.metric(), "max_surface_gap");
   EXPECT_THROW(FaceSet(*p.solid, Feasibility::kOutside,
                        {{1, p.solid->num_faces(), FaceRow::Kind::kAtMost}}),
@@ -76,6 +78,83 @@ TEST(FaceSet, RowsAreTheFacesValuesAndDerivatives) {
     EXPECT_EQ(h, face.Hessian(q));
     EXPECT_EQ(e.gradient.tail<3>().norm(), 0.0);
     EXPECT_EQ(set.Evaluate(r, &q, false).value, face.Value(q));
+  }
+}
+
+// A random assignment of n waypoints on `solid`'s faces, held at random.
+search::FaceAssignment RandomAssignment(const Solid& solid, int n,
+                                        std::mt19937* rng) {
+  std::uniform_int_distribution<int> face(0, solid.num_faces() - 1);
+  search::FaceAssignment a(n);
+  for (search::WaypointFace& w : a) w = {face(*rng), (*rng)() % 2 == 1};
+  return a;
+}
+
+// An assignment's rows: outside, one per free waypoint on its face, kEqual
+// if held, else kAtMost; on_surface, every face at every free waypoint,
+// kEqual on the assigned one and kAtLeast on the others.
+TEST(FaceSet, AssignmentRowsHoldTheAssignedFaces) {
+  const Problem p = LoadPart("middle", "outside");
+  const int faces = p.solid->num_faces();
+  ASSERT_GE(faces, 2);
+  const search::FaceAssignment a = {
+      {0, false}, {1, true}, {0, false}, {faces - 1, true}, {0, false}};
+  const FaceSet outside(*p.solid, Feasibility::kOutside, a);
+  ASSERT_EQ(outside.num_rows(), 3);
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_EQ(outside.first_waypoint(r), r + 1);
+    EXPECT_EQ(outside.lower(r), a[r + 1].held ? 0.0 : -constraints::kInfinity);
+    EXPECT_EQ(outside.upper(r), 0.0);
+  }
+  const Vec3 q(0.1, -0.2, 0.3);
+  EXPECT_EQ(outside.Evaluate(2, &q, false).value,
+            p.solid->face(faces - 1).Value(q));
+  const FaceSet on_surface(*p.solid, Feasibility::kOnSurface, a);
+  ASSERT_EQ(on_surface.num_rows(), 3 * faces);
+  for (int r = 0; r < on_surface.num_rows(); ++r) {
+    const int i = 1 + r / faces, m = r % faces;
+    EXPECT_EQ(on_surface.first_waypoint(r), i);
+    EXPECT_EQ(on_surface.lower(r), 0.0);
+    EXPECT_EQ(on_surface.upper(r),
+              m == a[i].face ? 0.0 : constraints::kInfinity);
+    EXPECT_EQ(on_surface.Evaluate(r, &q, false).value,
+              p.solid->face(m).Value(q));
+  }
+}
+
+// Assign makes the set that the constructor makes from the same
+// assignment: every row's waypoint, bounds, value and derivatives, bit for
+// bit, in both modes and over several reassignments of one set.
+TEST(FaceSet, AssignGivesTheSetBuiltWithTheAssignment) {
+  const Problem p = LoadPart("middle", "outside");
+  const int n = 9;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  for (const Feasibility mode :
+       {Feasibility::kOutside, Feasibility::kOnSurface}) {
+    FaceSet updated(*p.solid, mode, RandomAssignment(*p.solid, n, &rng));
+    for (int round = 0; round < 5; ++round) {
+      const search::FaceAssignment a = RandomAssignment(*p.solid, n, &rng);
+      updated.Assign(a);
+      const FaceSet built(*p.solid, mode, a);
+      ASSERT_EQ(updated.num_rows(), built.num_rows());
+      for (int r = 0; r < built.num_rows(); ++r) {
+        EXPECT_EQ(updated.first_waypoint(r), built.first_waypoint(r));
+        EXPECT_EQ(updated.lower(r), built.lower(r));
+        EXPECT_EQ(updated.upper(r), built.upper(r));
+        const Vec3 q(u(rng), u(rng), u(rng));
+        const constraints::RowEval x = updated.Evaluate(r, &q, true);
+        const constraints::RowEval y = built.Evaluate(r, &q, true);
+        EXPECT_EQ(x.value, y.value);
+        EXPECT_EQ(x.gradient, y.gradient);
+        EXPECT_EQ(x.hessian, y.hessian);
+      }
+    }
+    EXPECT_THROW(updated.Assign(RandomAssignment(*p.solid, n + 1, &rng)),
+                 std::invalid_argument);
+    search::FaceAssignment bad = RandomAssignment(*p.solid, n, &rng);
+    bad[2].face = p.solid->num_faces();
+    EXPECT_THROW(updated.Assign(bad), std::invalid_argument);
   }
 }
 
