@@ -18,6 +18,7 @@
 #include "solvers/ceres/ceres_internal.h"
 #include "solvers/ceres/cost_functions.h"
 #include "solvers/constraints/face.h"
+#include "solvers/constraints/reach.h"
 #include "solvers/registry.h"
 #include "tests/test_util.h"
 
@@ -107,6 +108,54 @@ TEST(CeresJacobians, MatchCentralDifferences) {
       }
     }
   }
+}
+
+// A two-waypoint row (ReachSet: step_max 0.2, step_min 0.05) through
+// ConstraintRowCost: its Jacobian in both parameter blocks against central
+// differences, the quotient's derivative included, on steps above, below
+// and within the bounds; zero while the robot's rows are off.
+TEST(CeresJacobians, RobotRowMatchesCentralDifferences) {
+  const constraints::ReachSet set(3, 0.2, 0.05);
+  ceres_backend::PenaltyState state;
+  state.sqrt_weight = 3.0;
+  const ceres_backend::ConstraintRowCost cost(&set, 1, 1, &state, true);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int outside = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Vec3 p0(u(rng), u(rng), u(rng));
+    const double length = 0.02 + 0.3 * (trial % 10) / 9.0;
+    const Vec3 p1 = p0 + length * Vec3(u(rng), u(rng), u(rng)).normalized();
+    double r = 0.0;
+    double jac[2][3];
+    const double* params[] = {p0.data(), p1.data()};
+    double* jacs[] = {jac[0], jac[1]};
+    ASSERT_TRUE(cost.Evaluate(params, &r, jacs));
+    if (r == 0.0) continue;
+    ++outside;
+    for (int b = 0; b < 2; ++b) {
+      for (int k = 0; k < 3; ++k) {
+        const double h = 1e-7;
+        Vec3 plus[2] = {p0, p1}, minus[2] = {p0, p1};
+        plus[b][k] += h;
+        minus[b][k] -= h;
+        double rp = 0.0, rm = 0.0;
+        const double* pp[] = {plus[0].data(), plus[1].data()};
+        const double* pm[] = {minus[0].data(), minus[1].data()};
+        ASSERT_TRUE(cost.Evaluate(pp, &rp, nullptr));
+        ASSERT_TRUE(cost.Evaluate(pm, &rm, nullptr));
+        const double fd = (rp - rm) / (2 * h);
+        EXPECT_NEAR(jac[b][k], fd, 1e-6 * (1.0 + std::abs(fd)))
+            << "trial " << trial << " block " << b << " d/dx" << k;
+      }
+    }
+    state.robot_rows = false;
+    ASSERT_TRUE(cost.Evaluate(params, &r, jacs));
+    EXPECT_EQ(r, 0.0);
+    EXPECT_EQ(Vec3(jac[1][0], jac[1][1], jac[1][2]), Vec3::Zero());
+    state.robot_rows = true;
+  }
+  EXPECT_GE(outside, 20);
 }
 
 // ---- Closed-form cylinders -------------------------------------------------
