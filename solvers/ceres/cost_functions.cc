@@ -60,8 +60,12 @@ bool ConstraintRowCost::EvaluateRows(double const* const* parameters,
     residuals[k] = 0.0;
     if (!off) {
       const constraints::RowEval e = set_->Evaluate(row, points, true);
-      const double v = constraints::RowViolation(*set_, row, e.value);
-      if (v != 0.0 || set_->lower(row) == set_->upper(row)) {
+      // An equality row's v = g - bound carries a NaN g to the residual.
+      const bool equality = set_->lower(row) == set_->upper(row);
+      const double v = equality
+                           ? e.value - set_->upper(row)
+                           : constraints::RowViolation(*set_, row, e.value);
+      if (v != 0.0 || equality) {
         const Vec g = e.gradient.template head<3 * kSpan>();
         const double n = g.norm();
         if (n < kMinFaceGradient) {
