@@ -33,22 +33,18 @@ struct PenaltyState {
   search::FaceAssignment faces;
 };
 
-// Rows first_row .. first_row + num_rows - 1 of a constraint set
-// (constraint_set.h), all reading the same waypoints, as penalty residuals,
-// one per row. With v the row's distance outside its bounds (RowViolation)
-// and n = max(|grad g|, kMinFaceGradient), r = sqrt(w) v / n: about the
-// distance in metres the waypoints must move to meet the row, so that one
-// weight serves the face and the robot's rows. The Jacobian is the exact
-// derivative of that quotient, grad g / n - v H grad g / n^3 (zero below
-// the floor, where the direction is undefined). An inequality row is a
-// hinge, zero inside its bounds; an equality row is two-sided, which gives
-// Gauss-Newton the curvature a hinge lacks on its flat side: the face set's
-// held waypoints (outside: r = sqrt(w) phi_a pulls them onto face a from
-// either side; a pure hinge makes LM alternate between stepping deep inside
-// and rejecting the step; Continue releases those the penalty pulls in from
-// outside) and assigned faces (on_surface, with kAtLeast guards on the
-// others). Parameter blocks: the rows' span of waypoints. A robot row
-// (`robot`) is zero while PenaltyState::robot_rows is false.
+// Rows first_row .. first_row + num_rows - 1 of a constraint set, all on
+// the same waypoints (the parameter blocks), as penalty residuals. With v a
+// row's distance outside its bounds and n = max(|grad g|, kMinFaceGradient),
+// r = sqrt(w) v / n, about the metres the waypoints must move, so that one
+// weight serves every set; its Jacobian is the exact derivative of the
+// quotient, grad g / n - v H grad g / n^3 (zero below the floor). An
+// inequality row is a hinge, zero inside its bounds. An equality row is
+// two-sided: the face set's held waypoints and assigned faces, where a hinge
+// would give Gauss-Newton no curvature on its flat side (LM then alternates
+// between stepping deep inside and rejecting the step); Continue releases
+// held waypoints the penalty pulls in from outside. A `robot` row is zero
+// while PenaltyState::robot_rows is false.
 class ConstraintRowCost final : public ceres::CostFunction {
  public:
   ConstraintRowCost(const constraints::ConstraintSet* set, int first_row,

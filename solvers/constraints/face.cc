@@ -7,47 +7,25 @@ namespace bladepath::constraints {
 
 namespace {
 
-// Rows per free waypoint of an assignment's rows.
-int RowsPerWaypoint(const Solid& solid, Feasibility feasibility) {
-  return feasibility == Feasibility::kOnSurface ? solid.num_faces() : 1;
-}
-
-// The rows FaceSet(solid, feasibility, faces) holds, written from `row` on
-// (room for AssignedCount of them).
-void WriteAssignedRows(const Solid& solid, Feasibility feasibility,
-                       const search::FaceAssignment& faces, FaceRow* row) {
-  const int per_waypoint = RowsPerWaypoint(solid, feasibility);
+// The rows of FaceSet(solid, feasibility, faces).
+std::vector<FaceRow> AssignedRows(const Solid& solid, Feasibility feasibility,
+                                  const search::FaceAssignment& faces) {
+  using Kind = FaceRow::Kind;
+  std::vector<FaceRow> rows;
   for (size_t i = 1; i + 1 < faces.size(); ++i) {
-    const int w = static_cast<int>(i);
-    const int assigned = faces[i].face;
+    const int w = static_cast<int>(i), assigned = faces[i].face;
     if (assigned < 0 || assigned >= solid.num_faces()) {
       throw std::invalid_argument("FaceSet: bad assigned face");
     }
     if (feasibility == Feasibility::kOutside) {
-      *row++ = {w, assigned,
-                faces[i].held ? FaceRow::Kind::kEqual : FaceRow::Kind::kAtMost};
+      rows.push_back(
+          {w, assigned, faces[i].held ? Kind::kEqual : Kind::kAtMost});
       continue;
     }
-    for (int m = 0; m < per_waypoint; ++m) {
-      *row++ = {
-          w, m,
-          m == assigned ? FaceRow::Kind::kEqual : FaceRow::Kind::kAtLeast};
+    for (int m = 0; m < solid.num_faces(); ++m) {
+      rows.push_back({w, m, m == assigned ? Kind::kEqual : Kind::kAtLeast});
     }
   }
-}
-
-size_t AssignedCount(const Solid& solid, Feasibility feasibility,
-                     const search::FaceAssignment& faces) {
-  return faces.size() < 2
-             ? 0
-             : (faces.size() - 2) *
-                   static_cast<size_t>(RowsPerWaypoint(solid, feasibility));
-}
-
-std::vector<FaceRow> AssignedRows(const Solid& solid, Feasibility feasibility,
-                                  const search::FaceAssignment& faces) {
-  std::vector<FaceRow> rows(AssignedCount(solid, feasibility, faces));
-  WriteAssignedRows(solid, feasibility, faces, rows.data());
   return rows;
 }
 
@@ -68,10 +46,11 @@ FaceSet::FaceSet(const Solid& solid, Feasibility feasibility,
     : FaceSet(solid, feasibility, AssignedRows(solid, feasibility, faces)) {}
 
 void FaceSet::Assign(const search::FaceAssignment& faces) {
-  if (AssignedCount(*solid_, feasibility_, faces) != rows_.size()) {
+  std::vector<FaceRow> rows = AssignedRows(*solid_, feasibility_, faces);
+  if (rows.size() != rows_.size()) {
     throw std::invalid_argument("FaceSet::Assign: another number of rows");
   }
-  WriteAssignedRows(*solid_, feasibility_, faces, rows_.data());
+  rows_ = std::move(rows);
 }
 
 std::string FaceSet::metric() const {
