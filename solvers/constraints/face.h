@@ -30,8 +30,8 @@ class FaceSet final : public ConstraintSet {
  public:
   FaceSet(const Solid& solid, Feasibility feasibility,
           std::vector<FaceRow> rows);
-  // The rows of `faces` with every face guarded, for a solver that keeps
-  // one problem while the assignment changes (Ceres's continuation): outside,
+  // The rows of the assignment `faces`, for a solver that keeps one problem
+  // while the assignment changes (Ceres's continuation): outside,
   // one row per free waypoint on its face, kEqual if held, else kAtMost;
   // on_surface, a row per face of the solid at each free waypoint, in face
   // order, kEqual on the assigned face and kAtLeast on the others. Entries
