@@ -17,6 +17,8 @@
 #include "problems/problem.h"
 #include "solvers/ceres/ceres_internal.h"
 #include "solvers/ceres/cost_functions.h"
+#include "solvers/constraints/face.h"
+#include "solvers/constraints/reach.h"
 #include "solvers/registry.h"
 #include "tests/test_util.h"
 
@@ -42,9 +44,11 @@ Vec3 EnergyGradient(const Path& path, int i) {
 // ---- Analytic Jacobians
 // ------------------------------------------------------
 
-// Central differences of every residual of the feasibility and energy cost
-// functions at points spread over each default part's box (either side of
-// every face, both activity states).
+// Central differences of every residual of the face set's rows read by
+// ConstraintRowCost (outside: kAtMost or kEqual on the assigned face;
+// on_surface: kEqual on it, kAtLeast on the others) and of the energy cost,
+// at points spread over each default part's box (either side of every face,
+// every face assigned, both activity states).
 TEST(CeresJacobians, MatchCentralDifferences) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -59,20 +63,25 @@ TEST(CeresJacobians, MatchCentralDifferences) {
     t.faces = Eigen::VectorXd::Constant(solid.num_faces(), 0.2);
     ceres_backend::PenaltyState state;
     state.sqrt_weight = 7.0;
-    state.faces.assign(1, {0, false});
+    state.faces.assign(3, {0, false});  // waypoint 1 between fixed ends
+    constraints::FaceSet outside(solid, Feasibility::kOutside, state.faces);
+    constraints::FaceSet on_surface(solid, Feasibility::kOnSurface,
+                                    state.faces);
     std::vector<std::unique_ptr<ceres::CostFunction>> costs;
-    costs.push_back(
-        std::make_unique<ceres_backend::OutsideCost>(&solid, &state, 0));
-    costs.push_back(
-        std::make_unique<ceres_backend::OnSurfaceCost>(&solid, &state, 0));
+    costs.push_back(std::make_unique<ceres_backend::ConstraintRowCost>(
+        &outside, 0, outside.num_rows(), &state, false));
+    costs.push_back(std::make_unique<ceres_backend::ConstraintRowCost>(
+        &on_surface, 0, on_surface.num_rows(), &state, false));
     costs.push_back(
         std::make_unique<ceres_backend::NetworkPenaltyCost>(&network, &t));
     for (int trial = 0; trial < 60; ++trial) {
       const Vec3 p =
           box.min - 0.2 * (box.max - box.min) +
           1.4 * Vec3(u(rng), u(rng), u(rng)).cwiseProduct(box.max - box.min);
-      state.faces[0].face = trial % solid.num_faces();
-      state.faces[0].held = trial % 2 == 1;
+      state.faces[1].face = trial % solid.num_faces();
+      state.faces[1].held = trial % 2 == 1;
+      outside.Assign(state.faces);
+      on_surface.Assign(state.faces);
       for (const auto& cost : costs) {
         const int m = cost->num_residuals();
         std::vector<double> r(m), jac(3 * m), rp(m), rm(m);
@@ -99,6 +108,54 @@ TEST(CeresJacobians, MatchCentralDifferences) {
       }
     }
   }
+}
+
+// A two-waypoint row (ReachSet: step_max 0.2, step_min 0.05) through
+// ConstraintRowCost: its Jacobian in both parameter blocks against central
+// differences, the quotient's derivative included, on steps above, below
+// and within the bounds; zero while the robot's rows are off.
+TEST(CeresJacobians, RobotRowMatchesCentralDifferences) {
+  const constraints::ReachSet set(3, 0.2, 0.05);
+  ceres_backend::PenaltyState state;
+  state.sqrt_weight = 3.0;
+  const ceres_backend::ConstraintRowCost cost(&set, 1, 1, &state, true);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int outside = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Vec3 p0(u(rng), u(rng), u(rng));
+    const double length = 0.02 + 0.3 * (trial % 10) / 9.0;
+    const Vec3 p1 = p0 + length * Vec3(u(rng), u(rng), u(rng)).normalized();
+    double r = 0.0;
+    double jac[2][3];
+    const double* params[] = {p0.data(), p1.data()};
+    double* jacs[] = {jac[0], jac[1]};
+    ASSERT_TRUE(cost.Evaluate(params, &r, jacs));
+    if (r == 0.0) continue;
+    ++outside;
+    for (int b = 0; b < 2; ++b) {
+      for (int k = 0; k < 3; ++k) {
+        const double h = 1e-7;
+        Vec3 plus[2] = {p0, p1}, minus[2] = {p0, p1};
+        plus[b][k] += h;
+        minus[b][k] -= h;
+        double rp = 0.0, rm = 0.0;
+        const double* pp[] = {plus[0].data(), plus[1].data()};
+        const double* pm[] = {minus[0].data(), minus[1].data()};
+        ASSERT_TRUE(cost.Evaluate(pp, &rp, nullptr));
+        ASSERT_TRUE(cost.Evaluate(pm, &rm, nullptr));
+        const double fd = (rp - rm) / (2 * h);
+        EXPECT_NEAR(jac[b][k], fd, 1e-6 * (1.0 + std::abs(fd)))
+            << "trial " << trial << " block " << b << " d/dx" << k;
+      }
+    }
+    state.robot_rows = false;
+    ASSERT_TRUE(cost.Evaluate(params, &r, jacs));
+    EXPECT_EQ(r, 0.0);
+    EXPECT_EQ(Vec3(jac[1][0], jac[1][1], jac[1][2]), Vec3::Zero());
+    state.robot_rows = true;
+  }
+  EXPECT_GE(outside, 20);
 }
 
 // ---- Closed-form cylinders -------------------------------------------------
@@ -195,9 +252,7 @@ void ExpectStationary(const Problem& problem, const Path& path,
     int face = -1;
     int faces_through = 0;
     for (int m = 0; m < solid.num_faces(); ++m) {
-      const ceres_backend::NormalisedValue v =
-          ceres_backend::Normalised(solid.face(m), p);
-      if (std::abs(v.phi) < 1e-7) {
+      if (std::abs(SignedDistanceEstimate(solid.face(m), p)) < 1e-7) {
         face = m;
         ++faces_through;
       }
