@@ -6,6 +6,7 @@
 #include <queue>
 
 #include "problems/certify/ball.h"
+#include "problems/certify/chain.h"
 #include "problems/certify/polish.h"
 #include "problems/certify/range.h"
 #include "problems/metrics.h"
@@ -31,9 +32,10 @@ struct Pending {
   Eigen::VectorXd lambda;
   double shift;
   double bound;
-  // Warm start for the newly fixed waypoint's multiplier (the proof above
-  // keeps 0 there): the KKT estimate where the incumbent lies on its face.
-  double warm_new = 0.0;
+  // Warm starts for the newly fixed waypoints' multipliers (the proof
+  // above keeps 0 there): the KKT estimate where the incumbent lies on the
+  // face.
+  std::vector<std::pair<int, double>> warm_new;
   bool operator<(const Pending& o) const { return bound > o.bound; }
 };
 
@@ -216,7 +218,7 @@ BranchBoundResult BranchAndBound(const Problem& problem,
                      Eigen::VectorXd::Zero(m),
                      0.0,
                      -std::numeric_limits<double>::infinity(),
-                     0.0});
+                     {}});
   bool stuck = false;
   std::string stuck_reason;
   auto close_as_parent = [&](const Pending& p) {
@@ -237,6 +239,20 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     const Pending cur = queue.top();
     queue.pop();
     ++res.nodes;
+    // The incumbent's own multipliers (KKT least squares) for the node's
+    // assignment: where the incumbent is the node's optimum they sit at
+    // the dual optimum to round-off, and one verification (banded, O(N))
+    // proves what the dual ascent (dense in the assigned waypoints) would.
+    if (options.incumbent_proof && cur.cuts.empty() &&
+        res.best_path.rows() == problem.num_waypoints) {
+      const Eigen::VectorXd kkt = KktMultipliers(qp, cur.sigma, res.best_path);
+      const SoundBound s = VerifyBound(qp, cur.sigma, kkt);
+      if (s.valid && s.bound >= threshold()) {
+        res.leaves.push_back(
+            Leaf{cur.node, cur.sigma, cur.cuts, kkt, s.shift, s.bound});
+        continue;
+      }
+    }
     // First a dual solve that may stop once pruning is out of reach; where
     // that leaves nothing to branch on, a full one.
     Leaf proof;
@@ -248,10 +264,11 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     Eigen::VectorXd warm;
     if (cur.cuts.empty()) {
       warm = cur.lambda;
-      if (cur.node > 0) warm[res.tree[cur.node].waypoint] = cur.warm_new;
+      for (const auto& [w, l] : cur.warm_new) warm[w] = l;
     }
     Eigen::VectorXd last_lambda;
     Path last_minimiser;
+    std::vector<int> violators;
     for (const bool early : {true, false}) {
       DualOptions dopt;
       dopt.stop_above = threshold();
@@ -312,10 +329,13 @@ BranchBoundResult BranchAndBound(const Problem& problem,
         break;
       }
       // Branch on the free unassigned waypoint deepest in violation.
-      double worst = 1e-12 * size;
+      const double least = 1e-12 * size;
+      double worst = least;
+      violators.clear();
       for (int i = 0; i < m; ++i) {
         if (cur.sigma[i] >= 0) continue;
         const double v = Violation(problem, r.minimiser.row(i + 1).transpose());
+        if (v > least) violators.push_back(i);
         if (v > worst) {
           worst = v;
           branch = i;
@@ -384,7 +404,7 @@ BranchBoundResult BranchAndBound(const Problem& problem,
             TreeNode{at.node, split.waypoint, -1, -1, {}, false, {}});
         res.tree[at.node].children.push_back(id);
         Pending child{id,          at.sigma,    at.cuts, proof.lambda,
-                      proof.shift, proof.bound, 0.0};
+                      proof.shift, proof.bound, {}};
         child.cuts.push_back(Cut{split.waypoint, split.a,
                                  side == 0 ? split.lo : split.at,
                                  side == 0 ? split.at : split.hi});
@@ -394,20 +414,42 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       }
       continue;
     }
-    res.tree[cur.node].branch = branch;
+    // Every violating waypoint whose children all close by their balls
+    // but one is fixed before the next dual solve (chain.h): with one face,
+    // all of them. Their multipliers in the node's proof are 0 already.
+    Assignment sigma = cur.sigma;
+    std::vector<int> fixed;
+    int at_node = cur.node;
+    if (options.batch) {
+      at_node = AppendChain(qp, violators, threshold(), cur.node, &sigma,
+                            &fixed, &res.tree, &res.leaves);
+      if (at_node < 0) continue;  // every path of the node is above U
+    }
+    std::vector<std::pair<int, double>> warm_fixed;
+    for (const int w : fixed) {
+      warm_fixed.emplace_back(
+          w, KktEstimate(qp, res.best_path, w, sigma[w], size));
+    }
+    if (sigma[branch] >= 0) {
+      queue.push(Pending{at_node, sigma, cur.cuts, proof.lambda, proof.shift,
+                         proof.bound, warm_fixed});
+      continue;
+    }
+    res.tree[at_node].branch = branch;
     for (int f = 0; f < faces; ++f) {
       const int id = static_cast<int>(res.tree.size());
-      res.tree.push_back(TreeNode{cur.node, branch, f, -1, {}, false, {}});
-      res.tree[cur.node].children.push_back(id);
-      Pending child{id,          cur.sigma,   cur.cuts, proof.lambda,
-                    proof.shift, proof.bound, 0.0};
+      res.tree.push_back(TreeNode{at_node, branch, f, -1, {}, false, {}});
+      res.tree[at_node].children.push_back(id);
+      Pending child{id,          sigma,       cur.cuts,  proof.lambda,
+                    proof.shift, proof.bound, warm_fixed};
       child.sigma[branch] = f;
       child.lambda[branch] = 0.0;
-      child.warm_new = KktEstimate(qp, res.best_path, branch, f, size);
+      child.warm_new.emplace_back(
+          branch, KktEstimate(qp, res.best_path, branch, f, size));
       const double energy = threshold();
       if (BallExcludes(qp, branch, f, energy)) {
-        res.leaves.push_back(Leaf{id, child.sigma, child.cuts,
-                                  Eigen::VectorXd(), 0.0, energy, branch});
+        res.leaves.push_back(
+            Leaf{id, {}, {}, Eigen::VectorXd(), 0.0, energy, branch});
         continue;
       }
       queue.push(std::move(child));

@@ -27,6 +27,12 @@ struct BranchBoundOptions {
   // Range splits from a node's own Lagrangian (range.h) before each
   // spatial split.
   bool ranges = true;
+  // Fix every violating waypoint whose children all close by their balls
+  // but one before the next dual solve (chain.h), not one per node.
+  bool batch = true;
+  // Try the incumbent's KKT multipliers for a node's assignment (one
+  // verification) before its dual ascent.
+  bool incumbent_proof = true;
 };
 
 // One node of the proof tree. The root constrains no waypoint; every other
@@ -52,7 +58,8 @@ struct TreeNode {
 // A leaf's proof: the dual bound of its assignment at these multipliers,
 // verified with this shift (VerifyBound); or, with ball_waypoint >= 0, the
 // Cauchy-Schwarz ball of that waypoint at energy `bound` missing its face
-// (BallExcludes).
+// (BallExcludes); a ball leaf's assignment is its node's in the tree, and
+// its sigma and cuts are left empty (a chain of N waypoints has 2N).
 struct Leaf {
   int node = 0;
   Assignment sigma;
