@@ -1,5 +1,6 @@
 #include "problems/certify/check.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -69,12 +70,36 @@ double Check(const nlohmann::json& c, int* leaf_count) {
   const int faces = static_cast<int>(qp.faces.size());
 
   // Tree: parents precede children; assignments and cuts follow from the
-  // root.
+  // root. Each node keeps only what it adds (a face at a waypoint, or a
+  // cut), and a node's assignment and cuts are gathered up its ancestors
+  // where needed: a chain of N nodes would otherwise hold N assignments.
   const nlohmann::json& tree = Field(c, "tree", "certificate");
   if (!tree.is_array() || tree.empty()) throw Reject{"tree: empty"};
   const int count = static_cast<int>(tree.size());
-  std::vector<Assignment> sigma(count);
-  std::vector<std::vector<Cut>> cuts(count);
+  std::vector<int> parent_of(count, -1), fix_w(count, -1), fix_f(count, -1);
+  std::vector<bool> has_cut(count, false);
+  std::vector<Cut> cut_of(count);
+  const auto face_at = [&](int k, int w) {
+    for (; k > 0; k = parent_of[k]) {
+      if (fix_f[k] >= 0 && fix_w[k] == w) return fix_f[k];
+    }
+    return -1;
+  };
+  const auto assignment_of = [&](int k) {
+    Assignment sigma(m, -1);
+    for (; k > 0; k = parent_of[k]) {
+      if (fix_f[k] >= 0) sigma[fix_w[k]] = fix_f[k];
+    }
+    return sigma;
+  };
+  const auto cuts_of = [&](int k) {
+    std::vector<Cut> cuts;
+    for (; k > 0; k = parent_of[k]) {
+      if (has_cut[k]) cuts.push_back(cut_of[k]);
+    }
+    std::reverse(cuts.begin(), cuts.end());  // in the order of ancestors
+    return cuts;
+  };
   std::vector<int> branch(count, -1);
   std::vector<std::vector<int>> children(count);
   std::vector<bool> spatial(count, false);
@@ -118,7 +143,6 @@ double Check(const nlohmann::json& c, int* leaf_count) {
     }
     if (k == 0) {
       if (parent != -1) throw Reject{"tree[0]: the root has no parent"};
-      sigma[0] = Assignment(m, -1);
       continue;
     }
     if (parent < 0 || parent >= k) throw Reject{where + ": bad parent"};
@@ -127,8 +151,7 @@ double Check(const nlohmann::json& c, int* leaf_count) {
     if (branch[parent] != w) {
       throw Reject{where + ": fixes a waypoint its parent does not branch"};
     }
-    sigma[k] = sigma[parent];
-    cuts[k] = cuts[parent];
+    parent_of[k] = static_cast<int>(parent);
     if (range[parent]) {
       // Children: a.p <= lo, the slab [lo, hi], a.p >= hi.
       const std::vector<int>& sib = children[parent];
@@ -140,7 +163,8 @@ double Check(const nlohmann::json& c, int* leaf_count) {
         throw Reject{where + ": not one of its range parent's three parts"};
       }
       const SpatialSplit& s = split[parent];
-      cuts[k].push_back(Cut{s.waypoint, s.a, s.lo, s.hi, side});
+      has_cut[k] = true;
+      cut_of[k] = Cut{s.waypoint, s.a, s.lo, s.hi, side};
       continue;
     }
     if (spatial[parent]) {
@@ -153,15 +177,19 @@ double Check(const nlohmann::json& c, int* leaf_count) {
         throw Reject{where + ": not one of its split parent's two slabs"};
       }
       const SpatialSplit& s = split[parent];
-      cuts[k].push_back(Cut{s.waypoint, s.a, side == 0 ? s.lo : s.at,
-                            side == 0 ? s.at : s.hi});
+      has_cut[k] = true;
+      cut_of[k] = Cut{s.waypoint, s.a, side == 0 ? s.lo : s.at,
+                      side == 0 ? s.at : s.hi};
       continue;
     }
     if (w < 0 || w >= m || f < 0 || f >= faces) {
       throw Reject{where + ": waypoint or face out of range"};
     }
-    if (sigma[k][w] != -1) throw Reject{where + ": waypoint fixed twice"};
-    sigma[k][w] = static_cast<int>(f);
+    if (face_at(static_cast<int>(parent), static_cast<int>(w)) != -1) {
+      throw Reject{where + ": waypoint fixed twice"};
+    }
+    fix_w[k] = static_cast<int>(w);
+    fix_f[k] = static_cast<int>(f);
   }
   // Coverage: a branched node's children are exactly one per face; a split
   // node's two slabs cover the range its cuts or its ball give.
@@ -206,7 +234,7 @@ double Check(const nlohmann::json& c, int* leaf_count) {
       double lo, hi;
       const bool range =
           s.from_ball ? BallRange(qp, s.waypoint, s.a, s.range_energy, &lo, &hi)
-                      : CutRange(cuts[k], s.waypoint, s.a, &lo, &hi);
+                      : CutRange(cuts_of(k), s.waypoint, s.a, &lo, &hi);
       if (!range || !(s.lo <= lo && hi <= s.hi)) {
         throw Reject{where + ": the split's slabs do not cover its range"};
       }
@@ -221,7 +249,8 @@ double Check(const nlohmann::json& c, int* leaf_count) {
     }
     std::vector<bool> seen(faces, false);
     for (int ch : children[k]) {
-      const int f = sigma[ch][branch[k]];
+      // A face child fixes its parent's branch (checked above).
+      const int f = fix_f[ch];
       if (seen[f]) throw Reject{where + ": a face twice among its children"};
       seen[f] = true;
     }
@@ -242,8 +271,10 @@ double Check(const nlohmann::json& c, int* leaf_count) {
       if (leaf.at("kind") != "ball") throw Reject{where + ": unknown kind"};
       const long long w = Int(leaf, "waypoint", where);
       const double energy = Real(Field(leaf, "bound", where), where + ".bound");
-      if (w < 0 || w >= m || sigma[node][w] < 0 ||
-          !BallExcludes(qp, static_cast<int>(w), sigma[node][w], energy)) {
+      const int face = w < 0 || w >= m ? -1
+                                       : face_at(static_cast<int>(node),
+                                                 static_cast<int>(w));
+      if (face < 0 || !BallExcludes(qp, static_cast<int>(w), face, energy)) {
         throw Reject{where + ": the ball does not exclude its face"};
       }
       lower = std::min(lower, energy);
@@ -255,7 +286,8 @@ double Check(const nlohmann::json& c, int* leaf_count) {
         static_cast<int>(mult.size()) != m) {
       throw Reject{where + ": faces and multipliers need one per waypoint"};
     }
-    const std::vector<Cut>& node_cuts = cuts[node];
+    const std::vector<Cut> node_cuts = cuts_of(static_cast<int>(node));
+    const Assignment sigma = assignment_of(static_cast<int>(node));
     const int k_cuts = static_cast<int>(node_cuts.size());
     const nlohmann::json& cut_mult = Field(leaf, "cut_multipliers", where);
     if (!cut_mult.is_array() || static_cast<int>(cut_mult.size()) != k_cuts) {
@@ -263,7 +295,7 @@ double Check(const nlohmann::json& c, int* leaf_count) {
     }
     Eigen::VectorXd lambda(m + k_cuts);
     for (int i = 0; i < m; ++i) {
-      if (!f[i].is_number_integer() || f[i].get<int>() != sigma[node][i]) {
+      if (!f[i].is_number_integer() || f[i].get<int>() != sigma[i]) {
         throw Reject{where + ": faces differ from the tree's assignment"};
       }
       lambda[i] = Real(mult[i], where + ".multipliers");
@@ -273,7 +305,7 @@ double Check(const nlohmann::json& c, int* leaf_count) {
     }
     const double shift = Real(Field(leaf, "shift", where), where + ".shift");
     const double claimed = Real(Field(leaf, "bound", where), where + ".bound");
-    const SoundBound s = VerifyBound(qp, sigma[node], node_cuts, lambda, shift);
+    const SoundBound s = VerifyBound(qp, sigma, node_cuts, lambda, shift);
     if (!s.valid) throw Reject{where + ": " + s.reason};
     // The recorded bound is what these multipliers prove: a changed
     // multiplier shows (a proof that happens to be stronger is not the

@@ -69,8 +69,10 @@ void PathEnergyLength(const Path& path, double* energy, double* length) {
 constexpr double kQuickGap = 1e-12;
 constexpr int kMaxNewton = 100;
 
+// Without `ascent` (large N: the ascent's Newton system is dense in the
+// waypoints) only the quick proof counts, and only for a feasible path.
 SoundBound AssignmentBound(const QuadricPath& qp, const Assignment& sigma,
-                           const Path& path, double violation) {
+                           const Path& path, double violation, bool ascent) {
   const Eigen::VectorXd kkt = KktMultipliers(qp, sigma, path);
   const SoundBound quick = VerifyBound(qp, sigma, kkt);
   double energy, length;
@@ -78,6 +80,15 @@ SoundBound AssignmentBound(const QuadricPath& qp, const Assignment& sigma,
   const bool feasible = 4.0 * length * violation <= kQuickGap * energy;
   if (quick.valid && feasible && quick.bound >= energy * (1.0 - kQuickGap)) {
     return quick;
+  }
+  // Without the ascent the proof of a path feasible at the project's
+  // tolerance (1e-9 m) counts however tight it is: at N = 5000 the
+  // optimum's own proof is 4.8e-12 of E below the closed form.
+  if (!ascent && quick.valid && violation <= 1e-9) return quick;
+  if (!ascent) {
+    SoundBound none;
+    none.reason = "the path is not feasible or its multipliers prove nothing";
+    return none;
   }
   // The ascent from these multipliers reaches its round-off floor within
   // about 80 steps on the parts; where it then stalls, the rest of its
@@ -106,14 +117,18 @@ ResultBound BoundFromPath(const Problem& problem, const Path& path,
     return out;
   }
   if (!ToQuadricPath(problem, &qp, &out.reason)) return out;
-  if (num_free > options.max_free_dual) {
-    out.reason = "more than " + std::to_string(options.max_free_dual) +
-                 " free waypoints";
-    return out;
-  }
+  // Above max_free_dual only the path's own multipliers are verified (one
+  // banded factorisation, O(N)).
+  const bool ascent = num_free <= options.max_free_dual;
   double violation;
   const Assignment sigma = PathAssignment(problem, path, &violation);
-  const SoundBound sound = AssignmentBound(qp, sigma, path, violation);
+  const SoundBound sound = AssignmentBound(qp, sigma, path, violation, ascent);
+  if (!ascent && !sound.valid) {
+    out.reason = "more than " + std::to_string(options.max_free_dual) +
+                 " free waypoints, and the path's own multipliers gave no "
+                 "proof";
+    return out;
+  }
   out.nodes = 1;
   if (sound.valid) {
     // Every other assignment moves some waypoint i onto another face m; if

@@ -84,6 +84,36 @@ TEST(CertifyQuick, OptimumGivesTheClosedForm) {
   }
 }
 
+// Above ResultBoundOptions::max_free_dual (no dual ascent) the optimum's
+// own multipliers still prove the closed form; a path inside or noisy
+// gets no bound above the optimum.
+TEST(CertifyQuick, LargeNOptimumGivesTheClosedForm) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (const char* mode : {"outside", "on_surface"}) {
+    for (int n : {1000, 5000}) {
+      const double dtheta = 0.75 * M_PI;
+      const Problem p =
+          ParseProblem(CylinderProblemJson(0.95, dtheta, 2.0, n, mode));
+      const double e = CylinderOptimalEnergy(0.95, dtheta, 2.0, n);
+      const ResultBound b = BoundFromPath(p, Helix(p, 0.95, dtheta, 0.95));
+      EXPECT_EQ(b.method, "assignment_dual") << mode << " " << n << b.reason;
+      EXPECT_LE(b.lower_bound, e * (1 + 1e-15)) << mode << " " << n;
+      EXPECT_GT(b.lower_bound, e * (1 - 1e-10)) << mode << " " << n;
+      for (double scale : {1 - 1e-9, 1 - 1e-6}) {
+        Path inside = Helix(p, 0.95, dtheta, 0.95 * scale);
+        EXPECT_LE(BoundFromPath(p, inside).lower_bound, e * (1 + 1e-15))
+            << mode << " " << n << " radius x " << scale;
+        for (int i = 1; i + 1 < inside.rows(); ++i) {
+          for (int c = 0; c < 3; ++c) inside(i, c) += 1e-7 * noise(rng);
+        }
+        EXPECT_LE(BoundFromPath(p, inside).lower_bound, e * (1 + 1e-15))
+            << mode << " " << n << " noisy, radius x " << scale;
+      }
+    }
+  }
+}
+
 // A path inside the solid has less energy than the optimum: a bound near
 // its own energy is not tight, so the quick bound must not stop there.
 // The bound of such a path is still the optimum's (the dual optimum of the
