@@ -1,5 +1,6 @@
 #include "problems/certify/branch_bound.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -22,6 +23,9 @@ constexpr double kFeasibleTol = 1e-9;
 // cones it often ran to its 400-step limit for a gain of 1e-9 relative),
 // and a node's cost is its steps.
 constexpr int kFullAscentSteps = 25;
+
+// The longest chain (chain.h) whose end the incumbent does not close.
+constexpr int kChainLimit = 1;
 
 struct Pending {
   int node;
@@ -210,6 +214,27 @@ BranchBoundResult BranchAndBound(const Problem& problem,
   };
   const double size = problem.Size();
 
+  // The incumbent's own multipliers (KKT least squares) for an assignment:
+  // where the incumbent is its optimum they sit at the dual optimum to
+  // round-off, and one verification (banded, O(N)) proves what the dual
+  // ascent (dense in the assigned waypoints) would.
+  auto IncumbentCloses = [&](const Assignment& sigma,
+                             const std::vector<Cut>& cuts,
+                             Leaf* leaf = nullptr) {
+    if (!options.incumbent_proof || !cuts.empty() ||
+        res.best_path.rows() != problem.num_waypoints) {
+      return false;
+    }
+    // Outside, KktMultipliers keeps every multiplier at 1e-9 or more (for
+    // the barrier); at large N those alone can break H > 0 (10 000
+    // waypoints on a thin cone's tip), so they count as 0 here.
+    Eigen::VectorXd kkt = KktMultipliers(qp, sigma, res.best_path);
+    if (!qp.on_surface) kkt = (kkt.array() > 1e-9).select(kkt, 0.0);
+    const SoundBound s = VerifyBound(qp, sigma, kkt);
+    if (!s.valid || !(s.bound >= threshold())) return false;
+    if (leaf) *leaf = Leaf{0, sigma, cuts, kkt, s.shift, s.bound};
+    return true;
+  };
   std::priority_queue<Pending> queue;
   res.tree.push_back(TreeNode{});
   queue.push(Pending{0,
@@ -243,15 +268,15 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     // assignment: where the incumbent is the node's optimum they sit at
     // the dual optimum to round-off, and one verification (banded, O(N))
     // proves what the dual ascent (dense in the assigned waypoints) would.
-    if (options.incumbent_proof && cur.cuts.empty() &&
-        res.best_path.rows() == problem.num_waypoints) {
-      const Eigen::VectorXd kkt = KktMultipliers(qp, cur.sigma, res.best_path);
-      const SoundBound s = VerifyBound(qp, cur.sigma, kkt);
-      if (s.valid && s.bound >= threshold()) {
-        res.leaves.push_back(
-            Leaf{cur.node, cur.sigma, cur.cuts, kkt, s.shift, s.bound});
-        continue;
-      }
+    // At a chain's end (two or more waypoints newly fixed) the incumbent's
+    // multipliers come first; elsewhere they rarely close a node, and a
+    // verification costs about a Newton step.
+    Leaf by_incumbent;
+    if (cur.warm_new.size() > 1 &&
+        IncumbentCloses(cur.sigma, cur.cuts, &by_incumbent)) {
+      by_incumbent.node = cur.node;
+      res.leaves.push_back(by_incumbent);
+      continue;
     }
     // First a dual solve that may stop once pruning is out of reach; where
     // that leaves nothing to branch on, a full one.
@@ -268,7 +293,7 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     }
     Eigen::VectorXd last_lambda;
     Path last_minimiser;
-    std::vector<int> violators;
+    std::vector<std::pair<double, int>> violators;  // depth, waypoint
     for (const bool early : {true, false}) {
       DualOptions dopt;
       dopt.stop_above = threshold();
@@ -335,7 +360,7 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       for (int i = 0; i < m; ++i) {
         if (cur.sigma[i] >= 0) continue;
         const double v = Violation(problem, r.minimiser.row(i + 1).transpose());
-        if (v > least) violators.push_back(i);
+        if (v > least) violators.emplace_back(v, i);
         if (v > worst) {
           worst = v;
           branch = i;
@@ -417,18 +442,40 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     // Every violating waypoint whose children all close by their balls
     // but one is fixed before the next dual solve (chain.h): with one face,
     // all of them. Their multipliers in the node's proof are 0 already.
+    // A chain longer than kChainLimit is kept whole only where the
+    // incumbent's multipliers prove its end closed (a cylinder's wrap):
+    // elsewhere most of those waypoints end off their faces (a thin cone's
+    // tip, where 47 of 10 000 are branched on), and the ascent's Newton
+    // system is dense in the assigned waypoints.
     Assignment sigma = cur.sigma;
-    std::vector<int> fixed;
+    std::vector<ChainLink> links;
     int at_node = cur.node;
     if (options.batch) {
-      at_node = AppendChain(qp, violators, threshold(), cur.node, &sigma,
-                            &fixed, &res.tree, &res.leaves);
+      std::sort(violators.begin(), violators.end(),
+                [](const auto& a, const auto& b) { return a.first > b.first; });
+      std::vector<int> order;
+      for (const auto& v : violators) order.push_back(v.second);
+      // Only where the deepest waypoint itself has one open face: planning
+      // tests every violating waypoint's balls, which on the cambered
+      // sections (several faces within reach) costs more than the few
+      // nodes a chain saves.
+      if (!PlanChain(qp, {branch}, threshold(), sigma).empty()) {
+        links = PlanChain(qp, order, threshold(), sigma);
+      }
+      if (static_cast<int>(links.size()) > kChainLimit &&
+          links.back().face >= 0) {
+        Assignment end = sigma;
+        for (const ChainLink& l : links) end[l.waypoint] = l.face;
+        if (!IncumbentCloses(end, cur.cuts)) links.resize(kChainLimit);
+      }
+      at_node = AppendChain(qp, links, threshold(), cur.node, &sigma, &res.tree,
+                            &res.leaves);
       if (at_node < 0) continue;  // every path of the node is above U
     }
     std::vector<std::pair<int, double>> warm_fixed;
-    for (const int w : fixed) {
+    for (const ChainLink& l : links) {
       warm_fixed.emplace_back(
-          w, KktEstimate(qp, res.best_path, w, sigma[w], size));
+          l.waypoint, KktEstimate(qp, res.best_path, l.waypoint, l.face, size));
     }
     if (sigma[branch] >= 0) {
       queue.push(Pending{at_node, sigma, cur.cuts, proof.lambda, proof.shift,

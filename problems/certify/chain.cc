@@ -4,36 +4,48 @@
 
 namespace bladepath::certify {
 
-int AppendChain(const QuadricPath& qp, const std::vector<int>& candidates,
-                double energy, int node, Assignment* sigma,
-                std::vector<int>* fixed, std::vector<TreeNode>* tree,
-                std::vector<Leaf>* leaves) {
+std::vector<ChainLink> PlanChain(const QuadricPath& qp,
+                                 const std::vector<int>& candidates,
+                                 double energy, const Assignment& sigma) {
   const int faces = static_cast<int>(qp.faces.size());
-  std::vector<bool> open(faces);
+  std::vector<ChainLink> links;
   for (const int w : candidates) {
-    if ((*sigma)[w] >= 0) continue;
+    if (sigma[w] >= 0) continue;
+    int open = -1;
     int open_count = 0;
-    for (int f = 0; f < faces; ++f) {
-      open[f] = !BallExcludes(qp, w, f, energy);
-      open_count += open[f];
-      if (open_count > 1) break;
+    for (int f = 0; f < faces && open_count < 2; ++f) {
+      if (!BallExcludes(qp, w, f, energy)) {
+        open = f;
+        ++open_count;
+      }
     }
     if (open_count > 1) continue;
-    (*tree)[node].branch = w;
+    links.push_back(ChainLink{w, open});
+    if (open < 0) break;
+  }
+  return links;
+}
+
+int AppendChain(const QuadricPath& qp, const std::vector<ChainLink>& links,
+                double energy, int node, Assignment* sigma,
+                std::vector<TreeNode>* tree, std::vector<Leaf>* leaves) {
+  const int faces = static_cast<int>(qp.faces.size());
+  for (const ChainLink& link : links) {
+    (*tree)[node].branch = link.waypoint;
     int next = -1;
     for (int f = 0; f < faces; ++f) {
       const int id = static_cast<int>(tree->size());
-      tree->push_back(TreeNode{node, w, f, -1, {}, false, {}});
+      tree->push_back(TreeNode{node, link.waypoint, f, -1, {}, false, {}});
       (*tree)[node].children.push_back(id);
-      if (open[f]) {
+      if (f == link.face) {
         next = id;
         continue;
       }
-      leaves->push_back(Leaf{id, {}, {}, Eigen::VectorXd(), 0.0, energy, w});
+      leaves->push_back(
+          Leaf{id, {}, {}, Eigen::VectorXd(), 0.0, energy, link.waypoint});
     }
     if (next < 0) return -1;
-    (*sigma)[w] = (*tree)[next].face;
-    fixed->push_back(w);
+    (*sigma)[link.waypoint] = link.face;
     node = next;
   }
   return node;

@@ -7,19 +7,29 @@
 
 namespace bladepath::certify {
 
-// A chain of face branches with no dual solve in between. For each
-// waypoint of `candidates` in order, the faces its Cauchy-Schwarz ball does
-// not miss at `energy` (ball.h) are counted; a waypoint with at most one is
-// branched at the chain's present end: every child whose face the ball
-// misses becomes a ball leaf, and the one child left (if any) is the
-// chain's new end, so the internal nodes need no proof of their own. A
-// waypoint with two or more such faces, or one already fixed, is skipped.
-// `sigma` gets the faces fixed and `fixed` their waypoints. Returns the
-// chain's end (`node` where nothing was fixed), or -1 where some waypoint's
-// children all closed.
-int AppendChain(const QuadricPath& qp, const std::vector<int>& candidates,
+// One face branch of a chain: `waypoint` fixed to `face`, the one face its
+// Cauchy-Schwarz ball (ball.h) does not miss; face -1 where the ball
+// misses every face (the chain's node then closes).
+struct ChainLink {
+  int waypoint;
+  int face;
+};
+
+// The links of a chain below a node of assignment `sigma`: each waypoint
+// of `candidates`, in order, that is unassigned and whose ball at `energy`
+// misses all faces but at most one; it ends after the first that misses
+// them all.
+std::vector<ChainLink> PlanChain(const QuadricPath& qp,
+                                 const std::vector<int>& candidates,
+                                 double energy, const Assignment& sigma);
+
+// Appends the chain below `node`: each link's node branches on its
+// waypoint, every child but the link's face becomes a ball leaf at
+// `energy`, and the link's child is the next link's node. Internal nodes
+// need no proof of their own. `sigma` gets the faces fixed. Returns the
+// chain's end (`node` for no links), or -1 where the last link closes.
+int AppendChain(const QuadricPath& qp, const std::vector<ChainLink>& links,
                 double energy, int node, Assignment* sigma,
-                std::vector<int>* fixed, std::vector<TreeNode>* tree,
-                std::vector<Leaf>* leaves);
+                std::vector<TreeNode>* tree, std::vector<Leaf>* leaves);
 
 }  // namespace bladepath::certify
