@@ -27,6 +27,9 @@ constexpr int kFullAscentSteps = 25;
 // The longest chain (chain.h) whose end the incumbent does not close.
 constexpr int kChainLimit = 1;
 
+// The most rows (assigned waypoints and cuts) a node's dual ascent takes.
+constexpr long kMaxAscentRows = 2000;
+
 struct Pending {
   int node;
   Assignment sigma;
@@ -235,6 +238,9 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     if (leaf) *leaf = Leaf{0, sigma, cuts, kkt, s.shift, s.bound};
     return true;
   };
+  // The incumbent's energy when its multipliers last failed to close a
+  // long chain's end.
+  double chain_failed_at = std::numeric_limits<double>::quiet_NaN();
   std::priority_queue<Pending> queue;
   res.tree.push_back(TreeNode{});
   queue.push(Pending{0,
@@ -276,6 +282,20 @@ BranchBoundResult BranchAndBound(const Problem& problem,
         IncumbentCloses(cur.sigma, cur.cuts, &by_incumbent)) {
       by_incumbent.node = cur.node;
       res.leaves.push_back(by_incumbent);
+      continue;
+    }
+    // The ascent's storage grows as the square of the rows (k^2 blocks of
+    // H^-1: 7 GB at k = 10 000); a node beyond kMaxAscentRows keeps its
+    // parent's proof.
+    const long rows = std::count_if(cur.sigma.begin(), cur.sigma.end(),
+                                    [](int f) { return f >= 0; }) +
+                      static_cast<long>(cur.cuts.size());
+    if (rows > kMaxAscentRows) {
+      stuck = true;
+      stuck_reason = "a node with more than " + std::to_string(kMaxAscentRows) +
+                     " constrained waypoints that the incumbent does not "
+                     "close (the dual ascent is dense in them)";
+      close_as_parent(cur);
       continue;
     }
     // First a dual solve that may stop once pruning is out of reach; where
@@ -451,22 +471,31 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     std::vector<ChainLink> links;
     int at_node = cur.node;
     if (options.batch) {
-      std::sort(violators.begin(), violators.end(),
-                [](const auto& a, const auto& b) { return a.first > b.first; });
-      std::vector<int> order;
-      for (const auto& v : violators) order.push_back(v.second);
       // Only where the deepest waypoint itself has one open face: planning
       // tests every violating waypoint's balls, which on the cambered
       // sections (several faces within reach) costs more than the few
-      // nodes a chain saves.
-      if (!PlanChain(qp, {branch}, threshold(), sigma).empty()) {
+      // nodes a chain saves. Once the incumbent's multipliers failed a long
+      // chain, the chain is one link until the incumbent changes (planning
+      // and a verification at every node of the thin cone's tip at
+      // N = 10 000 cost 7-17 %).
+      links = PlanChain(qp, {branch}, threshold(), sigma);
+      if (!links.empty() && links.back().face >= 0 &&
+          !(res.upper_bound == chain_failed_at)) {
+        std::sort(
+            violators.begin(), violators.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
+        std::vector<int> order;
+        for (const auto& v : violators) order.push_back(v.second);
         links = PlanChain(qp, order, threshold(), sigma);
-      }
-      if (static_cast<int>(links.size()) > kChainLimit &&
-          links.back().face >= 0) {
-        Assignment end = sigma;
-        for (const ChainLink& l : links) end[l.waypoint] = l.face;
-        if (!IncumbentCloses(end, cur.cuts)) links.resize(kChainLimit);
+        if (static_cast<int>(links.size()) > kChainLimit &&
+            links.back().face >= 0) {
+          Assignment end = sigma;
+          for (const ChainLink& l : links) end[l.waypoint] = l.face;
+          if (!IncumbentCloses(end, cur.cuts)) {
+            chain_failed_at = res.upper_bound;
+            links.resize(kChainLimit);
+          }
+        }
       }
       at_node = AppendChain(qp, links, threshold(), cur.node, &sigma, &res.tree,
                             &res.leaves);
