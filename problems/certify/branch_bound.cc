@@ -8,14 +8,13 @@
 
 #include "problems/certify/ball.h"
 #include "problems/certify/chain.h"
+#include "problems/certify/feasible.h"
 #include "problems/certify/polish.h"
 #include "problems/certify/range.h"
 #include "problems/metrics.h"
 
 namespace bladepath::certify {
 namespace {
-
-constexpr double kFeasibleTol = 1e-9;
 
 // The full ascent of a node that is then split spatially only picks the
 // split and proves a bound its children inherit; past a few dozen Newton
@@ -61,37 +60,6 @@ double KktEstimate(const QuadricPath& qp, const Path& path, int w, int f,
   return KktMultipliers(qp, sigma, path)[w];
 }
 
-// Outside: no free waypoint inside (exact test); on_surface: also within
-// 1e-9 m of the boundary. Cheaper than ComputeMetrics, whose distance of a
-// point far outside searches edges and vertices.
-bool IsFeasible(const Problem& problem, const Path& path) {
-  const Solid& solid = *problem.solid;
-  for (Eigen::Index i = 1; i + 1 < path.rows(); ++i) {
-    const Vec3 p = path.row(i).transpose();
-    if (!p.allFinite()) return false;
-    if (problem.feasibility == Feasibility::kOutside) {
-      if (solid.Inside(p)) return false;
-    } else if (!(solid.BoundaryDistance(p) <= kFeasibleTol)) {
-      return false;
-    }
-  }
-  return true;
-}
-
-// How far waypoint p is from satisfying the problem's constraint: the
-// depth inside, or (on_surface, outside) the largest first-order distance
-// to a face it is beyond; only used to choose where to branch.
-double Violation(const Problem& problem, const Vec3& p) {
-  const Solid& solid = *problem.solid;
-  if (solid.Inside(p)) return solid.Penetration(p);
-  if (problem.feasibility == Feasibility::kOutside) return 0.0;
-  double beyond = 0.0;
-  for (int m = 0; m < solid.num_faces(); ++m) {
-    beyond = std::max(beyond, -SignedDistanceEstimate(solid.face(m), p));
-  }
-  return beyond;
-}
-
 }  // namespace
 
 const char* CertifyStatusName(CertifyStatus s) {
@@ -104,57 +72,6 @@ const char* CertifyStatusName(CertifyStatus s) {
       return "not_certifiable";
   }
   return "not_certifiable";
-}
-
-namespace {
-
-// A waypoint just outside the solid (within 1e-6 of the part's size of
-// the face it is outside of) moved onto that face: a relaxed minimiser's
-// waypoints sit a round-off of the multipliers off their faces, which
-// costs energy to first order.
-Vec3 SnapOntoFace(const Solid& solid, const Vec3& x, double size) {
-  int best = -1;
-  double best_d = 1e-6 * size;
-  for (int m = 0; m < solid.num_faces(); ++m) {
-    const double d = -SignedDistanceEstimate(solid.face(m), x);
-    if (d >= 0.0 && d <= best_d) {
-      best_d = d;
-      best = m;
-    }
-  }
-  Vec3 q;
-  if (best < 0 || !solid.face(best).NearestSurfacePoint(x, &q)) return x;
-  return solid.ProjectOutside(q);
-}
-
-}  // namespace
-
-bool MakeFeasible(const Problem& problem, const Path& path, Path* feasible,
-                  double* energy) {
-  if (path.rows() != problem.num_waypoints || !path.allFinite()) return false;
-  const Solid& solid = *problem.solid;
-  const bool outside = problem.feasibility == Feasibility::kOutside;
-  // Outside: inside points pushed out, and (second candidate) points just
-  // outside snapped onto their face; on_surface: onto the boundary.
-  bool found = false;
-  for (const bool snap : {false, true}) {
-    if (snap && !outside) break;
-    Path p = path;
-    for (Eigen::Index i = 1; i + 1 < p.rows(); ++i) {
-      const Vec3 x = p.row(i).transpose();
-      Vec3 y = outside ? solid.ProjectOutside(x) : solid.ProjectOntoBoundary(x);
-      if (snap && y == x) y = SnapOntoFace(solid, x, problem.Size());
-      p.row(i) = y.transpose();
-    }
-    if (!IsFeasible(problem, p)) continue;
-    const double e = PathEnergy(p);
-    if (!found || e < *energy) {
-      *feasible = p;
-      *energy = e;
-      found = true;
-    }
-  }
-  return found;
 }
 
 BranchBoundResult BranchAndBound(const Problem& problem,
@@ -217,29 +134,19 @@ BranchBoundResult BranchAndBound(const Problem& problem,
   };
   const double size = problem.Size();
 
-  // The incumbent's own multipliers (KKT least squares) for an assignment:
-  // where the incumbent is its optimum they sit at the dual optimum to
-  // round-off, and one verification (banded, O(N)) proves what the dual
-  // ascent (dense in the assigned waypoints) would.
   auto IncumbentCloses = [&](const Assignment& sigma,
                              const std::vector<Cut>& cuts,
                              Leaf* leaf = nullptr) {
+    Leaf l;
     if (!options.incumbent_proof || !cuts.empty() ||
-        res.best_path.rows() != problem.num_waypoints) {
+        !IncumbentProof(qp, sigma, res.best_path, &l) ||
+        !(l.bound >= threshold())) {
       return false;
     }
-    // Outside, KktMultipliers keeps every multiplier at 1e-9 or more (for
-    // the barrier); at large N those alone can break H > 0 (10 000
-    // waypoints on a thin cone's tip), so they count as 0 here.
-    Eigen::VectorXd kkt = KktMultipliers(qp, sigma, res.best_path);
-    if (!qp.on_surface) kkt = (kkt.array() > 1e-9).select(kkt, 0.0);
-    const SoundBound s = VerifyBound(qp, sigma, kkt);
-    if (!s.valid || !(s.bound >= threshold())) return false;
-    if (leaf) *leaf = Leaf{0, sigma, cuts, kkt, s.shift, s.bound};
+    if (leaf) *leaf = l;
     return true;
   };
-  // The incumbent's energy when its multipliers last failed to close a
-  // long chain's end.
+  // The incumbent's energy when its multipliers last failed a long chain.
   double chain_failed_at = std::numeric_limits<double>::quiet_NaN();
   std::priority_queue<Pending> queue;
   res.tree.push_back(TreeNode{});
@@ -270,13 +177,9 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     const Pending cur = queue.top();
     queue.pop();
     ++res.nodes;
-    // The incumbent's own multipliers (KKT least squares) for the node's
-    // assignment: where the incumbent is the node's optimum they sit at
-    // the dual optimum to round-off, and one verification (banded, O(N))
-    // proves what the dual ascent (dense in the assigned waypoints) would.
     // At a chain's end (two or more waypoints newly fixed) the incumbent's
-    // multipliers come first; elsewhere they rarely close a node, and a
-    // verification costs about a Newton step.
+    // multipliers (chain.h) come first; elsewhere they rarely close a node,
+    // and a verification costs about a Newton step.
     Leaf by_incumbent;
     if (cur.warm_new.size() > 1 &&
         IncumbentCloses(cur.sigma, cur.cuts, &by_incumbent)) {
@@ -459,25 +362,21 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       }
       continue;
     }
-    // Every violating waypoint whose children all close by their balls
-    // but one is fixed before the next dual solve (chain.h): with one face,
-    // all of them. Their multipliers in the node's proof are 0 already.
-    // A chain longer than kChainLimit is kept whole only where the
-    // incumbent's multipliers prove its end closed (a cylinder's wrap):
-    // elsewhere most of those waypoints end off their faces (a thin cone's
-    // tip, where 47 of 10 000 are branched on), and the ascent's Newton
-    // system is dense in the assigned waypoints.
+    // The violating waypoints whose children all close by their balls but
+    // one are fixed before the next dual solve (chain.h); their
+    // multipliers in the node's proof are 0 already. A chain longer than
+    // kChainLimit is kept whole only where the incumbent's multipliers
+    // prove its end closed (a cylinder's wrap): elsewhere most of those
+    // waypoints end off their faces (a thin cone's tip, where 47 of 10 000
+    // are branched on), and the ascent is dense in the assigned waypoints.
     Assignment sigma = cur.sigma;
     std::vector<ChainLink> links;
     int at_node = cur.node;
     if (options.batch) {
-      // Only where the deepest waypoint itself has one open face: planning
-      // tests every violating waypoint's balls, which on the cambered
-      // sections (several faces within reach) costs more than the few
-      // nodes a chain saves. Once the incumbent's multipliers failed a long
-      // chain, the chain is one link until the incumbent changes (planning
-      // and a verification at every node of the thin cone's tip at
-      // N = 10 000 cost 7-17 %).
+      // Planned only where the deepest waypoint itself has one open face
+      // (on the cambered sections testing every violating waypoint's balls
+      // costs more than the few nodes a chain saves), and not again before
+      // the incumbent changes once its multipliers failed a long chain.
       links = PlanChain(qp, {branch}, threshold(), sigma);
       if (!links.empty() && links.back().face >= 0 &&
           !(res.upper_bound == chain_failed_at)) {
