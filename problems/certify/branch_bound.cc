@@ -1,11 +1,14 @@
 #include "problems/certify/branch_bound.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <queue>
 
 #include "problems/certify/ball.h"
+#include "problems/certify/chain.h"
+#include "problems/certify/feasible.h"
 #include "problems/certify/polish.h"
 #include "problems/certify/range.h"
 #include "problems/metrics.h"
@@ -13,14 +16,18 @@
 namespace bladepath::certify {
 namespace {
 
-constexpr double kFeasibleTol = 1e-9;
-
 // The full ascent of a node that is then split spatially only picks the
 // split and proves a bound its children inherit; past a few dozen Newton
 // steps it gains digits that do not matter (on the cross-check's thin
 // cones it often ran to its 400-step limit for a gain of 1e-9 relative),
 // and a node's cost is its steps.
 constexpr int kFullAscentSteps = 25;
+
+// The longest chain (chain.h) whose end the incumbent does not close.
+constexpr int kChainLimit = 1;
+
+// The most rows (assigned waypoints and cuts) a node's dual ascent takes.
+constexpr long kMaxAscentRows = 2000;
 
 struct Pending {
   int node;
@@ -31,9 +38,10 @@ struct Pending {
   Eigen::VectorXd lambda;
   double shift;
   double bound;
-  // Warm start for the newly fixed waypoint's multiplier (the proof above
-  // keeps 0 there): the KKT estimate where the incumbent lies on its face.
-  double warm_new = 0.0;
+  // Warm starts for the newly fixed waypoints' multipliers (the proof
+  // above keeps 0 there): the KKT estimate where the incumbent lies on the
+  // face.
+  std::vector<std::pair<int, double>> warm_new;
   bool operator<(const Pending& o) const { return bound > o.bound; }
 };
 
@@ -52,37 +60,6 @@ double KktEstimate(const QuadricPath& qp, const Path& path, int w, int f,
   return KktMultipliers(qp, sigma, path)[w];
 }
 
-// Outside: no free waypoint inside (exact test); on_surface: also within
-// 1e-9 m of the boundary. Cheaper than ComputeMetrics, whose distance of a
-// point far outside searches edges and vertices.
-bool IsFeasible(const Problem& problem, const Path& path) {
-  const Solid& solid = *problem.solid;
-  for (Eigen::Index i = 1; i + 1 < path.rows(); ++i) {
-    const Vec3 p = path.row(i).transpose();
-    if (!p.allFinite()) return false;
-    if (problem.feasibility == Feasibility::kOutside) {
-      if (solid.Inside(p)) return false;
-    } else if (!(solid.BoundaryDistance(p) <= kFeasibleTol)) {
-      return false;
-    }
-  }
-  return true;
-}
-
-// How far waypoint p is from satisfying the problem's constraint: the
-// depth inside, or (on_surface, outside) the largest first-order distance
-// to a face it is beyond; only used to choose where to branch.
-double Violation(const Problem& problem, const Vec3& p) {
-  const Solid& solid = *problem.solid;
-  if (solid.Inside(p)) return solid.Penetration(p);
-  if (problem.feasibility == Feasibility::kOutside) return 0.0;
-  double beyond = 0.0;
-  for (int m = 0; m < solid.num_faces(); ++m) {
-    beyond = std::max(beyond, -SignedDistanceEstimate(solid.face(m), p));
-  }
-  return beyond;
-}
-
 }  // namespace
 
 const char* CertifyStatusName(CertifyStatus s) {
@@ -95,57 +72,6 @@ const char* CertifyStatusName(CertifyStatus s) {
       return "not_certifiable";
   }
   return "not_certifiable";
-}
-
-namespace {
-
-// A waypoint just outside the solid (within 1e-6 of the part's size of
-// the face it is outside of) moved onto that face: a relaxed minimiser's
-// waypoints sit a round-off of the multipliers off their faces, which
-// costs energy to first order.
-Vec3 SnapOntoFace(const Solid& solid, const Vec3& x, double size) {
-  int best = -1;
-  double best_d = 1e-6 * size;
-  for (int m = 0; m < solid.num_faces(); ++m) {
-    const double d = -SignedDistanceEstimate(solid.face(m), x);
-    if (d >= 0.0 && d <= best_d) {
-      best_d = d;
-      best = m;
-    }
-  }
-  Vec3 q;
-  if (best < 0 || !solid.face(best).NearestSurfacePoint(x, &q)) return x;
-  return solid.ProjectOutside(q);
-}
-
-}  // namespace
-
-bool MakeFeasible(const Problem& problem, const Path& path, Path* feasible,
-                  double* energy) {
-  if (path.rows() != problem.num_waypoints || !path.allFinite()) return false;
-  const Solid& solid = *problem.solid;
-  const bool outside = problem.feasibility == Feasibility::kOutside;
-  // Outside: inside points pushed out, and (second candidate) points just
-  // outside snapped onto their face; on_surface: onto the boundary.
-  bool found = false;
-  for (const bool snap : {false, true}) {
-    if (snap && !outside) break;
-    Path p = path;
-    for (Eigen::Index i = 1; i + 1 < p.rows(); ++i) {
-      const Vec3 x = p.row(i).transpose();
-      Vec3 y = outside ? solid.ProjectOutside(x) : solid.ProjectOntoBoundary(x);
-      if (snap && y == x) y = SnapOntoFace(solid, x, problem.Size());
-      p.row(i) = y.transpose();
-    }
-    if (!IsFeasible(problem, p)) continue;
-    const double e = PathEnergy(p);
-    if (!found || e < *energy) {
-      *feasible = p;
-      *energy = e;
-      found = true;
-    }
-  }
-  return found;
 }
 
 BranchBoundResult BranchAndBound(const Problem& problem,
@@ -208,6 +134,20 @@ BranchBoundResult BranchAndBound(const Problem& problem,
   };
   const double size = problem.Size();
 
+  auto IncumbentCloses = [&](const Assignment& sigma,
+                             const std::vector<Cut>& cuts,
+                             Leaf* leaf = nullptr) {
+    Leaf l;
+    if (!options.incumbent_proof || !cuts.empty() ||
+        !IncumbentProof(qp, sigma, res.best_path, &l) ||
+        !(l.bound >= threshold())) {
+      return false;
+    }
+    if (leaf) *leaf = l;
+    return true;
+  };
+  // The incumbent's energy when its multipliers last failed a long chain.
+  double chain_failed_at = std::numeric_limits<double>::quiet_NaN();
   std::priority_queue<Pending> queue;
   res.tree.push_back(TreeNode{});
   queue.push(Pending{0,
@@ -216,7 +156,7 @@ BranchBoundResult BranchAndBound(const Problem& problem,
                      Eigen::VectorXd::Zero(m),
                      0.0,
                      -std::numeric_limits<double>::infinity(),
-                     0.0});
+                     {}});
   bool stuck = false;
   std::string stuck_reason;
   auto close_as_parent = [&](const Pending& p) {
@@ -237,6 +177,30 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     const Pending cur = queue.top();
     queue.pop();
     ++res.nodes;
+    // At a chain's end (two or more waypoints newly fixed) the incumbent's
+    // multipliers (chain.h) come first; elsewhere they rarely close a node,
+    // and a verification costs about a Newton step.
+    Leaf by_incumbent;
+    if (cur.warm_new.size() > 1 &&
+        IncumbentCloses(cur.sigma, cur.cuts, &by_incumbent)) {
+      by_incumbent.node = cur.node;
+      res.leaves.push_back(by_incumbent);
+      continue;
+    }
+    // The ascent's storage grows as the square of the rows (k^2 blocks of
+    // H^-1: 7 GB at k = 10 000); a node beyond kMaxAscentRows keeps its
+    // parent's proof.
+    const long rows = std::count_if(cur.sigma.begin(), cur.sigma.end(),
+                                    [](int f) { return f >= 0; }) +
+                      static_cast<long>(cur.cuts.size());
+    if (rows > kMaxAscentRows) {
+      stuck = true;
+      stuck_reason = "a node with more than " + std::to_string(kMaxAscentRows) +
+                     " constrained waypoints that the incumbent does not "
+                     "close (the dual ascent is dense in them)";
+      close_as_parent(cur);
+      continue;
+    }
     // First a dual solve that may stop once pruning is out of reach; where
     // that leaves nothing to branch on, a full one.
     Leaf proof;
@@ -248,10 +212,11 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     Eigen::VectorXd warm;
     if (cur.cuts.empty()) {
       warm = cur.lambda;
-      if (cur.node > 0) warm[res.tree[cur.node].waypoint] = cur.warm_new;
+      for (const auto& [w, l] : cur.warm_new) warm[w] = l;
     }
     Eigen::VectorXd last_lambda;
     Path last_minimiser;
+    std::vector<std::pair<double, int>> violators;  // depth, waypoint
     for (const bool early : {true, false}) {
       DualOptions dopt;
       dopt.stop_above = threshold();
@@ -312,10 +277,13 @@ BranchBoundResult BranchAndBound(const Problem& problem,
         break;
       }
       // Branch on the free unassigned waypoint deepest in violation.
-      double worst = 1e-12 * size;
+      const double least = 1e-12 * size;
+      double worst = least;
+      violators.clear();
       for (int i = 0; i < m; ++i) {
         if (cur.sigma[i] >= 0) continue;
         const double v = Violation(problem, r.minimiser.row(i + 1).transpose());
+        if (v > least) violators.emplace_back(v, i);
         if (v > worst) {
           worst = v;
           branch = i;
@@ -384,7 +352,7 @@ BranchBoundResult BranchAndBound(const Problem& problem,
             TreeNode{at.node, split.waypoint, -1, -1, {}, false, {}});
         res.tree[at.node].children.push_back(id);
         Pending child{id,          at.sigma,    at.cuts, proof.lambda,
-                      proof.shift, proof.bound, 0.0};
+                      proof.shift, proof.bound, {}};
         child.cuts.push_back(Cut{split.waypoint, split.a,
                                  side == 0 ? split.lo : split.at,
                                  side == 0 ? split.at : split.hi});
@@ -394,20 +362,69 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       }
       continue;
     }
-    res.tree[cur.node].branch = branch;
+    // The violating waypoints whose children all close by their balls but
+    // one are fixed before the next dual solve (chain.h); their
+    // multipliers in the node's proof are 0 already. A chain longer than
+    // kChainLimit is kept whole only where the incumbent's multipliers
+    // prove its end closed (a cylinder's wrap): elsewhere most of those
+    // waypoints end off their faces (a thin cone's tip, where 47 of 10 000
+    // are branched on), and the ascent is dense in the assigned waypoints.
+    Assignment sigma = cur.sigma;
+    std::vector<ChainLink> links;
+    int at_node = cur.node;
+    if (options.batch) {
+      // Planned only where the deepest waypoint itself has one open face
+      // (on the cambered sections testing every violating waypoint's balls
+      // costs more than the few nodes a chain saves), and not again before
+      // the incumbent changes once its multipliers failed a long chain.
+      links = PlanChain(qp, {branch}, threshold(), sigma);
+      if (!links.empty() && links.back().face >= 0 &&
+          !(res.upper_bound == chain_failed_at)) {
+        std::sort(
+            violators.begin(), violators.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
+        std::vector<int> order;
+        for (const auto& v : violators) order.push_back(v.second);
+        links = PlanChain(qp, order, threshold(), sigma);
+        if (static_cast<int>(links.size()) > kChainLimit &&
+            links.back().face >= 0) {
+          Assignment end = sigma;
+          for (const ChainLink& l : links) end[l.waypoint] = l.face;
+          if (!IncumbentCloses(end, cur.cuts)) {
+            chain_failed_at = res.upper_bound;
+            links.resize(kChainLimit);
+          }
+        }
+      }
+      at_node = AppendChain(qp, links, threshold(), cur.node, &sigma, &res.tree,
+                            &res.leaves);
+      if (at_node < 0) continue;  // every path of the node is above U
+    }
+    std::vector<std::pair<int, double>> warm_fixed;
+    for (const ChainLink& l : links) {
+      warm_fixed.emplace_back(
+          l.waypoint, KktEstimate(qp, res.best_path, l.waypoint, l.face, size));
+    }
+    if (sigma[branch] >= 0) {
+      queue.push(Pending{at_node, sigma, cur.cuts, proof.lambda, proof.shift,
+                         proof.bound, warm_fixed});
+      continue;
+    }
+    res.tree[at_node].branch = branch;
     for (int f = 0; f < faces; ++f) {
       const int id = static_cast<int>(res.tree.size());
-      res.tree.push_back(TreeNode{cur.node, branch, f, -1, {}, false, {}});
-      res.tree[cur.node].children.push_back(id);
-      Pending child{id,          cur.sigma,   cur.cuts, proof.lambda,
-                    proof.shift, proof.bound, 0.0};
+      res.tree.push_back(TreeNode{at_node, branch, f, -1, {}, false, {}});
+      res.tree[at_node].children.push_back(id);
+      Pending child{id,          sigma,       cur.cuts,  proof.lambda,
+                    proof.shift, proof.bound, warm_fixed};
       child.sigma[branch] = f;
       child.lambda[branch] = 0.0;
-      child.warm_new = KktEstimate(qp, res.best_path, branch, f, size);
+      child.warm_new.emplace_back(
+          branch, KktEstimate(qp, res.best_path, branch, f, size));
       const double energy = threshold();
       if (BallExcludes(qp, branch, f, energy)) {
-        res.leaves.push_back(Leaf{id, child.sigma, child.cuts,
-                                  Eigen::VectorXd(), 0.0, energy, branch});
+        res.leaves.push_back(
+            Leaf{id, {}, {}, Eigen::VectorXd(), 0.0, energy, branch});
         continue;
       }
       queue.push(std::move(child));
