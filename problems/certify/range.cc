@@ -33,10 +33,6 @@ bool ProveHalfSpace(const QuadricPath& qp, const Assignment& sigma,
   return true;
 }
 
-}  // namespace
-
-namespace {
-
 // What the ranges of one node share: H's factor, x*, L* and the spread.
 struct NodeLagrangian {
   internal::Terms terms;
