@@ -54,14 +54,10 @@ int AppendChain(const QuadricPath& qp, const std::vector<ChainLink>& links,
 bool IncumbentProof(const QuadricPath& qp, const Assignment& sigma,
                     const Path& incumbent, Leaf* leaf) {
   if (incumbent.rows() != qp.num_free + 2) return false;
-  // Outside, KktMultipliers keeps every multiplier at 1e-9 or more (for the
-  // barrier); at large N those alone can break H > 0 (10 000 waypoints on
-  // a thin cone's tip), so they count as 0 here.
-  Eigen::VectorXd kkt = KktMultipliers(qp, sigma, incumbent);
-  if (!qp.on_surface) kkt = (kkt.array() > 1e-9).select(kkt, 0.0);
-  const SoundBound s = VerifyBound(qp, sigma, kkt);
+  Eigen::VectorXd lambda;
+  const SoundBound s = PathKktProof(qp, sigma, incumbent, &lambda);
   if (!s.valid) return false;
-  *leaf = Leaf{0, sigma, {}, kkt, s.shift, s.bound};
+  *leaf = Leaf{0, sigma, {}, lambda, s.shift, s.bound};
   return true;
 }
 

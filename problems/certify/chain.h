@@ -32,12 +32,9 @@ int AppendChain(const QuadricPath& qp, const std::vector<ChainLink>& links,
                 double energy, int node, Assignment* sigma,
                 std::vector<TreeNode>* tree, std::vector<Leaf>* leaves);
 
-// The proof of an assignment at the incumbent's own multipliers (KKT least
-// squares): where the incumbent is the assignment's optimum they sit at
-// the dual optimum to round-off, and one verification (banded, O(N))
-// proves what the dual ascent (dense in the assigned waypoints) would.
-// False if the incumbent has the wrong shape or the proof does not verify;
-// `leaf` gets the proof (node 0, no cuts).
+// The proof of an assignment at the incumbent's own multipliers
+// (PathKktProof). False if the incumbent has the wrong shape or the proof
+// does not verify; `leaf` gets the proof (node 0, no cuts).
 bool IncumbentProof(const QuadricPath& qp, const Assignment& sigma,
                     const Path& incumbent, Leaf* leaf);
 

@@ -213,4 +213,22 @@ Eigen::VectorXd KktMultipliers(const QuadricPath& qp, const Assignment& sigma,
   return lambda;
 }
 
+SoundBound PathKktProof(const QuadricPath& qp, const Assignment& sigma,
+                        const Path& path, Eigen::VectorXd* lambda) {
+  const Eigen::VectorXd kkt = KktMultipliers(qp, sigma, path);
+  SoundBound best = VerifyBound(qp, sigma, kkt);
+  const Eigen::VectorXd* chosen = &kkt;
+  Eigen::VectorXd zeroed;
+  if (!qp.on_surface && (kkt.array() > 0.0 && kkt.array() <= 1e-9).any()) {
+    zeroed = (kkt.array() > 1e-9).select(kkt, 0.0);
+    const SoundBound z = VerifyBound(qp, sigma, zeroed);
+    if (z.valid && (!best.valid || z.bound > best.bound)) {
+      best = z;
+      chosen = &zeroed;
+    }
+  }
+  if (lambda) *lambda = *chosen;
+  return best;
+}
+
 }  // namespace bladepath::certify

@@ -92,4 +92,15 @@ DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
 Eigen::VectorXd KktMultipliers(const QuadricPath& qp, const Assignment& sigma,
                                const Path& path);
 
+// The proof of an assignment at a path's own multipliers (KktMultipliers):
+// at the assignment's optimum they sit at the dual optimum to round-off,
+// and one verification (banded, O(N)) proves what the dual ascent would.
+// Outside, the multipliers at KktMultipliers' floor (1e-9, kept for the
+// barrier) are also tried as 0: at large N those alone can break H > 0
+// (10 000 waypoints on a thin cone's tip). Returns the higher valid bound
+// (or the first one's reason where neither verifies); `lambda`, if given,
+// gets its multipliers.
+SoundBound PathKktProof(const QuadricPath& qp, const Assignment& sigma,
+                        const Path& path, Eigen::VectorXd* lambda = nullptr);
+
 }  // namespace bladepath::certify

@@ -73,8 +73,7 @@ constexpr int kMaxNewton = 100;
 // waypoints) only the quick proof counts, and only for a feasible path.
 SoundBound AssignmentBound(const QuadricPath& qp, const Assignment& sigma,
                            const Path& path, double violation, bool ascent) {
-  const Eigen::VectorXd kkt = KktMultipliers(qp, sigma, path);
-  const SoundBound quick = VerifyBound(qp, sigma, kkt);
+  const SoundBound quick = PathKktProof(qp, sigma, path);
   double energy, length;
   PathEnergyLength(path, &energy, &length);
   const bool feasible = 4.0 * length * violation <= kQuickGap * energy;
@@ -95,7 +94,8 @@ SoundBound AssignmentBound(const QuadricPath& qp, const Assignment& sigma,
   // default 400 adds nothing.
   DualOptions options;
   options.max_newton = kMaxNewton;
-  const DualResult dual = MaximiseDual(qp, sigma, kkt, options);
+  const DualResult dual =
+      MaximiseDual(qp, sigma, KktMultipliers(qp, sigma, path), options);
   if (quick.valid && !(dual.sound.valid && dual.sound.bound > quick.bound)) {
     return quick;
   }
