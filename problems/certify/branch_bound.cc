@@ -26,9 +26,6 @@ constexpr int kFullAscentSteps = 25;
 // The longest chain (chain.h) whose end the incumbent does not close.
 constexpr int kChainLimit = 1;
 
-// The most rows (assigned waypoints and cuts) a node's dual ascent takes.
-constexpr long kMaxAscentRows = 2000;
-
 struct Pending {
   int node;
   Assignment sigma;
@@ -185,20 +182,6 @@ BranchBoundResult BranchAndBound(const Problem& problem,
         IncumbentCloses(cur.sigma, cur.cuts, &by_incumbent)) {
       by_incumbent.node = cur.node;
       res.leaves.push_back(by_incumbent);
-      continue;
-    }
-    // The ascent's storage grows as the square of the rows (k^2 blocks of
-    // H^-1: 7 GB at k = 10 000); a node beyond kMaxAscentRows keeps its
-    // parent's proof.
-    const long rows = std::count_if(cur.sigma.begin(), cur.sigma.end(),
-                                    [](int f) { return f >= 0; }) +
-                      static_cast<long>(cur.cuts.size());
-    if (rows > kMaxAscentRows) {
-      stuck = true;
-      stuck_reason = "a node with more than " + std::to_string(kMaxAscentRows) +
-                     " constrained waypoints that the incumbent does not "
-                     "close (the dual ascent is dense in them)";
-      close_as_parent(cur);
       continue;
     }
     // First a dual solve that may stop once pruning is out of reach; where
@@ -365,12 +348,14 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     // The violating waypoints whose children all close by their balls but
     // one are fixed before the next dual solve (chain.h); their
     // multipliers in the node's proof are 0 already. A chain longer than
-    // kChainLimit is kept whole only where the incumbent's multipliers
-    // prove its end closed (a cylinder's wrap): elsewhere most of those
-    // waypoints end off their faces (a thin cone's tip, where 47 of 10 000
-    // are branched on), and the ascent is dense in the assigned waypoints.
+    // kChainLimit is kept whole only where its end closes, by the
+    // incumbent's multipliers (a cylinder's wrap) or by one dual ascent
+    // (a thin cone's tip at N = 10 000): elsewhere most of those waypoints
+    // end off their faces, and one link per node branches on fewer.
     Assignment sigma = cur.sigma;
     std::vector<ChainLink> links;
+    Leaf chain_proof;  // the ascent's proof of a long chain's end
+    bool chain_closed = false;
     int at_node = cur.node;
     if (options.batch) {
       // Planned only where the deepest waypoint itself has one open face
@@ -391,14 +376,40 @@ BranchBoundResult BranchAndBound(const Problem& problem,
           Assignment end = sigma;
           for (const ChainLink& l : links) end[l.waypoint] = l.face;
           if (!IncumbentCloses(end, cur.cuts)) {
-            chain_failed_at = res.upper_bound;
-            links.resize(kChainLimit);
+            // The ascent at the end, from the node's proof and the
+            // incumbent's KKT estimates at the links (matrix-free for many
+            // rows, ascent_cg.h), may close it where the incumbent's own
+            // multipliers do not: the whole chain is then one node.
+            Eigen::VectorXd warm = proof.lambda;
+            for (const ChainLink& l : links) {
+              warm[l.waypoint] =
+                  KktEstimate(qp, res.best_path, l.waypoint, l.face, size);
+            }
+            DualOptions dopt;
+            dopt.stop_above = threshold();
+            dopt.stop_if_unreachable = true;
+            const DualResult r = MaximiseDual(qp, end, cur.cuts, warm, dopt);
+            ++res.nodes;
+            res.newton_steps += r.newton_steps;
+            if (r.sound.valid && r.sound.bound >= threshold()) {
+              chain_closed = true;
+              chain_proof = Leaf{cur.node, end,           cur.cuts,
+                                 r.lambda, r.sound.shift, r.sound.bound};
+            } else {
+              chain_failed_at = res.upper_bound;
+              links.resize(kChainLimit);
+            }
           }
         }
       }
       at_node = AppendChain(qp, links, threshold(), cur.node, &sigma, &res.tree,
                             &res.leaves);
       if (at_node < 0) continue;  // every path of the node is above U
+      if (chain_closed) {
+        chain_proof.node = at_node;
+        res.leaves.push_back(chain_proof);
+        continue;
+      }
     }
     std::vector<std::pair<int, double>> warm_fixed;
     for (const ChainLink& l : links) {

@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <cmath>
 
+#include "problems/certify/ascent_cg.h"
 #include "problems/certify/block_tridiag.h"
 #include "problems/certify/dual_bound.h"
 #include "problems/certify/dual_terms.h"
@@ -207,7 +208,7 @@ DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
         lambda0.size() == size && lambda0.cwiseAbs().maxCoeff() > 0;
     double t = (warm ? 1e-5 : 1e-3) * scale / nu;
     Evaluate(qp, terms, lambda, t, &pt);
-    Eigen::VectorXd grad, next;
+    Eigen::VectorXd grad, next, step;
     Eigen::MatrixXd neg_hess;
     Workspace ws;
     DualPoint trial;
@@ -216,11 +217,16 @@ DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
       bool centred = false;
       for (int inner = 0; inner < 40 && r.newton_steps < options.max_newton;
            ++inner) {
-        Derivatives(qp, terms, lambda, t, pt, &ws, &grad, &neg_hess);
         ++r.newton_steps;
-        const double ridge = 1e-14 * (neg_hess.trace() / k + 1.0);
-        neg_hess.diagonal().array() += ridge;
-        const Eigen::VectorXd step = neg_hess.ldlt().solve(grad);
+        if (k > internal::kMatrixFreeRows) {
+          internal::MatrixFreeStep(qp, terms, lambda, t, pt.diag, pt.chol, pt.x,
+                                   &grad, &step);
+        } else {
+          Derivatives(qp, terms, lambda, t, pt, &ws, &grad, &neg_hess);
+          const double ridge = 1e-14 * (neg_hess.trace() / k + 1.0);
+          neg_hess.diagonal().array() += ridge;
+          step = neg_hess.ldlt().solve(grad);
+        }
         const double decrement = grad.dot(step);
         if (!std::isfinite(decrement)) break;
         if (decrement <= 0.1 * t) {
