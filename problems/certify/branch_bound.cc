@@ -26,6 +26,13 @@ constexpr int kFullAscentSteps = 25;
 // The longest chain (chain.h) whose end the incumbent does not close.
 constexpr int kChainLimit = 1;
 
+// The shortest chain whose end, where the incumbent does not close it, one
+// dual ascent tries to close. That ascent costs about a node; the chains
+// of the cambered sections (2-4 links) and of the wraps near pi (6-13)
+// did not close by it, and took one node more per try; the first chain of
+// extra/tip-N10000 (9998 links) did.
+constexpr size_t kAscentChainLinks = 32;
+
 struct Pending {
   int node;
   Assignment sigma;
@@ -376,21 +383,24 @@ BranchBoundResult BranchAndBound(const Problem& problem,
           Assignment end = sigma;
           for (const ChainLink& l : links) end[l.waypoint] = l.face;
           if (!IncumbentCloses(end, cur.cuts)) {
-            // The ascent at the end, from the node's proof and the
-            // incumbent's KKT estimates at the links (matrix-free for many
-            // rows, ascent_cg.h), may close it where the incumbent's own
-            // multipliers do not: the whole chain is then one node.
-            Eigen::VectorXd warm = proof.lambda;
-            for (const ChainLink& l : links) {
-              warm[l.waypoint] =
-                  KktEstimate(qp, res.best_path, l.waypoint, l.face, size);
+            // The ascent at a long chain's end, from the node's proof and
+            // the incumbent's KKT estimates at the links (matrix-free for
+            // many rows, ascent_cg.h), may close it where the incumbent's
+            // own multipliers do not: the whole chain is then one node.
+            DualResult r;
+            if (links.size() >= kAscentChainLinks) {
+              Eigen::VectorXd warm = proof.lambda;
+              for (const ChainLink& l : links) {
+                warm[l.waypoint] =
+                    KktEstimate(qp, res.best_path, l.waypoint, l.face, size);
+              }
+              DualOptions dopt;
+              dopt.stop_above = threshold();
+              dopt.stop_if_unreachable = true;
+              r = MaximiseDual(qp, end, cur.cuts, warm, dopt);
+              ++res.nodes;
+              res.newton_steps += r.newton_steps;
             }
-            DualOptions dopt;
-            dopt.stop_above = threshold();
-            dopt.stop_if_unreachable = true;
-            const DualResult r = MaximiseDual(qp, end, cur.cuts, warm, dopt);
-            ++res.nodes;
-            res.newton_steps += r.newton_steps;
             if (r.sound.valid && r.sound.bound >= threshold()) {
               chain_closed = true;
               chain_proof = Leaf{cur.node, end,           cur.cuts,

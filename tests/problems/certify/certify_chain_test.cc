@@ -62,6 +62,26 @@ TEST(CertifyChain, LargeCylinderEqualsTheClosedForm) {
   EXPECT_EQ(k.lower_bound, r.lower_bound);
 }
 
+// Without the incumbent's multipliers a long chain is kept where one dual
+// ascent at its end (matrix-free above 400 rows) closes it: still a few
+// nodes, not one per waypoint, and the certificate checks.
+TEST(CertifyChain, AscentClosesALongChainsEnd) {
+  const double e = CylinderOptimalEnergy(0.95, kTurn, 2.0, kWaypoints);
+  for (const char* mode : {"outside", "on_surface"}) {
+    const Problem p =
+        ParseProblem(CylinderProblemJson(0.95, kTurn, 2.0, kWaypoints, mode));
+    BranchBoundOptions options = Budget(1e-6);
+    options.incumbent_proof = false;
+    const CertifyResult r = Certify(p, options);
+    ASSERT_EQ(r.status, CertifyStatus::kCertified) << mode << ": " << r.reason;
+    EXPECT_LE(r.lower_bound, e) << mode;
+    EXPECT_LE(r.nodes, 10) << mode;
+    const CheckResult k = CheckCertificate(r.certificate);
+    ASSERT_TRUE(k.valid) << mode << ": " << k.reason;
+    EXPECT_EQ(k.lower_bound, r.lower_bound) << mode;
+  }
+}
+
 // Whether node id is proven by a ball leaf.
 bool IsBallLeaf(const nlohmann::json& c, int id) {
   for (const nlohmann::json& leaf : c["leaves"]) {
