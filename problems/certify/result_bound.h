@@ -27,9 +27,10 @@ struct ResultBoundOptions {
   // the bound is reproducible.
   long max_nodes = 64;
   // Free waypoint counts above which the branch and bound, and then the
-  // dual ascent (O(N^2) per Newton step), are not tried; above the second
-  // the path's own KKT multipliers are still verified (O(N)) and count
-  // where they are tight.
+  // dual ascent, are not tried (matrix-free above 400 rows, but its 100
+  // Newton steps took 38 s on extra/tip-N10000); above the second the
+  // path's own KKT multipliers are still verified (O(N)) and count where
+  // they are tight.
   int max_free_branch = 60;
   int max_free_dual = 400;
 };
