@@ -5,6 +5,7 @@
 #include "problems/certify/block_tridiag.h"
 #include "problems/certify/dual_terms.h"
 #include "problems/certify/rounding.h"
+#include "problems/metrics.h"
 
 namespace bladepath::certify {
 namespace {
@@ -219,7 +220,12 @@ SoundBound PathKktProof(const QuadricPath& qp, const Assignment& sigma,
   SoundBound best = VerifyBound(qp, sigma, kkt);
   const Eigen::VectorXd* chosen = &kkt;
   Eigen::VectorXd zeroed;
-  if (!qp.on_surface && (kkt.array() > 0.0 && kkt.array() <= 1e-9).any()) {
+  // A feasible path's energy bounds its assignment's dual from above: a
+  // first proof within 1e-12 of it leaves the second nothing to gain.
+  const bool tight =
+      best.valid && best.bound >= (1.0 - 1e-12) * PathEnergy(path);
+  if (!qp.on_surface && !tight &&
+      (kkt.array() > 0.0 && kkt.array() <= 1e-9).any()) {
     zeroed = (kkt.array() > 1e-9).select(kkt, 0.0);
     const SoundBound z = VerifyBound(qp, sigma, zeroed);
     if (z.valid && (!best.valid || z.bound > best.bound)) {

@@ -97,9 +97,10 @@ Eigen::VectorXd KktMultipliers(const QuadricPath& qp, const Assignment& sigma,
 // and one verification (banded, O(N)) proves what the dual ascent would.
 // Outside, the multipliers at KktMultipliers' floor (1e-9, kept for the
 // barrier) are also tried as 0: at large N those alone can break H > 0
-// (10 000 waypoints on a thin cone's tip). Returns the higher valid bound
-// (or the first one's reason where neither verifies); `lambda`, if given,
-// gets its multipliers.
+// (10 000 waypoints on a thin cone's tip); they are skipped where the
+// first proof is within 1e-12 of the path's energy. Returns the higher
+// valid bound (or the first one's reason where neither verifies);
+// `lambda`, if given, gets its multipliers.
 SoundBound PathKktProof(const QuadricPath& qp, const Assignment& sigma,
                         const Path& path, Eigen::VectorXd* lambda = nullptr);
 
