@@ -2,6 +2,7 @@
 #include "problems/certify/ascent_cg.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 namespace bladepath::certify::internal {
