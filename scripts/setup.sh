@@ -30,6 +30,11 @@ if ((${#missing[@]})); then
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
+# With ccache as the compiler launcher, the objects that use the tests'
+# precompiled header (BLADEPATH_PCH) are cached only with this sloppiness;
+# ccache still hashes the header itself, and no source uses __DATE__/__TIME__.
+export CCACHE_SLOPPINESS="${CCACHE_SLOPPINESS:+$CCACHE_SLOPPINESS,}pch_defines,time_macros"
+
 if [[ "${SETUP_NO_BUILD:-0}" != 1 ]]; then
   log="$(mktemp)"
   # shellcheck disable=SC2086

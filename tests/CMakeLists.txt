@@ -15,6 +15,36 @@ list(FILTER BLADEPATH_TEST_SOURCES EXCLUDE REGEX "/tests/(fuzz|install)/")
 # The files tests write (testing::TempDir()) stay inside the build tree.
 set(BLADEPATH_TEST_TMPDIR ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 file(MAKE_DIRECTORY ${BLADEPATH_TEST_TMPDIR})
+# BLADEPATH_PCH precompiles tests/pch.h (gtest, Eigen, nlohmann-json and the
+# standard headers) once, in bladepath_test_pch, and every test executable
+# reuses it. A reused header needs the same compile flags, so that target gets
+# the same libraries and definitions as a test. Clang leaves the timestamp out
+# of the header so that ccache (sloppiness pch_defines,time_macros, set by
+# scripts/setup.sh) can cache the objects that use it.
+option(BLADEPATH_PCH "Precompile the headers the tests share" ON)
+function(bladepath_test_target name)
+  target_link_libraries(${name} PRIVATE bladepath_compare GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    BLADEPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    BLADEPATH_CLI="$<TARGET_FILE:bladepath>")
+  if(BLADEPATH_PCH)
+    target_compile_options(${name} PRIVATE
+      "$<$<CXX_COMPILER_ID:Clang>:SHELL:-Xclang -fno-pch-timestamp>")
+    if(name STREQUAL "bladepath_test_pch")
+      target_precompile_headers(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/pch.h)
+    else()
+      target_precompile_headers(${name} REUSE_FROM bladepath_test_pch)
+    endif()
+  endif()
+endfunction()
+if(BLADEPATH_PCH)
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/pch_owner.cc
+    CONTENT "// Compiles tests/pch.h for the test executables.\n")
+  add_executable(bladepath_test_pch ${CMAKE_CURRENT_BINARY_DIR}/pch_owner.cc)
+  bladepath_test_target(bladepath_test_pch)
+endif()
+
 foreach(src ${BLADEPATH_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   set(labels unit)
@@ -27,11 +57,7 @@ foreach(src ${BLADEPATH_TEST_SOURCES})
     set(labels long)
   endif()
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE bladepath_compare GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE
-    BLADEPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    BLADEPATH_CLI="$<TARGET_FILE:bladepath>")
+  bladepath_test_target(${name})
   add_dependencies(${name} bladepath)
   # Time-limit tests measure wall time: keep other tests off the cores.
   if(name STREQUAL "reliability_test")
