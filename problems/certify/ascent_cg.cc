@@ -11,31 +11,11 @@ namespace {
 constexpr int kMaxCgIterations = 200;
 constexpr double kCgTolerance = 1e-10;  // of the preconditioned residual
 
-// What N's products need: H's Schur-complement sweeps (Meurant 1992),
-// S_i = D_i - off^2 S_{i-1}^-1 and T_i = D_i - off^2 T_{i+1}^-1, and the
-// diagonal blocks X_jj = (S_j + T_j - D_j)^-1 of H^-1.
-struct Sweeps {
-  std::vector<Mat3> s_inv, t_inv, x_diag;
+// What N's products need: H's Schur-complement sweeps (MakeSchurSweeps)
+// and the span of the rows' waypoints.
+struct Sweeps : SchurSweeps {
   int first = 0, last = -1;  // the rows' waypoints lie in [first, last]
 };
-
-void MakeSweeps(const std::vector<Mat3>& d, Sweeps* sw) {
-  const int m = static_cast<int>(d.size());
-  const double off2 = kOff * kOff;
-  std::vector<Mat3> s(m), t(m);
-  sw->s_inv.resize(m);
-  sw->t_inv.resize(m);
-  sw->x_diag.resize(m);
-  for (int i = 0; i < m; ++i) {
-    s[i] = i == 0 ? d[0] : Mat3(d[i] - off2 * sw->s_inv[i - 1]);
-    sw->s_inv[i] = s[i].inverse();
-  }
-  for (int i = m - 1; i >= 0; --i) {
-    t[i] = i == m - 1 ? d[i] : Mat3(d[i] - off2 * sw->t_inv[i + 1]);
-    sw->t_inv[i] = t[i].inverse();
-  }
-  for (int i = 0; i < m; ++i) sw->x_diag[i] = (s[i] + t[i] - d[i]).inverse();
-}
 
 // N v, without the diagonal terms (added by the caller).
 class Operator {
@@ -115,8 +95,7 @@ void MatrixFreeStep(const QuadricPath& qp, const Terms& terms,
   const std::vector<Row>& rows = terms.rows;
   const int k = static_cast<int>(rows.size());
   const int m = qp.num_free;
-  Sweeps sw;
-  MakeSweeps(diag, &sw);
+  Sweeps sw{MakeSchurSweeps(diag, kOff)};
   sw.first = m;
   sw.last = -1;
   for (const Row& r : rows) {

@@ -1,5 +1,6 @@
 #include "problems/certify/block_tridiag.h"
 
+#include <Eigen/LU>
 #include <cmath>
 
 #include "problems/certify/rounding.h"
@@ -161,6 +162,26 @@ double VerifiedMinEigenvalue(const std::vector<Mat3>& diag,
       AboveRounded(chol_err + entry_err + 3 * m * kUnderflowAllowance);
   const double mu = BelowRounded(shift - margin);
   return mu > 0.0 ? mu : 0.0;
+}
+
+SchurSweeps MakeSchurSweeps(const std::vector<Mat3>& diag, double off) {
+  const int m = static_cast<int>(diag.size());
+  const double off2 = off * off;
+  SchurSweeps sw;
+  std::vector<Mat3> s(m), t(m);
+  sw.s_inv.resize(m);
+  sw.t_inv.resize(m);
+  sw.x_diag.resize(m);
+  for (int i = 0; i < m; ++i) {
+    s[i] = i == 0 ? diag[0] : Mat3(diag[i] - off2 * sw.s_inv[i - 1]);
+    sw.s_inv[i] = s[i].inverse();
+  }
+  for (int i = m - 1; i >= 0; --i) {
+    t[i] = i == m - 1 ? diag[i] : Mat3(diag[i] - off2 * sw.t_inv[i + 1]);
+    sw.t_inv[i] = t[i].inverse();
+  }
+  for (int i = 0; i < m; ++i) sw.x_diag[i] = (s[i] + t[i] - diag[i]).inverse();
+  return sw;
 }
 
 }  // namespace bladepath::certify

@@ -33,6 +33,15 @@ class BlockTridiagCholesky {
   std::vector<Mat3> c_;  // c_[0] unused
 };
 
+// Meurant's two Schur-complement sweeps of the same H (as computed: no
+// proof rests on them): S_i = D_i - off^2 S_{i-1}^-1 and T_i = D_i -
+// off^2 T_{i+1}^-1, with the diagonal blocks [H^-1]_ii = (S_i + T_i -
+// D_i)^-1.
+struct SchurSweeps {
+  std::vector<Mat3> s_inv, t_inv, x_diag;
+};
+SchurSweeps MakeSchurSweeps(const std::vector<Mat3>& diag, double off);
+
 // A rigorous lower bound mu > 0 on lambda_min(H) for the exact matrix whose
 // floating-point entries were `diag` (each entry d_jk computed with at most
 // `roundings` (at least 3) roundings, the shift's included, from terms

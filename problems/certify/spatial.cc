@@ -80,21 +80,7 @@ bool GridInterval(double* lo, double* hi, double* at) {
 
 std::vector<Mat3> InverseDiagonalBlocks(const std::vector<Mat3>& diag,
                                         double off) {
-  // Meurant's two Schur sweeps: S_i = D_i - off^2 S_{i-1}^{-1},
-  // T_i = D_i - off^2 T_{i+1}^{-1}, [H^{-1}]_ii = (S_i + T_i - D_i)^{-1}.
-  const int m = static_cast<int>(diag.size());
-  const double off2 = off * off;
-  std::vector<Mat3> s_fwd(m), t_bwd(m), out(m);
-  for (int i = 0; i < m; ++i) {
-    s_fwd[i] = i == 0 ? diag[0] : Mat3(diag[i] - off2 * s_fwd[i - 1].inverse());
-  }
-  for (int i = m - 1; i >= 0; --i) {
-    t_bwd[i] =
-        i == m - 1 ? diag[i] : Mat3(diag[i] - off2 * t_bwd[i + 1].inverse());
-  }
-  for (int i = 0; i < m; ++i)
-    out[i] = (s_fwd[i] + t_bwd[i] - diag[i]).inverse();
-  return out;
+  return MakeSchurSweeps(diag, off).x_diag;
 }
 
 bool GapDirections(const std::vector<Mat3>& spread,
