@@ -173,7 +173,8 @@ SolveResult Solver::Solve(const Problem& problem,
   // strategy) stands where it is stronger, and where it already meets the
   // path's energy to 1e-9 it is not proven again.
   const double energy = PathEnergy(result.waypoints);
-  const bool proven = result.lower_bound >= energy * (1.0 - 1e-9);
+  const bool proven =
+      result.lower_bound >= energy * (1.0 - certify::kSettledGap);
   const certify::ResultBound bound =
       proven ? certify::ResultBound{}
              : certify::BoundFromPath(problem, result.waypoints);

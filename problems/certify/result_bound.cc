@@ -146,7 +146,7 @@ ResultBound BoundFromPath(const Problem& problem, const Path& path,
   }
   if (num_free > options.max_free_branch) return out;
   BranchBoundOptions bb;
-  bb.tol = 1e-9;
+  bb.tol = kSettledGap;
   bb.polish = false;  // only the lower bound is reported
   bb.max_time_s = std::numeric_limits<double>::infinity();
   bb.max_nodes = options.max_nodes;

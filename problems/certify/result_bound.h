@@ -35,6 +35,11 @@ struct ResultBoundOptions {
   int max_free_dual = 400;
 };
 
+// Solver::Solve keeps a bound the shared search proved where it lies within
+// this of the path's energy (relative), and proves the result's own
+// otherwise; the result bound's branch and bound closes to it too.
+inline constexpr double kSettledGap = 1e-9;
+
 ResultBound BoundFromPath(const Problem& problem, const Path& path,
                           const ResultBoundOptions& options = {});
 

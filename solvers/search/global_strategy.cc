@@ -8,6 +8,7 @@
 #include "problems/certify/branch_bound.h"
 #include "problems/metrics.h"
 #include "problems/robot_metrics.h"
+#include "solvers/search/options.h"
 
 namespace bladepath::search {
 namespace {
@@ -60,10 +61,7 @@ class GlobalStrategySolver final : public Solver {
         !(strategy == "auto" && GlobalByDefault(problem))) {
       return InnerSolve(*backend_, problem, request);
     }
-    const double gap = request.options.value("search.gap", 1e-6);
-    if (!(gap > 0 && gap < 1)) {
-      throw InputError("search.gap", "must lie in (0, 1)");
-    }
+    const double gap = SearchGap(request.options, kGlobalStrategyGap);
     const auto t0 = std::chrono::steady_clock::now();
     SolveRequest local = request;
     local.options["search.strategy"] = "none";

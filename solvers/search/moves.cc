@@ -165,11 +165,12 @@ std::vector<OptionSpec> SharedSearchOptionSpecs() {
        "line of eq. 15 (or --init), with no multi-start or searches"},
       {"search.gap",
        T::kDouble,
-       1e-6,
+       0.0,
        {},
        "the relative gap between the best path and the proven lower bound "
-       "at which the branch and bound stops (search.strategy=global, "
-       "search.proof)"},
+       "at which the branch and bound stops; 0 (the default): 1e-9 under "
+       "search.strategy=global, the gap at which a result's bound needs no "
+       "second proof, and 1e-6 for search.proof"},
       {"search.proof",
        T::kBool,
        true,

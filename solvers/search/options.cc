@@ -33,11 +33,17 @@ SearchPhaseSettings ReadSearchPhaseSettings(const nlohmann::json& options) {
   s.cut_search = SearchOptionOn(options, "search.cut_search");
   s.discrete_start = SearchOptionOn(options, "search.discrete_start");
   s.proof_search = SearchOptionOn(options, "search.proof");
-  s.proof_gap = options.at("search.gap").get<double>();
-  if (!(s.proof_gap > 0 && s.proof_gap < 1)) {
-    throw InputError("search.gap", "must lie in (0, 1)");
-  }
+  s.proof_gap = SearchGap(options, kProofSearchGap);
   return s;
+}
+
+double SearchGap(const nlohmann::json& options, double automatic) {
+  const double gap = options.value("search.gap", 0.0);
+  if (gap == 0.0) return automatic;
+  if (!(gap > 0 && gap < 1)) {
+    throw InputError("search.gap", "must be 0 (automatic) or lie in (0, 1)");
+  }
+  return gap;
 }
 
 void RejectRemovedSearchOption(const std::string& key,

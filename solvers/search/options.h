@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "problems/certify/result_bound.h"
 #include "solvers/search/first_stage.h"
 #include "solvers/search/strategy.h"
 
@@ -35,6 +36,18 @@ FirstStage ReadFirstStage(const nlohmann::json& options, FirstStage fallback);
 // defaults, with proof, gap, cut_search and discrete_start as set (the
 // searches off when the local solver runs alone).
 SearchPhaseSettings ReadSearchPhaseSettings(const nlohmann::json& options);
+
+// The branch and bound's gaps under search.gap = 0 (automatic). The global
+// strategy proves to the gap at which Solver::Solve keeps a search's bound
+// without proving the result's own (problems/solver.cc), so its proof is
+// not repeated; the proof search closes to 1e-6, where measured on the
+// seed-1 cones a tighter gap spends its budget for no better energy.
+inline constexpr double kGlobalStrategyGap = certify::kSettledGap;
+inline constexpr double kProofSearchGap = 1e-6;
+
+// search.gap as set, or `automatic` for 0; InputError naming the key
+// outside [0, 1).
+double SearchGap(const nlohmann::json& options, double automatic);
 
 // Throws InputError naming `field` if `key` (search.<option>) is a shared
 // search option that no longer exists, with what covers it; else returns.

@@ -92,9 +92,24 @@ TEST(GlobalStrategy, MiddlePartCertifiedNoWorseThanTheDefault) {
   }
 }
 
+// Under the default search.gap the global strategy proves to the gap at
+// which Solver::Solve keeps its bound: the result's bound is the strategy's
+// proof, not a second branch and bound from the returned path.
+TEST(GlobalStrategy, DefaultGapsProofStandsAsTheResultsBound) {
+  const Problem p = LoadPart("middle", "outside");
+  for (const char* solver : {"tiny", "ceres"}) {
+    const SolveResult r = SolveWith(solver, p);
+    ASSERT_TRUE(IsSuccess(r.status)) << solver;
+    EXPECT_EQ(r.lower_bound_method, "global_branch_and_bound") << solver;
+    EXPECT_EQ(r.details["search_global"]["status"], "certified") << solver;
+    const double e = r.metrics.energy;
+    EXPECT_LE((e - r.lower_bound) / e, kSettledGap) << solver;
+  }
+}
+
 TEST(GlobalStrategy, GapOutsideItsRangeIsAnInputError) {
   const Problem p = LoadPart("root", "outside");
-  for (const char* gap : {"0", "-1e-3", "1.5"}) {
+  for (const char* gap : {"-1e-3", "1", "1.5"}) {
     EXPECT_THROW(
         SolveWith("ipopt", p,
                   {{"search.strategy", "global"}, {"search.gap", gap}}),
