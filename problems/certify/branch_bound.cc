@@ -254,10 +254,15 @@ BranchBoundResult BranchAndBound(const Problem& problem,
         proof = Leaf{cur.node,   cur.sigma, cur.cuts,
                      cur.lambda, cur.shift, cur.bound};
       }
-      if (r.minimiser.rows() == problem.num_waypoints) {
+      // Only a node to branch offers its minimiser (moved onto the solid):
+      // a closing node's did not lower the incumbent on the middle part,
+      // the bench sections or cross-check seed 1, and projecting it cost
+      // about 15 % of certify's time there.
+      const bool closes = proof.bound >= threshold() || !r.sound.valid;
+      if (!closes && r.minimiser.rows() == problem.num_waypoints) {
         offer(r.minimiser, false);
       }
-      if (proof.bound >= threshold() || !r.sound.valid) {
+      if (closes) {
         if (!r.sound.valid && proof.bound < threshold()) {
           stuck = true;
           stuck_reason = "a node's dual bound could not be verified (" +
