@@ -120,9 +120,14 @@ void BlockTridiagCholesky::InverseColumn(int j, std::vector<Mat3>* out) const {
 }
 
 double BlockTridiagCholesky::LogDet() const {
+  // One logarithm per block where its pivots' product is a normal number
+  // (the barrier only steers the ascent; VerifyBound proves).
   double s = 0.0;
   for (const Mat3& l : l_) {
-    s += std::log(l(0, 0)) + std::log(l(1, 1)) + std::log(l(2, 2));
+    const double d = l(0, 0) * l(1, 1) * l(2, 2);
+    s += std::isnormal(d)
+             ? std::log(d)
+             : std::log(l(0, 0)) + std::log(l(1, 1)) + std::log(l(2, 2));
   }
   return 2.0 * s;
 }
