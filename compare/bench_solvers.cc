@@ -248,6 +248,8 @@ void RegisterAll() {
              kGap);
     Register("wrap/" + s + "_alone/cylinder-N25", s, "bench/cylinder-N25.json",
              {{"search.strategy", "none"}}, kGap);
+  }
+  for (const std::string s : {"ipopt", "ceres", "tiny"}) {
     for (int k : {0, 2, 4, 5, 9, 13, 18}) {
       const std::string name = "cambered-s7-" + std::to_string(k) + "-N30";
       Register("wrap/" + s + "/" + name, s, "bench/" + name + ".json", {},
