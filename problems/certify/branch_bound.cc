@@ -59,9 +59,7 @@ double KktEstimate(const QuadricPath& qp, const Path& path, int w, int f,
   const Vec3 grad_f = 2.0 * q.A * p + q.b;
   const double value = p.dot(q.A * p) + q.b.dot(p) + q.c;
   if (!(std::abs(value) <= 1e-8 * size * grad_f.norm())) return 0.0;
-  Assignment sigma(qp.num_free, -1);
-  sigma[w] = f;
-  return KktMultipliers(qp, sigma, path)[w];
+  return KktMultiplier(qp, w, f, path);
 }
 
 }  // namespace

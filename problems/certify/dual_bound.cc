@@ -195,21 +195,24 @@ SoundBound VerifyAtMinimiser(const QuadricPath& qp, const Assignment& sigma,
 
 }  // namespace internal
 
+double KktMultiplier(const QuadricPath& qp, int w, int f, const Path& path) {
+  const QuadricCoefficients& q = qp.faces[f];
+  const Vec3 p = path.row(w + 1).transpose();
+  const Vec3 grad_e =
+      2.0 * (2.0 * p - path.row(w).transpose() - path.row(w + 2).transpose());
+  const Vec3 grad_f = 2.0 * q.A * p + q.b;
+  const double g2 = grad_f.squaredNorm();
+  double l = g2 > 0.0 ? -grad_e.dot(grad_f) / g2 : 0.0;
+  if (!qp.on_surface) l = std::max(l, 1e-9);
+  return l;
+}
+
 Eigen::VectorXd KktMultipliers(const QuadricPath& qp, const Assignment& sigma,
                                const Path& path) {
   const int m = qp.num_free;
   Eigen::VectorXd lambda = Eigen::VectorXd::Zero(m);
   for (int i = 0; i < m; ++i) {
-    if (sigma[i] < 0) continue;
-    const QuadricCoefficients& q = qp.faces[sigma[i]];
-    const Vec3 p = path.row(i + 1).transpose();
-    const Vec3 grad_e =
-        2.0 * (2.0 * p - path.row(i).transpose() - path.row(i + 2).transpose());
-    const Vec3 grad_f = 2.0 * q.A * p + q.b;
-    const double g2 = grad_f.squaredNorm();
-    double l = g2 > 0.0 ? -grad_e.dot(grad_f) / g2 : 0.0;
-    if (!qp.on_surface) l = std::max(l, 1e-9);
-    lambda[i] = l;
+    if (sigma[i] >= 0) lambda[i] = KktMultiplier(qp, i, sigma[i], path);
   }
   return lambda;
 }

@@ -91,6 +91,8 @@ DualResult MaximiseDual(const QuadricPath& qp, const Assignment& sigma,
 // grad_i E + lambda_i grad F(p_i) = 0; clipped to > 0 for outside.
 Eigen::VectorXd KktMultipliers(const QuadricPath& qp, const Assignment& sigma,
                                const Path& path);
+// Its entry for free waypoint w on face f, in O(1).
+double KktMultiplier(const QuadricPath& qp, int w, int f, const Path& path);
 
 // The proof of an assignment at a path's own multipliers (KktMultipliers):
 // at the assignment's optimum they sit at the dual optimum to round-off,
