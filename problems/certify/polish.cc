@@ -62,6 +62,11 @@ bool PolishPath(const Problem& problem, const Path& path, double energy,
   std::vector<int> released(m, 0);
   std::vector<double> nu(m, 0.0);
   std::vector<int> active(m, -1);
+  // The KKT matrix's pattern depends on the active faces only (every entry
+  // is stored, zero or not): its ordering is reused while they stay, the
+  // same factor as a fresh one.
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  std::vector<int> analysed;
   for (int step = 0; step < kMaxSteps; ++step) {
     active = ActiveFaces(problem, x, released, active);
     std::vector<int> row(m, -1);
@@ -100,8 +105,11 @@ bool PolishPath(const Problem& problem, const Path& path, double energy,
     }
     Eigen::SparseMatrix<double> kkt(3 * m + k, 3 * m + k);
     kkt.setFromTriplets(t.begin(), t.end());
-    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-    lu.compute(kkt);
+    if (active != analysed) {
+      lu.analyzePattern(kkt);
+      analysed = active;
+    }
+    lu.factorize(kkt);
     if (lu.info() != Eigen::Success) break;
     const Eigen::VectorXd sol = lu.solve(rhs);
     if (lu.info() != Eigen::Success || !sol.allFinite()) break;
