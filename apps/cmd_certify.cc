@@ -75,7 +75,8 @@ void AddCertifyCommand(CLI::App& app, int* exit_code) {
     if (args->files.size() == 2) {
       options.incumbent = LoadInitialPath(args->files[1], problem, "RESULT");
     }
-    const certify::CertifyResult r = certify::Certify(problem, options);
+    const certify::CertifyResult r =
+        certify::Certify(problem, options, !args->out.empty());
     nlohmann::json j;
     j["problem"] = problem.name;
     j["lower_bound"] = Number(r.lower_bound);

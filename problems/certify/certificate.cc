@@ -68,13 +68,15 @@ nlohmann::json MakeCertificate(const Problem& problem,
   return c;
 }
 
-CertifyResult Certify(const Problem& problem,
-                      const BranchBoundOptions& options) {
+CertifyResult Certify(const Problem& problem, const BranchBoundOptions& options,
+                      bool certificate) {
   CertifyResult r;
   static_cast<BranchBoundResult&>(r) = BranchAndBound(problem, options);
   // No method applies where a face is not a quadric (nothing was run).
   r.method = r.tree.empty() ? "none" : "dual_branch_and_bound";
-  if (!r.leaves.empty()) r.certificate = MakeCertificate(problem, r);
+  if (certificate && !r.leaves.empty()) {
+    r.certificate = MakeCertificate(problem, r);
+  }
   return r;
 }
 

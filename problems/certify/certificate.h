@@ -26,7 +26,10 @@ nlohmann::json MakeCertificate(const Problem& problem,
 
 // The method for the problem: branch and bound over face assignments
 // ("dual_branch_and_bound"); not_certifiable where a face is not a quadric.
+// Without `certificate` none is built (at N = 10^4, a 30 000-node tree:
+// about an eighth of `bladepath certify`'s instructions).
 CertifyResult Certify(const Problem& problem,
-                      const BranchBoundOptions& options = {});
+                      const BranchBoundOptions& options = {},
+                      bool certificate = true);
 
 }  // namespace bladepath::certify
