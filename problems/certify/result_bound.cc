@@ -69,33 +69,47 @@ void PathEnergyLength(const Path& path, double* energy, double* length) {
 constexpr double kQuickGap = 1e-12;
 constexpr int kMaxNewton = 100;
 
-// Without `ascent` (large N: the ascent's Newton system is dense in the
-// waypoints) only the quick proof counts, and only for a feasible path.
+// Above max_free_dual (`large`: the ascent's Newton steps cost O(N) banded
+// work times up to 200 CG iterations each) the ascent is capped and stops
+// at a target near the path's energy; a path that breaks its constraint by
+// more than the project's tolerance gets no bound there (its energy may be
+// below the optimum, and nothing near it would be tight).
 SoundBound AssignmentBound(const QuadricPath& qp, const Assignment& sigma,
-                           const Path& path, double violation, bool ascent) {
-  const SoundBound quick = PathKktProof(qp, sigma, path);
+                           const Path& path, double violation, bool large,
+                           const ResultBoundOptions& options) {
+  Eigen::VectorXd kkt;
+  const SoundBound quick = PathKktProof(qp, sigma, path, &kkt);
   double energy, length;
   PathEnergyLength(path, &energy, &length);
   const bool feasible = 4.0 * length * violation <= kQuickGap * energy;
   if (quick.valid && feasible && quick.bound >= energy * (1.0 - kQuickGap)) {
     return quick;
   }
-  // Without the ascent the proof of a path feasible at the project's
-  // tolerance (1e-9 m) counts however tight it is: at N = 5000 the
-  // optimum's own proof is 4.8e-12 of E below the closed form.
-  if (!ascent && quick.valid && violation <= 1e-9) return quick;
-  if (!ascent) {
-    SoundBound none;
-    none.reason = "the path is not feasible or its multipliers prove nothing";
-    return none;
+  DualOptions dopt;
+  if (large) {
+    // The project's feasibility tolerance (1e-9 m): at N = 5000 the
+    // optimum's own proof is 4.8e-12 of E below the closed form, and it
+    // counts however tight it is.
+    if (!(violation <= 1e-9)) {
+      SoundBound none;
+      none.reason = "the path is not feasible or its multipliers prove nothing";
+      return none;
+    }
+    const double target = energy * (1.0 - options.large_gap);
+    if (quick.valid && quick.bound >= target) return quick;
+    dopt.stop_above = target;
+    dopt.stop_if_unreachable = true;
+    dopt.max_newton = options.large_newton;
+  } else {
+    // The ascent from these multipliers reaches its round-off floor within
+    // about 80 steps on the parts; where it then stalls, the rest of its
+    // default 400 adds nothing.
+    dopt.max_newton = kMaxNewton;
   }
-  // The ascent from these multipliers reaches its round-off floor within
-  // about 80 steps on the parts; where it then stalls, the rest of its
-  // default 400 adds nothing.
-  DualOptions options;
-  options.max_newton = kMaxNewton;
-  const DualResult dual =
-      MaximiseDual(qp, sigma, KktMultipliers(qp, sigma, path), options);
+  // Above max_free_dual from the multipliers that verified (the floored ones
+  // taken as 0 where those did).
+  const DualResult dual = MaximiseDual(
+      qp, sigma, large ? kkt : KktMultipliers(qp, sigma, path), dopt);
   if (quick.valid && !(dual.sound.valid && dual.sound.bound > quick.bound)) {
     return quick;
   }
@@ -117,16 +131,16 @@ ResultBound BoundFromPath(const Problem& problem, const Path& path,
     return out;
   }
   if (!ToQuadricPath(problem, &qp, &out.reason)) return out;
-  // Above max_free_dual only the path's own multipliers are verified (one
-  // banded factorisation, O(N)).
-  const bool ascent = num_free <= options.max_free_dual;
+  // Above max_free_dual the ascent is capped and stops at a target.
+  const bool large = num_free > options.max_free_dual;
   double violation;
   const Assignment sigma = PathAssignment(problem, path, &violation);
-  const SoundBound sound = AssignmentBound(qp, sigma, path, violation, ascent);
-  if (!ascent && !sound.valid) {
+  const SoundBound sound =
+      AssignmentBound(qp, sigma, path, violation, large, options);
+  if (large && !sound.valid) {
     out.reason = "more than " + std::to_string(options.max_free_dual) +
-                 " free waypoints, and the path's own multipliers gave no "
-                 "proof";
+                 " free waypoints, and neither the path's own multipliers "
+                 "nor the capped ascent gave a proof";
     return out;
   }
   out.nodes = 1;

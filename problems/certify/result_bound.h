@@ -27,12 +27,19 @@ struct ResultBoundOptions {
   // the bound is reproducible.
   long max_nodes = 64;
   // Free waypoint counts above which the branch and bound, and then the
-  // dual ascent, are not tried (matrix-free above 400 rows, but its 100
-  // Newton steps took 38 s on extra/tip-N10000); above the second the
-  // path's own KKT multipliers are still verified (O(N)) and count where
-  // they are tight.
+  // full dual ascent, are not tried (matrix-free above 400 rows, but its
+  // 100 Newton steps took 38 s on extra/tip-N10000). Above the second the
+  // path's own KKT multipliers are verified (O(N)); where they prove less
+  // than the path's energy times (1 - large_gap) and the path is feasible,
+  // an ascent of at most large_newton steps stops at that target (or once
+  // it is out of reach), as the branch and bound's ascent at a chain's end
+  // does. 1e-6 is what the reports call a certified optimum (and certify's
+  // default tolerance): on extra/tip-N10000 it takes 3 steps (gap 8.7e-9),
+  // a target of 1e-9 took 9 (gap 7.9e-12) at three times the cost.
   int max_free_branch = 60;
   int max_free_dual = 400;
+  double large_gap = 1e-6;
+  int large_newton = 10;
 };
 
 // Solver::Solve keeps a bound the shared search proved where it lies within

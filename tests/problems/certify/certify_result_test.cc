@@ -72,6 +72,30 @@ TEST(ResultBound, StraightLineWhereNoSoundMethodApplies) {
   EXPECT_GT(b.lower_bound, chord2 / (p.num_waypoints - 1) * (1 - 1e-14));
 }
 
+// Above max_free_dual the path's own multipliers prove 7.2e-4 below Ceres's
+// path on the thin cone's tip at N = 10^4 (the KKT estimates at the tip are
+// round-off); the capped ascent closes that to the target, and the bound
+// stays below the path (feasible) and the certified optimum's upper bound.
+TEST(ResultBound, LargeNAscentClosesTheThinConesTip) {
+  const Problem p = LoadProblem(
+      bladepath::testing::SourcePath("problems/extra/tip-N10000.json"));
+  ASSERT_GT(p.num_waypoints - 2, ResultBoundOptions{}.max_free_dual);
+  const SolveResult r = SolveWith("ceres", p);
+  ASSERT_TRUE(IsSuccess(r.status));
+  ASSERT_LE(r.metrics.max_penetration, 1e-9);
+  const double e = PathEnergy(r.waypoints);
+  EXPECT_EQ(r.lower_bound_method, "assignment_dual") << r.details.dump();
+  EXPECT_LE(r.lower_bound, e);
+  EXPECT_GE(r.lower_bound, e * (1 - ResultBoundOptions{}.large_gap));
+  // A target the multipliers already meet: their proof alone, not tight.
+  ResultBoundOptions loose;
+  loose.large_gap = 0.1;
+  const ResultBound quick = BoundFromPath(p, r.waypoints, loose);
+  EXPECT_EQ(quick.method, "assignment_dual");
+  EXPECT_LT(quick.lower_bound, e * (1 - 1e-4));
+  EXPECT_GT(quick.lower_bound, r.lower_bound * (1 - 1e-3));
+}
+
 // The global strategy returns a path within search.gap of the proven bound,
 // no worse than the default strategy's.
 TEST(GlobalStrategy, MiddlePartCertifiedNoWorseThanTheDefault) {
