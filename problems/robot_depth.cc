@@ -16,7 +16,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // itself where it is not inside: it is then outside S), that point's
 // residual distance off its face, and, where that face is concave (A
 // negative semi-definite: {F > 0} convex, inside the half-space
-// grad F(q) . (x - q) > 0), the unit normal of its tangent plane.
+// grad F(q) . (x - q) > 0), the unit normal of its tangent plane. Outside,
+// `radius` is a distance within which no point is inside S (a ball about q
+// = p in the complement): the depth is at most |x - q| - radius.
 struct Sample {
   double t = 0.0;
   double depth = 0.0;
@@ -25,6 +27,7 @@ struct Sample {
   double residual = 0.0;
   bool plane = false;
   Vec3 n = Vec3::Zero();
+  double radius = 0.0;
 };
 
 Sample Evaluate(const Solid& solid, const std::vector<bool>& concave,
@@ -60,10 +63,20 @@ Sample Evaluate(const Solid& solid, const std::vector<bool>& concave,
 }
 
 // A sample's bound on the depth at t, convex in t: the distance to its
-// tangent plane (linear) or to its surface point.
-double SampleBound(const Sample& s, const Vec3& a, const Vec3& d, double t) {
+// tangent plane (linear) or to its surface point, less the radius of a ball
+// free of S. `clamp` takes the plane's at 0: the quadric path's. Unclamped,
+// a bound below 0 bounds nothing by itself, but where it is, p(t) is not
+// inside and the depth is 0, so max(0, min(f0, f1)) is still a bound; and
+// every f^2 is then a quadratic in t on an interval with the sample at an
+// end, so IntervalBound's fit is exact.
+double SampleBound(const Sample& s, const Vec3& a, const Vec3& d, double t,
+                   bool clamp) {
   const Vec3 p = a + t * d;
-  return s.plane ? std::max(0.0, s.n.dot(p - s.q)) : (p - s.q).norm();
+  if (s.plane) {
+    const double h = s.n.dot(p - s.q);
+    return clamp ? std::max(0.0, h) : h;
+  }
+  return (p - s.q).norm() - s.radius;
 }
 
 // The largest over t in [s0.t, s1.t] of min(f0(t), f1(t)), the two samples'
@@ -74,10 +87,11 @@ struct Bound {
 };
 
 Bound IntervalBound(const Vec3& a, const Vec3& d, const Sample& s0,
-                    const Sample& s1) {
-  const auto both = [&](double t) {
-    return std::min(SampleBound(s0, a, d, t), SampleBound(s1, a, d, t));
+                    const Sample& s1, bool clamp) {
+  const auto f = [&](const Sample& s, double t) {
+    return SampleBound(s, a, d, t, clamp);
   };
+  const auto both = [&](double t) { return std::min(f(s0, t), f(s1, t)); };
   Bound best = {both(s0.t), s0.t};
   const double m1 = both(s1.t);
   if (m1 > best.value) best = {m1, s1.t};
@@ -85,7 +99,7 @@ Bound IntervalBound(const Vec3& a, const Vec3& d, const Sample& s0,
   // are positive): from three values, its roots are where f0 and f1 meet.
   // Between them one of the two is the minimum, convex, largest at an end.
   const auto g = [&](double t) {
-    const double f0 = SampleBound(s0, a, d, t), f1 = SampleBound(s1, a, d, t);
+    const double f0 = f(s0, t), f1 = f(s1, t);
     return f0 * f0 - f1 * f1;
   };
   const double w = s1.t - s0.t;
@@ -108,8 +122,7 @@ Bound IntervalBound(const Vec3& a, const Vec3& d, const Sample& s0,
     if (!(roots[k] > 0.0 && roots[k] < 1.0)) continue;
     const double tc = s0.t + roots[k] * w;
     // Round-off in the root: the larger of the two there.
-    const double mc =
-        std::max(SampleBound(s0, a, d, tc), SampleBound(s1, a, d, tc));
+    const double mc = std::max(f(s0, tc), f(s1, tc));
     if (mc > best.value) best = {mc, tc};
   }
   return best;
@@ -158,35 +171,45 @@ std::vector<std::pair<double, double>> InsideIntervals(const Solid& solid,
   return out;
 }
 
-}  // namespace
-
-bool AllQuadricFaces(const Solid& solid) {
+// Face m is a concave quadric: A negative semi-definite.
+std::vector<bool> ConcaveFaces(const Solid& solid) {
+  std::vector<bool> concave(solid.num_faces(), false);
   for (int m = 0; m < solid.num_faces(); ++m) {
-    if (solid.face(m).quadric() == nullptr) return false;
+    const QuadricCoefficients* quad = solid.face(m).quadric();
+    if (quad == nullptr) continue;
+    concave[m] =
+        Eigen::SelfAdjointEigenSolver<Mat3>(quad->A, Eigen::EigenvaluesOnly)
+            .eigenvalues()
+            .maxCoeff() <= 0.0;
   }
-  return true;
+  return concave;
 }
 
-ChordDepth QuadricChordDepth(const Solid& solid, const Vec3& a, const Vec3& b,
-                             double stop_below) {
+struct RefineOptions {
+  double tolerance = kChordDepthTolerance;
+  int max_samples = kChordDepthMaxSamples;
+  int first_pieces = 4;  // even pieces of each span first
+  bool clamp = true;     // SampleBound's
+  double stop_below = -std::numeric_limits<double>::infinity();
+};
+
+// The branch and bound both chord depths share: the spans' first pieces,
+// then the interval of largest bound split where it is attained.
+template <typename Evaluator>
+ChordDepth Refine(const Vec3& a, const Vec3& b,
+                  const std::vector<std::pair<double, double>>& spans,
+                  const RefineOptions& opt, const Evaluator& evaluate) {
   const Vec3 d = b - a;
-  std::vector<bool> concave(solid.num_faces());
-  for (int m = 0; m < solid.num_faces(); ++m) {
-    const Mat3& A = solid.face(m).quadric()->A;
-    concave[m] = Eigen::SelfAdjointEigenSolver<Mat3>(A, Eigen::EigenvaluesOnly)
-                     .eigenvalues()
-                     .maxCoeff() <= 0.0;
-  }
   const double roundoff = 1e-15 * (1.0 + a.norm() + b.norm());
   ChordDepth out;
   std::priority_queue<Node> queue;
   double residual = 0.0;  // the largest q residual of a sample kept
   double settled = 0.0;   // bound of intervals too narrow to split
   const auto push = [&](const Sample& s0, const Sample& s1) {
-    queue.push({s0, s1, IntervalBound(a, d, s0, s1)});
+    queue.push({s0, s1, IntervalBound(a, d, s0, s1, opt.clamp)});
   };
   const auto sample = [&](double t) {
-    const Sample s = Evaluate(solid, concave, a, d, t);
+    const Sample s = evaluate(t);
     ++out.samples;
     residual = std::max(residual, s.residual);
     if (s.depth > out.lower) {
@@ -195,21 +218,19 @@ ChordDepth QuadricChordDepth(const Solid& solid, const Vec3& a, const Vec3& b,
     }
     return s;
   };
-  constexpr int kFirstPieces = 4;
-  const auto inside = InsideIntervals(solid, a, d);
-  if (inside.empty()) return out;  // never inside: 0 exactly
-  for (const auto& [lo, hi] : inside) {
+  if (spans.empty()) return out;  // never inside: 0 exactly
+  for (const auto& [lo, hi] : spans) {
     Sample prev = sample(lo);
-    for (int k = 1; k <= kFirstPieces; ++k) {
-      const Sample next = sample(lo + (hi - lo) * k / kFirstPieces);
+    for (int k = 1; k <= opt.first_pieces; ++k) {
+      const Sample next = sample(lo + (hi - lo) * k / opt.first_pieces);
       push(prev, next);
       prev = next;
     }
   }
   while (!queue.empty() &&
-         queue.top().bound.value > out.lower + kChordDepthTolerance &&
-         queue.top().bound.value > stop_below &&
-         out.samples < kChordDepthMaxSamples) {
+         queue.top().bound.value > out.lower + opt.tolerance &&
+         queue.top().bound.value > opt.stop_below &&
+         out.samples < opt.max_samples) {
     const Node n = queue.top();
     queue.pop();
     // Split where the bound is attained, kept off the ends so that the
@@ -226,9 +247,110 @@ ChordDepth QuadricChordDepth(const Solid& solid, const Vec3& a, const Vec3& b,
   }
   const double top =
       std::max(settled, queue.empty() ? 0.0 : queue.top().bound.value);
-  out.converged = top <= out.lower + kChordDepthTolerance;
+  out.converged = top <= out.lower + opt.tolerance;
   out.depth = std::max(out.lower, top) + 2.0 * residual + roundoff;
   return out;
+}
+
+// Any face type, any point: inside, as Evaluate (the nearest of the faces'
+// surface points, which lie on F = 0 and so outside S). Not inside, q = p
+// with the radius of a ball free of S: S lies in {F_m >= 0} for every m,
+// so p is at least dist(p, F_m = 0) from S for a face with F_m(p) <= 0,
+// the distance to its nearest surface point less twice that point's
+// residual. A face's residual is |F(q)| / |grad F(q)| for a quadric (first
+// order), |F(q)| otherwise: the loft's F is the distance, in the section
+// plane through q, to the section curve there, whose nearest point is a
+// surface point.
+double Residual(const Face& face, const Vec3& q) {
+  const double value = std::abs(face.Value(q));
+  if (face.quadric() == nullptr) return value;
+  const double norm = face.Gradient(q).norm();
+  return norm > kMinFaceGradient ? value / norm : kInf;
+}
+
+Sample EvaluateAny(const Solid& solid, const std::vector<bool>& concave,
+                   const Vec3& a, const Vec3& d, double t) {
+  Sample s;
+  s.t = t;
+  s.p = a + t * d;
+  s.q = s.p;
+  bool inside = true;
+  for (int m = 0; m < solid.num_faces() && inside; ++m) {
+    inside = solid.face(m).Value(s.p) > 0.0;
+  }
+  if (!inside) {
+    for (int m = 0; m < solid.num_faces(); ++m) {
+      const Face& face = solid.face(m);
+      Vec3 q;
+      if (!(face.Value(s.p) <= 0.0) || !face.NearestSurfacePoint(s.p, &q)) {
+        continue;
+      }
+      const double r = (q - s.p).norm() - 2.0 * Residual(face, q);
+      if (r > s.radius) s.radius = r;  // NaN-safe: kept at 0
+    }
+    return s;
+  }
+  s.depth = kInf;
+  int best = -1;
+  for (int m = 0; m < solid.num_faces(); ++m) {
+    Vec3 q;
+    if (!solid.face(m).NearestSurfacePoint(s.p, &q)) continue;
+    const double dist = (q - s.p).norm();
+    if (dist < s.depth) {
+      s.depth = dist;
+      s.q = q;
+      best = m;
+    }
+  }
+  if (best < 0) {  // no surface point: nothing bounds the depth here
+    s.depth = 0.0;
+    s.residual = kInf;
+    return s;
+  }
+  const Face& face = solid.face(best);
+  s.residual = Residual(face, s.q);
+  if (concave[best]) {
+    const Vec3 g = face.Gradient(s.q);
+    const double norm = g.norm();
+    if (norm > kMinFaceGradient) {
+      s.plane = true;
+      s.n = g / norm;
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+bool AllQuadricFaces(const Solid& solid) {
+  for (int m = 0; m < solid.num_faces(); ++m) {
+    if (solid.face(m).quadric() == nullptr) return false;
+  }
+  return true;
+}
+
+ChordDepth QuadricChordDepth(const Solid& solid, const Vec3& a, const Vec3& b,
+                             double stop_below) {
+  const Vec3 d = b - a;
+  const std::vector<bool> concave = ConcaveFaces(solid);
+  RefineOptions opt;
+  opt.stop_below = stop_below;
+  return Refine(a, b, InsideIntervals(solid, a, d), opt,
+                [&](double t) { return Evaluate(solid, concave, a, d, t); });
+}
+
+ChordDepth BoundedChordDepth(const Solid& solid, const Vec3& a, const Vec3& b,
+                             double stop_below, int max_samples) {
+  const Vec3 d = b - a;
+  const std::vector<bool> concave = ConcaveFaces(solid);
+  RefineOptions opt;
+  opt.tolerance = kBoundedChordDepthTolerance;
+  opt.max_samples = max_samples;
+  opt.first_pieces = kBoundedChordDepthFirstPieces;
+  opt.clamp = false;
+  opt.stop_below = stop_below;
+  return Refine(a, b, {{0.0, 1.0}}, opt,
+                [&](double t) { return EvaluateAny(solid, concave, a, d, t); });
 }
 
 }  // namespace bladepath

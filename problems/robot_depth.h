@@ -48,4 +48,26 @@ ChordDepth QuadricChordDepth(
     const Solid& solid, const Vec3& a, const Vec3& b,
     double stop_below = -std::numeric_limits<double>::infinity());
 
+// The same bracket on any solid whose faces' NearestSurfacePoint returns
+// points on F = 0 (a lofted blade's), with no roots of F along the chord:
+// [0, 1] in kBoundedChordDepthFirstPieces even pieces, then the same
+// splitting. An inside sample bounds the depth by |p(t) - q_k| (or its
+// tangent plane on a concave quadric face) as above, q_k the nearest of the
+// faces' surface points; a sample not inside by |p(t) - p_k| - r_k, r_k the
+// largest over faces with F_m(p_k) <= 0 of dist(p_k, F_m = 0) (S lies in
+// {F_m >= 0}), so a chord far outside needs no refinement. r_k trusts
+// NearestSurfacePoint to find the nearest point of that face (as Penetration
+// does inside); the inside bound needs only that q_k lies on its face. Near
+// where the chord crosses the surface the bound is first order in the width,
+// so the tolerance is coarser than the quadric one. The round-off allowance
+// counts a loft face's residual |F(q_k)|, the distance in the section plane
+// through q_k to a surface point.
+inline constexpr double kBoundedChordDepthTolerance = 1e-6;  // m
+inline constexpr int kBoundedChordDepthMaxSamples = 400;
+ChordDepth BoundedChordDepth(
+    const Solid& solid, const Vec3& a, const Vec3& b,
+    double stop_below = -std::numeric_limits<double>::infinity(),
+    int max_samples = kBoundedChordDepthMaxSamples);
+inline constexpr int kBoundedChordDepthFirstPieces = 8;
+
 }  // namespace bladepath

@@ -14,7 +14,6 @@ namespace bladepath {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kSegmentSamples = 32;  // intervals: 33 points, the midpoint one
 constexpr int kGoldenIterations = 40;
 
 // argmax of f on [lo, hi] by golden section; returns the best value seen.
@@ -208,24 +207,12 @@ double FootDeviation(const Solid& solid, const Vec3& p, double radius,
   return std::max(worst, 0.0);
 }
 
-double SegmentDepth(const Solid& solid, const Vec3& a, const Vec3& b) {
-  if (AllQuadricFaces(solid)) return QuadricChordDepth(solid, a, b).depth;
-  const Vec3 d = b - a;
-  const auto depth = [&](double t) { return solid.Penetration(a + t * d); };
-  double best = 0.0;
-  int best_i = -1;
-  for (int i = 0; i <= kSegmentSamples; ++i) {
-    const double f = depth(static_cast<double>(i) / kSegmentSamples);
-    if (f > best) {
-      best = f;
-      best_i = i;
-    }
+double SegmentDepth(const Solid& solid, const Vec3& a, const Vec3& b,
+                    double stop_below) {
+  if (AllQuadricFaces(solid)) {
+    return QuadricChordDepth(solid, a, b, stop_below).depth;
   }
-  if (best_i < 0) return 0.0;  // no sample inside
-  const double lo = std::max(0, best_i - 1) / double{kSegmentSamples};
-  const double hi =
-      std::min(kSegmentSamples, best_i + 1) / double{kSegmentSamples};
-  return std::max(best, GoldenMax(depth, lo, hi));
+  return BoundedChordDepth(solid, a, b, stop_below).depth;
 }
 
 RobotMetrics ComputeRobotMetrics(const Solid& solid, const Robot& robot,
@@ -250,14 +237,21 @@ RobotMetrics ComputeRobotMetrics(const Solid& solid, const Robot& robot,
   if (std::isnan(worst_deviation)) {
     m.start_foot_margin = m.goal_foot_margin = kNaN;
   }
+  // A loft's chord bound converges slowly where the chord runs shallow
+  // (robot_depth.h); only the largest counts, so each chord is refined only
+  // until its bound is below the largest so far. The quadric one is cheap and
+  // kept exact per chord.
+  const bool quadric = AllQuadricFaces(solid);
   for (Eigen::Index i = 0; i + 1 < path.rows(); ++i) {
     const Vec3 a = path.row(i).transpose();
     const Vec3 b = path.row(i + 1).transpose();
     const double step = (b - a).norm();
     m.max_step = std::max(m.max_step, step);
     m.min_step = std::min(m.min_step, step);
-    m.max_segment_depth =
-        std::max(m.max_segment_depth, SegmentDepth(solid, a, b));
+    const double depth =
+        quadric ? QuadricChordDepth(solid, a, b).depth
+                : BoundedChordDepth(solid, a, b, m.max_segment_depth).depth;
+    m.max_segment_depth = std::max(m.max_segment_depth, depth);
   }
   return m;
 }

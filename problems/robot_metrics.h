@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <string>
 
 #include "problems/robot.h"
@@ -71,13 +72,14 @@ double FootSampleDeviation(const Solid& solid, const Vec3& p, double rho,
 // gradient of the nearest face there.
 Vec3 OutwardNormal(const Solid& solid, const Vec3& p);
 
-// The largest Solid::Penetration along the segment [a, b]. On a solid of
-// quadric faces QuadricChordDepth's certified upper bound (robot_depth.h),
-// within 1e-13 m of the maximum. Otherwise (a lofted blade) sampled: 33 even
-// samples, then golden section in the interval around the deepest, an
-// estimate from below, exact where the depth is unimodal about a sample's
-// bracket.
-double SegmentDepth(const Solid& solid, const Vec3& a, const Vec3& b);
+// An upper bound on the largest Solid::Penetration along the segment
+// [a, b] (robot_depth.h): on a solid of quadric faces QuadricChordDepth's,
+// within kChordDepthTolerance (1e-13 m) of the maximum; otherwise (a lofted
+// blade) BoundedChordDepth's, within kBoundedChordDepthTolerance (1e-6 m).
+// With `stop_below` it may stop at any bound at most that.
+double SegmentDepth(
+    const Solid& solid, const Vec3& a, const Vec3& b,
+    double stop_below = -std::numeric_limits<double>::infinity());
 
 RobotMetrics ComputeRobotMetrics(const Solid& solid, const Robot& robot,
                                  const Eigen::Ref<const Path>& path);

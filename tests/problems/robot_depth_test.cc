@@ -1,11 +1,15 @@
 // QuadricChordDepth (problems/robot_depth.h): closed forms on a cylinder,
-// an edge's tie, and an upper bound that dense sampling cannot beat.
+// an edge's tie, and an upper bound that dense sampling cannot beat; and
+// BoundedChordDepth's agreement with it.
 #include "problems/robot_depth.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <utility>
+#include <vector>
 
 #include "problems/problem.h"
 #include "tests/test_util.h"
@@ -85,6 +89,48 @@ TEST(ChordDepth, BoundsDenseSamplingOnTheRobotParts) {
     }
     EXPECT_GT(inside, 0) << file;
   }
+}
+
+// The generic bound on quadric solids, whose roots it does not use: its
+// bracket overlaps QuadricChordDepth's and lies within its own tolerance,
+// across the cylinder's edge, through it, and on middle and tip.
+TEST(BoundedChordDepth, AgreesWithTheQuadricBracket) {
+  std::vector<std::pair<std::shared_ptr<const Solid>, std::pair<Vec3, Vec3>>>
+      cases;
+  const std::shared_ptr<const Solid> cylinder = Cylinder(0.95, 3.0);
+  cases.push_back({cylinder, {Vec3(0.95, 0.0, 2.97), Vec3(0.88, 0.0, 3.0)}});
+  cases.push_back(
+      {cylinder,
+       {Vec3(1.7, -0.3, 1.0), Vec3(std::cos(2.2), std::sin(2.2), 1.3)}});
+  for (const char* file : {"middle", "tip"}) {
+    const Problem p = LoadProblem(
+        testing::SourcePath(std::string("problems/robot/") + file + ".json"));
+    const Path line = StraightLinePath(p);
+    for (Eigen::Index i = 0; i + 1 < line.rows(); i += 4) {
+      cases.push_back({p.solid,
+                       {line.row(i).transpose(),
+                        line.row(i + 1).transpose() + Vec3(0.01, -0.02, 0.0)}});
+    }
+  }
+  int inside = 0;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const Solid& solid = *cases[i].first;
+    const auto& [a, b] = cases[i].second;
+    const ChordDepth exact = QuadricChordDepth(solid, a, b);
+    const ChordDepth bound = BoundedChordDepth(solid, a, b);
+    inside += exact.depth > 1e-3;
+    EXPECT_TRUE(bound.converged) << i;
+    EXPECT_LE(bound.lower, exact.depth) << i;
+    EXPECT_LE(exact.lower, bound.depth) << i;
+    EXPECT_LE(bound.depth - exact.lower, kBoundedChordDepthTolerance + 1e-12)
+        << i;
+  }
+  EXPECT_GE(inside, 3);
+  // Outside the cylinder, beside it: the first samples settle it.
+  const ChordDepth out =
+      BoundedChordDepth(*cylinder, Vec3(1.0, 0.0, 1.5), Vec3(1.0, 1.0, 1.5));
+  EXPECT_LE(out.depth, kBoundedChordDepthTolerance);
+  EXPECT_EQ(out.lower, 0.0);
 }
 
 }  // namespace
