@@ -28,12 +28,16 @@ namespace bladepath {
 // distance off their faces and 1e-15 of the scale): an upper bound on the
 // true maximum, and `lower` the deepest sample, so the maximum lies in
 // [lower, depth].
+// The true maximum is that of the distance to the complement of S, which
+// Penetration equals where each face's NearestSurfacePoint is its nearest.
 struct ChordDepth {
   double depth = 0.0;  // upper bound on max_t Penetration(p(t))
   double lower = 0.0;  // Penetration at t, the deepest sample
   double t = 0.0;
-  bool converged = true;  // depth - lower <= kChordDepthTolerance + round-off
-  int samples = 0;        // Penetration evaluations
+  // depth - lower <= the tolerance (kChordDepthTolerance, or
+  // kBoundedChordDepthTolerance) + round-off
+  bool converged = true;
+  int samples = 0;  // Penetration evaluations
 };
 inline constexpr double kChordDepthTolerance = 1e-13;  // m
 inline constexpr int kChordDepthMaxSamples = 400;
