@@ -31,8 +31,9 @@ namespace bladepath::constraints {
 // the path the set is built from (outside, the face q is most outside of):
 //   g = F_a(q) - clearance |grad F_a(q)| <= 0,
 // i.e. F_a / |grad F_a| <= clearance, the first-order distance to face a,
-// Hessian exact up to the face's third derivatives. max_segment_depth, which
-// samples every chord densely there, judges; the rows hold three points.
+// Hessian exact up to the face's third derivatives. max_segment_depth, an
+// upper bound on every chord's depth there too (BoundedChordDepth), judges;
+// the rows hold three points.
 // Without `prune` (Ceres) a row inside its bound is returned with a zero
 // gradient, and reused while its sample point has moved less than half its
 // margin clearance - F / |grad F| (that depth moves about as fast as the
