@@ -30,6 +30,25 @@ struct Sample {
   double radius = 0.0;
 };
 
+// The nearest of the faces' surface points to p: its face (-1 if no face
+// has one), the point and its distance (infinite if none).
+int NearestFacePoint(const Solid& solid, const Vec3& p, Vec3* nearest,
+                     double* dist) {
+  *dist = kInf;
+  int best = -1;
+  for (int m = 0; m < solid.num_faces(); ++m) {
+    Vec3 q;
+    if (!solid.face(m).NearestSurfacePoint(p, &q)) continue;
+    const double d = (q - p).norm();
+    if (d < *dist) {
+      *dist = d;
+      *nearest = q;
+      best = m;
+    }
+  }
+  return best;
+}
+
 Sample Evaluate(const Solid& solid, const std::vector<bool>& concave,
                 const Vec3& a, const Vec3& d, double t) {
   Sample s;
@@ -37,18 +56,7 @@ Sample Evaluate(const Solid& solid, const std::vector<bool>& concave,
   s.p = a + t * d;
   s.q = s.p;
   if (!solid.Inside(s.p)) return s;
-  s.depth = kInf;
-  int best = -1;
-  for (int m = 0; m < solid.num_faces(); ++m) {
-    Vec3 q;
-    if (!solid.face(m).NearestSurfacePoint(s.p, &q)) continue;
-    const double dist = (q - s.p).norm();
-    if (dist < s.depth) {
-      s.depth = dist;
-      s.q = q;
-      best = m;
-    }
-  }
+  const int best = NearestFacePoint(solid, s.p, &s.q, &s.depth);
   if (best < 0) return s;
   const Face& face = solid.face(best);
   const Vec3 g = face.Gradient(s.q);
@@ -290,18 +298,7 @@ Sample EvaluateAny(const Solid& solid, const std::vector<bool>& concave,
     }
     return s;
   }
-  s.depth = kInf;
-  int best = -1;
-  for (int m = 0; m < solid.num_faces(); ++m) {
-    Vec3 q;
-    if (!solid.face(m).NearestSurfacePoint(s.p, &q)) continue;
-    const double dist = (q - s.p).norm();
-    if (dist < s.depth) {
-      s.depth = dist;
-      s.q = q;
-      best = m;
-    }
-  }
+  const int best = NearestFacePoint(solid, s.p, &s.q, &s.depth);
   if (best < 0) {  // no surface point: nothing bounds the depth here
     s.depth = 0.0;
     s.residual = kInf;
