@@ -282,11 +282,7 @@ Sample EvaluateAny(const Solid& solid, const std::vector<bool>& concave,
   s.t = t;
   s.p = a + t * d;
   s.q = s.p;
-  bool inside = true;
-  for (int m = 0; m < solid.num_faces() && inside; ++m) {
-    inside = solid.face(m).Value(s.p) > 0.0;
-  }
-  if (!inside) {
+  if (!solid.Inside(s.p)) {
     for (int m = 0; m < solid.num_faces(); ++m) {
       const Face& face = solid.face(m);
       Vec3 q;
