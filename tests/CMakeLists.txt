@@ -22,12 +22,21 @@ file(MAKE_DIRECTORY ${BLADEPATH_TEST_TMPDIR})
 # of the header so that ccache (sloppiness pch_defines,time_macros, set by
 # scripts/setup.sh) can cache the objects that use it.
 option(BLADEPATH_PCH "Precompile the headers the tests share" ON)
+# The source tree's and the program's paths (tests/test_paths.h), compiled
+# once: the test objects themselves do not depend on where the tree is.
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cc CONTENT
+"#include \"tests/test_paths.h\"
+namespace bladepath::testing {
+const char* SourceDir() { return \"${PROJECT_SOURCE_DIR}\"; }
+const char* CliPath() { return \"$<TARGET_FILE:bladepath>\"; }
+}  // namespace bladepath::testing
+")
+add_library(bladepath_test_paths STATIC ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cc)
+target_include_directories(bladepath_test_paths PRIVATE ${PROJECT_SOURCE_DIR})
 function(bladepath_test_target name)
-  target_link_libraries(${name} PRIVATE bladepath_compare GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE bladepath_compare bladepath_test_paths
+    GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE
-    BLADEPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    BLADEPATH_CLI="$<TARGET_FILE:bladepath>")
   if(BLADEPATH_PCH)
     target_compile_options(${name} PRIVATE
       "$<$<CXX_COMPILER_ID:Clang>:SHELL:-Xclang -fno-pch-timestamp>")

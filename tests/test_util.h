@@ -11,6 +11,7 @@
 
 #include "problems/problem.h"
 #include "solvers/registry.h"
+#include "tests/test_paths.h"
 
 namespace bladepath::testing {
 

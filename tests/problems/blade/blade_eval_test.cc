@@ -12,6 +12,7 @@
 
 #include "problems/blade/blade_loft.h"
 #include "problems/blade/windio.h"
+#include "tests/test_paths.h"
 
 namespace bladepath {
 namespace {

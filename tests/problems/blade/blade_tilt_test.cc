@@ -18,6 +18,7 @@
 #include "problems/blade/blade_solid.h"
 #include "problems/blade/windio.h"
 #include "tests/problems/blade/blade_examples.h"
+#include "tests/test_paths.h"
 
 namespace bladepath {
 namespace {

@@ -9,6 +9,7 @@
 
 #include "problems/blade/windio.h"
 #include "problems/types.h"
+#include "tests/test_paths.h"
 
 namespace bladepath::testing {
 
