@@ -1,5 +1,9 @@
 #include "problems/certify/certificate.h"
 
+#include <algorithm>
+#include <stdexcept>
+
+#include "problems/certify/inscribed_cone.h"
 #include "problems/certify/rounding.h"
 
 namespace bladepath::certify {
@@ -68,14 +72,76 @@ nlohmann::json MakeCertificate(const Problem& problem,
   return c;
 }
 
+namespace {
+
+// The branch and bound on the inscribed solid, where it applies and helps:
+// its proof replaces the direct one in `r` (bound, method, certificate).
+void TryInscribed(const Problem& problem, const BranchBoundOptions& options,
+                  double time_s, bool certificate, CertifyResult* r) {
+  QuadricPath qp;
+  std::string why;
+  InscribedSolid s;
+  if (!ToQuadricPath(problem, &qp, &why) ||
+      !BuildInscribedCone(qp.faces, kInscribedDelta, &s, &why)) {
+    return;
+  }
+  const Problem inner_problem = InscribedProblem(problem, s);
+  BranchBoundOptions o = options;
+  o.max_time_s = time_s;
+  // A path outside (or on) the cone is outside the inscribed solid.
+  if (r->best_path.rows() > 0) o.incumbent = r->best_path;
+  const BranchBoundResult inner = BranchAndBound(inner_problem, o);
+  r->nodes += inner.nodes;
+  r->newton_steps += inner.newton_steps;
+  r->spatial_splits += inner.spatial_splits;
+  r->range_splits += inner.range_splits;
+  r->wall_time_ms += inner.wall_time_ms;
+  r->cpu_time_ms += inner.cpu_time_ms;
+  if (inner.leaves.empty()) return;
+  r->inscribed_lower_bound = inner.lower_bound;
+  // A bound above a feasible path of the cone would be a bug, not a proof.
+  if (inner.lower_bound > r->upper_bound) {
+    throw std::logic_error("inscribed bound above the cone's incumbent");
+  }
+  if (!(inner.lower_bound > r->lower_bound)) return;
+  r->lower_bound = inner.lower_bound;
+  r->method = "inscribed_solid";
+  const double gap = (r->upper_bound - r->lower_bound) / r->upper_bound;
+  if (gap <= options.tol) {
+    r->status = CertifyStatus::kCertified;
+    r->reason.clear();
+  }
+  if (certificate) {
+    nlohmann::json c = MakeCertificate(problem, *r);
+    const nlohmann::json proof = MakeCertificate(inner_problem, inner);
+    c["method"] = r->method;
+    c.erase("tree");
+    c.erase("leaves");
+    c["inscribed"] = InscribedToJson(s);
+    for (const char* key : {"tree", "leaves", "claimed_lower_bound"}) {
+      c["inscribed"][key] = proof.at(key);
+    }
+    r->certificate = c;
+  }
+}
+
+}  // namespace
+
 CertifyResult Certify(const Problem& problem, const BranchBoundOptions& options,
                       bool certificate) {
   CertifyResult r;
-  static_cast<BranchBoundResult&>(r) = BranchAndBound(problem, options);
+  const bool cone = problem.solid->type() == "elliptic_cone";
+  BranchBoundOptions direct = options;
+  if (cone) direct.max_time_s = (1 - kInscribedTimeShare) * options.max_time_s;
+  static_cast<BranchBoundResult&>(r) = BranchAndBound(problem, direct);
   // No method applies where a face is not a quadric (nothing was run).
   r.method = r.tree.empty() ? "none" : "dual_branch_and_bound";
   if (certificate && !r.leaves.empty()) {
     r.certificate = MakeCertificate(problem, r);
+  }
+  if (cone && r.status == CertifyStatus::kTimeLimit && !r.leaves.empty()) {
+    const double left = options.max_time_s - 1e-3 * r.wall_time_ms;
+    TryInscribed(problem, options, std::max(left, 0.0), certificate, &r);
   }
   return r;
 }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -15,7 +16,16 @@ inline constexpr int kCertificateVersion = 3;
 struct CertifyResult : BranchBoundResult {
   std::string method;
   nlohmann::json certificate;
+  // The inscribed solid's proven bound where it ran (inscribed_cone.h),
+  // else -inf; lower_bound is the larger of it and the direct search's.
+  double inscribed_lower_bound = -std::numeric_limits<double>::infinity();
 };
+
+// The share of max_time_s an elliptic cone's inscribed solid gets where the
+// direct search ends at its time limit (the direct search gets the rest),
+// and the experiment's cut-off angle of its arcs.
+inline constexpr double kInscribedTimeShare = 0.25;
+inline constexpr double kInscribedDelta = 0.4;
 
 // The certificate of a branch and bound: the problem as quadrics, the proof
 // tree (each branched node's children fix its waypoint to every face, or
@@ -26,6 +36,11 @@ nlohmann::json MakeCertificate(const Problem& problem,
 
 // The method for the problem: branch and bound over face assignments
 // ("dual_branch_and_bound"); not_certifiable where a face is not a quadric.
+// On an elliptic cone whose search ends at its time limit (or node limit),
+// the same branch and bound on an inscribed solid (its own max_nodes and
+// max_newton_steps, kInscribedTimeShare of the time), whose bound counts
+// where it is higher ("inscribed_solid"; the certificate then holds the
+// inscribed solid and its proof).
 // Without `certificate` none is built (at N = 10^4, a 30 000-node tree:
 // about an eighth of `bladepath certify`'s instructions).
 CertifyResult Certify(const Problem& problem,

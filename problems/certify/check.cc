@@ -8,6 +8,7 @@
 #include "problems/certify/ball.h"
 #include "problems/certify/certificate.h"
 #include "problems/certify/dual_bound.h"
+#include "problems/certify/inscribed_cone.h"
 #include "problems/problem.h"
 
 namespace bladepath::certify {
@@ -51,6 +52,9 @@ void ReadSlab(const nlohmann::json& j, const std::string& where,
   s->hi = Real(Field(j, "hi", where), where + ".hi");
 }
 
+double CheckProof(const QuadricPath& qp, const nlohmann::json& c,
+                  int* leaf_count);
+
 double Check(const nlohmann::json& c, int* leaf_count) {
   if (Field(c, "format", "certificate") != kCertificateFormat ||
       Int(c, "version", "certificate") != kCertificateVersion) {
@@ -66,6 +70,34 @@ double Check(const nlohmann::json& c, int* leaf_count) {
   QuadricPath qp;
   std::string why;
   if (!ToQuadricPath(problem, &qp, &why)) throw Reject{why};
+  const nlohmann::json& method = Field(c, "method", "certificate");
+  if (method == "dual_branch_and_bound") return CheckProof(qp, c, leaf_count);
+  if (method != "inscribed_solid") throw Reject{"unknown method"};
+  // The inscribed solid lies in the cone (inscribed_check.h), so every
+  // path of the cone is outside it: its proof bounds the cone's optimum.
+  const nlohmann::json& in = Field(c, "inscribed", "certificate");
+  InscribedSolid s;
+  try {
+    s = InscribedFromJson(in);
+  } catch (const std::exception& e) {
+    throw Reject{std::string("inscribed: ") + e.what()};
+  }
+  if (!CheckInscribed(qp.faces, s, &why)) throw Reject{why};
+  QuadricPath inner = qp;
+  inner.faces = s.faces;
+  inner.on_surface = false;
+  const double lower = CheckProof(inner, in, leaf_count);
+  const double claimed =
+      Real(Field(c, "claimed_lower_bound", "certificate"), "claimed");
+  if (!(lower >= claimed)) {
+    throw Reject{"the inscribed proof proves less than claimed_lower_bound"};
+  }
+  return lower;
+}
+
+// The proof tree and leaves of `c` for the problem `qp`; the verified bound.
+double CheckProof(const QuadricPath& qp, const nlohmann::json& c,
+                  int* leaf_count) {
   const int m = qp.num_free;
   const int faces = static_cast<int>(qp.faces.size());
 

@@ -1,0 +1,191 @@
+#include "problems/certify/inscribed_cone.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "problems/solid.h"
+
+namespace bladepath::certify {
+namespace {
+
+// x rounded to `bits` significant bits, towards -inf (dir < 0), +inf
+// (dir > 0) or to nearest (dir = 0). Scaling by powers of two is exact.
+double RoundBits(double x, int bits, int dir) {
+  if (x == 0.0 || !std::isfinite(x)) return x;
+  int e = 0;
+  const double m = std::ldexp(std::frexp(x, &e), bits);
+  const double r = dir < 0   ? std::floor(m)
+                   : dir > 0 ? std::ceil(m)
+                             : std::round(m);
+  return std::ldexp(r, e - bits);
+}
+
+// The apex has few bits so that c = A_zz h^2 and b = -2 h A_.z are exact
+// with 19-bit coefficients (19 + 2 * 17 <= 53).
+constexpr int kApexBits = 17;
+constexpr int kCoefficientBits = 19;
+constexpr int kPlaneBits = 30;  // a chord's constant: 30 + 17 bits
+// The section's semi-axes shrink by a relative 5e-7 (1e-6 in the
+// quadratic), which leaves the containment check a margin to resolve.
+constexpr double kShrink = 1e-6;
+// The experiment's (make_lens.py) safety factor on the arcs' radius.
+constexpr double kRadiusFactor = 0.999;
+
+QuadricCoefficients SectionArc(double centre, double g, double h) {
+  // -u^2 - (v - centre)^2 + centre^2 + g at w = 1, homogeneous in w.
+  QuadricCoefficients q;
+  q.A = Vec3(-1, -1, g).asDiagonal();
+  q.A(1, 2) = q.A(2, 1) = -centre;
+  q.b = Vec3(0, 2 * centre * h, -2 * g * h);
+  q.c = g * h * h;
+  return q;
+}
+
+QuadricCoefficients SectionPlane(double nu, double nv, double cc, double h) {
+  // cc - nu u - nv v at w = 1, homogeneous in w.
+  QuadricCoefficients q;
+  q.b = Vec3(-nu, -nv, -cc);
+  q.c = cc * h;
+  return q;
+}
+
+}  // namespace
+
+bool BuildInscribedCone(const std::vector<QuadricCoefficients>& cone,
+                        double delta, InscribedSolid* out,
+                        std::string* reason) {
+  if (cone.size() != 3 || !(cone[0].A(2, 2) > 0.0) || !(delta >= 0.0)) {
+    *reason = "not an elliptic cone";
+    return false;
+  }
+  const QuadricCoefficients& side = cone[0];
+  const double alpha = -side.A(0, 0), beta = -side.A(1, 1);
+  const double z_lo = -cone[1].c, z_hi = cone[2].c;
+  // The side's double root is its apex; rounded down, the inscribed
+  // sections shrink relative to the cone's towards the top.
+  const double h = RoundBits(-side.b[2] / (2 * side.A(2, 2)), kApexBits, -1);
+  if (!(h > z_hi) || !(alpha < beta)) {
+    *reason = "not a cone thin along y with its apex above the top";
+    return false;
+  }
+  const auto q = [&](double z) {
+    return (side.A(2, 2) * z + side.b[2]) * z + side.c;
+  };
+  double level = (1 - 1e-12) * std::min(q(z_lo) / ((h - z_lo) * (h - z_lo)),
+                                        q(z_hi) / ((h - z_hi) * (h - z_hi)));
+  for (int k = 0;
+       k < 60 && !(SectionLevelMargin(side, level, h, z_lo, z_hi) >= 0.0);
+       ++k) {
+    level *= 1 - 1e-10 * std::ldexp(1.0, k / 2);
+  }
+  const double a = std::sqrt(level * (1 - kShrink) / alpha);
+  const double b = std::sqrt(level * (1 - kShrink) / beta);
+  const double y_e = b * std::sin(delta);
+  // The largest radius whose arc through (0, b) stays inside the ellipse
+  // down to |v| = y_e (make_lens.py's docstring), times the safety factor.
+  const double radius =
+      kRadiusFactor * ((a * a / (b * b)) * (b + y_e) + b - y_e) / 2;
+  const double centre = RoundBits(b - radius, kCoefficientBits, 0);
+  // Top of the upper arc at (0, b) or just below it (g rounded down).
+  const double g = RoundBits(b * (b - 2 * centre), kCoefficientBits, -1);
+  InscribedSolid s;
+  s.apex_z = h;
+  s.level = level;
+  s.faces = {SectionArc(centre, g, h), SectionArc(-centre, g, h)};
+  s.names = {"upper_arc", "lower_arc"};
+  if (delta > 0.0) {
+    const double u2 = g - y_e * y_e + 2 * centre * y_e;
+    if (!(u2 > 0.0) || !(y_e < b)) {
+      *reason = "no arc end at the chords' height";
+      return false;
+    }
+    const double u1 = std::sqrt(u2);
+    for (int sx : {1, -1}) {
+      for (int sy : {1, -1}) {
+        // From the arc's end (sx u1, sy y_e) to the vertex (sx a, 0).
+        const double du = sx * (a - u1), dv = -sy * y_e;
+        double nu = dv, nv = -du;
+        double cc = nu * sx * u1 + nv * sy * y_e;
+        if (cc < 0) nu = -nu, nv = -nv, cc = -cc;  // origin side: n.p < cc
+        s.faces.push_back(
+            SectionPlane(nu, nv, RoundBits(cc, kPlaneBits, -1), h));
+        s.names.push_back(std::string("chord") + (sx > 0 ? "+" : "-") +
+                          (sy > 0 ? "+" : "-"));
+      }
+    }
+  }
+  s.faces.push_back(cone[1]);
+  s.faces.push_back(cone[2]);
+  s.names.push_back("bottom");
+  s.names.push_back("top");
+  if (!CheckInscribed(cone, s, reason)) return false;
+  *out = std::move(s);
+  return true;
+}
+
+Problem InscribedProblem(const Problem& real, const InscribedSolid& s) {
+  std::vector<std::unique_ptr<Face>> faces;
+  for (size_t m = 0; m < s.faces.size(); ++m) {
+    const std::string name =
+        m < s.names.size() ? s.names[m] : "face" + std::to_string(m);
+    faces.push_back(std::make_unique<QuadricFace>(name, s.faces[m]));
+  }
+  nlohmann::json params = {{"type", "quadrics"},
+                           {"faces", InscribedToJson(s).at("faces")}};
+  Problem p = real;
+  p.name = real.name + "-inscribed";
+  p.solid = std::make_shared<Solid>("quadrics", std::move(faces),
+                                    real.solid->bounding_box(), params);
+  p.feasibility = Feasibility::kOutside;
+  return p;
+}
+
+nlohmann::json InscribedToJson(const InscribedSolid& s) {
+  nlohmann::json faces = nlohmann::json::array();
+  for (size_t m = 0; m < s.faces.size(); ++m) {
+    const QuadricCoefficients& q = s.faces[m];
+    nlohmann::json a = nlohmann::json::array();
+    for (int r = 0; r < 3; ++r) a.push_back({q.A(r, 0), q.A(r, 1), q.A(r, 2)});
+    faces.push_back(
+        {{"name", m < s.names.size() ? s.names[m] : "face" + std::to_string(m)},
+         {"A", a},
+         {"b", {q.b[0], q.b[1], q.b[2]}},
+         {"c", q.c}});
+  }
+  return {{"apex_z", s.apex_z}, {"level", s.level}, {"faces", faces}};
+}
+
+InscribedSolid InscribedFromJson(const nlohmann::json& j) {
+  const auto number = [](const nlohmann::json& v, const std::string& where) {
+    if (!v.is_number()) throw std::runtime_error(where + ": expected a number");
+    return v.get<double>();
+  };
+  InscribedSolid s;
+  s.apex_z = number(j.at("apex_z"), "inscribed.apex_z");
+  s.level = number(j.at("level"), "inscribed.level");
+  const nlohmann::json& faces = j.at("faces");
+  if (!faces.is_array()) throw std::runtime_error("inscribed.faces: array");
+  for (size_t m = 0; m < faces.size(); ++m) {
+    const std::string where = "inscribed.faces[" + std::to_string(m) + "]";
+    const nlohmann::json& f = faces[m];
+    QuadricCoefficients q;
+    const nlohmann::json& a = f.at("A");
+    const nlohmann::json& b = f.at("b");
+    if (!a.is_array() || a.size() != 3 || !b.is_array() || b.size() != 3) {
+      throw std::runtime_error(where + ": A is 3 x 3 and b has 3 numbers");
+    }
+    for (int r = 0; r < 3; ++r) {
+      if (!a[r].is_array() || a[r].size() != 3) {
+        throw std::runtime_error(where + ".A: 3 x 3");
+      }
+      for (int c = 0; c < 3; ++c) q.A(r, c) = number(a[r][c], where + ".A");
+      q.b[r] = number(b[r], where + ".b");
+    }
+    q.c = number(f.at("c"), where + ".c");
+    s.faces.push_back(q);
+    s.names.push_back(f.value("name", "face" + std::to_string(m)));
+  }
+  return s;
+}
+
+}  // namespace bladepath::certify
