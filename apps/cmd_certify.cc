@@ -87,6 +87,7 @@ void AddCertifyCommand(CLI::App& app, int* exit_code) {
     j["status"] = certify::CertifyStatusName(r.status);
     if (!r.reason.empty()) j["reason"] = r.reason;
     j["method"] = r.method;
+    j["inscribed_lower_bound"] = Number(r.inscribed_lower_bound);
     j["nodes"] = r.nodes;
     j["spatial_splits"] = r.spatial_splits;
     j["range_splits"] = r.range_splits;

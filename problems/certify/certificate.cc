@@ -1,6 +1,8 @@
 #include "problems/certify/certificate.h"
 
 #include <algorithm>
+#include <chrono>
+#include <iterator>
 #include <stdexcept>
 
 #include "problems/certify/inscribed_cone.h"
@@ -74,37 +76,51 @@ nlohmann::json MakeCertificate(const Problem& problem,
 
 namespace {
 
-// The branch and bound on the inscribed solid, where it applies and helps:
-// its proof replaces the direct one in `r` (bound, method, certificate).
+// The branch and bound on the inscribed solids of kInscribedDeltas, each
+// with an even part of `time_s` (a run that ends early leaves its time to
+// the next): the best proof replaces the direct one in `r` where it is
+// higher (bound, method, certificate).
 void TryInscribed(const Problem& problem, const BranchBoundOptions& options,
                   double time_s, bool certificate, CertifyResult* r) {
   QuadricPath qp;
   std::string why;
-  InscribedSolid s;
-  if (!ToQuadricPath(problem, &qp, &why) ||
-      !BuildInscribedCone(qp.faces, kInscribedDelta, &s, &why)) {
-    return;
+  if (!ToQuadricPath(problem, &qp, &why)) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  const int runs = static_cast<int>(std::size(kInscribedDeltas));
+  InscribedSolid best_solid;
+  BranchBoundResult best;
+  for (int k = 0; k < runs; ++k) {
+    InscribedSolid s;
+    if (!BuildInscribedCone(qp.faces, kInscribedDeltas[k], &s, &why)) continue;
+    const Problem inner_problem = InscribedProblem(problem, s);
+    const double spent =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+            .count();
+    BranchBoundOptions o = options;
+    o.max_time_s = std::max(time_s - spent, 0.0) / (runs - k);
+    // A path outside (or on) the cone is outside the inscribed solid.
+    if (r->best_path.rows() > 0) o.incumbent = r->best_path;
+    BranchBoundResult inner = BranchAndBound(inner_problem, o);
+    r->nodes += inner.nodes;
+    r->newton_steps += inner.newton_steps;
+    r->spatial_splits += inner.spatial_splits;
+    r->range_splits += inner.range_splits;
+    r->wall_time_ms += inner.wall_time_ms;
+    r->cpu_time_ms += inner.cpu_time_ms;
+    if (inner.leaves.empty()) continue;
+    // A bound above a feasible path of the cone would be a bug, not a proof.
+    if (inner.lower_bound > r->upper_bound) {
+      throw std::logic_error("inscribed bound above the cone's incumbent");
+    }
+    if (best.leaves.empty() || inner.lower_bound > best.lower_bound) {
+      best = std::move(inner);
+      best_solid = std::move(s);
+    }
   }
-  const Problem inner_problem = InscribedProblem(problem, s);
-  BranchBoundOptions o = options;
-  o.max_time_s = time_s;
-  // A path outside (or on) the cone is outside the inscribed solid.
-  if (r->best_path.rows() > 0) o.incumbent = r->best_path;
-  const BranchBoundResult inner = BranchAndBound(inner_problem, o);
-  r->nodes += inner.nodes;
-  r->newton_steps += inner.newton_steps;
-  r->spatial_splits += inner.spatial_splits;
-  r->range_splits += inner.range_splits;
-  r->wall_time_ms += inner.wall_time_ms;
-  r->cpu_time_ms += inner.cpu_time_ms;
-  if (inner.leaves.empty()) return;
-  r->inscribed_lower_bound = inner.lower_bound;
-  // A bound above a feasible path of the cone would be a bug, not a proof.
-  if (inner.lower_bound > r->upper_bound) {
-    throw std::logic_error("inscribed bound above the cone's incumbent");
-  }
-  if (!(inner.lower_bound > r->lower_bound)) return;
-  r->lower_bound = inner.lower_bound;
+  if (best.leaves.empty()) return;
+  r->inscribed_lower_bound = best.lower_bound;
+  if (!(best.lower_bound > r->lower_bound)) return;
+  r->lower_bound = best.lower_bound;
   r->method = "inscribed_solid";
   const double gap = (r->upper_bound - r->lower_bound) / r->upper_bound;
   if (gap <= options.tol) {
@@ -113,11 +129,12 @@ void TryInscribed(const Problem& problem, const BranchBoundOptions& options,
   }
   if (certificate) {
     nlohmann::json c = MakeCertificate(problem, *r);
-    const nlohmann::json proof = MakeCertificate(inner_problem, inner);
+    const nlohmann::json proof =
+        MakeCertificate(InscribedProblem(problem, best_solid), best);
     c["method"] = r->method;
     c.erase("tree");
     c.erase("leaves");
-    c["inscribed"] = InscribedToJson(s);
+    c["inscribed"] = InscribedToJson(best_solid);
     for (const char* key : {"tree", "leaves", "claimed_lower_bound"}) {
       c["inscribed"][key] = proof.at(key);
     }

@@ -23,9 +23,11 @@ struct CertifyResult : BranchBoundResult {
 
 // The share of max_time_s an elliptic cone's inscribed solid gets where the
 // direct search ends at its time limit (the direct search gets the rest),
-// and the experiment's cut-off angle of its arcs.
-inline constexpr double kInscribedTimeShare = 0.25;
-inline constexpr double kInscribedDelta = 0.4;
+// and the cut-off angles of the arcs of the inscribed solids tried (each
+// certifies its own optimum in tens of milliseconds on the seed-1 and
+// seed-2 cones; the best angle differs from cone to cone).
+inline constexpr double kInscribedTimeShare = 0.1;
+inline constexpr double kInscribedDeltas[] = {0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
 
 // The certificate of a branch and bound: the problem as quadrics, the proof
 // tree (each branched node's children fix its waypoint to every face, or
@@ -37,12 +39,12 @@ nlohmann::json MakeCertificate(const Problem& problem,
 // The method for the problem: branch and bound over face assignments
 // ("dual_branch_and_bound"); not_certifiable where a face is not a quadric.
 // On an elliptic cone whose search ends at its time limit (or node limit),
-// the same branch and bound on an inscribed solid (its own max_nodes and
-// max_newton_steps, kInscribedTimeShare of the time), whose bound counts
-// where it is higher ("inscribed_solid"; the certificate then holds the
-// inscribed solid and its proof).
-// Without `certificate` none is built (at N = 10^4, a 30 000-node tree:
-// about an eighth of `bladepath certify`'s instructions).
+// the same branch and bound on inscribed solids (each with its own max_nodes
+// and max_newton_steps; kInscribedTimeShare of the time in all), whose best
+// bound counts where it is higher ("inscribed_solid"; the certificate then
+// holds the inscribed solid and its proof). Without `certificate` none is built
+// (at N = 10^4, a 30 000-node tree: about an eighth of `bladepath certify`'s
+// instructions).
 CertifyResult Certify(const Problem& problem,
                       const BranchBoundOptions& options = {},
                       bool certificate = true);
