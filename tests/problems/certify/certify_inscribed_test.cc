@@ -1,0 +1,241 @@
+// The inscribed-solid bound of thin elliptic cones (inscribed_cone.h): the
+// containment check accepts the built solids and rejects enlarged ones;
+// sampled points of the inscribed solid lie in the cone; the inscribed bound
+// is never above a feasible path of random thin cones; on a committed open
+// cone it beats the direct search at the same node budget; its certificate
+// checks and tampered ones do not.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "problems/certify/certificate.h"
+#include "problems/certify/check.h"
+#include "problems/certify/inscribed_cone.h"
+#include "problems/certify/polish.h"
+#include "tests/problems/certify/certify_sweep.h"
+#include "tests/test_util.h"
+
+namespace bladepath::certify {
+namespace {
+
+Problem OpenCone() {
+  return LoadProblem(
+      testing::SourcePath("tests/data/certify/s1-cone11-outside.json"));
+}
+
+std::vector<QuadricCoefficients> Faces(const Problem& p) {
+  QuadricPath qp;
+  std::string why;
+  EXPECT_TRUE(ToQuadricPath(p, &qp, &why)) << why;
+  return qp.faces;
+}
+
+// x rounded up to 19 significant bits (the builder's coefficient width, so
+// that the tampered face stays exactly homogeneous).
+double Round19Up(double x) {
+  int e = 0;
+  const double m = std::frexp(x, &e);
+  return std::ldexp(std::ceil(std::ldexp(m, 19)), e - 19);
+}
+
+// Face m's disk at w = 1 grown so that its radius^2 gains `rel` of its
+// A_zz, the coefficients kept exactly those of a cone through the apex.
+void Enlarge(QuadricCoefficients* q, double h, double rel) {
+  const double g = Round19Up(q->A(2, 2) * (1 + rel));
+  q->A(2, 2) = g;
+  q->b[2] = -2 * g * h;
+  q->c = g * h * h;
+}
+
+// A thin cone of scripts/cross_check.py's family, ends on its side.
+Problem RandomThinCone(std::mt19937* rng, int index) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double a = 0.3 + 0.7 * u(*rng), b = 0.05 + 0.25 * u(*rng);
+  const double h = 4 + 4 * u(*rng);
+  const double f0 = -M_PI + 2 * M_PI * u(*rng), f1 = f0 + 0.5 + 2.5 * u(*rng);
+  const auto pt = [&](double phi, double z) {
+    const double s = 1 - z / h;
+    return nlohmann::json{a * s * std::cos(phi), b * s * std::sin(phi), z};
+  };
+  const nlohmann::json j = {
+      {"name", "thin-cone-" + std::to_string(index)},
+      {"solid",
+       {{"type", "elliptic_cone"},
+        {"semi_axis_a", a},
+        {"semi_axis_b", b},
+        {"apex_z", h},
+        {"z_min", 0.0},
+        {"z_max", 3.5}}},
+      {"start", pt(f0, 0.1 + 0.9 * u(*rng))},
+      {"goal", pt(f1, 2.0 + 1.4 * u(*rng))},
+      {"waypoints", 8 + static_cast<int>(8 * u(*rng))},
+      {"feasibility", index % 2 ? "on_surface" : "outside"}};
+  return ParseProblem(j);
+}
+
+TEST(CertifyInscribed, ContainmentAcceptsTheBuiltSolidAndRejectsAnEnlargedArc) {
+  const std::vector<QuadricCoefficients> cone = Faces(OpenCone());
+  for (double delta : {0.0, 0.2, 0.4, 0.7, 1.0}) {
+    InscribedSolid s;
+    std::string why;
+    ASSERT_TRUE(BuildInscribedCone(cone, delta, &s, &why)) << delta << why;
+    EXPECT_EQ(s.faces.size(), delta > 0 ? 8u : 4u);
+    EXPECT_TRUE(CheckInscribed(cone, s, &why)) << why;
+    // Arcs grown by 1e-5 of A_zz (their top rises by about 1e-5 of the
+    // semi-axis b, beyond the check's margin of 5e-7 and rounding) leave
+    // the cone's section; shrunk, they stay inside.
+    for (int arc : {0, 1}) {
+      InscribedSolid grown = s, shrunk = s;
+      Enlarge(&grown.faces[arc], s.apex_z, 1e-5);
+      Enlarge(&shrunk.faces[arc], s.apex_z, -1e-3);
+      EXPECT_FALSE(CheckInscribed(cone, grown, &why)) << delta;
+      EXPECT_NE(why.find("reaches the cone's section"), std::string::npos)
+          << why;
+      EXPECT_TRUE(CheckInscribed(cone, shrunk, &why)) << why;
+    }
+    // A level above the cone's section somewhere between the caps.
+    InscribedSolid high = s;
+    high.level *= 1 + 1e-4;
+    EXPECT_FALSE(CheckInscribed(cone, high, &why));
+    // An apex moved: the faces are no longer cones through it.
+    InscribedSolid moved = s;
+    moved.apex_z = std::nextafter(s.apex_z, 10.0);
+    EXPECT_FALSE(CheckInscribed(cone, moved, &why));
+    EXPECT_NE(why.find("apex"), std::string::npos) << why;
+    // A cap changed.
+    InscribedSolid capped = s;
+    capped.faces.back().c += 0.1;
+    EXPECT_FALSE(CheckInscribed(cone, capped, &why));
+  }
+}
+
+TEST(CertifyInscribed, SampledPointsOfTheInscribedSolidLieInTheCone) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 12; ++k) {
+    const Problem real = RandomThinCone(&rng, k);
+    InscribedSolid s;
+    std::string why;
+    ASSERT_TRUE(
+        BuildInscribedCone(Faces(real), kInscribedDeltas[k % 6], &s, &why))
+        << why;
+    const Problem inner = InscribedProblem(real, s);
+    const BoundingBox& box = real.solid->bounding_box();
+    int inside = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const Vec3 x =
+          box.min +
+          Vec3(u(rng), u(rng), u(rng)).cwiseProduct(box.max - box.min);
+      if (!inner.solid->Inside(x)) continue;
+      ++inside;
+      EXPECT_TRUE(real.solid->Inside(x)) << real.name << " " << x.transpose();
+    }
+    EXPECT_GT(inside, 1000) << real.name;  // the samples reach the solid
+  }
+}
+
+TEST(CertifyInscribed, BoundIsNeverAboveAFeasiblePathOfRandomThinCones) {
+  std::mt19937 rng(5);
+  for (int k = 0; k < 8; ++k) {
+    const Problem real = RandomThinCone(&rng, k);
+    InscribedSolid s;
+    std::string why;
+    ASSERT_TRUE(
+        BuildInscribedCone(Faces(real), kInscribedDeltas[k % 6], &s, &why))
+        << why;
+    BranchBoundOptions o;
+    o.max_time_s = 600;  // the node limit is the limit
+    o.max_nodes = 400;
+    const BranchBoundResult inner =
+        BranchAndBound(InscribedProblem(real, s), o);
+    ASSERT_TRUE(std::isfinite(inner.lower_bound)) << real.name;
+    // Feasible paths of the cone: random, about the inscribed optimum moved
+    // onto the cone, those polished to local optima, and Ipopt's solves
+    // from them (multi-start local solves).
+    int tried = 0;
+    for (const Path& p :
+         sweep::FeasiblePaths(real, inner.best_path, &rng, 12)) {
+      std::vector<Path> candidates = {p};
+      Path polished;
+      double e = 0;
+      if (PolishPath(real, p, PathEnergy(p), &polished, &e)) {
+        candidates.push_back(polished);
+      }
+      const SolveResult ipopt = testing::SolveWith("ipopt", real, {}, p);
+      if (ipopt.waypoints.rows() == real.num_waypoints) {
+        candidates.push_back(ipopt.waypoints);
+      }
+      for (const Path& c : candidates) {
+        const Metrics m = ComputeMetrics(*real.solid, c);
+        const double off = real.feasibility == Feasibility::kOnSurface
+                               ? m.max_surface_gap
+                               : m.max_penetration;
+        if (off > 1e-9) continue;  // not feasible: no claim
+        ++tried;
+        EXPECT_LE(inner.lower_bound, m.energy + sweep::Slack(real, c))
+            << real.name;
+      }
+    }
+    EXPECT_GT(tried, 4) << real.name;
+  }
+}
+
+TEST(CertifyInscribed, BeatsTheDirectSearchAtTheSameNodeBudget) {
+  const Problem p = OpenCone();
+  BranchBoundOptions o;
+  o.max_time_s = 600;  // the node limit is the limit
+  o.max_nodes = 600;
+  const BranchBoundResult direct = BranchAndBound(p, o);
+  ASSERT_EQ(direct.status, CertifyStatus::kTimeLimit);
+  const CertifyResult r = Certify(p, o);
+  EXPECT_EQ(r.method, "inscribed_solid");
+  EXPECT_EQ(r.lower_bound, r.inscribed_lower_bound);
+  // The direct search's gap here is about 15 %, the inscribed one's < 1 %.
+  EXPECT_GT(r.lower_bound, direct.lower_bound);
+  EXPECT_LT((r.upper_bound - r.lower_bound) / r.upper_bound, 0.01);
+  EXPECT_LE(r.lower_bound, r.upper_bound);
+  // Its certificate checks, to the same bound.
+  const CheckResult k = CheckCertificate(r.certificate);
+  ASSERT_TRUE(k.valid) << k.reason;
+  EXPECT_EQ(k.lower_bound, r.lower_bound);
+
+  // Tampered: an arc moved outwards, exactly homogeneous still.
+  nlohmann::json c = r.certificate;
+  nlohmann::json& face = c["inscribed"]["faces"][0];
+  QuadricCoefficients q;
+  q.A(2, 2) = face["A"][2][2].get<double>();
+  Enlarge(&q, c["inscribed"]["apex_z"].get<double>(), 1e-4);
+  face["A"][2][2] = q.A(2, 2);
+  face["b"][2] = q.b[2];
+  face["c"] = q.c;
+  CheckResult t = CheckCertificate(c);
+  EXPECT_FALSE(t.valid);
+  EXPECT_NE(t.reason.find("inscribed solid"), std::string::npos) << t.reason;
+  // An inner leaf's bound raised.
+  c = r.certificate;
+  for (nlohmann::json& leaf : c["inscribed"]["leaves"]) {
+    if (!leaf.contains("kind")) {
+      leaf["bound"] = leaf["bound"].get<double>() * 1.01;
+      break;
+    }
+  }
+  EXPECT_FALSE(CheckCertificate(c).valid);
+  // A claim above what the inner proof proves.
+  c = r.certificate;
+  c["claimed_lower_bound"] = r.upper_bound;
+  EXPECT_FALSE(CheckCertificate(c).valid);
+  // The inner proof presented as a proof of the cone itself.
+  c = r.certificate;
+  c["method"] = "dual_branch_and_bound";
+  c["tree"] = c["inscribed"]["tree"];
+  c["leaves"] = c["inscribed"]["leaves"];
+  EXPECT_FALSE(CheckCertificate(c).valid);
+  // The inscribed solid dropped.
+  c = r.certificate;
+  c.erase("inscribed");
+  EXPECT_FALSE(CheckCertificate(c).valid);
+}
+
+}  // namespace
+}  // namespace bladepath::certify
