@@ -4,6 +4,7 @@
 #include <chrono>
 #include <iterator>
 #include <stdexcept>
+#include <vector>
 
 #include "problems/certify/inscribed_cone.h"
 #include "problems/certify/rounding.h"
@@ -77,27 +78,41 @@ nlohmann::json MakeCertificate(const Problem& problem,
 namespace {
 
 // The branch and bound on the inscribed solids of kInscribedDeltas, each
-// with an even part of `time_s` (a run that ends early leaves its time to
-// the next): the best proof replaces the direct one in `r` where it is
-// higher (bound, method, certificate).
+// with an even part of what is left of `time_s`, then those of
+// kInscribedSecantArcs, each with all that is left (a run that certifies
+// its own optimum ends early): the best proof replaces the direct one in
+// `r` where it is higher (bound, method, certificate).
 void TryInscribed(const Problem& problem, const BranchBoundOptions& options,
                   double time_s, bool certificate, CertifyResult* r) {
   QuadricPath qp;
   std::string why;
   if (!ToQuadricPath(problem, &qp, &why)) return;
   const auto t0 = std::chrono::steady_clock::now();
-  const int runs = static_cast<int>(std::size(kInscribedDeltas));
+  struct Kind {
+    double delta;
+    int arcs;
+  };
+  std::vector<Kind> kinds;
+  for (double d : kInscribedDeltas) kinds.push_back({d, 0});
+  for (int k : kInscribedSecantArcs) kinds.push_back({0.0, k});
+  const int deltas = static_cast<int>(std::size(kInscribedDeltas));
   InscribedSolid best_solid;
   BranchBoundResult best;
-  for (int k = 0; k < runs; ++k) {
+  for (size_t k = 0; k < kinds.size(); ++k) {
     InscribedSolid s;
-    if (!BuildInscribedCone(qp.faces, kInscribedDeltas[k], &s, &why)) continue;
+    if (!BuildInscribedCone(qp.faces, kinds[k].delta, kinds[k].arcs, &s,
+                            &why)) {
+      continue;
+    }
     const Problem inner_problem = InscribedProblem(problem, s);
     const double spent =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
             .count();
+    const double left = std::max(time_s - spent, 0.0);
     BranchBoundOptions o = options;
-    o.max_time_s = std::max(time_s - spent, 0.0) / (runs - k);
+    o.max_time_s = static_cast<int>(k) < deltas
+                       ? left / (deltas - static_cast<int>(k))
+                       : left;
     // A path outside (or on) the cone is outside the inscribed solid.
     if (r->best_path.rows() > 0) o.incumbent = r->best_path;
     BranchBoundResult inner = BranchAndBound(inner_problem, o);

@@ -21,13 +21,16 @@ struct CertifyResult : BranchBoundResult {
   double inscribed_lower_bound = -std::numeric_limits<double>::infinity();
 };
 
-// The share of max_time_s an elliptic cone's inscribed solid gets where the
+// The share of max_time_s an elliptic cone's inscribed solids get where the
 // direct search ends at its time limit (the direct search gets the rest),
-// and the cut-off angles of the arcs of the inscribed solids tried (each
-// certifies its own optimum in tens of milliseconds on the seed-1 and
-// seed-2 cones; the best angle differs from cone to cone).
-inline constexpr double kInscribedTimeShare = 0.1;
+// and the solids tried in turn: one arc per side cut off by chords at
+// these angles (each certifies its own optimum in 5-70 ms on the seed-1
+// and seed-2 open cones; the best angle differs from cone to cone), then
+// these numbers of secant arcs per side (tighter, but their searches take
+// 0.4 s to over 15 s there), each with all the time left.
+inline constexpr double kInscribedTimeShare = 0.25;
 inline constexpr double kInscribedDeltas[] = {0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
+inline constexpr int kInscribedSecantArcs[] = {8, 12, 16};
 
 // The certificate of a branch and bound: the problem as quadrics, the proof
 // tree (each branched node's children fix its waypoint to every face, or

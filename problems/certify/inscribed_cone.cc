@@ -1,6 +1,8 @@
 #include "problems/certify/inscribed_cone.h"
 
+#include <Eigen/Core>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "problems/solid.h"
@@ -41,6 +43,73 @@ QuadricCoefficients SectionArc(double centre, double g, double h) {
   return q;
 }
 
+// The disk about (cu, cv) through (or just inside) p: -(u - cu)^2 -
+// (v - cv)^2 + r^2 at w = 1, homogeneous in w. The centre has 36 bits
+// (b = 2 h c exact), A_zz = r^2 - |c|^2 19 bits, rounded down.
+QuadricCoefficients SectionDisk(double cu, double cv, const Eigen::Vector2d& p,
+                                const Eigen::Vector2d& q, double h) {
+  cu = RoundBits(cu, 53 - kApexBits, 0);
+  cv = RoundBits(cv, 53 - kApexBits, 0);
+  const Eigen::Vector2d c(cu, cv);
+  const double r2 = std::min((p - c).squaredNorm(), (q - c).squaredNorm());
+  const double g = RoundBits(r2 - c.squaredNorm(), kCoefficientBits, -1);
+  QuadricCoefficients f;
+  f.A = Vec3(-1, -1, g).asDiagonal();
+  f.A(0, 2) = f.A(2, 0) = -cu;
+  f.A(1, 2) = f.A(2, 1) = -cv;
+  f.b = Vec3(2 * cu * h, 2 * cv * h, -2 * g * h);
+  f.c = g * h * h;
+  return f;
+}
+
+// `arcs` secant arcs per side, all of radius (1 + 1e-3) a^2/b, the
+// ellipse's largest radius of curvature: a circle that curves less than the
+// ellipse everywhere and passes through two of its points lies inside it
+// between them and outside beyond, so each disk holds all of the ellipse
+// but its own span's cap. The spans' ends (upper side, mirrored below)
+// spread the sagitta (about (kappa - 1/R) L^2 / 8 per span) evenly.
+void SecantArcs(double a, double b, int arcs, double h, InscribedSolid* s) {
+  const double radius = (1 + 1e-3) * a * a / b;
+  const auto density = [&](double t) {
+    const double speed = std::hypot(a * std::sin(t), b * std::cos(t));
+    const double kappa = a * b / (speed * speed * speed);
+    return std::sqrt(std::max(kappa - 0.9 / radius, 0.0)) * speed;
+  };
+  // Ends at even parts of the integral of the density over [0, pi].
+  constexpr int kSteps = 4096;
+  std::vector<double> cdf(kSteps + 1, 0.0);
+  for (int k = 0; k < kSteps; ++k) {
+    cdf[k + 1] = cdf[k] + density((k + 0.5) * M_PI / kSteps);
+  }
+  std::vector<double> ends = {0.0};
+  for (int j = 1; j < arcs; ++j) {
+    const double target = cdf[kSteps] * j / arcs;
+    int k = 0;
+    while (cdf[k + 1] < target) ++k;
+    ends.push_back((k + (target - cdf[k]) / (cdf[k + 1] - cdf[k])) * M_PI /
+                   kSteps);
+  }
+  ends.push_back(M_PI);
+  for (int side : {1, -1}) {
+    for (int j = 0; j < arcs; ++j) {
+      const Eigen::Vector2d p(a * std::cos(ends[j]),
+                              side * b * std::sin(ends[j]));
+      const Eigen::Vector2d q(a * std::cos(ends[j + 1]),
+                              side * b * std::sin(ends[j + 1]));
+      const Eigen::Vector2d mid = 0.5 * (p + q);
+      const double half = 0.5 * (q - p).norm();
+      Eigen::Vector2d inward((q - p).y(), -(q - p).x());
+      inward.normalize();
+      if (inward.dot(mid) > 0) inward = -inward;
+      const Eigen::Vector2d c =
+          mid + inward * std::sqrt(radius * radius - half * half);
+      s->faces.push_back(SectionDisk(c.x(), c.y(), p, q, h));
+      s->names.push_back(std::string(side > 0 ? "upper" : "lower") + "_arc" +
+                         std::to_string(j));
+    }
+  }
+}
+
 QuadricCoefficients SectionPlane(double nu, double nv, double cc, double h) {
   // cc - nu u - nv v at w = 1, homogeneous in w.
   QuadricCoefficients q;
@@ -49,10 +118,22 @@ QuadricCoefficients SectionPlane(double nu, double nv, double cc, double h) {
   return q;
 }
 
+// The cone's caps, then the containment check.
+bool Finish(const std::vector<QuadricCoefficients>& cone, InscribedSolid s,
+            InscribedSolid* out, std::string* reason) {
+  s.faces.push_back(cone[1]);
+  s.faces.push_back(cone[2]);
+  s.names.push_back("bottom");
+  s.names.push_back("top");
+  if (!CheckInscribed(cone, s, reason)) return false;
+  *out = std::move(s);
+  return true;
+}
+
 }  // namespace
 
 bool BuildInscribedCone(const std::vector<QuadricCoefficients>& cone,
-                        double delta, InscribedSolid* out,
+                        double delta, int arcs, InscribedSolid* out,
                         std::string* reason) {
   if (cone.size() != 3 || !(cone[0].A(2, 2) > 0.0) || !(delta >= 0.0)) {
     *reason = "not an elliptic cone";
@@ -91,6 +172,10 @@ bool BuildInscribedCone(const std::vector<QuadricCoefficients>& cone,
   InscribedSolid s;
   s.apex_z = h;
   s.level = level;
+  if (arcs >= 2) {
+    SecantArcs(a, b, arcs, h, &s);
+    return Finish(cone, std::move(s), out, reason);
+  }
   s.faces = {SectionArc(centre, g, h), SectionArc(-centre, g, h)};
   s.names = {"upper_arc", "lower_arc"};
   if (delta > 0.0) {
@@ -114,13 +199,7 @@ bool BuildInscribedCone(const std::vector<QuadricCoefficients>& cone,
       }
     }
   }
-  s.faces.push_back(cone[1]);
-  s.faces.push_back(cone[2]);
-  s.names.push_back("bottom");
-  s.names.push_back("top");
-  if (!CheckInscribed(cone, s, reason)) return false;
-  *out = std::move(s);
-  return true;
+  return Finish(cone, std::move(s), out, reason);
 }
 
 Problem InscribedProblem(const Problem& real, const InscribedSolid& s) {

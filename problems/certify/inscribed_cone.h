@@ -18,12 +18,15 @@ namespace bladepath::certify {
 // through (0, +-b') hugging the flat sides, cut off at |v| = b' sin(delta)
 // by four chords to the vertices (+-a', 0) (delta = 0: the lens of the two
 // arcs), where a', b' are the semi-axes of {alpha u^2 + beta v^2 <= T}
-// shrunk by a relative 5e-7. Every coefficient is rounded inwards to few
+// shrunk by a relative 5e-7. With arcs >= 2 instead (delta unused): that
+// many secant arcs per side (SecantArcs in inscribed_cone.cc), no chords.
+// Every coefficient is rounded inwards to few
 // bits so that the cone form's expansion is exact; then CheckInscribed.
 // False, with the reason, where the cone is not of that kind or the check
 // fails.
 bool BuildInscribedCone(const std::vector<QuadricCoefficients>& cone,
-                        double delta, InscribedSolid* out, std::string* reason);
+                        double delta, int arcs, InscribedSolid* out,
+                        std::string* reason);
 
 // The problem on the inscribed solid: the real start, goal and waypoint
 // count, feasibility outside (on_surface paths of the cone are outside the

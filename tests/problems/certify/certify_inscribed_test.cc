@@ -76,11 +76,20 @@ Problem RandomThinCone(std::mt19937* rng, int index) {
 
 TEST(CertifyInscribed, ContainmentAcceptsTheBuiltSolidAndRejectsAnEnlargedArc) {
   const std::vector<QuadricCoefficients> cone = Faces(OpenCone());
-  for (double delta : {0.0, 0.2, 0.4, 0.7, 1.0}) {
+  struct Kind {
+    double delta;
+    int arcs;
+    size_t faces;
+  };
+  for (const Kind& kind :
+       {Kind{0.0, 0, 4}, Kind{0.2, 0, 8}, Kind{0.4, 0, 8}, Kind{0.7, 0, 8},
+        Kind{1.0, 0, 8}, Kind{0, 8, 18}, Kind{0, 12, 26}, Kind{0, 16, 34}}) {
+    const double delta = kind.delta;
     InscribedSolid s;
     std::string why;
-    ASSERT_TRUE(BuildInscribedCone(cone, delta, &s, &why)) << delta << why;
-    EXPECT_EQ(s.faces.size(), delta > 0 ? 8u : 4u);
+    ASSERT_TRUE(BuildInscribedCone(cone, delta, kind.arcs, &s, &why))
+        << delta << " " << kind.arcs << why;
+    EXPECT_EQ(s.faces.size(), kind.faces);
     EXPECT_TRUE(CheckInscribed(cone, s, &why)) << why;
     // Arcs grown by 1e-5 of A_zz (their top rises by about 1e-5 of the
     // semi-axis b, beyond the check's margin of 5e-7 and rounding) leave
@@ -89,7 +98,8 @@ TEST(CertifyInscribed, ContainmentAcceptsTheBuiltSolidAndRejectsAnEnlargedArc) {
       InscribedSolid grown = s, shrunk = s;
       Enlarge(&grown.faces[arc], s.apex_z, 1e-5);
       Enlarge(&shrunk.faces[arc], s.apex_z, -1e-3);
-      EXPECT_FALSE(CheckInscribed(cone, grown, &why)) << delta;
+      EXPECT_FALSE(CheckInscribed(cone, grown, &why))
+          << delta << " " << kind.arcs;
       EXPECT_NE(why.find("reaches the cone's section"), std::string::npos)
           << why;
       EXPECT_TRUE(CheckInscribed(cone, shrunk, &why)) << why;
@@ -117,9 +127,11 @@ TEST(CertifyInscribed, SampledPointsOfTheInscribedSolidLieInTheCone) {
     const Problem real = RandomThinCone(&rng, k);
     InscribedSolid s;
     std::string why;
-    ASSERT_TRUE(
-        BuildInscribedCone(Faces(real), kInscribedDeltas[k % 6], &s, &why))
-        << why;
+    // Every third solid of secant arcs (8, 12, 16 per side), else one arc.
+    const int arcs = k % 3 == 2 ? kInscribedSecantArcs[k / 3 % 3] : 0;
+    ASSERT_TRUE(BuildInscribedCone(Faces(real), kInscribedDeltas[k % 6], arcs,
+                                   &s, &why))
+        << real.name << " " << arcs << " " << why;
     const Problem inner = InscribedProblem(real, s);
     const BoundingBox& box = real.solid->bounding_box();
     int inside = 0;
@@ -141,9 +153,11 @@ TEST(CertifyInscribed, BoundIsNeverAboveAFeasiblePathOfRandomThinCones) {
     const Problem real = RandomThinCone(&rng, k);
     InscribedSolid s;
     std::string why;
-    ASSERT_TRUE(
-        BuildInscribedCone(Faces(real), kInscribedDeltas[k % 6], &s, &why))
-        << why;
+    // Every third solid of secant arcs (8, 12, 16 per side), else one arc.
+    const int arcs = k % 3 == 2 ? kInscribedSecantArcs[k / 3 % 3] : 0;
+    ASSERT_TRUE(BuildInscribedCone(Faces(real), kInscribedDeltas[k % 6], arcs,
+                                   &s, &why))
+        << real.name << " " << arcs << " " << why;
     BranchBoundOptions o;
     o.max_time_s = 600;  // the node limit is the limit
     o.max_nodes = 400;
