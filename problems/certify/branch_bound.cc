@@ -176,6 +176,12 @@ BranchBoundResult BranchAndBound(const Problem& problem,
                                                   : "time limit reached";
       break;
     }
+    if (elapsed_s() > options.stall_after_s &&
+        !(res.upper_bound - queue.top().bound <=
+          options.stall_gap * res.upper_bound)) {
+      res.reason = "stalled";
+      break;
+    }
     const Pending cur = queue.top();
     queue.pop();
     ++res.nodes;

@@ -164,16 +164,26 @@ CertifyResult Certify(const Problem& problem, const BranchBoundOptions& options,
   CertifyResult r;
   const bool cone = problem.solid->type() == "elliptic_cone";
   BranchBoundOptions direct = options;
-  if (cone) direct.max_time_s = (1 - kInscribedTimeShare) * options.max_time_s;
+  if (cone) {
+    direct.stall_after_s = kInscribedStallShare * options.max_time_s;
+    direct.stall_gap = kInscribedStallGap;
+  }
   static_cast<BranchBoundResult&>(r) = BranchAndBound(problem, direct);
   // No method applies where a face is not a quadric (nothing was run).
   r.method = r.tree.empty() ? "none" : "dual_branch_and_bound";
   if (certificate && !r.leaves.empty()) {
     r.certificate = MakeCertificate(problem, r);
   }
-  if (cone && r.status == CertifyStatus::kTimeLimit && !r.leaves.empty()) {
+  // A search that used all its time leaves the solids none.
+  if (cone && r.status == CertifyStatus::kTimeLimit && !r.leaves.empty() &&
+      r.reason != "time limit reached") {
     const double left = options.max_time_s - 1e-3 * r.wall_time_ms;
     TryInscribed(problem, options, std::max(left, 0.0), certificate, &r);
+    if (r.status != CertifyStatus::kCertified) {
+      r.reason =
+          "gap above the tolerance (direct search stalled, then "
+          "inscribed solids)";
+    }
   }
   return r;
 }

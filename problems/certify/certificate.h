@@ -21,14 +21,18 @@ struct CertifyResult : BranchBoundResult {
   double inscribed_lower_bound = -std::numeric_limits<double>::infinity();
 };
 
-// The share of max_time_s an elliptic cone's inscribed solids get where the
-// direct search ends at its time limit (the direct search gets the rest),
-// and the solids tried in turn: one arc per side cut off by chords at
-// these angles (each certifies its own optimum in 5-70 ms on the seed-1
-// and seed-2 open cones; the best angle differs from cone to cone), then
-// these numbers of secant arcs per side (tighter, but their searches take
-// 0.4 s to over 15 s there), each with all the time left.
-inline constexpr double kInscribedTimeShare = 0.25;
+// On an elliptic cone the direct search stalls (BranchBoundOptions) where
+// its gap is still above kInscribedStallGap after kInscribedStallShare of
+// max_time_s, and the inscribed solids get the time left: on cross-check
+// seeds 1-4 the cones the direct search certifies late (3-9 s of 10) are
+// within 4.3e-3 at a quarter of the time, the ones it leaves open at 1.3e-2
+// to 0.19 after all of it. The solids tried in turn: one arc per side cut
+// off by chords at these angles (each certifies its own optimum in 5-70 ms
+// on the seed-1 and seed-2 open cones; the best angle differs from cone to
+// cone), then these numbers of secant arcs per side (tighter, but their
+// searches take 0.4 s to over 15 s there), each with all the time left.
+inline constexpr double kInscribedStallShare = 0.25;
+inline constexpr double kInscribedStallGap = 1e-2;
 inline constexpr double kInscribedDeltas[] = {0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
 inline constexpr int kInscribedSecantArcs[] = {8, 12, 16};
 
@@ -41,9 +45,9 @@ nlohmann::json MakeCertificate(const Problem& problem,
 
 // The method for the problem: branch and bound over face assignments
 // ("dual_branch_and_bound"); not_certifiable where a face is not a quadric.
-// On an elliptic cone whose search ends at its time limit (or node limit),
+// On an elliptic cone whose search stalls or ends at its node limit,
 // the same branch and bound on inscribed solids (each with its own max_nodes
-// and max_newton_steps; kInscribedTimeShare of the time in all), whose best
+// and max_newton_steps; the time the stalled search leaves), whose best
 // bound counts where it is higher ("inscribed_solid"; the certificate then
 // holds the inscribed solid and its proof). Without `certificate` none is built
 // (at N = 10^4, a 30 000-node tree: about an eighth of `bladepath certify`'s
