@@ -176,7 +176,7 @@ BranchBoundResult BranchAndBound(const Problem& problem,
                                                   : "time limit reached";
       break;
     }
-    if (elapsed_s() > options.stall_after_s &&
+    if (res.nodes > 0 && elapsed_s() > options.stall_after_s &&
         !(res.upper_bound - queue.top().bound <=
           options.stall_gap * res.upper_bound)) {
       res.reason = "stalled";

@@ -3,7 +3,7 @@
 // sampled points of the inscribed solid lie in the cone; the inscribed bound
 // is never above a feasible path of random thin cones; on a committed open
 // cone it beats the direct search at the same node budget; its certificate
-// checks and tampered ones do not.
+// checks and tampered ones do not; the stall rule that hands a search over.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -249,6 +249,27 @@ TEST(CertifyInscribed, BeatsTheDirectSearchAtTheSameNodeBudget) {
   c = r.certificate;
   c.erase("inscribed");
   EXPECT_FALSE(CheckCertificate(c).valid);
+}
+
+// The stall rule hands over a search whose gap stays above stall_gap once
+// stall_after_s have passed, and only such a search: on the open cone the
+// direct search's gap stays near 15 % for thousands of nodes.
+TEST(CertifyInscribed, StallRuleStopsOnlyASearchWhoseGapStaysOpen) {
+  const Problem p = OpenCone();
+  BranchBoundOptions o;
+  o.max_time_s = 600;
+  o.max_nodes = 40;
+  o.stall_after_s = 0.0;
+  o.stall_gap = 1e-2;
+  const BranchBoundResult stalled = BranchAndBound(p, o);
+  EXPECT_EQ(stalled.reason, "stalled");
+  EXPECT_EQ(stalled.nodes, 1);
+  EXPECT_GT((stalled.upper_bound - stalled.lower_bound) / stalled.upper_bound,
+            o.stall_gap);
+  o.stall_gap = 0.5;  // above the search's gap from its first node on
+  const BranchBoundResult kept = BranchAndBound(p, o);
+  EXPECT_EQ(kept.reason, "node limit reached");
+  EXPECT_EQ(kept.nodes, o.max_nodes);
 }
 
 }  // namespace
