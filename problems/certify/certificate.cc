@@ -1,5 +1,12 @@
 #include "problems/certify/certificate.h"
 
+#include <algorithm>
+#include <chrono>
+#include <iterator>
+#include <stdexcept>
+#include <vector>
+
+#include "problems/certify/inscribed_cone.h"
 #include "problems/certify/rounding.h"
 
 namespace bladepath::certify {
@@ -68,14 +75,115 @@ nlohmann::json MakeCertificate(const Problem& problem,
   return c;
 }
 
+namespace {
+
+// The branch and bound on the inscribed solids of kInscribedDeltas, each
+// with an even part of what is left of `time_s`, then those of
+// kInscribedSecantArcs, each with all that is left (a run that certifies
+// its own optimum ends early): the best proof replaces the direct one in
+// `r` where it is higher (bound, method, certificate).
+void TryInscribed(const Problem& problem, const BranchBoundOptions& options,
+                  double time_s, bool certificate, CertifyResult* r) {
+  QuadricPath qp;
+  std::string why;
+  if (!ToQuadricPath(problem, &qp, &why)) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  struct Kind {
+    double delta;
+    int arcs;
+  };
+  std::vector<Kind> kinds;
+  for (double d : kInscribedDeltas) kinds.push_back({d, 0});
+  for (int k : kInscribedSecantArcs) kinds.push_back({0.0, k});
+  const int deltas = static_cast<int>(std::size(kInscribedDeltas));
+  InscribedSolid best_solid;
+  BranchBoundResult best;
+  for (size_t k = 0; k < kinds.size(); ++k) {
+    InscribedSolid s;
+    if (!BuildInscribedCone(qp.faces, kinds[k].delta, kinds[k].arcs, &s,
+                            &why)) {
+      continue;
+    }
+    const Problem inner_problem = InscribedProblem(problem, s);
+    const double spent =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+            .count();
+    const double left = std::max(time_s - spent, 0.0);
+    BranchBoundOptions o = options;
+    o.max_time_s = static_cast<int>(k) < deltas
+                       ? left / (deltas - static_cast<int>(k))
+                       : left;
+    // A path outside (or on) the cone is outside the inscribed solid.
+    if (r->best_path.rows() > 0) o.incumbent = r->best_path;
+    BranchBoundResult inner = BranchAndBound(inner_problem, o);
+    r->nodes += inner.nodes;
+    r->newton_steps += inner.newton_steps;
+    r->spatial_splits += inner.spatial_splits;
+    r->range_splits += inner.range_splits;
+    r->wall_time_ms += inner.wall_time_ms;
+    r->cpu_time_ms += inner.cpu_time_ms;
+    if (inner.leaves.empty()) continue;
+    // A bound above a feasible path of the cone would be a bug, not a proof.
+    if (inner.lower_bound > r->upper_bound) {
+      throw std::logic_error("inscribed bound above the cone's incumbent");
+    }
+    if (best.leaves.empty() || inner.lower_bound > best.lower_bound) {
+      best = std::move(inner);
+      best_solid = std::move(s);
+    }
+  }
+  if (best.leaves.empty()) return;
+  r->inscribed_lower_bound = best.lower_bound;
+  if (!(best.lower_bound > r->lower_bound)) return;
+  r->lower_bound = best.lower_bound;
+  r->method = "inscribed_solid";
+  const double gap = (r->upper_bound - r->lower_bound) / r->upper_bound;
+  if (gap <= options.tol) {
+    r->status = CertifyStatus::kCertified;
+    r->reason.clear();
+  }
+  if (certificate) {
+    nlohmann::json c = MakeCertificate(problem, *r);
+    const nlohmann::json proof =
+        MakeCertificate(InscribedProblem(problem, best_solid), best);
+    c["method"] = r->method;
+    c.erase("tree");
+    c.erase("leaves");
+    c["inscribed"] = InscribedToJson(best_solid);
+    for (const char* key : {"tree", "leaves", "claimed_lower_bound"}) {
+      c["inscribed"][key] = proof.at(key);
+    }
+    r->certificate = c;
+  }
+}
+
+}  // namespace
+
 CertifyResult Certify(const Problem& problem, const BranchBoundOptions& options,
                       bool certificate) {
   CertifyResult r;
-  static_cast<BranchBoundResult&>(r) = BranchAndBound(problem, options);
+  const bool cone = problem.solid->type() == "elliptic_cone";
+  BranchBoundOptions direct = options;
+  if (cone) {
+    direct.stall_after_s = kInscribedStallShare * options.max_time_s;
+    direct.stall_gap = kInscribedStallGap;
+  }
+  static_cast<BranchBoundResult&>(r) = BranchAndBound(problem, direct);
   // No method applies where a face is not a quadric (nothing was run).
   r.method = r.tree.empty() ? "none" : "dual_branch_and_bound";
   if (certificate && !r.leaves.empty()) {
     r.certificate = MakeCertificate(problem, r);
+  }
+  // A search that used all its time leaves the solids none.
+  if (cone && r.status == CertifyStatus::kTimeLimit && !r.leaves.empty() &&
+      r.reason != "time limit reached") {
+    const double left = options.max_time_s - 1e-3 * r.wall_time_ms;
+    TryInscribed(problem, options, std::max(left, 0.0), certificate, &r);
+    if (r.status != CertifyStatus::kCertified) {
+      r.reason =
+          "gap above the tolerance (direct search stalled, then "
+          "inscribed solids)";
+    }
   }
   return r;
 }
