@@ -120,18 +120,24 @@ TEST(CertifyInscribed, ContainmentAcceptsTheBuiltSolidAndRejectsAnEnlargedArc) {
   }
 }
 
+// The k-th test solid of `real`: every third one of secant arcs (8, 12,
+// 16 per side), else one arc cut off at kInscribedDeltas[k % 6].
+bool NthInscribed(const Problem& real, int k, InscribedSolid* s) {
+  std::string why;
+  const int arcs = k % 3 == 2 ? kInscribedSecantArcs[k / 3 % 3] : 0;
+  const bool ok =
+      BuildInscribedCone(Faces(real), kInscribedDeltas[k % 6], arcs, s, &why);
+  EXPECT_TRUE(ok) << real.name << " " << arcs << " " << why;
+  return ok;
+}
+
 TEST(CertifyInscribed, SampledPointsOfTheInscribedSolidLieInTheCone) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int k = 0; k < 12; ++k) {
     const Problem real = RandomThinCone(&rng, k);
     InscribedSolid s;
-    std::string why;
-    // Every third solid of secant arcs (8, 12, 16 per side), else one arc.
-    const int arcs = k % 3 == 2 ? kInscribedSecantArcs[k / 3 % 3] : 0;
-    ASSERT_TRUE(BuildInscribedCone(Faces(real), kInscribedDeltas[k % 6], arcs,
-                                   &s, &why))
-        << real.name << " " << arcs << " " << why;
+    ASSERT_TRUE(NthInscribed(real, k, &s));
     const Problem inner = InscribedProblem(real, s);
     const BoundingBox& box = real.solid->bounding_box();
     int inside = 0;
@@ -152,12 +158,7 @@ TEST(CertifyInscribed, BoundIsNeverAboveAFeasiblePathOfRandomThinCones) {
   for (int k = 0; k < 8; ++k) {
     const Problem real = RandomThinCone(&rng, k);
     InscribedSolid s;
-    std::string why;
-    // Every third solid of secant arcs (8, 12, 16 per side), else one arc.
-    const int arcs = k % 3 == 2 ? kInscribedSecantArcs[k / 3 % 3] : 0;
-    ASSERT_TRUE(BuildInscribedCone(Faces(real), kInscribedDeltas[k % 6], arcs,
-                                   &s, &why))
-        << real.name << " " << arcs << " " << why;
+    ASSERT_TRUE(NthInscribed(real, k, &s));
     BranchBoundOptions o;
     o.max_time_s = 600;  // the node limit is the limit
     o.max_nodes = 400;
