@@ -162,7 +162,12 @@ void TryInscribed(const Problem& problem, const BranchBoundOptions& options,
 CertifyResult Certify(const Problem& problem, const BranchBoundOptions& options,
                       bool certificate) {
   CertifyResult r;
-  const bool cone = problem.solid->type() == "elliptic_cone";
+  // Only a search that the inscribed solids can take over stalls.
+  QuadricPath qp;
+  std::string why;
+  const bool cone = problem.solid->type() == "elliptic_cone" &&
+                    ToQuadricPath(problem, &qp, &why) &&
+                    InscribedConeApplies(qp.faces, &why);
   BranchBoundOptions direct = options;
   if (cone) {
     direct.stall_after_s = kInscribedStallShare * options.max_time_s;

@@ -130,25 +130,40 @@ bool Finish(const std::vector<QuadricCoefficients>& cone, InscribedSolid s,
   return true;
 }
 
+// The side's double root is its apex; rounded down, the inscribed sections
+// shrink relative to the cone's towards the top.
+double RoundedApex(const QuadricCoefficients& side) {
+  return RoundBits(-side.b[2] / (2 * side.A(2, 2)), kApexBits, -1);
+}
+
 }  // namespace
+
+bool InscribedConeApplies(const std::vector<QuadricCoefficients>& cone,
+                          std::string* reason) {
+  if (cone.size() != 3 || !(cone[0].A(2, 2) > 0.0)) {
+    *reason = "not an elliptic cone";
+    return false;
+  }
+  if (!(RoundedApex(cone[0]) > cone[2].c) ||
+      !(-cone[0].A(0, 0) < -cone[0].A(1, 1))) {
+    *reason = "not a cone thin along y with its apex above the top";
+    return false;
+  }
+  return true;
+}
 
 bool BuildInscribedCone(const std::vector<QuadricCoefficients>& cone,
                         double delta, int arcs, InscribedSolid* out,
                         std::string* reason) {
-  if (cone.size() != 3 || !(cone[0].A(2, 2) > 0.0) || !(delta >= 0.0)) {
-    *reason = "not an elliptic cone";
+  if (!(delta >= 0.0)) {
+    *reason = "negative cut-off angle";
     return false;
   }
+  if (!InscribedConeApplies(cone, reason)) return false;
   const QuadricCoefficients& side = cone[0];
   const double alpha = -side.A(0, 0), beta = -side.A(1, 1);
   const double z_lo = -cone[1].c, z_hi = cone[2].c;
-  // The side's double root is its apex; rounded down, the inscribed
-  // sections shrink relative to the cone's towards the top.
-  const double h = RoundBits(-side.b[2] / (2 * side.A(2, 2)), kApexBits, -1);
-  if (!(h > z_hi) || !(alpha < beta)) {
-    *reason = "not a cone thin along y with its apex above the top";
-    return false;
-  }
+  const double h = RoundedApex(side);
   const auto q = [&](double z) {
     return (side.A(2, 2) * z + side.b[2]) * z + side.c;
   };

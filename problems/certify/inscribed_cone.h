@@ -24,6 +24,11 @@ namespace bladepath::certify {
 // bits so that the cone form's expansion is exact; then CheckInscribed.
 // False, with the reason, where the cone is not of that kind or the check
 // fails.
+// Whether BuildInscribedCone can apply to these faces (an elliptic cone
+// thin along y with its apex above the top); false with the reason.
+bool InscribedConeApplies(const std::vector<QuadricCoefficients>& cone,
+                          std::string* reason);
+
 bool BuildInscribedCone(const std::vector<QuadricCoefficients>& cone,
                         double delta, int arcs, InscribedSolid* out,
                         std::string* reason);
