@@ -82,11 +82,10 @@ namespace {
 // kInscribedSecantArcs, each with all that is left (a run that certifies
 // its own optimum ends early): the best proof replaces the direct one in
 // `r` where it is higher (bound, method, certificate).
-void TryInscribed(const Problem& problem, const BranchBoundOptions& options,
-                  double time_s, bool certificate, CertifyResult* r) {
-  QuadricPath qp;
+void TryInscribed(const Problem& problem, const QuadricPath& qp,
+                  const BranchBoundOptions& options, double time_s,
+                  bool certificate, CertifyResult* r) {
   std::string why;
-  if (!ToQuadricPath(problem, &qp, &why)) return;
   const auto t0 = std::chrono::steady_clock::now();
   struct Kind {
     double delta;
@@ -183,7 +182,7 @@ CertifyResult Certify(const Problem& problem, const BranchBoundOptions& options,
   if (cone && r.status == CertifyStatus::kTimeLimit && !r.leaves.empty() &&
       r.reason != "time limit reached") {
     const double left = options.max_time_s - 1e-3 * r.wall_time_ms;
-    TryInscribed(problem, options, std::max(left, 0.0), certificate, &r);
+    TryInscribed(problem, qp, options, std::max(left, 0.0), certificate, &r);
     if (r.status != CertifyStatus::kCertified) {
       r.reason =
           "gap above the tolerance (direct search stalled, then "
