@@ -33,14 +33,20 @@ constexpr double kShrink = 1e-6;
 // The experiment's (make_lens.py) safety factor on the arcs' radius.
 constexpr double kRadiusFactor = 0.999;
 
+// -(u - cu)^2 - (v - cv)^2 + cu^2 + cv^2 + g at w = 1, homogeneous in w
+// about the apex h.
+QuadricCoefficients HomogeneousDisk(double cu, double cv, double g, double h) {
+  QuadricCoefficients f;
+  f.A = Vec3(-1, -1, g).asDiagonal();
+  f.A(0, 2) = f.A(2, 0) = -cu;
+  f.A(1, 2) = f.A(2, 1) = -cv;
+  f.b = Vec3(2 * cu * h, 2 * cv * h, -2 * g * h);
+  f.c = g * h * h;
+  return f;
+}
+
 QuadricCoefficients SectionArc(double centre, double g, double h) {
-  // -u^2 - (v - centre)^2 + centre^2 + g at w = 1, homogeneous in w.
-  QuadricCoefficients q;
-  q.A = Vec3(-1, -1, g).asDiagonal();
-  q.A(1, 2) = q.A(2, 1) = -centre;
-  q.b = Vec3(0, 2 * centre * h, -2 * g * h);
-  q.c = g * h * h;
-  return q;
+  return HomogeneousDisk(0.0, centre, g, h);
 }
 
 // The disk about (cu, cv) through (or just inside) p: -(u - cu)^2 -
@@ -53,13 +59,7 @@ QuadricCoefficients SectionDisk(double cu, double cv, const Eigen::Vector2d& p,
   const Eigen::Vector2d c(cu, cv);
   const double r2 = std::min((p - c).squaredNorm(), (q - c).squaredNorm());
   const double g = RoundBits(r2 - c.squaredNorm(), kCoefficientBits, -1);
-  QuadricCoefficients f;
-  f.A = Vec3(-1, -1, g).asDiagonal();
-  f.A(0, 2) = f.A(2, 0) = -cu;
-  f.A(1, 2) = f.A(2, 1) = -cv;
-  f.b = Vec3(2 * cu * h, 2 * cv * h, -2 * g * h);
-  f.c = g * h * h;
-  return f;
+  return HomogeneousDisk(cu, cv, g, h);
 }
 
 // `arcs` secant arcs per side, all of radius (1 + 1e-3) a^2/b, the
