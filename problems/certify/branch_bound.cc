@@ -76,6 +76,22 @@ const char* CertifyStatusName(CertifyStatus s) {
   return "not_certifiable";
 }
 
+const char* SearchStopName(SearchStop s) {
+  switch (s) {
+    case SearchStop::kNone:
+      return "";
+    case SearchStop::kTimeLimit:
+      return "time limit reached";
+    case SearchStop::kNodeLimit:
+      return "node limit reached";
+    case SearchStop::kNewtonStepLimit:
+      return "Newton step limit reached";
+    case SearchStop::kStalled:
+      return "stalled";
+  }
+  return "";
+}
+
 BranchBoundResult BranchAndBound(const Problem& problem,
                                  const BranchBoundOptions& options) {
   using Clock = std::chrono::steady_clock;
@@ -168,18 +184,18 @@ BranchBoundResult BranchAndBound(const Problem& problem,
   while (!queue.empty()) {
     if (queue.top().bound >= threshold()) break;  // every rest is closed
     if (res.newton_steps >= options.max_newton_steps) {
-      res.reason = "Newton step limit reached";
-      break;
+      res.stop = SearchStop::kNewtonStepLimit;
+    } else if (res.nodes >= options.max_nodes) {
+      res.stop = SearchStop::kNodeLimit;
+    } else if (elapsed_s() > options.max_time_s) {
+      res.stop = SearchStop::kTimeLimit;
+    } else if (res.nodes > 0 && elapsed_s() > options.stall_after_s &&
+               !(res.upper_bound - queue.top().bound <=
+                 options.stall_gap * res.upper_bound)) {
+      res.stop = SearchStop::kStalled;
     }
-    if (elapsed_s() > options.max_time_s || res.nodes >= options.max_nodes) {
-      res.reason = res.nodes >= options.max_nodes ? "node limit reached"
-                                                  : "time limit reached";
-      break;
-    }
-    if (res.nodes > 0 && elapsed_s() > options.stall_after_s &&
-        !(res.upper_bound - queue.top().bound <=
-          options.stall_gap * res.upper_bound)) {
-      res.reason = "stalled";
+    if (res.stop != SearchStop::kNone) {
+      res.reason = SearchStopName(res.stop);
       break;
     }
     const Pending cur = queue.top();

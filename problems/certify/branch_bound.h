@@ -18,7 +18,7 @@ struct BranchBoundOptions {
   // The dual ascents' Newton steps summed over all nodes: a limit on the
   // work that, unlike time, does not depend on the machine.
   long max_newton_steps = std::numeric_limits<long>::max();
-  // Stop early, reason "stalled", once stall_after_s have passed with the
+  // Stop early (SearchStop::kStalled), once stall_after_s have passed with the
   // gap (upper - best open bound) / upper still above stall_gap: a search
   // whose gap barely moves hands its time to another method (Certify's
   // inscribed solids). Off by default.
@@ -79,9 +79,22 @@ struct Leaf {
 enum class CertifyStatus { kCertified, kTimeLimit, kNotCertifiable };
 const char* CertifyStatusName(CertifyStatus s);
 
+// What ended the search's loop before its queue closed; kNone where it
+// closed (or the search did not start). The reason string says it for
+// people; callers that act on it read this.
+enum class SearchStop {
+  kNone,
+  kTimeLimit,
+  kNodeLimit,
+  kNewtonStepLimit,
+  kStalled
+};
+const char* SearchStopName(SearchStop s);  // the reason string
+
 struct BranchBoundResult {
   CertifyStatus status = CertifyStatus::kNotCertifiable;
   std::string reason;  // why not certified, if not
+  SearchStop stop = SearchStop::kNone;
   double lower_bound = -std::numeric_limits<double>::infinity();
   double upper_bound = std::numeric_limits<double>::infinity();
   long spatial_splits = 0;  // nodes split spatially

@@ -180,7 +180,7 @@ CertifyResult Certify(const Problem& problem, const BranchBoundOptions& options,
   }
   // A search that used all its time leaves the solids none.
   if (cone && r.status == CertifyStatus::kTimeLimit && !r.leaves.empty() &&
-      r.reason != "time limit reached") {
+      r.stop != SearchStop::kTimeLimit) {
     const double left = options.max_time_s - 1e-3 * r.wall_time_ms;
     TryInscribed(problem, qp, options, std::max(left, 0.0), certificate, &r);
     if (r.status != CertifyStatus::kCertified) {

@@ -51,6 +51,7 @@ TEST(CertifyBound, DefaultPartsBelowEverySolver) {
       const CertifyResult r = ExpectValid(p, 1e-6, &rng, 20);
       if (std::string(mode) == "outside") {
         EXPECT_EQ(r.status, CertifyStatus::kCertified) << part << r.reason;
+        EXPECT_EQ(r.stop, SearchStop::kNone) << part;  // the queue closed
       }
       for (const char* solver : {"ipopt", "ceres"}) {
         const SolveResult s = SolveWith(solver, p);

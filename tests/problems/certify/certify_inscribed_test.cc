@@ -263,12 +263,14 @@ TEST(CertifyInscribed, StallRuleStopsOnlyASearchWhoseGapStaysOpen) {
   o.stall_after_s = 0.0;
   o.stall_gap = 1e-2;
   const BranchBoundResult stalled = BranchAndBound(p, o);
+  EXPECT_EQ(stalled.stop, SearchStop::kStalled);
   EXPECT_EQ(stalled.reason, "stalled");
   EXPECT_EQ(stalled.nodes, 1);
   EXPECT_GT((stalled.upper_bound - stalled.lower_bound) / stalled.upper_bound,
             o.stall_gap);
   o.stall_gap = 0.5;  // above the search's gap from its first node on
   const BranchBoundResult kept = BranchAndBound(p, o);
+  EXPECT_EQ(kept.stop, SearchStop::kNodeLimit);
   EXPECT_EQ(kept.reason, "node limit reached");
   EXPECT_EQ(kept.nodes, o.max_nodes);
 }
