@@ -79,30 +79,47 @@ namespace {
 
 // The branch and bound on the inscribed solids of kInscribedDeltas, each
 // with an even part of what is left of `time_s`, then those of
-// kInscribedSecantArcs, each with all that is left (a run that certifies
-// its own optimum ends early): the best proof replaces the direct one in
-// `r` where it is higher (bound, method, certificate).
+// kInscribedArcKinds in order of their face count, each with all that is
+// left (a run that certifies its own optimum ends early): the best proof
+// replaces the direct one in `r` where it is higher (bound, method,
+// certificate).
 void TryInscribed(const Problem& problem, const QuadricPath& qp,
                   const BranchBoundOptions& options, double time_s,
                   bool certificate, CertifyResult* r) {
   std::string why;
   const auto t0 = std::chrono::steady_clock::now();
   struct Kind {
+    int faces;
     double delta;
     int arcs;
+    int pieces;  // > 0: arcs refined near the incumbent (BuildRefinedArcs)
   };
   std::vector<Kind> kinds;
-  for (double d : kInscribedDeltas) kinds.push_back({d, 0});
-  for (int k : kInscribedSecantArcs) kinds.push_back({0.0, k});
-  const int deltas = static_cast<int>(std::size(kInscribedDeltas));
+  for (double d : kInscribedDeltas) kinds.push_back({0, d, 0, 0});
+  const int deltas = static_cast<int>(kinds.size());
+  for (const InscribedArcKind& a : kInscribedArcKinds) {
+    int faces = 2 * a.arcs + 2;
+    if (a.pieces > 0) {
+      faces = r->best_path.rows() == 0
+                  ? -1
+                  : RefinedArcFaces(qp.faces, a.arcs, r->best_path, a.pieces);
+    }
+    if (faces > 0) kinds.push_back({faces, 0.0, a.arcs, a.pieces});
+  }
+  std::stable_sort(
+      kinds.begin() + deltas, kinds.end(),
+      [](const Kind& x, const Kind& y) { return x.faces < y.faces; });
   InscribedSolid best_solid;
   BranchBoundResult best;
   for (size_t k = 0; k < kinds.size(); ++k) {
     InscribedSolid s;
-    if (!BuildInscribedCone(qp.faces, kinds[k].delta, kinds[k].arcs, &s,
-                            &why)) {
-      continue;
-    }
+    const bool built =
+        kinds[k].pieces > 0
+            ? BuildRefinedArcs(qp.faces, kinds[k].arcs, r->best_path,
+                               kinds[k].pieces, &s, &why)
+            : BuildInscribedCone(qp.faces, kinds[k].delta, kinds[k].arcs, &s,
+                                 &why);
+    if (!built) continue;
     const Problem inner_problem = InscribedProblem(problem, s);
     const double spent =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)

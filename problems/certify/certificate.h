@@ -29,12 +29,21 @@ struct CertifyResult : BranchBoundResult {
 // to 0.19 after all of it. The solids tried in turn: one arc per side cut
 // off by chords at these angles (each certifies its own optimum in 5-70 ms
 // on the seed-1 and seed-2 open cones; the best angle differs from cone to
-// cone), then these numbers of secant arcs per side (tighter, but their
-// searches take 0.4 s to over 15 s there), each with all the time left.
+// cone), then secant arcs (tighter, their searches 0.1 s to over 6 s on
+// the open cones of seeds 1-12).
 inline constexpr double kInscribedStallShare = 0.25;
 inline constexpr double kInscribedStallGap = 1e-2;
 inline constexpr double kInscribedDeltas[] = {0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
-inline constexpr int kInscribedSecantArcs[] = {8, 12, 16};
+// The secant-arc solids after those, each with all the time left, in order
+// of their face count (a search that ends at its time limit proves little
+// more than its root, so the cheaper solids come first): arcs per side, and
+// pieces > 0 splits the spans near the incumbent (BuildRefinedArcs).
+struct InscribedArcKind {
+  int arcs;
+  int pieces;
+};
+inline constexpr InscribedArcKind kInscribedArcKinds[] = {
+    {8, 0}, {8, 2}, {12, 0}, {16, 0}, {8, 4}};
 
 // The certificate of a branch and bound: the problem as quadrics, the proof
 // tree (each branched node's children fix its waypoint to every face, or

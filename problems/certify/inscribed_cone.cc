@@ -62,14 +62,11 @@ QuadricCoefficients SectionDisk(double cu, double cv, const Eigen::Vector2d& p,
   return HomogeneousDisk(cu, cv, g, h);
 }
 
-// `arcs` secant arcs per side, all of radius (1 + 1e-3) a^2/b, the
-// ellipse's largest radius of curvature: a circle that curves less than the
-// ellipse everywhere and passes through two of its points lies inside it
-// between them and outside beyond, so each disk holds all of the ellipse
-// but its own span's cap. The spans' ends (upper side, mirrored below)
-// spread the sagitta (about (kappa - 1/R) L^2 / 8 per span) evenly.
-void SecantArcs(double a, double b, int arcs, double h, InscribedSolid* s) {
-  const double radius = (1 + 1e-3) * a * a / b;
+// Ends of `arcs` spans over [0, pi] (the upper side's eccentric angle,
+// mirrored below) that spread the sagitta of secant arcs of radius
+// `radius` (about (kappa - 1/R) L^2 / 8 per span) evenly.
+std::vector<double> EvenSagittaEnds(double a, double b, double radius,
+                                    int arcs) {
   const auto density = [&](double t) {
     const double speed = std::hypot(a * std::sin(t), b * std::cos(t));
     const double kappa = a * b / (speed * speed * speed);
@@ -90,12 +87,24 @@ void SecantArcs(double a, double b, int arcs, double h, InscribedSolid* s) {
                    kSteps);
   }
   ends.push_back(M_PI);
-  for (int side : {1, -1}) {
-    for (int j = 0; j < arcs; ++j) {
-      const Eigen::Vector2d p(a * std::cos(ends[j]),
-                              side * b * std::sin(ends[j]));
-      const Eigen::Vector2d q(a * std::cos(ends[j + 1]),
-                              side * b * std::sin(ends[j + 1]));
+  return ends;
+}
+
+// Secant arcs of radius `radius` (at least the ellipse's largest radius of
+// curvature, a^2/b) over the spans `ends[side]` of each side: a circle
+// that curves less than the ellipse everywhere and passes through two of
+// its points lies inside it between them and outside beyond, so each disk
+// holds all of the ellipse but its own span's cap.
+void SecantArcs(double a, double b, double radius,
+                const std::vector<double> (&ends)[2], double h,
+                InscribedSolid* s) {
+  for (int k : {0, 1}) {
+    const int side = k == 0 ? 1 : -1;
+    const std::vector<double>& e = ends[k];
+    for (size_t j = 0; j + 1 < e.size(); ++j) {
+      const Eigen::Vector2d p(a * std::cos(e[j]), side * b * std::sin(e[j]));
+      const Eigen::Vector2d q(a * std::cos(e[j + 1]),
+                              side * b * std::sin(e[j + 1]));
       const Eigen::Vector2d mid = 0.5 * (p + q);
       const double half = 0.5 * (q - p).norm();
       Eigen::Vector2d inward((q - p).y(), -(q - p).x());
@@ -152,13 +161,17 @@ bool InscribedConeApplies(const std::vector<QuadricCoefficients>& cone,
   return true;
 }
 
-bool BuildInscribedCone(const std::vector<QuadricCoefficients>& cone,
-                        double delta, int arcs, InscribedSolid* out,
-                        std::string* reason) {
-  if (!(delta >= 0.0)) {
-    *reason = "negative cut-off angle";
-    return false;
-  }
+namespace {
+
+// The cone's section at w = 1 that the inscribed faces live in: apex h
+// (rounded), the level T proven for it and the semi-axes of
+// {alpha u^2 + beta v^2 <= T}, shrunk by kShrink.
+struct Section {
+  double h = 0.0, level = 0.0, a = 0.0, b = 0.0;
+};
+
+bool MakeSection(const std::vector<QuadricCoefficients>& cone, Section* out,
+                 std::string* reason) {
   if (!InscribedConeApplies(cone, reason)) return false;
   const QuadricCoefficients& side = cone[0];
   const double alpha = -side.A(0, 0), beta = -side.A(1, 1);
@@ -174,8 +187,40 @@ bool BuildInscribedCone(const std::vector<QuadricCoefficients>& cone,
        ++k) {
     level *= 1 - 1e-10 * std::ldexp(1.0, k / 2);
   }
-  const double a = std::sqrt(level * (1 - kShrink) / alpha);
-  const double b = std::sqrt(level * (1 - kShrink) / beta);
+  out->h = h;
+  out->level = level;
+  out->a = std::sqrt(level * (1 - kShrink) / alpha);
+  out->b = std::sqrt(level * (1 - kShrink) / beta);
+  return true;
+}
+
+// The secant arcs' radius: just above the ellipse's largest radius of
+// curvature.
+double ArcRadius(const Section& sec) {
+  return (1 + 1e-3) * sec.a * sec.a / sec.b;
+}
+
+}  // namespace
+
+bool BuildInscribedCone(const std::vector<QuadricCoefficients>& cone,
+                        double delta, int arcs, InscribedSolid* out,
+                        std::string* reason) {
+  if (!(delta >= 0.0)) {
+    *reason = "negative cut-off angle";
+    return false;
+  }
+  Section sec;
+  if (!MakeSection(cone, &sec, reason)) return false;
+  const double a = sec.a, b = sec.b, h = sec.h;
+  InscribedSolid s;
+  s.apex_z = h;
+  s.level = sec.level;
+  if (arcs >= 2) {
+    const double radius = ArcRadius(sec);
+    const std::vector<double> even = EvenSagittaEnds(a, b, radius, arcs);
+    SecantArcs(a, b, radius, {even, even}, h, &s);
+    return Finish(cone, std::move(s), out, reason);
+  }
   const double y_e = b * std::sin(delta);
   // The largest radius whose arc through (0, b) stays inside the ellipse
   // down to |v| = y_e (make_lens.py's docstring), times the safety factor.
@@ -184,13 +229,6 @@ bool BuildInscribedCone(const std::vector<QuadricCoefficients>& cone,
   const double centre = RoundBits(b - radius, kCoefficientBits, 0);
   // Top of the upper arc at (0, b) or just below it (g rounded down).
   const double g = RoundBits(b * (b - 2 * centre), kCoefficientBits, -1);
-  InscribedSolid s;
-  s.apex_z = h;
-  s.level = level;
-  if (arcs >= 2) {
-    SecantArcs(a, b, arcs, h, &s);
-    return Finish(cone, std::move(s), out, reason);
-  }
   s.faces = {SectionArc(centre, g, h), SectionArc(-centre, g, h)};
   s.names = {"upper_arc", "lower_arc"};
   if (delta > 0.0) {
@@ -214,6 +252,78 @@ bool BuildInscribedCone(const std::vector<QuadricCoefficients>& cone,
       }
     }
   }
+  return Finish(cone, std::move(s), out, reason);
+}
+
+namespace {
+
+// The spans of BuildRefinedArcs: `arcs` even-sagitta spans per side, each
+// that holds a waypoint of `near` near the section's boundary (its scaled
+// radius within kNear of 1), or lies within kPad of one, split into
+// `pieces`.
+bool RefinedEnds(const std::vector<QuadricCoefficients>& cone, int arcs,
+                 const Path& near, int pieces, Section* sec,
+                 std::vector<double> (&ends)[2], std::string* reason) {
+  if (arcs < 2 || pieces < 1) {
+    *reason = "fewer than 2 arcs or 1 piece";
+    return false;
+  }
+  if (!MakeSection(cone, sec, reason)) return false;
+  const std::vector<double> even =
+      EvenSagittaEnds(sec->a, sec->b, ArcRadius(*sec), arcs);
+  constexpr double kNear = 0.05, kPad = 0.02;
+  std::vector<bool> marked[2] = {std::vector<bool>(arcs, false),
+                                 std::vector<bool>(arcs, false)};
+  for (Eigen::Index i = 0; i < near.rows(); ++i) {
+    const double w = sec->h - near(i, 2);
+    if (!(w > 0.0)) continue;
+    const double eu = near(i, 0) / (w * sec->a);
+    const double ev = near(i, 1) / (w * sec->b);
+    if (!(std::abs(std::hypot(eu, ev) - 1.0) <= kNear)) continue;
+    const double t = std::atan2(ev, eu);
+    const int k = t >= 0.0 ? 0 : 1;
+    for (int j = 0; j < arcs; ++j) {
+      if (even[j] - kPad <= std::abs(t) && std::abs(t) <= even[j + 1] + kPad) {
+        marked[k][j] = true;
+      }
+    }
+  }
+  for (int k : {0, 1}) {
+    ends[k] = {0.0};
+    for (int j = 0; j < arcs; ++j) {
+      const int parts = marked[k][j] ? pieces : 1;
+      for (int m = 1; m <= parts; ++m) {
+        ends[k].push_back(even[j] + (even[j + 1] - even[j]) * m / parts);
+      }
+    }
+    ends[k].back() = M_PI;
+  }
+  return true;
+}
+
+}  // namespace
+
+int RefinedArcFaces(const std::vector<QuadricCoefficients>& cone, int arcs,
+                    const Path& near, int pieces) {
+  Section sec;
+  std::vector<double> ends[2];
+  std::string why;
+  if (!RefinedEnds(cone, arcs, near, pieces, &sec, ends, &why)) return -1;
+  return static_cast<int>(ends[0].size() + ends[1].size());  // + 2 caps - 2
+}
+
+bool BuildRefinedArcs(const std::vector<QuadricCoefficients>& cone, int arcs,
+                      const Path& near, int pieces, InscribedSolid* out,
+                      std::string* reason) {
+  Section sec;
+  std::vector<double> ends[2];
+  if (!RefinedEnds(cone, arcs, near, pieces, &sec, ends, reason)) {
+    return false;
+  }
+  InscribedSolid s;
+  s.apex_z = sec.h;
+  s.level = sec.level;
+  SecantArcs(sec.a, sec.b, ArcRadius(sec), ends, sec.h, &s);
   return Finish(cone, std::move(s), out, reason);
 }
 

@@ -33,6 +33,17 @@ bool BuildInscribedCone(const std::vector<QuadricCoefficients>& cone,
                         double delta, int arcs, InscribedSolid* out,
                         std::string* reason);
 
+// Secant arcs as BuildInscribedCone's `arcs`, with every span that holds a
+// waypoint of `near` lying near the cone (or just beside one) split into
+// `pieces` even spans of eccentric angle: finer where a path runs.
+bool BuildRefinedArcs(const std::vector<QuadricCoefficients>& cone, int arcs,
+                      const Path& near, int pieces, InscribedSolid* out,
+                      std::string* reason);
+// The number of faces BuildRefinedArcs would build (caps included), without
+// building or checking them; -1 where it would not apply.
+int RefinedArcFaces(const std::vector<QuadricCoefficients>& cone, int arcs,
+                    const Path& near, int pieces);
+
 // The problem on the inscribed solid: the real start, goal and waypoint
 // count, feasibility outside (on_surface paths of the cone are outside the
 // inscribed solid too). The cone's bounding box stands for the solid's (it

@@ -120,15 +120,82 @@ TEST(CertifyInscribed, ContainmentAcceptsTheBuiltSolidAndRejectsAnEnlargedArc) {
   }
 }
 
-// The k-th test solid of `real`: every third one of secant arcs (8, 12,
-// 16 per side), else one arc cut off at kInscribedDeltas[k % 6].
+// The straight line from start to goal with each point scaled about the
+// cone's axis onto its side: a path that runs on the cone.
+Path PathOnTheSide(const Problem& p) {
+  const QuadricCoefficients& side = Faces(p)[0];
+  Path path(p.num_waypoints, 3);
+  for (int i = 0; i < p.num_waypoints; ++i) {
+    const double t = static_cast<double>(i) / (p.num_waypoints - 1);
+    const Vec3 x = (1 - t) * p.start + t * p.goal;
+    const double q = (side.A(2, 2) * x.z() + side.b[2]) * x.z() + side.c;
+    const double r2 =
+        -side.A(0, 0) * x.x() * x.x() - side.A(1, 1) * x.y() * x.y();
+    const double k = std::sqrt(q / r2);
+    path.row(i) << k * x.x(), k * x.y(), x.z();
+  }
+  return path;
+}
+
+// The k-th test solid of `real`: every third one of secant arcs (the kinds
+// of kInscribedArcKinds in turn, refined ones about PathOnTheSide), else
+// one arc cut off at kInscribedDeltas[k % 6].
 bool NthInscribed(const Problem& real, int k, InscribedSolid* s) {
   std::string why;
-  const int arcs = k % 3 == 2 ? kInscribedSecantArcs[k / 3 % 3] : 0;
-  const bool ok =
-      BuildInscribedCone(Faces(real), kInscribedDeltas[k % 6], arcs, s, &why);
-  EXPECT_TRUE(ok) << real.name << " " << arcs << " " << why;
+  bool ok = false;
+  if (k % 3 == 2) {
+    const InscribedArcKind& a =
+        kInscribedArcKinds[k / 3 % std::size(kInscribedArcKinds)];
+    ok = a.pieces > 0 ? BuildRefinedArcs(Faces(real), a.arcs,
+                                         PathOnTheSide(real), a.pieces, s, &why)
+                      : BuildInscribedCone(Faces(real), 0.0, a.arcs, s, &why);
+  } else {
+    ok = BuildInscribedCone(Faces(real), kInscribedDeltas[k % 6], 0, s, &why);
+  }
+  EXPECT_TRUE(ok) << real.name << " " << k << " " << why;
   return ok;
+}
+
+// Refined arcs split the spans the path runs along and only those: a path
+// on the side adds pieces - 1 arcs per span it touches (the same spans for
+// every count of pieces), a path far off the cone none; an arc grown by
+// 1e-5 of its A_zz fails the containment check.
+TEST(CertifyInscribed, RefinedArcsSplitTheSpansAlongThePath) {
+  const Problem p = OpenCone();
+  const std::vector<QuadricCoefficients> cone = Faces(p);
+  const Path on = PathOnTheSide(p);
+  std::string why;
+  InscribedSolid even, two, four, far;
+  ASSERT_TRUE(BuildInscribedCone(cone, 0.0, 8, &even, &why)) << why;
+  ASSERT_TRUE(BuildRefinedArcs(cone, 8, on, 2, &two, &why)) << why;
+  ASSERT_TRUE(BuildRefinedArcs(cone, 8, on, 4, &four, &why)) << why;
+  Path off = on;
+  off.leftCols(2) *= 2.0;  // twice the cone's radius at every height
+  ASSERT_TRUE(BuildRefinedArcs(cone, 8, off, 4, &far, &why)) << why;
+  // The count TryInscribed orders the solids by, without building them.
+  EXPECT_EQ(RefinedArcFaces(cone, 8, on, 2),
+            static_cast<int>(two.faces.size()));
+  EXPECT_EQ(RefinedArcFaces(cone, 8, on, 4),
+            static_cast<int>(four.faces.size()));
+  EXPECT_EQ(RefinedArcFaces(cone, 8, off, 4),
+            static_cast<int>(even.faces.size()));
+  EXPECT_EQ(RefinedArcFaces(cone, 8, on, 0), -1);
+  const long spans = static_cast<long>(two.faces.size() - even.faces.size());
+  EXPECT_GE(spans, 1);
+  EXPECT_EQ(four.faces.size() - even.faces.size(), 3 * spans);
+  ASSERT_EQ(far.faces.size(), even.faces.size());
+  for (size_t m = 0; m < even.faces.size(); ++m) {
+    EXPECT_EQ(far.faces[m].A, even.faces[m].A) << m;  // the same solid
+  }
+  // Built means checked (the builder runs CheckInscribed); two of the upper
+  // side's arcs grown leave the cone.
+  for (size_t m : {size_t{0}, (four.faces.size() - 2) / 4}) {
+    InscribedSolid grown = four;
+    Enlarge(&grown.faces[m], four.apex_z, 1e-5);
+    EXPECT_FALSE(CheckInscribed(cone, grown, &why)) << m;
+  }
+  EXPECT_FALSE(BuildRefinedArcs(cone, 1, on, 2, &far, &why));
+  EXPECT_FALSE(BuildRefinedArcs(cone, 8, on, 0, &far, &why));
 }
 
 TEST(CertifyInscribed, SampledPointsOfTheInscribedSolidLieInTheCone) {
