@@ -189,10 +189,14 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       res.stop = SearchStop::kNodeLimit;
     } else if (elapsed_s() > options.max_time_s) {
       res.stop = SearchStop::kTimeLimit;
-    } else if (res.nodes > 0 && elapsed_s() > options.stall_after_s &&
-               !(res.upper_bound - queue.top().bound <=
-                 options.stall_gap * res.upper_bound)) {
-      res.stop = SearchStop::kStalled;
+    } else if (res.nodes > 0) {
+      const double gap =
+          (res.upper_bound - queue.top().bound) / res.upper_bound;
+      for (const BranchBoundOptions::StallRule& rule : options.stall) {
+        if (elapsed_s() > rule.after_s && !(gap <= rule.gap)) {
+          res.stop = SearchStop::kStalled;
+        }
+      }
     }
     if (res.stop != SearchStop::kNone) {
       res.reason = SearchStopName(res.stop);

@@ -18,12 +18,15 @@ struct BranchBoundOptions {
   // The dual ascents' Newton steps summed over all nodes: a limit on the
   // work that, unlike time, does not depend on the machine.
   long max_newton_steps = std::numeric_limits<long>::max();
-  // Stop early (SearchStop::kStalled), once stall_after_s have passed with the
-  // gap (upper - best open bound) / upper still above stall_gap: a search
-  // whose gap barely moves hands its time to another method (Certify's
-  // inscribed solids). Off by default.
-  double stall_after_s = std::numeric_limits<double>::infinity();
-  double stall_gap = std::numeric_limits<double>::infinity();
+  // Stop early (SearchStop::kStalled) once some rule's after_s have passed
+  // with the gap (upper - best open bound) / upper still above its gap: a
+  // search whose gap barely moves hands its time to another method
+  // (Certify's inscribed solids). None by default.
+  struct StallRule {
+    double after_s;
+    double gap;
+  };
+  std::vector<StallRule> stall;
   // A path (N x 3) whose energy, if feasible, is the first upper bound.
   std::optional<Path> incumbent;
   // Polish incumbents on their faces (polish.h). Off where the caller

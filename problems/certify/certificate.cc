@@ -186,8 +186,9 @@ CertifyResult Certify(const Problem& problem, const BranchBoundOptions& options,
                     InscribedConeApplies(qp.faces, &why);
   BranchBoundOptions direct = options;
   if (cone) {
-    direct.stall_after_s = kInscribedStallShare * options.max_time_s;
-    direct.stall_gap = kInscribedStallGap;
+    for (const InscribedStall& rule : kInscribedStall) {
+      direct.stall.push_back({rule.share * options.max_time_s, rule.gap});
+    }
   }
   static_cast<BranchBoundResult&>(r) = BranchAndBound(problem, direct);
   // No method applies where a face is not a quadric (nothing was run).

@@ -22,17 +22,21 @@ struct CertifyResult : BranchBoundResult {
 };
 
 // On an elliptic cone the direct search stalls (BranchBoundOptions) where
-// its gap is still above kInscribedStallGap after kInscribedStallShare of
-// max_time_s, and the inscribed solids get the time left: on cross-check
-// seeds 1-4 the cones the direct search certifies late (3-9 s of 10) are
-// within 4.3e-3 at a quarter of the time, the ones it leaves open at 1.3e-2
-// to 0.19 after all of it. The solids tried in turn: one arc per side cut
-// off by chords at these angles (each certifies its own optimum in 5-70 ms
-// on the seed-1 and seed-2 open cones; the best angle differs from cone to
-// cone), then secant arcs (tighter, their searches 0.1 s to over 6 s on
-// the open cones of seeds 1-12).
-inline constexpr double kInscribedStallShare = 0.25;
-inline constexpr double kInscribedStallGap = 1e-2;
+// its gap is still above `gap` after `share` of max_time_s, and the
+// inscribed solids get the time left. On cross-check seeds 1-12 at 10 s,
+// the cones the direct search certifies late (3-10 s) are within 4.3e-3 at
+// a quarter of the time and within 2.0e-3 at half of it; of those it
+// leaves open, 36 are above 1e-2 at a quarter and 20 others at 1.4e-3 to
+// 8.7e-3 at half. The solids tried in turn: one arc per side cut off by
+// chords at these angles (each certifies its own optimum in 5-70 ms on the
+// seed-1 and seed-2 open cones; the best angle differs from cone to cone),
+// then secant arcs (tighter, their searches 0.1 s to over 6 s on the open
+// cones of seeds 1-12).
+struct InscribedStall {
+  double share;
+  double gap;
+};
+inline constexpr InscribedStall kInscribedStall[] = {{0.25, 1e-2}, {0.5, 3e-3}};
 inline constexpr double kInscribedDeltas[] = {0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
 // The secant-arc solids after those, each with all the time left, in order
 // of their face count (a search that ends at its time limit proves little

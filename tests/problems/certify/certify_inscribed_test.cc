@@ -319,27 +319,30 @@ TEST(CertifyInscribed, BeatsTheDirectSearchAtTheSameNodeBudget) {
   EXPECT_FALSE(CheckCertificate(c).valid);
 }
 
-// The stall rule hands over a search whose gap stays above stall_gap once
-// stall_after_s have passed, and only such a search: on the open cone the
-// direct search's gap stays near 15 % for thousands of nodes.
+// A stall rule hands over a search whose gap stays above its gap once its
+// time has passed, and only such a search; any of several rules does: on
+// the open cone the direct search's gap stays near 15 % for thousands of
+// nodes.
 TEST(CertifyInscribed, StallRuleStopsOnlyASearchWhoseGapStaysOpen) {
   const Problem p = OpenCone();
   BranchBoundOptions o;
   o.max_time_s = 600;
   o.max_nodes = 40;
-  o.stall_after_s = 0.0;
-  o.stall_gap = 1e-2;
+  o.stall = {{0.0, 1e-2}};
   const BranchBoundResult stalled = BranchAndBound(p, o);
   EXPECT_EQ(stalled.stop, SearchStop::kStalled);
   EXPECT_EQ(stalled.reason, "stalled");
   EXPECT_EQ(stalled.nodes, 1);
   EXPECT_GT((stalled.upper_bound - stalled.lower_bound) / stalled.upper_bound,
-            o.stall_gap);
-  o.stall_gap = 0.5;  // above the search's gap from its first node on
+            1e-2);
+  // Above the search's gap from its first node on, or not yet due.
+  o.stall = {{0.0, 0.5}, {500.0, 1e-9}};
   const BranchBoundResult kept = BranchAndBound(p, o);
   EXPECT_EQ(kept.stop, SearchStop::kNodeLimit);
   EXPECT_EQ(kept.reason, "node limit reached");
   EXPECT_EQ(kept.nodes, o.max_nodes);
+  o.stall = {{500.0, 1e-9}, {0.0, 0.5}, {0.0, 1e-2}};  // the third one
+  EXPECT_EQ(BranchAndBound(p, o).stop, SearchStop::kStalled);
 }
 
 }  // namespace
