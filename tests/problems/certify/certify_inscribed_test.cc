@@ -123,7 +123,8 @@ TEST(CertifyInscribed, ContainmentAcceptsTheBuiltSolidAndRejectsAnEnlargedArc) {
 // The straight line from start to goal with each point scaled about the
 // cone's axis onto its side: a path that runs on the cone.
 Path PathOnTheSide(const Problem& p) {
-  const QuadricCoefficients& side = Faces(p)[0];
+  // A copy: Faces returns a temporary.
+  const QuadricCoefficients side = Faces(p)[0];
   Path path(p.num_waypoints, 3);
   for (int i = 0; i < p.num_waypoints; ++i) {
     const double t = static_cast<double>(i) / (p.num_waypoints - 1);
