@@ -24,8 +24,8 @@ struct CertifyResult : BranchBoundResult {
 // On an elliptic cone the direct search stalls (BranchBoundOptions) where
 // its gap is still above `gap` after `share` of max_time_s, and the
 // inscribed solids get the time left. On cross-check seeds 1-12 at 10 s,
-// the cones the direct search certifies late (3-10 s) are within 4.3e-3 at
-// a quarter of the time and within 2.0e-3 at half of it; of those it
+// the cones the direct search certifies late (3-10 s) are within 1e-2 at a
+// quarter of the time and within 2.0e-3 at half of it; of those it
 // leaves open, 36 are above 1e-2 at a quarter and 20 others at 1.4e-3 to
 // 8.7e-3 at half. The solids tried in turn: one arc per side cut off by
 // chords at these angles (each certifies its own optimum in 5-70 ms on the
