@@ -193,7 +193,8 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       const double gap =
           (res.upper_bound - queue.top().bound) / res.upper_bound;
       for (const BranchBoundOptions::StallRule& rule : options.stall) {
-        if (elapsed_s() > rule.after_s && !(gap <= rule.gap)) {
+        if (elapsed_s() > rule.share * options.max_time_s &&
+            !(gap <= rule.gap)) {
           res.stop = SearchStop::kStalled;
         }
       }

@@ -18,12 +18,12 @@ struct BranchBoundOptions {
   // The dual ascents' Newton steps summed over all nodes: a limit on the
   // work that, unlike time, does not depend on the machine.
   long max_newton_steps = std::numeric_limits<long>::max();
-  // Stop early (SearchStop::kStalled) once some rule's after_s have passed
-  // with the gap (upper - best open bound) / upper still above its gap: a
-  // search whose gap barely moves hands its time to another method
-  // (Certify's inscribed solids). None by default.
+  // Stop early (SearchStop::kStalled) once some rule's share of max_time_s
+  // has passed with the gap (upper - best open bound) / upper still above
+  // its gap: a search whose gap barely moves hands its time to another
+  // method (Certify's inscribed solids). None by default.
   struct StallRule {
-    double after_s;
+    double share;
     double gap;
   };
   std::vector<StallRule> stall;

@@ -186,9 +186,7 @@ CertifyResult Certify(const Problem& problem, const BranchBoundOptions& options,
                     InscribedConeApplies(qp.faces, &why);
   BranchBoundOptions direct = options;
   if (cone) {
-    for (const InscribedStall& rule : kInscribedStall) {
-      direct.stall.push_back({rule.share * options.max_time_s, rule.gap});
-    }
+    direct.stall.assign(std::begin(kInscribedStall), std::end(kInscribedStall));
   }
   static_cast<BranchBoundResult&>(r) = BranchAndBound(problem, direct);
   // No method applies where a face is not a quadric (nothing was run).

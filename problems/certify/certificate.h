@@ -22,7 +22,7 @@ struct CertifyResult : BranchBoundResult {
 };
 
 // On an elliptic cone the direct search stalls (BranchBoundOptions) where
-// its gap is still above `gap` after `share` of max_time_s, and the
+// its gap is still above a rule's gap after its share of max_time_s, and the
 // inscribed solids get the time left. On cross-check seeds 1-12 at 10 s,
 // the cones the direct search certifies late (3-10 s) are within 1e-2 at a
 // quarter of the time and within 2.0e-3 at half of it; of those it
@@ -32,11 +32,8 @@ struct CertifyResult : BranchBoundResult {
 // seed-1 and seed-2 open cones; the best angle differs from cone to cone),
 // then secant arcs (tighter, their searches 0.1 s to over 6 s on the open
 // cones of seeds 1-12).
-struct InscribedStall {
-  double share;
-  double gap;
-};
-inline constexpr InscribedStall kInscribedStall[] = {{0.25, 1e-2}, {0.5, 3e-3}};
+inline constexpr BranchBoundOptions::StallRule kInscribedStall[] = {
+    {0.25, 1e-2}, {0.5, 3e-3}};
 inline constexpr double kInscribedDeltas[] = {0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
 // The secant-arc solids after those, each with all the time left, in order
 // of their face count (a search that ends at its time limit proves little

@@ -321,9 +321,9 @@ TEST(CertifyInscribed, BeatsTheDirectSearchAtTheSameNodeBudget) {
 }
 
 // A stall rule hands over a search whose gap stays above its gap once its
-// time has passed, and only such a search; any of several rules does: on
-// the open cone the direct search's gap stays near 15 % for thousands of
-// nodes.
+// share of the time limit has passed, and only such a search; any of several
+// rules does: on the open cone the direct search's gap stays near 15 % for
+// thousands of nodes.
 TEST(CertifyInscribed, StallRuleStopsOnlyASearchWhoseGapStaysOpen) {
   const Problem p = OpenCone();
   BranchBoundOptions o;
@@ -337,12 +337,12 @@ TEST(CertifyInscribed, StallRuleStopsOnlyASearchWhoseGapStaysOpen) {
   EXPECT_GT((stalled.upper_bound - stalled.lower_bound) / stalled.upper_bound,
             1e-2);
   // Above the search's gap from its first node on, or not yet due.
-  o.stall = {{0.0, 0.5}, {500.0, 1e-9}};
+  o.stall = {{0.0, 0.5}, {0.9, 1e-9}};
   const BranchBoundResult kept = BranchAndBound(p, o);
   EXPECT_EQ(kept.stop, SearchStop::kNodeLimit);
   EXPECT_EQ(kept.reason, "node limit reached");
   EXPECT_EQ(kept.nodes, o.max_nodes);
-  o.stall = {{500.0, 1e-9}, {0.0, 0.5}, {0.0, 1e-2}};  // the third one
+  o.stall = {{0.9, 1e-9}, {0.0, 0.5}, {0.0, 1e-2}};  // the third one
   EXPECT_EQ(BranchAndBound(p, o).stop, SearchStop::kStalled);
 }
 
