@@ -64,34 +64,6 @@ double KktEstimate(const QuadricPath& qp, const Path& path, int w, int f,
 
 }  // namespace
 
-const char* CertifyStatusName(CertifyStatus s) {
-  switch (s) {
-    case CertifyStatus::kCertified:
-      return "certified";
-    case CertifyStatus::kTimeLimit:
-      return "time_limit";
-    case CertifyStatus::kNotCertifiable:
-      return "not_certifiable";
-  }
-  return "not_certifiable";
-}
-
-const char* SearchStopName(SearchStop s) {
-  switch (s) {
-    case SearchStop::kNone:
-      return "";
-    case SearchStop::kTimeLimit:
-      return "time limit reached";
-    case SearchStop::kNodeLimit:
-      return "node limit reached";
-    case SearchStop::kNewtonStepLimit:
-      return "Newton step limit reached";
-    case SearchStop::kStalled:
-      return "stalled";
-  }
-  return "";
-}
-
 BranchBoundResult BranchAndBound(const Problem& problem,
                                  const BranchBoundOptions& options) {
   using Clock = std::chrono::steady_clock;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "problems/certify/dual_bound.h"
+#include "problems/certify/search_status.h"
 #include "problems/certify/spatial.h"
 #include "problems/problem.h"
 
@@ -78,21 +79,6 @@ struct Leaf {
   double bound = 0.0;
   int ball_waypoint = -1;
 };
-
-enum class CertifyStatus { kCertified, kTimeLimit, kNotCertifiable };
-const char* CertifyStatusName(CertifyStatus s);
-
-// What ended the search's loop before its queue closed; kNone where it
-// closed (or the search did not start). The reason string says it for
-// people; callers that act on it read this.
-enum class SearchStop {
-  kNone,
-  kTimeLimit,
-  kNodeLimit,
-  kNewtonStepLimit,
-  kStalled
-};
-const char* SearchStopName(SearchStop s);  // the reason string
 
 struct BranchBoundResult {
   CertifyStatus status = CertifyStatus::kNotCertifiable;
