@@ -49,19 +49,6 @@ struct Pending {
   bool operator<(const Pending& o) const { return bound > o.bound; }
 };
 
-// grad_i E + lambda grad F(p_i) = 0 in least squares for free waypoint w of
-// `path`, if p_w lies on face f (to 1e-8 of the part's size); else 0.
-double KktEstimate(const QuadricPath& qp, const Path& path, int w, int f,
-                   double size) {
-  if (path.rows() != qp.num_free + 2) return 0.0;
-  const QuadricCoefficients& q = qp.faces[f];
-  const Vec3 p = path.row(w + 1).transpose();
-  const Vec3 grad_f = 2.0 * q.A * p + q.b;
-  const double value = p.dot(q.A * p) + q.b.dot(p) + q.c;
-  if (!(std::abs(value) <= 1e-8 * size * grad_f.norm())) return 0.0;
-  return KktMultiplier(qp, w, f, path);
-}
-
 }  // namespace
 
 BranchBoundResult BranchAndBound(const Problem& problem,

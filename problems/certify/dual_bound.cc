@@ -207,6 +207,17 @@ double KktMultiplier(const QuadricPath& qp, int w, int f, const Path& path) {
   return l;
 }
 
+double KktEstimate(const QuadricPath& qp, const Path& path, int w, int f,
+                   double size) {
+  if (path.rows() != qp.num_free + 2) return 0.0;
+  const QuadricCoefficients& q = qp.faces[f];
+  const Vec3 p = path.row(w + 1).transpose();
+  const Vec3 grad_f = 2.0 * q.A * p + q.b;
+  const double value = p.dot(q.A * p) + q.b.dot(p) + q.c;
+  if (!(std::abs(value) <= 1e-8 * size * grad_f.norm())) return 0.0;
+  return KktMultiplier(qp, w, f, path);
+}
+
 Eigen::VectorXd KktMultipliers(const QuadricPath& qp, const Assignment& sigma,
                                const Path& path) {
   const int m = qp.num_free;

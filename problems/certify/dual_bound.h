@@ -93,6 +93,10 @@ Eigen::VectorXd KktMultipliers(const QuadricPath& qp, const Assignment& sigma,
                                const Path& path);
 // Its entry for free waypoint w on face f, in O(1).
 double KktMultiplier(const QuadricPath& qp, int w, int f, const Path& path);
+// KktMultiplier if p_w lies on face f (to 1e-8 of the part's size, `size`)
+// and the path has the problem's waypoints; else 0 (a warm start).
+double KktEstimate(const QuadricPath& qp, const Path& path, int w, int f,
+                   double size);
 
 // The proof of an assignment at a path's own multipliers (KktMultipliers):
 // at the assignment's optimum they sit at the dual optimum to round-off,
