@@ -9,6 +9,7 @@
 #include "problems/certify/ball.h"
 #include "problems/certify/chain.h"
 #include "problems/certify/feasible.h"
+#include "problems/certify/polar.h"
 #include "problems/certify/polish.h"
 #include "problems/certify/range.h"
 #include "problems/metrics.h"
@@ -110,6 +111,9 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     return res.upper_bound * (1.0 - 0.999 * options.tol);
   };
   const double size = problem.Size();
+  const int polar_face = options.polar ? CircularCylinderFace(qp) : -1;
+  const double polar_bound = PolarBound(qp, polar_face);
+  bool polar_offered = false;
 
   auto IncumbentCloses = [&](const Assignment& sigma,
                              const std::vector<Cut>& cuts,
@@ -285,6 +289,30 @@ BranchBoundResult BranchAndBound(const Problem& problem,
           continue;
         }
       }
+      // On a circular cylinder the polar bound has no such gap (polar.h):
+      // it closes the node once no free waypoint can leave the cylinder
+      // below the bound; a waypoint whose ball still reaches another face
+      // is branched over the faces first.
+      if (polar_bound > proof.bound) {
+        if (!polar_offered) {  // one path per way round: one is the optimum
+          polar_offered = true;
+          for (const bool way : {true, false}) {
+            offer(PolarPath(qp, polar_face, way), true);
+          }
+        }
+        const double bound = std::min(threshold(), polar_bound);
+        const int open = UncoveredWaypoint(qp, cur.sigma, polar_face, bound);
+        if (open == -1) {
+          Leaf leaf{cur.node, {}, {}, Eigen::VectorXd(), 0.0, bound};
+          leaf.polar_face = polar_face;
+          res.leaves.push_back(leaf);
+          continue;
+        }
+        branch = std::max(-1, open);
+        if (branch >= 0) violators.emplace_back(0.0, branch);
+      }
+    }
+    if (branch < 0) {
       // Every constraint left out holds at the relaxed minimiser: the
       // gap is a duality gap of this assignment (e.g. a wrap about pi or
       // more round a convex face), which face branching cannot close.

@@ -43,6 +43,9 @@ struct BranchBoundOptions {
   // Try the incumbent's KKT multipliers for a node's assignment (one
   // verification) before its dual ascent.
   bool incumbent_proof = true;
+  // Close a node with a duality gap on a circular cylinder by the polar
+  // bound (polar.h) instead of splitting it spatially.
+  bool polar = true;
 };
 
 // One node of the proof tree. The root constrains no waypoint; every other
@@ -69,7 +72,10 @@ struct TreeNode {
 // verified with this shift (VerifyBound); or, with ball_waypoint >= 0, the
 // Cauchy-Schwarz ball of that waypoint at energy `bound` missing its face
 // (BallExcludes); a ball leaf's assignment is its node's in the tree, and
-// its sigma and cuts are left empty (a chain of N waypoints has 2N).
+// its sigma and cuts are left empty (a chain of N waypoints has 2N); or,
+// with polar_face >= 0, the polar bound (polar.h): every path of the node
+// with E <= bound has its free waypoints outside that circular cylinder
+// (PolarCovers at energy `bound`) and PolarBound >= bound.
 struct Leaf {
   int node = 0;
   Assignment sigma;
@@ -78,6 +84,7 @@ struct Leaf {
   double shift = 0.0;
   double bound = 0.0;
   int ball_waypoint = -1;
+  int polar_face = -1;
 };
 
 struct BranchBoundResult {

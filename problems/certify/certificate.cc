@@ -60,6 +60,13 @@ nlohmann::json MakeCertificate(const Problem& problem,
                         {"bound", l.bound}});
       continue;
     }
+    if (l.polar_face >= 0) {
+      leaves.push_back({{"node", l.node},
+                        {"kind", "polar"},
+                        {"face", l.polar_face},
+                        {"bound", l.bound}});
+      continue;
+    }
     const int m = static_cast<int>(l.sigma.size());
     leaves.push_back({{"node", l.node},
                       {"faces", l.sigma},

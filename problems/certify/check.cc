@@ -9,6 +9,7 @@
 #include "problems/certify/certificate.h"
 #include "problems/certify/dual_bound.h"
 #include "problems/certify/inscribed_cone.h"
+#include "problems/certify/polar.h"
 #include "problems/problem.h"
 
 namespace bladepath::certify {
@@ -56,9 +57,11 @@ double CheckProof(const QuadricPath& qp, const nlohmann::json& c,
                   int* leaf_count);
 
 double Check(const nlohmann::json& c, int* leaf_count) {
+  // Version 4 added the polar leaves; a version-3 certificate has none.
   if (Field(c, "format", "certificate") != kCertificateFormat ||
-      Int(c, "version", "certificate") != kCertificateVersion) {
-    throw Reject{"not a bladepath certificate of version " +
+      Int(c, "version", "certificate") < 3 ||
+      Int(c, "version", "certificate") > kCertificateVersion) {
+    throw Reject{"not a bladepath certificate of version 3 to " +
                  std::to_string(kCertificateVersion)};
   }
   Problem problem;
@@ -299,6 +302,23 @@ double CheckProof(const QuadricPath& qp, const nlohmann::json& c,
     }
     if (leaf_of[node] >= 0) throw Reject{where + ": a second proof of a node"};
     leaf_of[node] = static_cast<int>(l);
+    if (leaf.contains("kind") && leaf.at("kind") == "polar") {
+      const long long f = Int(leaf, "face", where);
+      const double energy = Real(Field(leaf, "bound", where), where + ".bound");
+      if (f < 0 || f >= static_cast<long long>(qp.faces.size()) ||
+          !IsCircularCylinder(qp.faces[f])) {
+        throw Reject{where + ": its face is not a circular cylinder"};
+      }
+      if (!PolarCovers(qp, assignment_of(static_cast<int>(node)),
+                       static_cast<int>(f), energy)) {
+        throw Reject{where + ": a waypoint may lie off its cylinder"};
+      }
+      if (!(PolarBound(qp, static_cast<int>(f)) >= energy)) {
+        throw Reject{where + ": the polar bound is below the recorded bound"};
+      }
+      lower = std::min(lower, energy);
+      continue;
+    }
     if (leaf.contains("kind")) {
       if (leaf.at("kind") != "ball") throw Reject{where + ": unknown kind"};
       const long long w = Int(leaf, "waypoint", where);

@@ -47,7 +47,9 @@ TEST(CertifyLong, WrapsAboutPi) {
   ::testing::Test::RecordProperty("certified", certified);
   std::printf("wraps about pi: certified %d of %d at tol 1e-6\n", certified,
               count);
-  EXPECT_GE(certified, count / 2);
+  // The polar bound (polar.h) closes every one, in milliseconds against
+  // the 2 s limit.
+  EXPECT_EQ(certified, count);
 }
 
 }  // namespace

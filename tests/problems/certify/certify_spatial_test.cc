@@ -1,7 +1,7 @@
 // Spatial branching (problems/certify/spatial.h): a cylinder wrap of pi,
 // whose single face assignment has a duality gap, is certified with the
-// closed-form optimum as its bound; its certificate checks, and tampering
-// with its splits, cuts or their multipliers is caught.
+// closed-form optimum as its bound without the polar bound; its certificate
+// checks, and tampering with its splits, cuts or their multipliers is caught.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,10 +23,13 @@ Problem WrapOfPi(int n, const std::string& mode = "outside") {
   return ParseProblem(CylinderProblemJson(0.95, M_PI, 2.0, n, mode));
 }
 
+// Without the polar bound (certify_polar_test.cc), which closes it with
+// no spatial split.
 CertifyResult CertifyWrap(double tol) {
   BranchBoundOptions options;
   options.tol = tol;
   options.max_time_s = 20.0;
+  options.polar = false;
   return Certify(WrapOfPi(6), options);
 }
 
