@@ -91,6 +91,7 @@ void AddCertifyCommand(CLI::App& app, int* exit_code) {
     j["nodes"] = r.nodes;
     j["spatial_splits"] = r.spatial_splits;
     j["range_splits"] = r.range_splits;
+    j["polar_leaves"] = r.polar_leaves;
     j["newton_steps"] = r.newton_steps;
     j["wall_time_ms"] = r.wall_time_ms;
     j["cpu_time_ms"] = r.cpu_time_ms;

@@ -306,6 +306,7 @@ BranchBoundResult BranchAndBound(const Problem& problem,
           Leaf leaf{cur.node, {}, {}, Eigen::VectorXd(), 0.0, bound};
           leaf.polar_face = polar_face;
           res.leaves.push_back(leaf);
+          ++res.polar_leaves;
           continue;
         }
         branch = std::max(-1, open);

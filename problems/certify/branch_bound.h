@@ -95,6 +95,7 @@ struct BranchBoundResult {
   double upper_bound = std::numeric_limits<double>::infinity();
   long spatial_splits = 0;  // nodes split spatially
   long range_splits = 0;    // range splits (range.h)
+  long polar_leaves = 0;    // nodes closed by the polar bound (polar.h)
   Path best_path;           // the upper bound's path (empty if none found)
   long nodes = 0;           // dual bounds computed
   long newton_steps = 0;    // over all nodes

@@ -143,6 +143,7 @@ void TryInscribed(const Problem& problem, const QuadricPath& qp,
     r->newton_steps += inner.newton_steps;
     r->spatial_splits += inner.spatial_splits;
     r->range_splits += inner.range_splits;
+    r->polar_leaves += inner.polar_leaves;
     r->wall_time_ms += inner.wall_time_ms;
     r->cpu_time_ms += inner.cpu_time_ms;
     if (inner.leaves.empty()) continue;

@@ -155,5 +155,31 @@ TEST(CertifyCheck, CommandLine) {
   EXPECT_FALSE(std::ifstream(none).good());
 }
 
+// A cylinder wrap of pi: closed by polar leaves (polar.h), which the
+// output counts and the version-4 certificate holds; --check verifies it.
+TEST(CertifyCheck, CommandLinePolarLeaves) {
+  const std::string dir = ::testing::TempDir();
+  const std::string problem = dir + "certify_wrap_pi.json";
+  std::ofstream(problem)
+      << testing::CylinderProblemJson(0.95, M_PI, 2.0, 22, "on_surface").dump();
+  const std::string cert = dir + "certify_wrap_pi_cert.json";
+  std::remove(cert.c_str());
+  std::string out;
+  ASSERT_EQ(RunCli("certify " + problem + " --out " + cert, &out), 0) << out;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  EXPECT_TRUE(j["certified"].get<bool>());
+  EXPECT_GT(j["polar_leaves"].get<long>(), 0);
+  EXPECT_EQ(j["spatial_splits"].get<long>(), 0);
+  const nlohmann::json c = nlohmann::json::parse(std::ifstream(cert));
+  EXPECT_EQ(c["version"], kCertificateVersion);
+  long polar = 0;
+  for (const nlohmann::json& leaf : c["leaves"]) {
+    polar += leaf.value("kind", "") == "polar";
+  }
+  EXPECT_EQ(polar, j["polar_leaves"].get<long>());
+  EXPECT_EQ(RunCli("certify --check " + cert, &out), 0) << out;
+  EXPECT_TRUE(nlohmann::json::parse(out)["valid"].get<bool>());
+}
+
 }  // namespace
 }  // namespace bladepath::certify

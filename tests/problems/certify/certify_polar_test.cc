@@ -147,6 +147,7 @@ TEST(CertifyPolar, ClosesTheWrapsOfPi) {
       EXPECT_NEAR(r.lower_bound, closed, 1e-10 * closed) << mode << n;
       EXPECT_NEAR(r.upper_bound, closed, 1e-13 * closed) << mode << n;
       EXPECT_GT(PolarLeaves(r.certificate), 0) << mode << n;
+      EXPECT_EQ(PolarLeaves(r.certificate), r.polar_leaves) << mode << n;
       const CheckResult k = CheckCertificate(r.certificate);
       EXPECT_TRUE(k.valid) << mode << n << k.reason;
       EXPECT_EQ(k.lower_bound, r.lower_bound);
