@@ -104,6 +104,16 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     }
   };
   if (options.incumbent) offer(*options.incumbent, true);
+  // On a circular cylinder (polar.h) the polar bound's two paths, even
+  // angles either way round: one of them is the optimum. (Callers that
+  // polish with their own solver keep their incumbent.)
+  const int polar_face = options.polar ? CircularCylinderFace(qp) : -1;
+  const double polar_bound = PolarBound(qp, polar_face);
+  if (polar_face >= 0 && options.polish) {
+    for (const bool way : {true, false}) {
+      offer(PolarPath(qp, polar_face, way), false);
+    }
+  }
   // Nodes whose bound reaches this are closed.
   // (0.999: closing exactly at the tolerance would leave the gap a rounding
   // above it.)
@@ -111,9 +121,23 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     return res.upper_bound * (1.0 - 0.999 * options.tol);
   };
   const double size = problem.Size();
-  const int polar_face = options.polar ? CircularCylinderFace(qp) : -1;
-  const double polar_bound = PolarBound(qp, polar_face);
-  bool polar_offered = false;
+  // Closes a node as a polar leaf (polar.h) at the bound itself where the
+  // balls at that energy cover it, else at min(threshold, the bound) where
+  // those (smaller) cover it; returns what UncoveredWaypoint says there.
+  auto polar_open = [&](int node, const Assignment& sigma) {
+    double energy = polar_bound;
+    int open = UncoveredWaypoint(qp, sigma, polar_face, energy);
+    if (open != -1 && threshold() < polar_bound) {
+      energy = threshold();
+      open = UncoveredWaypoint(qp, sigma, polar_face, energy);
+    }
+    if (open == -1) {
+      res.leaves.push_back(
+          Leaf{node, {}, {}, Eigen::VectorXd(), 0.0, energy, -1, polar_face});
+      ++res.polar_leaves;
+    }
+    return open;
+  };
 
   auto IncumbentCloses = [&](const Assignment& sigma,
                              const std::vector<Cut>& cuts,
@@ -169,6 +193,12 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     const Pending cur = queue.top();
     queue.pop();
     ++res.nodes;
+    // The polar bound first where it closes the node: O(N) ball tests and
+    // no dual solve. (Below the threshold it can be loose, where steps
+    // turn by more than about 0.26 pi; the node's dual comes first there.)
+    if (polar_bound >= threshold() && polar_open(cur.node, cur.sigma) == -1) {
+      continue;
+    }
     // At a chain's end (two or more waypoints newly fixed) the incumbent's
     // multipliers (chain.h) come first; elsewhere they rarely close a node,
     // and a verification costs about a Newton step.
@@ -294,21 +324,8 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       // below the bound; a waypoint whose ball still reaches another face
       // is branched over the faces first.
       if (polar_bound > proof.bound) {
-        if (!polar_offered) {  // one path per way round: one is the optimum
-          polar_offered = true;
-          for (const bool way : {true, false}) {
-            offer(PolarPath(qp, polar_face, way), true);
-          }
-        }
-        const double bound = std::min(threshold(), polar_bound);
-        const int open = UncoveredWaypoint(qp, cur.sigma, polar_face, bound);
-        if (open == -1) {
-          Leaf leaf{cur.node, {}, {}, Eigen::VectorXd(), 0.0, bound};
-          leaf.polar_face = polar_face;
-          res.leaves.push_back(leaf);
-          ++res.polar_leaves;
-          continue;
-        }
+        const int open = polar_open(cur.node, cur.sigma);
+        if (open == -1) continue;
         branch = std::max(-1, open);
         if (branch >= 0) violators.emplace_back(0.0, branch);
       }
@@ -474,30 +491,7 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     close_as_parent(queue.top());
     queue.pop();
   }
-  res.lower_bound = std::numeric_limits<double>::infinity();
-  for (const Leaf& l : res.leaves) {
-    res.lower_bound = std::min(res.lower_bound, l.bound);
-  }
-  // A split from a ball covers the paths with E <= its energy only.
-  for (const TreeNode& n : res.tree) {
-    if (n.spatial && n.split.from_ball) {
-      res.lower_bound = std::min(res.lower_bound, n.split.range_energy);
-    }
-  }
-  const double gap = (res.upper_bound - res.lower_bound) / res.upper_bound;
-  if (std::isfinite(res.upper_bound) && gap <= options.tol) {
-    res.status = CertifyStatus::kCertified;
-    res.reason.clear();
-  } else if (res.reason.empty() && stuck) {
-    res.status = CertifyStatus::kNotCertifiable;
-    res.reason = stuck_reason;
-  } else {
-    res.status = CertifyStatus::kTimeLimit;
-    if (res.reason.empty()) {
-      res.reason = std::isfinite(res.upper_bound) ? "gap above the tolerance"
-                                                  : "no feasible path found";
-    }
-  }
+  ConcludeSearch(options.tol, stuck, stuck_reason, &res);
   res.wall_time_ms = 1e3 * elapsed_s();
   res.cpu_time_ms =
       1e3 * static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;

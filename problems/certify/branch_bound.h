@@ -114,6 +114,13 @@ struct BranchBoundResult {
 BranchBoundResult BranchAndBound(const Problem& problem,
                                  const BranchBoundOptions& options = {});
 
+// The end of a search: lower_bound is the least leaf bound and ball-split
+// energy; status certified where the gap is within tol, else
+// not_certifiable for `stuck` (with its reason) or time_limit, each with a
+// reason where none was set.
+void ConcludeSearch(double tol, bool stuck, const std::string& stuck_reason,
+                    BranchBoundResult* res);
+
 // The path with its free waypoints moved onto the solid (outside: inside
 // points to just outside; on_surface: onto the boundary); true with its
 // energy if it is then feasible to 1e-9 m (the project's tolerance).

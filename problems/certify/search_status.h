@@ -1,6 +1,7 @@
 #pragma once
 
-// How a branch and bound ends: its status, and what stopped its loop.
+// How a branch and bound ends: its status, and what stopped its loop
+// (ConcludeSearch, branch_bound.h, sets them from the proof tree).
 
 namespace bladepath::certify {
 

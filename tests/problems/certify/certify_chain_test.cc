@@ -22,12 +22,14 @@ constexpr int kWaypoints = 600;
 constexpr double kTurn = 0.75 * M_PI;
 
 // A Newton-step budget, not time, so the outcome does not depend on the
-// machine's load.
+// machine's load. Without the polar bound, which closes a cylinder at its
+// root (certify_polar_test.cc): the chains are the subject here.
 BranchBoundOptions Budget(double tol) {
   BranchBoundOptions options;
   options.tol = tol;
   options.max_time_s = std::numeric_limits<double>::infinity();
   options.max_newton_steps = 400;
+  options.polar = false;
   return options;
 }
 

@@ -155,6 +155,27 @@ TEST(CertifyPolar, ClosesTheWrapsOfPi) {
   }
 }
 
+// Under pi at large N no waypoint's ball reaches a cap: the root is a
+// polar leaf, no dual solve (certify_chain_test.cc has the chains).
+TEST(CertifyPolar, ClosesALargeCylinderAtItsRoot) {
+  const double e = CylinderOptimalEnergy(0.95, 0.75 * M_PI, 2.0, 600);
+  for (const std::string mode : {"outside", "on_surface"}) {
+    BranchBoundOptions options;
+    options.tol = 1e-12;
+    const CertifyResult r = Certify(
+        ParseProblem(CylinderProblemJson(0.95, 0.75 * M_PI, 2.0, 600, mode)),
+        options);
+    ASSERT_EQ(r.status, CertifyStatus::kCertified) << mode << r.reason;
+    EXPECT_EQ(r.nodes, 1) << mode;
+    EXPECT_EQ(r.polar_leaves, 1) << mode;
+    EXPECT_EQ(r.newton_steps, 0) << mode;
+    EXPECT_LE(r.lower_bound, e) << mode;
+    EXPECT_NEAR(r.lower_bound, e, 1e-11 * e) << mode;
+    const CheckResult k = CheckCertificate(r.certificate);
+    EXPECT_TRUE(k.valid) << mode << k.reason;
+  }
+}
+
 TEST(CertifyPolar, CheckRejectsTamperedPolarLeaves) {
   const CertifyResult r = CertifyWrapOfPi(22, "outside", 1e-6);
   ASSERT_EQ(r.status, CertifyStatus::kCertified) << r.reason;
