@@ -7,6 +7,7 @@
 
 #include "problems/certify/ascent_cg.h"
 #include "problems/metrics.h"
+#include "tests/problems/certify/certify_test_util.h"
 #include "tests/test_util.h"
 
 namespace bladepath::certify {
@@ -14,13 +15,7 @@ namespace {
 
 using bladepath::testing::CylinderProblemJson;
 using internal::Row;
-
-QuadricPath Quadrics(const Problem& p) {
-  QuadricPath qp;
-  std::string reason;
-  EXPECT_TRUE(ToQuadricPath(p, &qp, &reason)) << reason;
-  return qp;
-}
+using test::Quadrics;
 
 // The dense gradient and Newton system of the barrier, from H^-1's block
 // columns (the formulas of dual_ascent.cc's dense step).

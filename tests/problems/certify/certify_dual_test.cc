@@ -5,19 +5,14 @@
 
 #include "problems/certify/dual_bound.h"
 #include "problems/metrics.h"
+#include "tests/problems/certify/certify_test_util.h"
 #include "tests/test_util.h"
 
 namespace bladepath::certify {
 namespace {
 
 using bladepath::testing::CylinderProblemJson;
-
-QuadricPath Quadrics(const Problem& p) {
-  QuadricPath qp;
-  std::string reason;
-  EXPECT_TRUE(ToQuadricPath(p, &qp, &reason)) << reason;
-  return qp;
-}
+using test::Quadrics;
 
 TEST(CertifyDual, CylinderSideAssignmentIsTight) {
   for (double dtheta : {0.3, 0.75 * M_PI, 0.9 * M_PI}) {

@@ -12,6 +12,7 @@
 #include "problems/certify/check.h"
 #include "problems/certify/polar.h"
 #include "problems/metrics.h"
+#include "tests/problems/certify/certify_test_util.h"
 #include "tests/test_util.h"
 
 namespace bladepath::certify {
@@ -19,13 +20,7 @@ namespace {
 
 using bladepath::testing::CylinderProblemJson;
 using bladepath::testing::SourcePath;
-
-QuadricPath Quadrics(const Problem& p) {
-  QuadricPath qp;
-  std::string reason;
-  EXPECT_TRUE(ToQuadricPath(p, &qp, &reason)) << reason;
-  return qp;
-}
+using test::Quadrics;
 
 TEST(CertifyPolar, FindsOnlyCircularCylinders) {
   const QuadricPath cyl =
