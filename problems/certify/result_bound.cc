@@ -6,7 +6,9 @@
 #include "problems/certify/ball.h"
 #include "problems/certify/branch_bound.h"
 #include "problems/certify/dual_bound.h"
+#include "problems/certify/polar.h"
 #include "problems/certify/rounding.h"
+#include "problems/metrics.h"
 
 namespace bladepath::certify {
 namespace {
@@ -116,6 +118,19 @@ SoundBound AssignmentBound(const QuadricPath& qp, const Assignment& sigma,
   return dual.sound;
 }
 
+// The polar bound (polar.h) where the problem has a circular cylinder and
+// every free waypoint's ball at that energy misses every other face (then
+// it holds for every path); else -inf. O(N), no factorisation.
+double CoveredPolarBound(const QuadricPath& qp) {
+  const int face = CircularCylinderFace(qp);
+  const double bound = PolarBound(qp, face);
+  if (!std::isfinite(bound)) return bound;
+  const Assignment none(qp.num_free, -1);
+  return UncoveredWaypoint(qp, none, face, bound) == -1
+             ? bound
+             : -std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
 
 ResultBound BoundFromPath(const Problem& problem, const Path& path,
@@ -137,7 +152,19 @@ ResultBound BoundFromPath(const Problem& problem, const Path& path,
   const Assignment sigma = PathAssignment(problem, path, &violation);
   const SoundBound sound =
       AssignmentBound(qp, sigma, path, violation, large, options);
+  // Where the path's own dual leaves a gap (a wrap of pi, a path short of
+  // the optimum), the polar bound on a circular cylinder may close it.
+  const auto polar_better = [&](double than) {
+    const double polar = CoveredPolarBound(qp);
+    if (!(polar > than)) return false;
+    out.lower_bound = polar;
+    out.method = "polar";
+    out.reason.clear();
+    return true;
+  };
+  const double energy = PathEnergy(path);
   if (large && !sound.valid) {
+    if (polar_better(out.lower_bound)) return out;
     out.reason = "more than " + std::to_string(options.max_free_dual) +
                  " free waypoints, and neither the path's own multipliers "
                  "nor the capped ascent gave a proof";
@@ -149,6 +176,7 @@ ResultBound BoundFromPath(const Problem& problem, const Path& path,
     // each such (i, m) is excluded at energy D, the optimum is >= D.
     const double d = sound.bound;
     if (d > out.lower_bound && BallExcludesOtherFaces(qp, sigma, d)) {
+      if (d < (1.0 - 1e-12) * energy && polar_better(d)) return out;
       out.lower_bound = d;
       out.method = "assignment_dual";
       out.reason.clear();
@@ -157,6 +185,10 @@ ResultBound BoundFromPath(const Problem& problem, const Path& path,
     out.reason = "another face is within reach of the path's own";
   } else {
     out.reason = "the path's own assignment gave no proof: " + sound.reason;
+  }
+  if (polar_better(out.lower_bound) &&
+      out.lower_bound >= (1.0 - kSettledGap) * energy) {
+    return out;
   }
   if (num_free > options.max_free_branch) return out;
   BranchBoundOptions bb;

@@ -15,8 +15,10 @@ struct ResultBound {
   // "assignment_dual": the dual bound of the path's own face assignment,
   // every other face at every waypoint excluded by its Cauchy-Schwarz ball;
   // "branch_and_bound": a node-limited branch and bound (branch_bound.h)
-  // with the path as incumbent; "straight_line": |g - s|^2 / n, which holds
-  // for any solid (a face that is not a quadric, or a large N).
+  // with the path as incumbent; "polar": on a circular cylinder, where the
+  // path's own dual leaves a gap above 1e-12, the polar bound (polar.h);
+  // "straight_line": |g - s|^2 / n, which holds for any solid (a face that
+  // is not a quadric, or a large N).
   std::string method;
   std::string reason;  // why a weaker method, if one was used
   long nodes = 0;      // dual bounds computed

@@ -97,7 +97,10 @@ TEST(CertifyQuick, LargeNOptimumGivesTheClosedForm) {
           ParseProblem(CylinderProblemJson(0.95, dtheta, 2.0, n, mode));
       const double e = CylinderOptimalEnergy(0.95, dtheta, 2.0, n);
       const ResultBound b = BoundFromPath(p, Helix(p, 0.95, dtheta, 0.95));
-      EXPECT_EQ(b.method, "assignment_dual") << mode << " " << n << b.reason;
+      // The path's own dual, or where that leaves more than 1e-12 (at
+      // N = 5000 its round-off does) the polar bound: both meet e below.
+      EXPECT_TRUE(b.method == "assignment_dual" || b.method == "polar")
+          << mode << " " << n << " " << b.method << " " << b.reason;
       EXPECT_LE(b.lower_bound, e * (1 + 1e-15)) << mode << " " << n;
       EXPECT_GT(b.lower_bound, e * (1 - 1e-10)) << mode << " " << n;
       for (double scale : {1 - 1e-9, 1 - 1e-6}) {

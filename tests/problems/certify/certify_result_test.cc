@@ -31,6 +31,29 @@ TEST(ResultBound, CylinderResultsEqualTheClosedForm) {
   }
 }
 
+// A wrap of exactly pi, its balls clear of the caps: the path's own dual
+// has a gap there (both ways round are optimal), and every solver's result,
+// the infeasible ones too (nn_sa, the straight line), carries the polar bound,
+// the closed form to 1e-12. Under pi the path's own dual is tight and stays.
+TEST(ResultBound, WrapOfPiCarriesThePolarBound) {
+  nlohmann::json j = CylinderProblemJson(0.95, M_PI, 1.0, 22);
+  j["start"][2] = 1.0;
+  j["goal"][2] = 2.0;
+  j["solid"]["z_max"] = 3.0;
+  const Problem p = ParseProblem(j);
+  double closed = 0.0;
+  ASSERT_TRUE(ClosedFormOptimalEnergy(p, &closed));
+  for (const std::string& solver : SolverNames()) {
+    const SolveResult r = SolveWith(solver, p);
+    EXPECT_EQ(r.lower_bound_method, "polar") << solver;
+    EXPECT_LE(r.lower_bound, closed) << solver;
+    EXPECT_NEAR(r.lower_bound, closed, 1e-12 * closed) << solver;
+  }
+  const SolveResult under = SolveWith(
+      "ceres", ParseProblem(CylinderProblemJson(0.95, 0.5 * M_PI, 1.0, 22)));
+  EXPECT_EQ(under.lower_bound_method, "assignment_dual");
+}
+
 // Every solver's result, nn_sa's included, carries a bound below the
 // certified optimum's path and below every feasible result.
 TEST(ResultBound, EverySolverBelowEveryFeasiblePath) {
@@ -60,8 +83,12 @@ TEST(ResultBound, EverySolverBelowEveryFeasiblePath) {
   }
 }
 
+// Above max_free_dual an infeasible path gets no dual bound: on the thin
+// cone only the straight line's; on a cylinder the polar bound, which needs
+// no path, still holds (its closed form to 1e-11).
 TEST(ResultBound, StraightLineWhereNoSoundMethodApplies) {
-  const Problem p = ParseProblem(CylinderProblemJson(0.8, 0.5, 1.5, 500));
+  Problem p = LoadProblem(bladepath::testing::SourcePath("problems/tip.json"));
+  p.num_waypoints = 500;
   ResultBoundOptions options;
   options.max_free_dual = 100;
   const ResultBound b = BoundFromPath(p, StraightLinePath(p), options);
@@ -70,6 +97,12 @@ TEST(ResultBound, StraightLineWhereNoSoundMethodApplies) {
   const double chord2 = (p.goal - p.start).squaredNorm();
   EXPECT_LE(b.lower_bound, chord2 / (p.num_waypoints - 1));
   EXPECT_GT(b.lower_bound, chord2 / (p.num_waypoints - 1) * (1 - 1e-14));
+  const Problem cyl = ParseProblem(CylinderProblemJson(0.8, 0.5, 1.5, 500));
+  const ResultBound c = BoundFromPath(cyl, StraightLinePath(cyl), options);
+  EXPECT_EQ(c.method, "polar");
+  const double closed = CylinderOptimalEnergy(0.8, 0.5, 1.5, 500);
+  EXPECT_LE(c.lower_bound, closed);
+  EXPECT_NEAR(c.lower_bound, closed, 1e-11 * closed);
 }
 
 // Above max_free_dual the path's own multipliers prove 7.2e-4 below Ceres's
