@@ -319,10 +319,9 @@ BranchBoundResult BranchAndBound(const Problem& problem,
           continue;
         }
       }
-      // On a circular cylinder the polar bound has no such gap (polar.h):
-      // it closes the node once no free waypoint can leave the cylinder
-      // below the bound; a waypoint whose ball still reaches another face
-      // is branched over the faces first.
+      // The polar bound (polar.h) has no such gap: it closes the node where
+      // it beats the dual; a waypoint whose ball still reaches another
+      // face is branched over the faces first.
       if (polar_bound > proof.bound) {
         const int open = polar_open(cur.node, cur.sigma);
         if (open == -1) continue;
