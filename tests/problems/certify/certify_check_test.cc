@@ -1,6 +1,7 @@
 // Certificates (problems/certify): they check, and tampering is caught.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -109,8 +110,11 @@ TEST(CertifyCheck, LoftedBladeIsNotCertifiable) {
   EXPECT_TRUE(r.certificate.is_null());
 }
 
+// Its output file is per process: ctest runs this binary's tests in
+// parallel processes that share the temporary directory.
 int RunCli(const std::string& args, std::string* out) {
-  const std::string file = ::testing::TempDir() + "certify_cli_out.txt";
+  const std::string file = ::testing::TempDir() + "certify_cli_out_" +
+                           std::to_string(getpid()) + ".txt";
   const std::string cmd =
       std::string(BLADEPATH_CLI) + " " + args + " >" + file + " 2>&1";
   const int status = std::system(cmd.c_str());
