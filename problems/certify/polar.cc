@@ -101,6 +101,15 @@ double BestNu(const std::vector<double>& c, double theta, double lo,
   return f1 > f2 ? x1 : x2;
 }
 
+// The goal's angle about the z axis less the start's, in [0, 2 pi) (at the
+// origin atan2 gives 0).
+double TurnToGoal(const QuadricPath& qp) {
+  double theta = std::atan2(qp.goal.y(), qp.goal.x()) -
+                 std::atan2(qp.start.y(), qp.start.x());
+  if (theta < 0.0) theta += 2.0 * M_PI;
+  return theta;
+}
+
 }  // namespace
 
 bool IsCircularCylinder(const QuadricCoefficients& q) {
@@ -142,11 +151,9 @@ double PolarBound(const QuadricPath& qp, int face) {
     c[i] = BelowRounded(2.0 * rho[i] * rho[i + 1]);
     c_max = std::max(c_max, c[i]);
   }
-  // The goal's angle less the start's, in [0, 2 pi): the windings are it
-  // and those 2 pi apart (at the origin atan2 gives 0, and c there is 0).
-  double theta = std::atan2(qp.goal.y(), qp.goal.x()) -
-                 std::atan2(qp.start.y(), qp.start.x());
-  if (theta < 0.0) theta += 2.0 * M_PI;
+  // The windings are the turn to the goal and those 2 pi apart (at the
+  // origin c is 0, so its angle does not matter).
+  const double theta = TurnToGoal(qp);
   const double pos_lo = BelowRounded(theta - kAngleAllowance);
   const double neg_hi =
       AboveRounded(AboveRounded(theta + kAngleAllowance) - 2.0 * M_PI);
@@ -165,9 +172,7 @@ Path PolarPath(const QuadricPath& qp, int face, bool positive) {
   const double radius = std::sqrt(q.c / -q.A(0, 0));
   const int n = qp.num_free + 1;
   const double phi0 = std::atan2(qp.start.y(), qp.start.x());
-  double theta = std::atan2(qp.goal.y(), qp.goal.x()) - phi0;
-  if (theta < 0.0) theta += 2.0 * M_PI;
-  if (!positive) theta -= 2.0 * M_PI;
+  const double theta = TurnToGoal(qp) - (positive ? 0.0 : 2.0 * M_PI);
   Path path(n + 1, 3);
   path.row(0) = qp.start.transpose();
   path.row(n) = qp.goal.transpose();
