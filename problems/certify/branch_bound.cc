@@ -4,12 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <optional>
 #include <queue>
 
 #include "problems/certify/ball.h"
 #include "problems/certify/chain.h"
 #include "problems/certify/feasible.h"
 #include "problems/certify/polar.h"
+#include "problems/certify/polar_cases.h"
 #include "problems/certify/polish.h"
 #include "problems/certify/range.h"
 #include "problems/metrics.h"
@@ -121,22 +123,23 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     return res.upper_bound * (1.0 - 0.999 * options.tol);
   };
   const double size = problem.Size();
-  // Closes a node as a polar leaf (polar.h) at the bound itself where the
-  // balls at that energy cover it, else at min(threshold, the bound) where
-  // those (smaller) cover it; returns what UncoveredWaypoint says there.
-  auto polar_open = [&](int node, const Assignment& sigma) {
+  // Closes a node as a polar leaf (polar_cases.h) at the polar bound, else
+  // at the threshold, where its cases reach that energy.
+  std::optional<PolarCases> cases;
+  if (polar_face >= 0) cases.emplace(qp, polar_face);
+  auto polar_closes = [&](int node, const Assignment& sigma) {
     double energy = polar_bound;
-    int open = UncoveredWaypoint(qp, sigma, polar_face, energy);
-    if (open != -1 && threshold() < polar_bound) {
+    bool closes = cases->Bound(sigma, energy, energy) >= energy;
+    if (!closes && threshold() < polar_bound) {
       energy = threshold();
-      open = UncoveredWaypoint(qp, sigma, polar_face, energy);
+      closes = cases->Bound(sigma, energy, energy) >= energy;
     }
-    if (open == -1) {
+    if (closes) {
       res.leaves.push_back(
           Leaf{node, {}, {}, Eigen::VectorXd(), 0.0, energy, -1, polar_face});
       ++res.polar_leaves;
     }
-    return open;
+    return closes;
   };
 
   auto IncumbentCloses = [&](const Assignment& sigma,
@@ -193,10 +196,9 @@ BranchBoundResult BranchAndBound(const Problem& problem,
     const Pending cur = queue.top();
     queue.pop();
     ++res.nodes;
-    // The polar bound first where it closes the node: O(N) ball tests and
-    // no dual solve. (Below the threshold it can be loose, where steps
-    // turn by more than about 0.26 pi; the node's dual comes first there.)
-    if (polar_bound >= threshold() && polar_open(cur.node, cur.sigma) == -1) {
+    // The polar bound first where it closes the node: no dual solve. (Below
+    // the threshold it can be loose; the node's dual comes first there.)
+    if (polar_bound >= threshold() && polar_closes(cur.node, cur.sigma)) {
       continue;
     }
     // At a chain's end (two or more waypoints newly fixed) the incumbent's
@@ -319,13 +321,12 @@ BranchBoundResult BranchAndBound(const Problem& problem,
           continue;
         }
       }
-      // The polar bound (polar.h) has no such gap: it closes the node where
-      // it beats the dual; a waypoint whose ball still reaches another
-      // face is branched over the faces first.
+      // The polar bound has no such gap: it closes the node where it beats
+      // the dual, else a waypoint whose ball reaches another face branches.
       if (polar_bound > proof.bound) {
-        const int open = polar_open(cur.node, cur.sigma);
-        if (open == -1) continue;
-        branch = std::max(-1, open);
+        if (polar_closes(cur.node, cur.sigma)) continue;
+        branch = UncoveredWaypoint(qp, cur.sigma, polar_face,
+                                   std::min(polar_bound, threshold()));
         if (branch >= 0) violators.emplace_back(0.0, branch);
       }
     }

@@ -73,9 +73,9 @@ struct TreeNode {
 // Cauchy-Schwarz ball of that waypoint at energy `bound` missing its face
 // (BallExcludes); a ball leaf's assignment is its node's in the tree, and
 // its sigma and cuts are left empty (a chain of N waypoints has 2N); or,
-// with polar_face >= 0, the polar bound (polar.h): every path of the node
-// with E <= bound has its free waypoints outside that circular cylinder
-// (PolarCovers at energy `bound`) and PolarBound >= bound.
+// with polar_face >= 0, the polar bound by cases on that circular cylinder
+// (polar_cases.h): PolarCases::Bound of the node's assignment at energy
+// `bound` is at least `bound`.
 struct Leaf {
   int node = 0;
   Assignment sigma;

@@ -9,7 +9,7 @@
 namespace bladepath::certify {
 
 inline constexpr const char* kCertificateFormat = "bladepath-certificate";
-inline constexpr int kCertificateVersion = 4;
+inline constexpr int kCertificateVersion = 5;
 
 // What `bladepath certify` reports: the branch and bound's result, the
 // method that produced it and its certificate (null if none).

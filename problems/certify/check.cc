@@ -4,12 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <map>
 
 #include "problems/certify/ball.h"
 #include "problems/certify/certificate.h"
 #include "problems/certify/dual_bound.h"
 #include "problems/certify/inscribed_cone.h"
 #include "problems/certify/polar.h"
+#include "problems/certify/polar_cases.h"
 #include "problems/problem.h"
 
 namespace bladepath::certify {
@@ -57,7 +59,8 @@ double CheckProof(const QuadricPath& qp, const nlohmann::json& c,
                   int* leaf_count);
 
 double Check(const nlohmann::json& c, int* leaf_count) {
-  // Version 4 added the polar leaves; a version-3 certificate has none.
+  // Version 4 added the polar leaves, version 5 their cases (polar_cases.h):
+  // a version-3 certificate has none, a version-4 one only covered nodes.
   if (Field(c, "format", "certificate") != kCertificateFormat ||
       Int(c, "version", "certificate") < 3 ||
       Int(c, "version", "certificate") > kCertificateVersion) {
@@ -293,6 +296,7 @@ double CheckProof(const QuadricPath& qp, const nlohmann::json& c,
   // Leaves: one proof per unbranched node, each verified.
   const nlohmann::json& leaves = Field(c, "leaves", "certificate");
   if (!leaves.is_array()) throw Reject{"leaves: expected an array"};
+  std::map<long long, PolarCases> polar;  // by face
   for (size_t l = 0; l < leaves.size(); ++l) {
     const std::string where = "leaves[" + std::to_string(l) + "]";
     const nlohmann::json& leaf = leaves[l];
@@ -309,11 +313,10 @@ double CheckProof(const QuadricPath& qp, const nlohmann::json& c,
           !IsCircularCylinder(qp.faces[f])) {
         throw Reject{where + ": its face is not a circular cylinder"};
       }
-      if (!PolarCovers(qp, assignment_of(static_cast<int>(node)),
-                       static_cast<int>(f), energy)) {
-        throw Reject{where + ": a waypoint may lie off its cylinder"};
-      }
-      if (!(PolarBound(qp, static_cast<int>(f)) >= energy)) {
+      PolarCases& cases =
+          polar.try_emplace(f, qp, static_cast<int>(f)).first->second;
+      if (!(cases.Bound(assignment_of(static_cast<int>(node)), energy,
+                        energy) >= energy)) {
         throw Reject{where + ": the polar bound is below the recorded bound"};
       }
       lower = std::min(lower, energy);

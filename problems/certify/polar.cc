@@ -53,53 +53,57 @@ double InnerMinBelow(double c, double nu) {
 }
 
 // The dual in the angle sum theta at nu, as computed.
-double Dual(const std::vector<double>& c, double nu, double theta) {
+double Dual(const AngularSteps& s, double nu, double theta) {
   double d = nu * theta;
-  for (double ci : c) d += InnerMin(ci, nu);
+  for (size_t g = 0; g < s.c.size(); ++g)
+    d += s.count[g] * InnerMin(s.c[g], nu);
   return d;
 }
 
 // nu * theta + sum InnerMinBelow: a lower bound on sum c_i (1 - cos delta_i)
 // over deltas summing to any angle on theta's side of it (theta a lower
 // end where nu >= 0, an upper end where nu <= 0).
-double DualBelow(const std::vector<double>& c, double nu, double theta) {
+double DualBelow(const AngularSteps& s, double nu, double theta) {
   double sum = 0.0;
   double abs_sum = 0.0;
-  for (double ci : c) {
-    const double h = InnerMinBelow(ci, nu);
-    sum += h;
-    abs_sum += std::abs(h);
+  double steps = 0.0;
+  for (size_t g = 0; g < s.c.size(); ++g) {
+    const double h = InnerMinBelow(s.c[g], nu);
+    sum += s.count[g] * h;
+    abs_sum += s.count[g] * std::abs(h);
+    steps += s.count[g];
   }
-  const double k = 2.0 * static_cast<double>(c.size()) + 2.0;
+  const double k = 2.0 * steps + 2.0;
   const double sum_lo = BelowRounded(sum - AboveRounded(Gamma(k) * abs_sum));
   return BelowRounded(sum_lo + BelowRounded(nu * theta));
 }
 
 // The nu in [lo, hi] (lo >= 0 or hi <= 0) that maximises the concave
 // dual, by golden sections; any nu gives a valid bound.
-double BestNu(const std::vector<double>& c, double theta, double lo,
-              double hi) {
+double BestNu(const AngularSteps& s, double theta, double lo, double hi) {
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double a = lo, b = hi;
   double x1 = b - g * (b - a), x2 = a + g * (b - a);
-  double f1 = Dual(c, x1, theta), f2 = Dual(c, x2, theta);
+  double f1 = Dual(s, x1, theta), f2 = Dual(s, x2, theta);
   for (int it = 0; it < 80 && b - a > 1e-15 * (hi - lo); ++it) {
     if (f1 < f2) {
       a = x1;
       x1 = x2;
       f1 = f2;
       x2 = a + g * (b - a);
-      f2 = Dual(c, x2, theta);
+      f2 = Dual(s, x2, theta);
     } else {
       b = x2;
       x2 = x1;
       f2 = f1;
       x1 = b - g * (b - a);
-      f1 = Dual(c, x1, theta);
+      f1 = Dual(s, x1, theta);
     }
   }
   return f1 > f2 ? x1 : x2;
 }
+
+}  // namespace
 
 // The goal's angle about the z axis less the start's, in [0, 2 pi) (at the
 // origin atan2 gives 0).
@@ -109,8 +113,6 @@ double TurnToGoal(const QuadricPath& qp) {
   if (theta < 0.0) theta += 2.0 * M_PI;
   return theta;
 }
-
-}  // namespace
 
 bool IsCircularCylinder(const QuadricCoefficients& q) {
   const double k = -q.A(0, 0);
@@ -133,38 +135,51 @@ int CircularCylinderFace(const QuadricPath& qp) {
   return -1;
 }
 
-double PolarBound(const QuadricPath& qp, int face) {
-  if (face < 0 || face >= static_cast<int>(qp.faces.size()) ||
-      !IsCircularCylinder(qp.faces[face])) {
-    return -kInf;
-  }
+PolarRadii RadiiBelow(const QuadricPath& qp, int face) {
   const QuadricCoefficients& q = qp.faces[face];
   const double r2 = BelowRounded(q.c / -q.A(0, 0));
-  const double radius = r2 > 0.0 ? BelowRounded(std::sqrt(r2)) : 0.0;
-  const int n = qp.num_free + 1;  // segments
-  std::vector<double> rho(n + 1, radius);
-  rho[0] = RadiusBelow(qp.start.x(), qp.start.y());
-  rho[n] = RadiusBelow(qp.goal.x(), qp.goal.y());
-  std::vector<double> c(n);
-  double c_max = 0.0;
-  for (int i = 0; i < n; ++i) {
-    c[i] = BelowRounded(2.0 * rho[i] * rho[i + 1]);
-    c_max = std::max(c_max, c[i]);
-  }
+  return {RadiusBelow(qp.start.x(), qp.start.y()),
+          RadiusBelow(qp.goal.x(), qp.goal.y()),
+          r2 > 0.0 ? BelowRounded(std::sqrt(r2)) : 0.0};
+}
+
+double AngularBound(const QuadricPath& qp, const AngularSteps& steps) {
+  const double c_max = *std::max_element(steps.c.begin(), steps.c.end());
   // The windings are the turn to the goal and those 2 pi apart (at the
   // origin c is 0, so its angle does not matter).
   const double theta = TurnToGoal(qp);
   const double pos_lo = BelowRounded(theta - kAngleAllowance);
   const double neg_hi =
       AboveRounded(AboveRounded(theta + kAngleAllowance) - 2.0 * M_PI);
-  const double nu_pos = BestNu(c, pos_lo, 0.0, c_max);
-  const double nu_neg = BestNu(c, neg_hi, -c_max, 0.0);
-  const double angular =
-      std::min(DualBelow(c, nu_pos, pos_lo), DualBelow(c, nu_neg, neg_hi));
+  const double nu_pos = BestNu(steps, pos_lo, 0.0, c_max);
+  const double nu_neg = BestNu(steps, neg_hi, -c_max, 0.0);
+  return std::min(DualBelow(steps, nu_pos, pos_lo),
+                  DualBelow(steps, nu_neg, neg_hi));
+}
+
+double AxialBound(const QuadricPath& qp) {
   // sum dz_i^2 >= dz^2 / n (Cauchy-Schwarz).
   const double dz = BelowRounded(std::abs(qp.goal.z() - qp.start.z()));
-  const double axial = dz > 0.0 ? BelowRounded(BelowRounded(dz * dz) / n) : 0.0;
-  return BelowRounded(angular + axial);
+  return dz > 0.0 ? BelowRounded(BelowRounded(dz * dz) / (qp.num_free + 1))
+                  : 0.0;
+}
+
+double PolarBound(const QuadricPath& qp, int face) {
+  if (face < 0 || face >= static_cast<int>(qp.faces.size()) ||
+      !IsCircularCylinder(qp.faces[face])) {
+    return -kInf;
+  }
+  const PolarRadii radii = RadiiBelow(qp, face);
+  const int n = qp.num_free + 1;  // segments
+  std::vector<double> rho(n + 1, radii.cylinder);
+  rho[0] = radii.start;
+  rho[n] = radii.goal;
+  AngularSteps steps;
+  for (int i = 0; i < n; ++i) {
+    steps.c.push_back(BelowRounded(2.0 * rho[i] * rho[i + 1]));
+    steps.count.push_back(1.0);
+  }
+  return BelowRounded(AngularBound(qp, steps) + AxialBound(qp));
 }
 
 Path PolarPath(const QuadricPath& qp, int face, bool positive) {
@@ -185,19 +200,11 @@ Path PolarPath(const QuadricPath& qp, int face, bool positive) {
   return path;
 }
 
-bool PolarCovers(const QuadricPath& qp, const Assignment& sigma, int face,
-                 double energy) {
-  return UncoveredWaypoint(qp, sigma, face, energy) == -1;
-}
-
 int UncoveredWaypoint(const QuadricPath& qp, const Assignment& sigma, int face,
                       double energy) {
   const int faces = static_cast<int>(qp.faces.size());
   for (int i = 0; i < qp.num_free; ++i) {
-    if (sigma[i] >= 0 && sigma[i] != face) return -2;
-  }
-  for (int i = 0; i < qp.num_free; ++i) {
-    if (sigma[i] == face) continue;
+    if (sigma[i] >= 0) continue;
     for (int f = 0; f < faces; ++f) {
       if (f != face && !BallExcludes(qp, i, f, energy)) return i;
     }

@@ -38,17 +38,38 @@ double PolarBound(const QuadricPath& qp, int face);
 // onto the solid; on a cylinder, it is the optimum of its way round.
 Path PolarPath(const QuadricPath& qp, int face, bool positive);
 
-// True if every path of assignment sigma with E <= energy has every free
-// waypoint outside (on_surface: on) face `face`: each is assigned to it,
-// or unassigned with its Cauchy-Schwarz ball missing every other face
-// (ball.h). Then its paths have E >= min(energy, PolarBound).
-bool PolarCovers(const QuadricPath& qp, const Assignment& sigma, int face,
-                 double energy);
-
-// What keeps PolarCovers false: -1 if nothing (it is true), -2 if some
-// waypoint is assigned to another face, else the first unassigned waypoint
-// whose ball reaches another face (branching it over the faces may help).
+// The first unassigned waypoint whose Cauchy-Schwarz ball at `energy`
+// (ball.h) reaches a face other than `face`, or -1: where it may lie off
+// the cylinder (inside its radius, beyond a cap), so branching it over the
+// faces may help the bound of polar_cases.h.
 int UncoveredWaypoint(const QuadricPath& qp, const Assignment& sigma, int face,
                       double energy);
+
+// The parts of PolarBound, for polar_cases.h.
+// Steps of the angular part: count[g] steps of coefficient c[g] each.
+struct AngularSteps {
+  std::vector<double> c;
+  std::vector<double> count;
+};
+
+// A lower bound, sound in floating point, on min sum c_i (1 - cos delta_i)
+// over steps' angles delta_i in (-pi, pi] whose sum is the turn from start
+// to goal about the z axis plus any multiple of 2 pi.
+double AngularBound(const QuadricPath& qp, const AngularSteps& steps);
+
+// (z_goal - z_start)^2 / n, rounded down: the least sum of dz_i^2.
+double AxialBound(const QuadricPath& qp);
+
+// Lower bounds on the distances from the z axis of the start, the goal and
+// the cylinder `face` (IsCircularCylinder).
+struct PolarRadii {
+  double start = 0.0;
+  double goal = 0.0;
+  double cylinder = 0.0;
+};
+PolarRadii RadiiBelow(const QuadricPath& qp, int face);
+
+// The goal's angle about the z axis less the start's, in [0, 2 pi).
+double TurnToGoal(const QuadricPath& qp);
 
 }  // namespace bladepath::certify

@@ -7,6 +7,7 @@
 #include "problems/certify/branch_bound.h"
 #include "problems/certify/dual_bound.h"
 #include "problems/certify/polar.h"
+#include "problems/certify/polar_cases.h"
 #include "problems/certify/rounding.h"
 #include "problems/metrics.h"
 
@@ -118,17 +119,14 @@ SoundBound AssignmentBound(const QuadricPath& qp, const Assignment& sigma,
   return dual.sound;
 }
 
-// The polar bound (polar.h) where the problem has a circular cylinder and
-// every free waypoint's ball at that energy misses every other face (then
-// it holds for every path); else -inf. O(N), no factorisation.
-double CoveredPolarBound(const QuadricPath& qp) {
+// The polar bound by cases (polar_cases.h) where the problem has a
+// circular cylinder, with the balls at the polar bound's energy; else
+// -inf. O(N) where no ball reaches another face, no factorisation.
+double CasesPolarBound(const QuadricPath& qp) {
   const int face = CircularCylinderFace(qp);
-  const double bound = PolarBound(qp, face);
-  if (!std::isfinite(bound)) return bound;
-  const Assignment none(qp.num_free, -1);
-  return UncoveredWaypoint(qp, none, face, bound) == -1
-             ? bound
-             : -std::numeric_limits<double>::infinity();
+  if (face < 0) return -std::numeric_limits<double>::infinity();
+  PolarCases cases(qp, face);
+  return cases.Bound(Assignment(qp.num_free, -1), PolarBound(qp, face));
 }
 
 }  // namespace
@@ -155,7 +153,7 @@ ResultBound BoundFromPath(const Problem& problem, const Path& path,
   // Where the path's own dual leaves a gap (a wrap of pi, a path short of
   // the optimum), the polar bound on a circular cylinder may close it.
   const auto polar_better = [&](double than) {
-    const double polar = CoveredPolarBound(qp);
+    const double polar = CasesPolarBound(qp);
     if (!(polar > than)) return false;
     out.lower_bound = polar;
     out.method = "polar";

@@ -16,7 +16,8 @@ struct ResultBound {
   // every other face at every waypoint excluded by its Cauchy-Schwarz ball;
   // "branch_and_bound": a node-limited branch and bound (branch_bound.h)
   // with the path as incumbent; "polar": on a circular cylinder, where the
-  // path's own dual leaves a gap above 1e-12, the polar bound (polar.h);
+  // path's own dual leaves a gap above 1e-12, the polar bound by cases
+  // (polar_cases.h);
   // "straight_line": |g - s|^2 / n, which holds for any solid (a face that
   // is not a quadric, or a large N).
   std::string method;

@@ -160,7 +160,7 @@ TEST(CertifyCheck, CommandLine) {
 }
 
 // A cylinder wrap of pi: closed by polar leaves (polar.h), which the
-// output counts and the version-4 certificate holds; --check verifies it.
+// output counts and the certificate holds; --check verifies it.
 TEST(CertifyCheck, CommandLinePolarLeaves) {
   const std::string dir = ::testing::TempDir();
   const std::string problem = dir + "certify_wrap_pi.json";
