@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <limits>
 #include <optional>
 #include <queue>
 
@@ -30,10 +31,8 @@ constexpr int kFullAscentSteps = 25;
 constexpr int kChainLimit = 1;
 
 // The shortest chain whose end, where the incumbent does not close it, one
-// dual ascent tries to close. That ascent costs about a node; the chains
-// of the cambered sections (2-4 links) and of the wraps near pi (6-13)
-// did not close by it, and took one node more per try; the first chain of
-// extra/tip-N10000 (9998 links) did.
+// dual ascent tries to close: it costs about a node, and closes long chains
+// (extra/tip-N10000's first, 9998 links) but not short ones (2-13 links).
 constexpr size_t kAscentChainLinks = 32;
 
 struct Pending {
@@ -110,23 +109,22 @@ BranchBoundResult BranchAndBound(const Problem& problem,
   // angles either way round: one of them is the optimum. (Callers that
   // polish with their own solver keep their incumbent.)
   const int polar_face = options.polar ? CircularCylinderFace(qp) : -1;
-  const double polar_bound = PolarBound(qp, polar_face);
+  std::optional<PolarCases> cases;
+  double polar_bound = -std::numeric_limits<double>::infinity();
+  if (polar_face >= 0) polar_bound = cases.emplace(qp, polar_face).polar();
   if (polar_face >= 0 && options.polish) {
     for (const bool way : {true, false}) {
       offer(PolarPath(qp, polar_face, way), false);
     }
   }
-  // Nodes whose bound reaches this are closed.
-  // (0.999: closing exactly at the tolerance would leave the gap a rounding
-  // above it.)
+  // Nodes whose bound reaches this are closed (0.999: closing exactly at
+  // the tolerance would leave the gap a rounding above it).
   auto threshold = [&] {
     return res.upper_bound * (1.0 - 0.999 * options.tol);
   };
   const double size = problem.Size();
   // Closes a node as a polar leaf (polar_cases.h) at the polar bound, else
   // at the threshold, where its cases reach that energy.
-  std::optional<PolarCases> cases;
-  if (polar_face >= 0) cases.emplace(qp, polar_face);
   auto polar_closes = [&](int node, const Assignment& sigma) {
     double energy = polar_bound;
     bool closes = cases->Bound(sigma, energy, energy) >= energy;

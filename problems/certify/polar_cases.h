@@ -37,6 +37,9 @@ class PolarCases {
   double Bound(const Assignment& sigma, double energy,
                double stop_below = -std::numeric_limits<double>::infinity());
 
+  // PolarBound(qp, face), computed once.
+  double polar() const { return base_; }
+
  private:
   // Heights z in [lo, hi] a waypoint beyond one face may take.
   struct Range {

@@ -126,7 +126,7 @@ double CasesPolarBound(const QuadricPath& qp) {
   const int face = CircularCylinderFace(qp);
   if (face < 0) return -std::numeric_limits<double>::infinity();
   PolarCases cases(qp, face);
-  return cases.Bound(Assignment(qp.num_free, -1), PolarBound(qp, face));
+  return cases.Bound(Assignment(qp.num_free, -1), cases.polar());
 }
 
 }  // namespace
