@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 #include <queue>
+#include <utility>
 
 #include "problems/certify/ball.h"
 #include "problems/certify/chain.h"
@@ -124,8 +125,11 @@ BranchBoundResult BranchAndBound(const Problem& problem,
   };
   const double size = problem.Size();
   // Closes a node as a polar leaf (polar_cases.h) at the polar bound, else
-  // at the threshold, where its cases reach that energy.
+  // at the threshold, where its cases reach that energy; a node's failed
+  // test is not repeated at the same threshold.
+  std::pair<int, double> failed{-1, 0.0};
   auto polar_closes = [&](int node, const Assignment& sigma) {
+    if (failed == std::pair<int, double>{node, threshold()}) return false;
     double energy = polar_bound;
     bool closes = cases->Bound(sigma, energy, energy) >= energy;
     if (!closes && threshold() < polar_bound) {
@@ -137,6 +141,7 @@ BranchBoundResult BranchAndBound(const Problem& problem,
           Leaf{node, {}, {}, Eigen::VectorXd(), 0.0, energy, -1, polar_face});
       ++res.polar_leaves;
     }
+    if (!closes) failed = {node, threshold()};
     return closes;
   };
 
@@ -232,12 +237,9 @@ BranchBoundResult BranchAndBound(const Problem& problem,
       if (!early) dopt.max_newton = kFullAscentSteps;
       DualResult r = MaximiseDual(qp, cur.sigma, cur.cuts, warm, dopt);
       res.newton_steps += r.newton_steps;
-      // A warm start from the parent's multipliers can stall the ascent at
-      // the parent's bound where a cold start proves far more (cross-check
-      // seed 10, middle9 on_surface: 0.126 against 0.635 above an optimum
-      // of 0.129): where the warm ascent does not rise above the parent's
-      // bound, retry cold and keep the higher verified bound; either is
-      // sound.
+      // A warm start can stall the ascent at the parent's bound where a
+      // cold start proves far more (cross-check seed 10, middle9 on_surface:
+      // 0.126 against 0.635, optimum 0.129): retry cold, keep the higher.
       if (early && warm.size() > 0 &&
           !(r.sound.valid && r.sound.bound > cur.bound)) {
         DualResult cold =
@@ -272,10 +274,9 @@ BranchBoundResult BranchAndBound(const Problem& problem,
         proof = Leaf{cur.node,   cur.sigma, cur.cuts,
                      cur.lambda, cur.shift, cur.bound};
       }
-      // Only a node to branch offers its minimiser (moved onto the solid):
-      // a closing node's did not lower the incumbent on the middle part,
-      // the bench sections or cross-check seed 1, and projecting it cost
-      // about 15 % of certify's time there.
+      // Only a node to branch offers its minimiser (onto the solid): a
+      // closing node's never lowered the incumbent on the middle part, the
+      // bench or seed 1, and its projection cost 15 % of certify's time.
       const bool closes = proof.bound >= threshold() || !r.sound.valid;
       if (!closes && r.minimiser.rows() == problem.num_waypoints) {
         offer(r.minimiser, false);
