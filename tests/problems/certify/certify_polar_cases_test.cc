@@ -37,67 +37,77 @@ double FaceValue(const QuadricCoefficients& q, const Vec3& p) {
 
 // Paths over the top cap (across the chord, some waypoints at radius >= R
 // on the way) or mixing waypoints outside the radius with ones beyond
-// either cap; each assigned to a face it is outside of. None is below the
-// bound, for its assignment or none; enough are below the polar bound
-// without cases that the cases are what holds them.
+// either cap; on_surface, the same on the side and the caps. Each waypoint
+// is assigned to a face it is outside of (on). None is below the bound, for
+// its assignment or none; enough are below the polar bound without cases
+// that the cases are what holds them.
 TEST(CertifyPolarCases, NoPathPastACapIsBelowIt) {
   std::mt19937 rng(20261225);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  int below_polar = 0;
-  for (int k = 0; k < 1000; ++k) {
-    const double radius = 0.2 + 1.5 * u(rng);
-    const double z_max = 0.5 + 0.01 + u(rng) * u(rng);
-    const double dtheta = 2 * M_PI * (u(rng) - 0.5);
-    const double dz = std::min(z_max - 0.5, 0.5) * (2 * u(rng) - 1);
-    const int n = 3 + static_cast<int>(40 * u(rng));
-    const QuadricPath qp = Quadrics(
-        ParseProblem(CappedCylinderJson(radius, z_max, dtheta, dz, n)));
-    Path path(n, 3);
-    path.row(0) = qp.start.transpose();
-    path.row(n - 1) = qp.goal.transpose();
-    const bool over = k % 2 == 0;
-    double phi = 0.0;
-    for (int i = 1; i + 1 < n; ++i) {
-      const double t = static_cast<double>(i) / (n - 1);
-      Vec3 p;
-      if (over) {
-        p = (1 - t) * qp.start + t * qp.goal;
-        p.head<2>() *= 1.0 + 0.1 * (u(rng) - 0.5);
-        p.z() = z_max * (1 + 1e-12) + 0.05 * u(rng) * u(rng);
-      } else if (u(rng) < 0.5) {
-        phi += 0.99 * M_PI * (2 * u(rng) - 1);
-        const double r = radius * (1 + 1e-12 + u(rng) * u(rng));
-        p << r * std::cos(phi), r * std::sin(phi), 3.0 * (u(rng) - 0.5);
-      } else {
-        phi += 0.99 * M_PI * (2 * u(rng) - 1);
-        const double r = radius * u(rng);
-        const double z = u(rng) < 0.5 ? z_max * (1 + 1e-12) + 0.1 * u(rng)
-                                      : -1e-12 - 0.1 * u(rng);
-        p << r * std::cos(phi), r * std::sin(phi), z;
-      }
-      path.row(i) = p.transpose();
-    }
-    Assignment sigma(qp.num_free, -1);
-    for (int i = 0; i < qp.num_free; ++i) {
-      const Vec3 p = path.row(i + 1).transpose();
-      for (int f = 0; f < static_cast<int>(qp.faces.size()); ++f) {
-        if (FaceValue(qp.faces[f], p) < 0.0) {
-          sigma[i] = f;
-          break;
+  for (const bool on : {false, true}) {
+    int below_polar = 0;
+    // Outside, a hair beyond each face and any distance further; on_surface
+    // on it.
+    const double hair = on ? 0.0 : 1e-12, far = on ? 0.0 : 1.0;
+    for (int k = 0; k < 1000; ++k) {
+      const double radius = 0.2 + 1.5 * u(rng);
+      const double z_max = 0.5 + 0.01 + u(rng) * u(rng);
+      const double dtheta = 2 * M_PI * (u(rng) - 0.5);
+      const double dz = std::min(z_max - 0.5, 0.5) * (2 * u(rng) - 1);
+      const int n = 3 + static_cast<int>(40 * u(rng));
+      nlohmann::json j = CappedCylinderJson(radius, z_max, dtheta, dz, n);
+      if (on) j["feasibility"] = "on_surface";
+      const QuadricPath qp = Quadrics(ParseProblem(j));
+      Path path(n, 3);
+      path.row(0) = qp.start.transpose();
+      path.row(n - 1) = qp.goal.transpose();
+      double phi = 0.0;
+      for (int i = 1; i + 1 < n; ++i) {
+        const double t = static_cast<double>(i) / (n - 1);
+        Vec3 p;
+        if (k % 2 == 0) {  // over the top, inside the radius on the chord
+          p = (1 - t) * qp.start + t * qp.goal;
+          p.head<2>() *= 1.0 - 0.05 * u(rng) + far * 0.1 * u(rng);
+          p.z() = z_max * (1 + hair) + far * 0.05 * u(rng) * u(rng);
+        } else if (u(rng) < 0.5) {  // the side
+          phi += 0.99 * M_PI * (2 * u(rng) - 1);
+          const double r = radius * (1 + hair + far * u(rng) * u(rng));
+          const double z = on ? z_max * u(rng) : 3.0 * (u(rng) - 0.5);
+          p << r * std::cos(phi), r * std::sin(phi), z;
+        } else {  // either cap
+          phi += 0.99 * M_PI * (2 * u(rng) - 1);
+          const double r = radius * u(rng);
+          const double z = u(rng) < 0.5
+                               ? z_max * (1 + hair) + far * 0.1 * u(rng)
+                               : -hair - far * 0.1 * u(rng);
+          p << r * std::cos(phi), r * std::sin(phi), z;
         }
+        path.row(i) = p.transpose();
       }
-      ASSERT_GE(sigma[i], 0) << "problem " << k << " waypoint " << i;
+      Assignment sigma(qp.num_free, -1);
+      for (int i = 0; i < qp.num_free; ++i) {
+        const Vec3 p = path.row(i + 1).transpose();
+        double least = on ? 1e-12 : 0.0;  // |F| on_surface, F outside
+        for (int f = 0; f < static_cast<int>(qp.faces.size()); ++f) {
+          const double v = FaceValue(qp.faces[f], p);
+          if (on ? std::abs(v) <= least : v < least) {
+            sigma[i] = f;
+            if (on) least = std::abs(v);
+          }
+        }
+        ASSERT_GE(sigma[i], 0) << on << " problem " << k << " waypoint " << i;
+      }
+      const double e = PathEnergy(path);
+      PolarCases cases(qp, 0);
+      EXPECT_GE(e, cases.Bound(Assignment(qp.num_free, -1), e))
+          << on << " problem " << k;
+      EXPECT_GE(e, cases.Bound(sigma, e)) << on << " problem " << k;
+      // At a higher energy the balls are larger: still a bound on min(E, .).
+      EXPECT_GE(e, cases.Bound(sigma, 4 * e)) << on << " problem " << k;
+      below_polar += e < PolarBound(qp, 0);
     }
-    const double e = PathEnergy(path);
-    PolarCases cases(qp, 0);
-    EXPECT_GE(e, cases.Bound(Assignment(qp.num_free, -1), e))
-        << "problem " << k;
-    EXPECT_GE(e, cases.Bound(sigma, e)) << "problem " << k;
-    // At a higher energy the balls are larger: still a bound on min(E, .).
-    EXPECT_GE(e, cases.Bound(sigma, 4 * e)) << "problem " << k;
-    below_polar += e < PolarBound(qp, 0);
+    EXPECT_GE(below_polar, 50) << on;  // 102 and 136 of the 1000
   }
-  EXPECT_GE(below_polar, 100);  // 133 of the 1000
 }
 
 // Far from the caps nothing is open: the bound is the polar bound, which
