@@ -3,13 +3,14 @@
 add_library(bladepath_problems
   json_fields.cc face.cc solid.cc solid_boundary.cc solids.cc solid_registry.cc
   problem.cc metrics.cc solver.cc budget.cc result_io.cc robot.cc robot_metrics.cc
-  robot_depth.cc)
+  robot_depth.cc parallel.cc)
 add_library(bladepath::problems ALIAS bladepath_problems)
 set_target_properties(bladepath_problems PROPERTIES EXPORT_NAME problems)
 target_include_directories(bladepath_problems PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/bladepath>)
-target_link_libraries(bladepath_problems PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(bladepath_problems PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  Threads::Threads)
 install(TARGETS bladepath_problems EXPORT bladepathTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bladepath/problems

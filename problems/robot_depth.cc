@@ -199,6 +199,7 @@ struct RefineOptions {
   int first_pieces = 4;  // even pieces of each span first
   bool clamp = true;     // SampleBound's
   double stop_below = -std::numeric_limits<double>::infinity();
+  ChordStops* stops = nullptr;  // filled where given
 };
 
 // The branch and bound both chord depths share: the spans' first pieces,
@@ -235,10 +236,23 @@ ChordDepth Refine(const Vec3& a, const Vec3& b,
       prev = next;
     }
   }
+  // The depth returned were the refinement to stop here.
+  const auto depth_now = [&]() {
+    const double top =
+        std::max(settled, queue.empty() ? 0.0 : queue.top().bound.value);
+    return std::max(out.lower, top) + 2.0 * residual + roundoff;
+  };
+  if (opt.stops != nullptr) {
+    opt.stops->ran_with = opt.stop_below;
+    opt.stops->stops.clear();
+  }
   while (!queue.empty() &&
          queue.top().bound.value > out.lower + opt.tolerance &&
-         queue.top().bound.value > opt.stop_below &&
          out.samples < opt.max_samples) {
+    if (!(queue.top().bound.value > opt.stop_below)) break;
+    if (opt.stops != nullptr) {
+      opt.stops->stops.push_back({queue.top().bound.value, depth_now()});
+    }
     const Node n = queue.top();
     queue.pop();
     // Split where the bound is attained, kept off the ends so that the
@@ -256,7 +270,8 @@ ChordDepth Refine(const Vec3& a, const Vec3& b,
   const double top =
       std::max(settled, queue.empty() ? 0.0 : queue.top().bound.value);
   out.converged = top <= out.lower + opt.tolerance;
-  out.depth = std::max(out.lower, top) + 2.0 * residual + roundoff;
+  out.depth = depth_now();
+  if (opt.stops != nullptr) opt.stops->final_depth = out.depth;
   return out;
 }
 
@@ -332,8 +347,21 @@ ChordDepth QuadricChordDepth(const Solid& solid, const Vec3& a, const Vec3& b,
                 [&](double t) { return Evaluate(solid, concave, a, d, t); });
 }
 
+bool ChordStops::DepthAt(double stop_below, double* depth) const {
+  if (!(stop_below >= ran_with)) return false;
+  for (const auto& [top, d] : stops) {
+    if (!(top > stop_below)) {
+      *depth = d;
+      return true;
+    }
+  }
+  *depth = final_depth;
+  return true;
+}
+
 ChordDepth BoundedChordDepth(const Solid& solid, const Vec3& a, const Vec3& b,
-                             double stop_below, int max_samples) {
+                             double stop_below, int max_samples,
+                             ChordStops* stops) {
   const Vec3 d = b - a;
   const std::vector<bool> concave = ConcaveFaces(solid);
   RefineOptions opt;
@@ -342,6 +370,7 @@ ChordDepth BoundedChordDepth(const Solid& solid, const Vec3& a, const Vec3& b,
   opt.first_pieces = kBoundedChordDepthFirstPieces;
   opt.clamp = false;
   opt.stop_below = stop_below;
+  opt.stops = stops;
   return Refine(a, b, {{0.0, 1.0}}, opt,
                 [&](double t) { return EvaluateAny(solid, concave, a, d, t); });
 }

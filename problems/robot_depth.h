@@ -1,6 +1,8 @@
 #pragma once
 
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "problems/solid.h"
 
@@ -66,12 +68,25 @@ ChordDepth QuadricChordDepth(
 // so the tolerance is coarser than the quadric one. The round-off allowance
 // counts a loft face's residual |F(q_k)|, the distance in the section plane
 // through q_k to a surface point.
+// `stops`, if given, records the refinement's course, from which the depth
+// for any larger stop_below is read off without refining again.
+struct ChordStops {
+  double ran_with = -std::numeric_limits<double>::infinity();  // stop_below
+  // At each split: the largest interval bound, which kept it going past
+  // ran_with, and the depth returned had it stopped there.
+  std::vector<std::pair<double, double>> stops;
+  double final_depth = 0.0;
+  // The depth BoundedChordDepth returns with this stop_below, the same
+  // bits; false where stop_below < ran_with (it may refine further).
+  bool DepthAt(double stop_below, double* depth) const;
+};
 inline constexpr double kBoundedChordDepthTolerance = 1e-6;  // m
 inline constexpr int kBoundedChordDepthMaxSamples = 400;
 ChordDepth BoundedChordDepth(
     const Solid& solid, const Vec3& a, const Vec3& b,
     double stop_below = -std::numeric_limits<double>::infinity(),
-    int max_samples = kBoundedChordDepthMaxSamples);
+    int max_samples = kBoundedChordDepthMaxSamples,
+    ChordStops* stops = nullptr);
 inline constexpr int kBoundedChordDepthFirstPieces = 8;
 
 }  // namespace bladepath

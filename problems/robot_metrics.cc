@@ -5,8 +5,10 @@
 #include <cstdio>
 #include <limits>
 #include <utility>
+#include <vector>
 
 #include "problems/metrics.h"
+#include "problems/parallel.h"
 #include "problems/problem.h"
 #include "problems/robot_depth.h"
 
@@ -216,20 +218,47 @@ double SegmentDepth(const Solid& solid, const Vec3& a, const Vec3& b,
 }
 
 RobotMetrics ComputeRobotMetrics(const Solid& solid, const Robot& robot,
-                                 const Eigen::Ref<const Path>& path) {
+                                 const Eigen::Ref<const Path>& path,
+                                 int workers) {
   RobotMetrics m;
   m.steps = static_cast<int>(path.rows()) - 1;
   if (!path.allFinite() || path.rows() < 2) {
     m.max_step = m.min_step = m.min_foot_margin = m.max_segment_depth = kNaN;
     return m;
   }
+  const int rows = static_cast<int>(path.rows());
+  const auto point = [&](int i) -> Vec3 { return path.row(i).transpose(); };
+  // A loft's chord bound converges slowly where the chord runs shallow
+  // (robot_depth.h); only the largest counts, so each chord is refined only
+  // until its bound is below the largest so far. The quadric one is cheap and
+  // kept exact per chord. The workers take every workers-th footprint and
+  // chord, each chord refined below its worker's own largest; the serial
+  // pass below then reads off each chord's depth at the largest before it in
+  // path order (ChordStops), so the numbers do not depend on the threads.
+  const bool quadric = AllQuadricFaces(solid);
+  std::vector<double> deviation(rows), depth(rows - 1);
+  std::vector<ChordStops> stops(quadric ? 0 : rows - 1);
+  if (workers <= 0) workers = std::max(1, std::min(WorkerThreads(), rows / 8));
+  RunWorkers(workers, [&](int w, int n) {
+    for (int i = w; i < rows; i += n) {
+      deviation[i] = FootDeviation(solid, point(i), robot.foot_radius);
+    }
+    double largest = 0.0;
+    for (int i = w; i + 1 < rows; i += n) {
+      depth[i] =
+          quadric ? QuadricChordDepth(solid, point(i), point(i + 1)).depth
+                  : BoundedChordDepth(solid, point(i), point(i + 1), largest,
+                                      kBoundedChordDepthMaxSamples, &stops[i])
+                        .depth;
+      largest = std::max(largest, depth[i]);
+    }
+  });
   m.min_step = std::numeric_limits<double>::infinity();
   double worst_deviation = 0.0;
-  for (Eigen::Index i = 0; i < path.rows(); ++i) {
-    const Vec3 p = path.row(i).transpose();
-    const double dev = FootDeviation(solid, p, robot.foot_radius);
+  for (int i = 0; i < rows; ++i) {
+    const double dev = deviation[i];
     if (i == 0) m.start_foot_margin = robot.foot_tolerance - dev;
-    if (i + 1 == path.rows()) m.goal_foot_margin = robot.foot_tolerance - dev;
+    if (i + 1 == rows) m.goal_foot_margin = robot.foot_tolerance - dev;
     worst_deviation = std::isnan(dev) ? dev : std::max(worst_deviation, dev);
     if (std::isnan(worst_deviation)) break;
   }
@@ -237,21 +266,16 @@ RobotMetrics ComputeRobotMetrics(const Solid& solid, const Robot& robot,
   if (std::isnan(worst_deviation)) {
     m.start_foot_margin = m.goal_foot_margin = kNaN;
   }
-  // A loft's chord bound converges slowly where the chord runs shallow
-  // (robot_depth.h); only the largest counts, so each chord is refined only
-  // until its bound is below the largest so far. The quadric one is cheap and
-  // kept exact per chord.
-  const bool quadric = AllQuadricFaces(solid);
-  for (Eigen::Index i = 0; i + 1 < path.rows(); ++i) {
-    const Vec3 a = path.row(i).transpose();
-    const Vec3 b = path.row(i + 1).transpose();
-    const double step = (b - a).norm();
+  for (int i = 0; i + 1 < rows; ++i) {
+    const double step = (point(i + 1) - point(i)).norm();
     m.max_step = std::max(m.max_step, step);
     m.min_step = std::min(m.min_step, step);
-    const double depth =
-        quadric ? QuadricChordDepth(solid, a, b).depth
-                : BoundedChordDepth(solid, a, b, m.max_segment_depth).depth;
-    m.max_segment_depth = std::max(m.max_segment_depth, depth);
+    double d = depth[i];
+    if (!quadric && !stops[i].DepthAt(m.max_segment_depth, &d)) {
+      d = BoundedChordDepth(solid, point(i), point(i + 1), m.max_segment_depth)
+              .depth;
+    }
+    m.max_segment_depth = std::max(m.max_segment_depth, d);
   }
   return m;
 }

@@ -81,8 +81,11 @@ double SegmentDepth(
     const Solid& solid, const Vec3& a, const Vec3& b,
     double stop_below = -std::numeric_limits<double>::infinity());
 
+// On `workers` threads (0: WorkerThreads(), parallel.h); the numbers are
+// the same bits for any count.
 RobotMetrics ComputeRobotMetrics(const Solid& solid, const Robot& robot,
-                                 const Eigen::Ref<const Path>& path);
+                                 const Eigen::Ref<const Path>& path,
+                                 int workers = 0);
 
 // Empty when the metrics keep the robot's limits, else the first broken
 // one, e.g. "max_step 0.3 m > step_max 0.2 m". A forbidden start or goal
