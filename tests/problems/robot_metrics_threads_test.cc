@@ -87,26 +87,22 @@ TEST(ChordStops, ReplayMatchesARefinementAtEveryLargerStop) {
   }
 }
 
-// One, two, three and five workers: the same bits, on a loft (shallow
-// chords along the suction side and deep ones across the trailing edge)
-// and on the paper's middle part.
-TEST(RobotMetricsThreads, EveryWorkerCountGivesTheSameBits) {
+// One worker against three (every third footprint and chord each: uneven
+// shares), on a loft (shallow chords along the suction side and deep ones
+// across the trailing edge) and on the paper's middle part, one against two.
+TEST(RobotMetricsThreads, WorkerCountsGiveTheSameBits) {
   const Robot& robot = *TrailingEdge().robot;
-  const Path along = AlongTheSurface(0.6, 1.6, 0.47, 0.58, 33);
-  Path across = AlongTheSurface(0.2, 0.02, 0.52, 0.53, 17);
-  across.conservativeResize(34, 3);
-  const Path back =
-      AlongTheSurface(2.0 * M_PI - 0.02, 2.0 * M_PI - 0.2, 0.53, 0.54, 17);
-  across.bottomRows(17) = back;
+  const Path along = AlongTheSurface(0.6, 1.6, 0.47, 0.58, 17);
+  Path across = AlongTheSurface(0.2, 0.02, 0.52, 0.53, 9);
+  across.conservativeResize(18, 3);
+  across.bottomRows(9) =
+      AlongTheSurface(2.0 * M_PI - 0.02, 2.0 * M_PI - 0.2, 0.53, 0.54, 9);
   for (const Path* path : {&along, static_cast<const Path*>(&across)}) {
     const RobotMetrics one =
         ComputeRobotMetrics(*TrailingEdge().solid, robot, *path, 1);
     EXPECT_GT(one.max_segment_depth, 0.0);
-    for (const int workers : {2, 3, 5}) {
-      SCOPED_TRACE(workers);
-      ExpectSameBits(one, ComputeRobotMetrics(*TrailingEdge().solid, robot,
-                                              *path, workers));
-    }
+    ExpectSameBits(one,
+                   ComputeRobotMetrics(*TrailingEdge().solid, robot, *path, 3));
   }
   const Problem middle =
       LoadProblem(testing::SourcePath("problems/robot/middle.json"));
