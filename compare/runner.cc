@@ -5,12 +5,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <thread>
+#include <vector>
 
 #include "problems/result_io.h"
 #include "problems/types.h"
@@ -35,8 +39,22 @@ bool ReadJson(const std::string& path, nlohmann::json* j) {
   }
 }
 
+// The children's environment: this one's, and where the user has not set
+// BLADEPATH_THREADS, the cores shared among the jobs (at least one thread
+// each), so that concurrent solves do not time each other's metrics.
+std::vector<std::string> ChildEnvironment(int jobs) {
+  std::vector<std::string> env;
+  for (char** e = environ; *e != nullptr; ++e) env.emplace_back(*e);
+  if (jobs > 1 && std::getenv("BLADEPATH_THREADS") == nullptr) {
+    const int cores = static_cast<int>(std::thread::hardware_concurrency());
+    env.push_back("BLADEPATH_THREADS=" +
+                  std::to_string(std::max(1, cores / jobs)));
+  }
+  return env;
+}
+
 pid_t Spawn(const RunnerOptions& options, const PlannedRun& run,
-            const std::string& log) {
+            const std::string& log, std::vector<std::string>* env) {
   std::vector<std::string> args = {options.bladepath_exe,
                                    "solve",
                                    run.problem_file,
@@ -55,10 +73,12 @@ pid_t Spawn(const RunnerOptions& options, const PlannedRun& run,
       dup2(fd, 1);
       dup2(fd, 2);
     }
-    std::vector<char*> argv;
+    std::vector<char*> argv, envp;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    execv(argv[0], argv.data());
+    for (std::string& e : *env) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    execve(argv[0], argv.data(), envp.data());
     _exit(127);
   }
   if (pid < 0) throw std::runtime_error("fork failed");
@@ -139,6 +159,7 @@ std::vector<RunRecord> ExecuteRuns(const Suite& suite,
       continue;
     todo.push_back(run);
   }
+  std::vector<std::string> env = ChildEnvironment(options.jobs);
   Progress progress(static_cast<int>(todo.size()));
   std::map<pid_t, const PlannedRun*> running;
   size_t next = 0;
@@ -150,7 +171,8 @@ std::vector<RunRecord> ExecuteRuns(const Suite& suite,
       const PlannedRun* run = todo[next++];
       std::remove(RunFile(options.out_dir, *run).c_str());
       running[Spawn(options, *run,
-                    options.out_dir + "/logs/" + run->key + ".log")] = run;
+                    options.out_dir + "/logs/" + run->key + ".log", &env)] =
+          run;
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
