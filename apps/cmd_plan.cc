@@ -1,5 +1,4 @@
 // plan: a result's footprints as a footstep plan for a robot controller.
-#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -23,25 +22,21 @@ std::string PlanCsv(const Problem& problem, const Path& path) {
   const int rows = static_cast<int>(path.rows());
   // The foot margins cost most; each worker writes every K-th row.
   std::vector<std::string> lines(rows);
-  RunWorkers(std::max(1, std::min(WorkerThreads(), rows / 8)),
-             [&](int w, int workers) {
-               char buf[512];
-               for (int i = w; i < rows; i += workers) {
-                 const Vec3 p = path.row(i).transpose();
-                 const Vec3 n = OutwardNormal(*problem.solid, p);
-                 const double step =
-                     i == 0 ? 0.0 : (path.row(i) - path.row(i - 1)).norm();
-                 const double margin =
-                     robot.foot_tolerance -
-                     FootDeviation(*problem.solid, p, robot.foot_radius);
-                 std::snprintf(
-                     buf, sizeof buf,
-                     "%d,%c,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                     i, i % 2 == 0 ? 'A' : 'B', p.x(), p.y(), p.z(), n.x(),
-                     n.y(), n.z(), step, margin);
-                 lines[i] = buf;
-               }
-             });
+  RunWorkers(WorkersFor(rows), [&](int w, int workers) {
+    char buf[512];
+    for (int i = w; i < rows; i += workers) {
+      const Vec3 p = path.row(i).transpose();
+      const Vec3 n = OutwardNormal(*problem.solid, p);
+      const double step = i == 0 ? 0.0 : (path.row(i) - path.row(i - 1)).norm();
+      const double margin = robot.foot_tolerance -
+                            FootDeviation(*problem.solid, p, robot.foot_radius);
+      std::snprintf(buf, sizeof buf,
+                    "%d,%c,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                    i, i % 2 == 0 ? 'A' : 'B', p.x(), p.y(), p.z(), n.x(),
+                    n.y(), n.z(), step, margin);
+      lines[i] = buf;
+    }
+  });
   std::string text =
       "step,foot,x,y,z,normal_x,normal_y,normal_z,step_length,foot_margin\n";
   for (const std::string& line : lines) text += line;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <exception>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -10,6 +11,14 @@ namespace bladepath {
 // robot metrics): BLADEPATH_THREADS if set (a positive integer; anything
 // else throws InputError naming it), else the machine's cores, at most 8.
 int WorkerThreads();
+
+// Workers for `items` independent pieces: WorkerThreads(), but at least 8
+// items each (a thread costs about what a few footprints do), and one.
+inline int WorkersFor(int items) {
+  const int by_items = items / 8;
+  const int threads = WorkerThreads();
+  return by_items < 1 ? 1 : (by_items < threads ? by_items : threads);
+}
 
 // Runs work(w, workers) for w in [0, workers), on that many threads (the
 // caller's is worker 0), and rethrows the first exception of the lowest
@@ -30,7 +39,15 @@ void RunWorkers(int workers, const Work& work) {
   };
   std::vector<std::thread> threads;
   threads.reserve(workers - 1);
-  for (int w = 1; w < workers; ++w) threads.emplace_back(run, w);
+  for (int w = 1; w < workers; ++w) {
+    // Where no thread can be started the share is run here: every worker's
+    // share is independent of the others.
+    try {
+      threads.emplace_back(run, w);
+    } catch (const std::system_error&) {
+      run(w);
+    }
+  }
   run(0);
   for (std::thread& t : threads) t.join();
   for (const std::exception_ptr& e : errors) {

@@ -236,7 +236,7 @@ ChordDepth Refine(const Vec3& a, const Vec3& b,
       prev = next;
     }
   }
-  // The depth returned were the refinement to stop here.
+  // The depth Refine returns if it stops here.
   const auto depth_now = [&]() {
     const double top =
         std::max(settled, queue.empty() ? 0.0 : queue.top().bound.value);

@@ -238,7 +238,7 @@ RobotMetrics ComputeRobotMetrics(const Solid& solid, const Robot& robot,
   const bool quadric = AllQuadricFaces(solid);
   std::vector<double> deviation(rows), depth(rows - 1);
   std::vector<ChordStops> stops(quadric ? 0 : rows - 1);
-  if (workers <= 0) workers = std::max(1, std::min(WorkerThreads(), rows / 8));
+  if (workers <= 0) workers = WorkersFor(rows);
   RunWorkers(workers, [&](int w, int n) {
     for (int i = w; i < rows; i += n) {
       deviation[i] = FootDeviation(solid, point(i), robot.foot_radius);
