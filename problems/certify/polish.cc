@@ -1,10 +1,9 @@
 #include "problems/certify/polish.h"
 
-#include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 #include <cmath>
 #include <vector>
 
+#include "problems/certify/banded_lu.h"
 #include "problems/certify/branch_bound.h"
 #include "problems/metrics.h"
 #include "problems/solid.h"
@@ -62,65 +61,54 @@ bool PolishPath(const Problem& problem, const Path& path, double energy,
   std::vector<int> released(m, 0);
   std::vector<double> nu(m, 0.0);
   std::vector<int> active(m, -1);
-  // The KKT matrix's pattern depends on the active faces only (every entry
-  // is stored, zero or not): its ordering is reused while they stay, the
-  // same factor as a fresh one.
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-  std::vector<int> analysed;
   for (int step = 0; step < kMaxSteps; ++step) {
     active = ActiveFaces(problem, x, released, active);
-    std::vector<int> row(m, -1);
-    int k = 0;
-    for (int i = 0; i < m; ++i) {
-      if (active[i] >= 0) row[i] = 3 * m + k++;
-    }
+    // Unknowns in waypoint order, dx_i then nu_i where a face holds x_i: the
+    // KKT matrix is then banded, within 4 of its diagonal (a block of 3 or 4
+    // and the -2 I to the next waypoint's dx).
+    std::vector<int> at(m + 1, 0);
+    for (int i = 0; i < m; ++i) at[i + 1] = at[i] + (active[i] >= 0 ? 4 : 3);
+    const int n = at[m];
     // KKT of min E + sum nu_i F_i(x_i): [H J^T; J 0] [dx; nu] = [-grad E;
     // -F], H = 2 (L (x) I) + sum 2 nu_i A_i with the last step's nu.
-    std::vector<Eigen::Triplet<double>> t;
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(3 * m + k);
+    BandedLu kkt(n, 4, 4);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
     for (int i = 0; i < m; ++i) {
       const Vec3 p = x.row(i + 1).transpose();
       const Vec3 grad_e =
           2.0 * (2.0 * p - x.row(i).transpose() - x.row(i + 2).transpose());
       Mat3 h = 4.0 * Mat3::Identity();
+      const int a = at[i];
       if (active[i] >= 0) {
         const Face& face = solid.face(active[i]);
         h += nu[i] * face.Hessian(p);
         const Vec3 g = face.Gradient(p);
         for (int j = 0; j < 3; ++j) {
-          t.emplace_back(3 * i + j, row[i], g[j]);
-          t.emplace_back(row[i], 3 * i + j, g[j]);
+          kkt.Add(a + j, a + 3, g[j]);
+          kkt.Add(a + 3, a + j, g[j]);
         }
-        rhs[row[i]] = -face.Value(p);
+        rhs[a + 3] = -face.Value(p);
       }
       for (int j = 0; j < 3; ++j) {
-        rhs[3 * i + j] = -grad_e[j];
-        for (int l = 0; l < 3; ++l)
-          t.emplace_back(3 * i + j, 3 * i + l, h(j, l));
+        rhs[a + j] = -grad_e[j];
+        for (int l = 0; l < 3; ++l) kkt.Add(a + j, a + l, h(j, l));
         if (i + 1 < m) {
-          t.emplace_back(3 * i + j, 3 * (i + 1) + j, -2.0);
-          t.emplace_back(3 * (i + 1) + j, 3 * i + j, -2.0);
+          kkt.Add(a + j, at[i + 1] + j, -2.0);
+          kkt.Add(at[i + 1] + j, a + j, -2.0);
         }
       }
     }
-    Eigen::SparseMatrix<double> kkt(3 * m + k, 3 * m + k);
-    kkt.setFromTriplets(t.begin(), t.end());
-    if (active != analysed) {
-      lu.analyzePattern(kkt);
-      analysed = active;
-    }
-    lu.factorize(kkt);
-    if (lu.info() != Eigen::Success) break;
-    const Eigen::VectorXd sol = lu.solve(rhs);
-    if (lu.info() != Eigen::Success || !sol.allFinite()) break;
+    if (!kkt.Factor()) break;
+    const Eigen::VectorXd sol = kkt.Solve(rhs);
+    if (!sol.allFinite()) break;
     Path next = x;
     bool moved = false;
     for (int i = 0; i < m; ++i) {
-      Vec3 dx = sol.segment<3>(3 * i);
+      Vec3 dx = sol.segment<3>(at[i]);
       if (dx.norm() > cap) dx *= cap / dx.norm();
       moved = moved || dx.norm() > 0.0;
       next.row(i + 1) += dx.transpose();
-      nu[i] = active[i] >= 0 ? sol[row[i]] : 0.0;
+      nu[i] = active[i] >= 0 ? sol[at[i] + 3] : 0.0;
       // A step along the linearised face ends off a curved face: back
       // onto it, so that the waypoint stays held there.
       Vec3 on;
