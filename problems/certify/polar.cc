@@ -52,11 +52,16 @@ double InnerMinBelow(double c, double nu) {
   return std::min(BelowRounded(t1 - t2), at_end);
 }
 
-// The dual in the angle sum theta at nu, as computed.
+// The dual in the angle sum theta at nu, as computed. A run of equal c
+// (PolarBound's steps along the cylinder, one term each) takes one inner
+// minimum: the same terms, summed in the same order.
 double Dual(const AngularSteps& s, double nu, double theta) {
   double d = nu * theta;
-  for (size_t g = 0; g < s.c.size(); ++g)
-    d += s.count[g] * InnerMin(s.c[g], nu);
+  double c = std::numeric_limits<double>::quiet_NaN(), inner = 0.0;
+  for (size_t g = 0; g < s.c.size(); ++g) {
+    if (!(s.c[g] == c)) inner = InnerMin(c = s.c[g], nu);
+    d += s.count[g] * inner;
+  }
   return d;
 }
 
@@ -67,8 +72,9 @@ double DualBelow(const AngularSteps& s, double nu, double theta) {
   double sum = 0.0;
   double abs_sum = 0.0;
   double steps = 0.0;
+  double c = std::numeric_limits<double>::quiet_NaN(), h = 0.0;
   for (size_t g = 0; g < s.c.size(); ++g) {
-    const double h = InnerMinBelow(s.c[g], nu);
+    if (!(s.c[g] == c)) h = InnerMinBelow(c = s.c[g], nu);
     sum += s.count[g] * h;
     abs_sum += s.count[g] * std::abs(h);
     steps += s.count[g];
