@@ -17,7 +17,6 @@ class BandedLu {
   // An n x n matrix, zero but where -lower <= column - row <= upper.
   BandedLu(int n, int lower, int upper);
 
-  int size() const { return n_; }
   // a(r, c) += v. Throws std::out_of_range off the band (or the matrix).
   void Add(int r, int c, double v);
   // Factors in place. False if a pivot column is zero or not finite.
