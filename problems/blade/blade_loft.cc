@@ -204,9 +204,8 @@ BladeLoftFace::InPlane BladeLoftFace::NearestInPlane(
 }
 
 BladeLoftFace::PlaneJet BladeLoftFace::ComputeInPlane(
-    const Vec2& q, const BladeSurface::Frame& frame) const {
+    const Vec2& q, const BladeSurface::Frame& frame, const InPlane& hit) const {
   const BladeSurface& S = *surface_;
-  const InPlane hit = NearestInPlane(q, frame);
   const double o = S.orientation();
   // F, dF/dq, dF/ds and the (q, s) Hessian.
   double f = 0.0, f_s = 0.0, f_ss = 0.0;
@@ -293,8 +292,11 @@ BladeLoftFace::Jet BladeLoftFace::Compute(const Vec3& p) const {
   const Sample1d z = S.Z(s);
   const double s1 = 1.0 / z.d1, s2 = -z.d2 / (z.d1 * z.d1 * z.d1);
   const BladeSurface::Frame frame = S.SpanFrame(s);
-  const PlaneJet d = ComputeInPlane(Vec2(p.x(), p.y()), frame);
+  const Vec2 q(p.x(), p.y());
   Jet jet;
+  jet.span = s;
+  jet.hit = NearestInPlane(q, frame);
+  const PlaneJet d = ComputeInPlane(q, frame, jet.hit);
   jet.f = d.f;
   jet.g << d.f_q, d.f_s * s1;
   jet.h.topLeftCorner<2, 2>() = 0.5 * (d.f_qq + d.f_qq.transpose());
@@ -334,14 +336,16 @@ BladeLoftFace::Jet BladeLoftFace::ComputeTilted(const Vec3& p) const {
               b * sp * sp.transpose() + a * spp;
   }
   jac.row(2) = sp.transpose();
-  const PlaneJet d = ComputeInPlane(u, frame);
+  Jet jet;
+  jet.span = s;
+  jet.hit = NearestInPlane(u, frame);
+  const PlaneJet d = ComputeInPlane(u, frame, jet.hit);
   Mat3 hd;
   hd.topLeftCorner<2, 2>() = 0.5 * (d.f_qq + d.f_qq.transpose());
   hd.block<2, 1>(0, 2) = d.f_qs;
   hd.block<1, 2>(2, 0) = d.f_qs.transpose();
   hd(2, 2) = d.f_ss;
   const Vec3 gd(d.f_q.x(), d.f_q.y(), d.f_s);
-  Jet jet;
   jet.f = d.f;
   jet.g = jac.transpose() * gd;
   const Mat3 h = jac.transpose() * hd * jac + d.f_q.x() * u_pp[0] +
@@ -350,20 +354,25 @@ BladeLoftFace::Jet BladeLoftFace::ComputeTilted(const Vec3& p) const {
   return jet;
 }
 
-const BladeLoftFace::Jet& BladeLoftFace::Evaluate(const Vec3& p) const {
-  // Solvers ask for F at every waypoint, then for the gradients and Hessians
-  // at the same points: keep the jets of many recent points in a
-  // direct-mapped table (per thread, so concurrent solves stay independent),
-  // keyed by the face and the point's bits.
-  struct Entry {
-    unsigned long long face = 0;  // no face has id 0
-    Vec3 p = Vec3::Zero();
-    Jet jet;
-  };
+namespace {
+
+// Solvers ask for F at every waypoint, then for the gradients and Hessians
+// at the same points: keep the jets of many recent points in a direct-mapped
+// table (per thread, so concurrent solves stay independent), keyed by the
+// face and the point's bits.
+template <typename Jet>
+struct JetEntry {
+  unsigned long long face = 0;  // no face has id 0
+  Vec3 p = Vec3::Zero();
+  Jet jet;
+};
+
+template <typename Jet>
+JetEntry<Jet>& JetSlot(unsigned long long id, const Vec3& p) {
   constexpr int kBits = 12;
-  thread_local std::vector<Entry> table;
+  thread_local std::vector<JetEntry<Jet>> table;
   if (table.empty()) table.resize(std::size_t{1} << kBits);
-  std::uint64_t h = id_ * 0x9e3779b97f4a7c15ULL;
+  std::uint64_t h = id * 0x9e3779b97f4a7c15ULL;
   for (int i = 0; i < 3; ++i) {
     const double c = p[i] + 0.0;  // -0 and +0 compare equal: one slot
     std::uint64_t bits;
@@ -371,13 +380,24 @@ const BladeLoftFace::Jet& BladeLoftFace::Evaluate(const Vec3& p) const {
     h = (h ^ bits) * 0xff51afd7ed558ccdULL;
     h ^= h >> 33;
   }
-  Entry& e = table[h >> (64 - kBits)];
+  return table[h >> (64 - kBits)];
+}
+
+}  // namespace
+
+const BladeLoftFace::Jet& BladeLoftFace::Evaluate(const Vec3& p) const {
+  JetEntry<Jet>& e = JetSlot<Jet>(id_, p);
   if (e.face != id_ || e.p != p) {
     e.jet = Compute(p);
     e.face = id_;
     e.p = p;
   }
   return e.jet;
+}
+
+const BladeLoftFace::Jet* BladeLoftFace::Cached(const Vec3& p) const {
+  const JetEntry<Jet>& e = JetSlot<Jet>(id_, p);
+  return e.face == id_ && e.p == p ? &e.jet : nullptr;
 }
 
 double BladeLoftFace::Value(const Vec3& p) const { return Evaluate(p).f; }

@@ -62,8 +62,14 @@ class BladeLoftFace final : public Face {
     double f = 0.0;
     Vec3 g = Vec3::Zero();
     Mat3 h = Mat3::Zero();
+    // The section span of p and p's in-plane nearest point there, which
+    // Starts would compute again for the same p.
+    double span = 0.0;
+    InPlane hit;
   };
   const Jet& Evaluate(const Vec3& p) const;
+  // The jet Evaluate keeps for p in this thread, if it still does.
+  const Jet* Cached(const Vec3& p) const;
   Jet Compute(const Vec3& p) const;
   Jet ComputeTilted(const Vec3& p) const;
   // The in-plane signed distance d(q, s) and its (q, s) derivatives.
@@ -74,7 +80,8 @@ class BladeLoftFace final : public Face {
     Eigen::Matrix2d f_qq = Eigen::Matrix2d::Zero();
   };
   PlaneJet ComputeInPlane(const Eigen::Vector2d& q,
-                          const BladeSurface::Frame& frame) const;
+                          const BladeSurface::Frame& frame,
+                          const InPlane& hit) const;
 
   struct Candidate {
     bool strip = false;  // the trailing-edge strip (a = tau) or side (a = phi)

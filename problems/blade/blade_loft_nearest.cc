@@ -136,10 +136,20 @@ std::vector<BladeLoftFace::Candidate> BladeLoftFace::Starts(
   std::vector<Candidate> starts;
   double best = kInf;
   // The in-plane nearest point of the section through p (clamped to the
-  // surface's span) is on the surface, so it bounds the distance.
-  const double sp = std::clamp(S.SectionSpan(p), S.s_min(), S.s_max());
-  const BladeSurface::Frame frame = S.SpanFrame(sp);
-  const InPlane hit = NearestInPlane(S.InPlane(frame, p), frame);
+  // surface's span) is on the surface, so it bounds the distance. Where F
+  // was just evaluated at p within the span (a point tested for inside
+  // before its nearest point is sought), its jet holds both.
+  double sp;
+  InPlane hit;
+  const Jet* jet = Cached(p);
+  if (jet != nullptr && jet->span >= S.s_min() && jet->span <= S.s_max()) {
+    sp = jet->span;
+    hit = jet->hit;
+  } else {
+    sp = std::clamp(S.SectionSpan(p), S.s_min(), S.s_max());
+    const BladeSurface::Frame frame = S.SpanFrame(sp);
+    hit = NearestInPlane(S.InPlane(frame, p), frame);
+  }
   const bool strip = hit.kind == Kind::kSegment;
   Candidate c{strip, hit.t, sp, 0.0};
   if (hit.kind == Kind::kCornerSuction) c.a = 0.0;
@@ -149,9 +159,13 @@ std::vector<BladeLoftFace::Candidate> BladeLoftFace::Starts(
   const bool corner =
       hit.kind == Kind::kCornerSuction || hit.kind == Kind::kCornerPressure;
   // The trailing-edge strip next to a corner, unless the edge is sharp.
-  if (corner && (S.Eval(0.0, frame).p - S.Eval(kTwoPi, frame).p).norm() >
-                    1e-12 * S.max_chord()) {
-    starts.push_back({true, hit.kind == Kind::kCornerSuction ? 1.0 : 0.0, sp});
+  if (corner) {
+    const BladeSurface::Frame frame = S.SpanFrame(sp);
+    if ((S.Eval(0.0, frame).p - S.Eval(kTwoPi, frame).p).norm() >
+        1e-12 * S.max_chord()) {
+      starts.push_back(
+          {true, hit.kind == Kind::kCornerSuction ? 1.0 : 0.0, sp});
+    }
   }
   // Coarse grid: only stations within the bound in z can be nearer.
   const int J = BladeSurface::kStations;

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "problems/blade/blade_interp.h"
@@ -223,6 +224,56 @@ TEST(BladeTilt, WindIo1SectionsStayInPlanesOfConstantZ) {
   EXPECT_EQ(solid->face(2).Gradient(Vec3::Zero()), Vec3(0, 0, -1));
   EXPECT_EQ(solid->face(1).Value(Vec3::Zero()), -S.Z(0.2).v);
   EXPECT_EQ(solid->face(2).Value(Vec3::Zero()), S.Z(0.8).v);
+}
+
+// The nearest point search reuses the section span and in-plane nearest
+// point of a jet kept for the same point (F evaluated there first, as an
+// inside test does): the same bits as the search that computes them, on a
+// tilted and an untilted loft, near the trailing edge and the nose, on both
+// sides, inside and outside, and far past the tip.
+TEST(BladeTilt, NearestPointIsTheSameWithTheJetOfItsPointKept) {
+  const BladeOuterShape iea34 =
+      ReadWindioBlade(std::string(BLADEPATH_SOURCE_DIR) +
+                      "/problems/blades/windio/IEA-3.4-130-RWT.windIO1.yaml");
+  for (const BladeOuterShape& b : {TiltedNacaBlade(), iea34}) {
+    const auto solid = MakeBladeSolid(b, 0.1, 0.9, "solid");
+    const Face& face = solid->face(0);
+    std::vector<Vec3> points;
+    for (double s : {0.1, 0.5, 0.9}) {
+      for (const char* side : {"suction", "pressure"}) {
+        for (double x_c : {0.0, 0.01, 0.5, 1.0}) {
+          const nlohmann::json c = {{"s", s}, {"side", side}, {"x_c", x_c}};
+          const Vec3 p = BladeSurfacePoint(*solid, c, "goal");
+          const double h = 0.01 * solid->bounding_box().Diagonal();
+          for (const Vec3& d : {Vec3(h, 0, 0), Vec3(-h, 0, 0), Vec3(0, h, 0),
+                                Vec3(0, -h, 0), Vec3(0, 0, 3 * h)}) {
+            points.push_back(p + d);
+          }
+        }
+      }
+    }
+    points.push_back(solid->bounding_box().max +
+                     Vec3(0, 0, solid->bounding_box().Diagonal()));
+    int inside = 0;
+    for (const Vec3& p : points) inside += face.Value(p) > 0.0;
+    EXPECT_GT(inside, 10);
+    // Each thread starts with no jets kept.
+    std::vector<Vec3> fresh(points.size()), kept(points.size());
+    std::thread([&] {
+      for (size_t k = 0; k < points.size(); ++k) {
+        ASSERT_TRUE(face.NearestSurfacePoint(points[k], &fresh[k]));
+      }
+    }).join();
+    std::thread([&] {
+      for (size_t k = 0; k < points.size(); ++k) {
+        face.Value(points[k]);
+        ASSERT_TRUE(face.NearestSurfacePoint(points[k], &kept[k]));
+      }
+    }).join();
+    for (size_t k = 0; k < points.size(); ++k) {
+      EXPECT_EQ(fresh[k], kept[k]) << k;
+    }
+  }
 }
 
 }  // namespace
