@@ -79,6 +79,7 @@ class BladeLoftFace final : public Face {
                     f_qs = Eigen::Vector2d::Zero();
     Eigen::Matrix2d f_qq = Eigen::Matrix2d::Zero();
   };
+  // `hit` is NearestInPlane(q, frame).
   PlaneJet ComputeInPlane(const Eigen::Vector2d& q,
                           const BladeSurface::Frame& frame,
                           const InPlane& hit) const;
