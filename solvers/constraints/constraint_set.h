@@ -45,6 +45,10 @@ class ConstraintSet {
   // only RowEval::value is filled.
   virtual RowEval Evaluate(int row, const Vec3* points,
                            bool derivatives) const = 0;
+  // False where Evaluate always leaves RowEval::hessian zero (a Gauss-Newton
+  // row): Ipopt's Hessian then skips the set instead of evaluating every
+  // row with derivatives to add zeros.
+  virtual bool has_hessian() const { return true; }
   // The discrete choices the rows were built with (clearance: a face per
   // row); a set rebuilt at another path with other choices is another NLP,
   // so a solver's outer loop is not done while they change.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "problems/face.h"
 #include "problems/problem.h"
@@ -46,6 +47,7 @@ FootSet::FootSet(const Solid& solid, const Eigen::Ref<const Path>& path,
       rows_.push_back(i);
     }
   }
+  last_.assign(rows_.size(), LastExact{});
   if (screened_) {
     cache_.assign(rows_.size(),
                   {Vec3::Zero(), std::nan(""), Vec3::Zero(), std::nan("")});
@@ -137,8 +139,15 @@ RowEval FootSet::Evaluate(int row, const Vec3* points, bool derivatives) const {
       return e;
     }
   }
-  FootSample at;
-  e.value = FootDeviation(*solid_, points[0], foot_radius_, &at, kSetSampling);
+  LastExact& last = last_[row];
+  // Bitwise: -0 and +0 are equal as numbers but need not give equal bits.
+  if (std::memcmp(last.at.data(), points[0].data(), sizeof(Vec3)) != 0) {
+    last.value = FootDeviation(*solid_, points[0], foot_radius_, &last.sample,
+                               kSetSampling);
+    last.at = points[0];
+  }
+  const FootSample at = last.sample;
+  e.value = last.value;
   if (screened_) {
     ScreenCache& c = cache_[row];
     c.exact_at = points[0];

@@ -1,7 +1,9 @@
 #pragma once
 
+#include <cmath>
 #include <vector>
 
+#include "problems/robot_metrics.h"
 #include "problems/solid.h"
 #include "solvers/constraints/constraint_set.h"
 
@@ -70,6 +72,7 @@ class FootSet final : public ConstraintSet {
   double upper(int /*row*/) const override { return foot_tolerance_; }
   RowEval Evaluate(int row, const Vec3* points,
                    bool derivatives) const override;
+  bool has_hessian() const override { return false; }
   // Per waypoint 0..N-1: 1 where a row holds it, else -1.
   std::vector<int> choices() const override;
   // The first-order estimate of FootDeviation at p, or kInfinity (above).
@@ -97,7 +100,16 @@ class FootSet final : public ConstraintSet {
     double exact;
   };
   mutable std::vector<ScreenCache> cache_;  // per row, when screened_
-  std::vector<int> rows_;                   // the waypoints that have a row
+  // Per row, the last exact FootDeviation and where it was taken: Ipopt
+  // asks for a row's Jacobian at the point whose value it just took, and
+  // Ceres for the residual's Jacobian where it just took the cost.
+  struct LastExact {
+    Vec3 at = Vec3::Constant(std::nan(""));
+    double value = 0.0;
+    FootSample sample;
+  };
+  mutable std::vector<LastExact> last_;
+  std::vector<int> rows_;  // the waypoints that have a row
 };
 
 }  // namespace bladepath::constraints

@@ -143,6 +143,7 @@ void PathNlp::AddSetHessian(const constraints::ConstraintSet& set,
                             const double* x, const double* lambda,
                             std::vector<Mat3>* diag,
                             std::vector<Mat3>* sub) const {
+  if (!set.has_hessian()) return;
   for (int r = 0; r < set.num_rows(); ++r) {
     if (lambda[r] == 0.0) continue;
     const constraints::RowEval e = EvaluateSetRow(set, r, x, true);

@@ -133,6 +133,43 @@ TEST(FootSet, ValueIsTheMetricsAndGradientMatchesDifferences) {
             3);
 }
 
+// A row's Jacobian where its value was just taken (Ipopt's eval_g, then
+// eval_jac_g at the same x) reuses that FootDeviation: the bits a fresh set
+// gives, and another point in between is not mistaken for it. The Hessian
+// stays zero, as has_hessian() tells Ipopt, which then skips the set.
+TEST(FootSet, ARowAtItsLastPointGivesAFreshSetsBitsAndNoHessian) {
+  const Problem p = Cone(5, 1.0);
+  Path path(5, 3);
+  for (int i = 0; i < 5; ++i) {
+    path.row(i) = OnCone(0.4 + 0.2 * i, -1.0 + 0.5 * i).transpose();
+  }
+  const std::vector<int> all_rows = {-1, 1, 1, 1, -1};
+  const constraints::FootSet set(*p.solid, path, kFootRadius, kFootTolerance,
+                                 true, &all_rows);
+  EXPECT_FALSE(set.has_hessian());
+  for (int row = 0; row < 3; ++row) {
+    const Vec3 p0 = path.row(row + 1).transpose() + Vec3(1e-5, -2e-5, 1e-5);
+    const Vec3 p1 = path.row(row + 1).transpose() + Vec3(0.0, 0.01, 0.02);
+    const constraints::FootSet fresh(*p.solid, path, kFootRadius,
+                                     kFootTolerance, true, &all_rows);
+    const constraints::RowEval want = fresh.Evaluate(row, &p0, true);
+    const constraints::FootSet fresh1(*p.solid, path, kFootRadius,
+                                      kFootTolerance, true, &all_rows);
+    const constraints::RowEval want1 = fresh1.Evaluate(row, &p1, true);
+    ASSERT_NE(want.value, want1.value) << row;
+    EXPECT_EQ(set.Evaluate(row, &p0, false).value, want.value) << row;
+    const constraints::RowEval again = set.Evaluate(row, &p0, true);
+    EXPECT_EQ(again.value, want.value) << row;
+    EXPECT_EQ(again.gradient, want.gradient) << row;
+    EXPECT_TRUE(again.hessian.isZero()) << row;
+    const constraints::RowEval other = set.Evaluate(row, &p1, true);
+    EXPECT_EQ(other.value, want1.value) << row;
+    EXPECT_EQ(other.gradient, want1.gradient) << row;
+    EXPECT_TRUE(other.hessian.isZero()) << row;
+    EXPECT_EQ(set.Evaluate(row, &p0, true).gradient, want.gradient) << row;
+  }
+}
+
 TEST(FootSet, ConeFootprintsKeepToTheWideEnd) {
   const Problem p = Cone(17, 0.3);
   for (const char* solver : {"ipopt", "ceres"}) {
