@@ -75,12 +75,18 @@ Problem Cone(int n, double step_max) {
   return ParseProblem(j);
 }
 
-TEST(FootSet, ValueIsTheMetricsAndGradientMatchesDifferences) {
-  const Problem p = Cone(5, 1.0);
+// Five footprints on the cone, climbing from z = 0.4 to 1.2 as they turn.
+Path ClimbingPath() {
   Path path(5, 3);
   for (int i = 0; i < 5; ++i) {
     path.row(i) = OnCone(0.4 + 0.2 * i, -1.0 + 0.5 * i).transpose();
   }
+  return path;
+}
+
+TEST(FootSet, ValueIsTheMetricsAndGradientMatchesDifferences) {
+  const Problem p = Cone(5, 1.0);
+  const Path path = ClimbingPath();
   // Ipopt's form (pruned, every row kept): exact values and gradients.
   const std::vector<int> all_rows = {-1, 1, 1, 1, -1};
   const constraints::FootSet set(*p.solid, path, kFootRadius, kFootTolerance,
@@ -139,10 +145,7 @@ TEST(FootSet, ValueIsTheMetricsAndGradientMatchesDifferences) {
 // stays zero, as has_hessian() tells Ipopt, which then skips the set.
 TEST(FootSet, ARowAtItsLastPointGivesAFreshSetsBitsAndNoHessian) {
   const Problem p = Cone(5, 1.0);
-  Path path(5, 3);
-  for (int i = 0; i < 5; ++i) {
-    path.row(i) = OnCone(0.4 + 0.2 * i, -1.0 + 0.5 * i).transpose();
-  }
+  const Path path = ClimbingPath();
   const std::vector<int> all_rows = {-1, 1, 1, 1, -1};
   const constraints::FootSet set(*p.solid, path, kFootRadius, kFootTolerance,
                                  true, &all_rows);
