@@ -49,8 +49,7 @@ FootSet::FootSet(const Solid& solid, const Eigen::Ref<const Path>& path,
   }
   last_.assign(rows_.size(), LastExact{});
   if (screened_) {
-    cache_.assign(rows_.size(),
-                  {Vec3::Zero(), std::nan(""), Vec3::Zero(), std::nan("")});
+    cache_.assign(rows_.size(), {Vec3::Zero(), std::nan(""), std::nan("")});
   }
 }
 
@@ -119,7 +118,7 @@ RowEval FootSet::Evaluate(int row, const Vec3* points, bool derivatives) const {
     if (!(std::isfinite(c.value) &&
           (points[0] - c.at).norm() < kScreenReuse * foot_radius_)) {
       Vec3 p0;
-      c = {points[0], ShapeScreen(points[0], &p0), Vec3::Zero(), std::nan("")};
+      c = {points[0], ShapeScreen(points[0], &p0), std::nan("")};
       screen = c.value + (offsets_ ? (points[0] - p0).norm() : 0.0);
     } else {
       screen = c.value + Offset(points[0]);
@@ -132,7 +131,7 @@ RowEval FootSet::Evaluate(int row, const Vec3* points, bool derivatives) const {
     // less than half its margin (a sample's deviation changes at most as
     // fast as the footprint moves): the residual is zero either way.
     if (std::isfinite(c.exact) &&
-        (points[0] - c.exact_at).norm() <
+        (points[0] - last_[row].at).norm() <
             (offsets_ ? kExactReuseOffsets : kExactReuse) *
                 (foot_tolerance_ - c.exact)) {
       e.value = c.exact;
@@ -146,11 +145,10 @@ RowEval FootSet::Evaluate(int row, const Vec3* points, bool derivatives) const {
                                kSetSampling);
     last.at = points[0];
   }
-  const FootSample at = last.sample;
+  const FootSample& at = last.sample;
   e.value = last.value;
   if (screened_) {
     ScreenCache& c = cache_[row];
-    c.exact_at = points[0];
     c.exact = e.value < foot_tolerance_ ? e.value : std::nan("");
     // Inside the bound a penalty residual is zero, its gradient unused.
     if (e.value <= foot_tolerance_) return e;

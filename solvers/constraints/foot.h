@@ -93,10 +93,9 @@ class FootSet final : public ConstraintSet {
   struct ScreenCache {
     Vec3 at;
     double value;  // ShapeScreen at `at`
-    // The last exact value below foot_tolerance and where it was taken
-    // (NaN: none), reused while the footprint moves less than half the
+    // The last exact value below foot_tolerance (NaN: none), taken at
+    // last_[row].at and reused while the footprint moves less than half the
     // margin foot_tolerance - exact.
-    Vec3 exact_at;
     double exact;
   };
   mutable std::vector<ScreenCache> cache_;  // per row, when screened_
