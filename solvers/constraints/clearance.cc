@@ -5,6 +5,7 @@
 #include <limits>
 #include <utility>
 
+#include "problems/parallel.h"
 #include "problems/robot_depth.h"
 
 namespace bladepath::constraints {
@@ -59,35 +60,38 @@ void ClearanceSet::ChooseFaces(const Eigen::Ref<const Path>& path,
                                std::vector<int>* faces,
                                std::vector<double>* depths) const {
   const Solid& solid = *solid_;
-  const int steps = static_cast<int>(path.rows()) - 1;
-  faces->clear();
-  depths->clear();
-  faces->reserve(samples_ * std::max(steps, 0));
-  depths->reserve(samples_ * std::max(steps, 0));
-  for (int i = 0; i < steps; ++i) {
-    const Vec3 a = path.row(i).transpose();
-    const Vec3 b = path.row(i + 1).transpose();
-    if (exact_) {
-      faces->push_back(1);
-      depths->push_back(QuadricChordDepth(solid, a, b).depth);
-      continue;
-    }
-    for (double t : kClearanceSamples) {
-      const Vec3 q = (1.0 - t) * a + t * b;
-      int best = 0;
-      double best_depth = std::numeric_limits<double>::infinity();
-      for (int m = 0; m < solid.num_faces(); ++m) {
-        const Face& f = solid.face(m);
-        const double depth = f.Value(q) / f.Gradient(q).norm();
-        if (depth < best_depth) {
-          best_depth = depth;
-          best = m;
-        }
+  const int steps = std::max(static_cast<int>(path.rows()) - 1, 0);
+  faces->assign(samples_ * steps, 0);
+  depths->assign(samples_ * steps, 0.0);
+  // Each step's choice is its own (the faces' caches are per thread), so
+  // the workers give the same faces and depths as one thread.
+  RunWorkers(WorkersFor(steps), [&](int w, int n) {
+    for (int i = w; i < steps; i += n) {
+      const Vec3 a = path.row(i).transpose();
+      const Vec3 b = path.row(i + 1).transpose();
+      if (exact_) {
+        (*faces)[i] = 1;
+        (*depths)[i] = QuadricChordDepth(solid, a, b).depth;
+        continue;
       }
-      faces->push_back(best);
-      depths->push_back(best_depth);
+      for (int k = 0; k < samples_; ++k) {
+        const double t = kClearanceSamples[k];
+        const Vec3 q = (1.0 - t) * a + t * b;
+        int best = 0;
+        double best_depth = std::numeric_limits<double>::infinity();
+        for (int m = 0; m < solid.num_faces(); ++m) {
+          const Face& f = solid.face(m);
+          const double depth = f.Value(q) / f.Gradient(q).norm();
+          if (depth < best_depth) {
+            best_depth = depth;
+            best = m;
+          }
+        }
+        (*faces)[samples_ * i + k] = best;
+        (*depths)[samples_ * i + k] = best_depth;
+      }
     }
-  }
+  });
 }
 
 RowEval ClearanceSet::EvaluateExact(const Vec3* points,

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "problems/face.h"
+#include "problems/parallel.h"
 #include "problems/problem.h"
 #include "problems/robot_metrics.h"
 
@@ -40,12 +42,19 @@ FootSet::FootSet(const Solid& solid, const Eigen::Ref<const Path>& path,
       offsets_(offsets) {
   const bool kept =
       keep != nullptr && static_cast<int>(keep->size()) == num_waypoints_;
-  for (int i = 1; i + 1 < num_waypoints_; ++i) {
-    if (!prune || (kept && (*keep)[i] >= 0) ||
-        !(Screen(path.row(i).transpose()) <
-          kFootPruneFraction * foot_tolerance)) {
-      rows_.push_back(i);
+  // Each footprint's screen is its own (the faces' caches are per thread),
+  // so the workers give the same rows as one thread.
+  std::vector<char> row(std::max(num_waypoints_, 0), 0);
+  const int free = std::max(num_waypoints_ - 2, 0);
+  RunWorkers(WorkersFor(free), [&](int w, int n) {
+    for (int i = 1 + w; i + 1 < num_waypoints_; i += n) {
+      row[i] = !prune || (kept && (*keep)[i] >= 0) ||
+               !(Screen(path.row(i).transpose()) <
+                 kFootPruneFraction * foot_tolerance);
     }
+  });
+  for (int i = 1; i + 1 < num_waypoints_; ++i) {
+    if (row[i]) rows_.push_back(i);
   }
   last_.assign(rows_.size(), LastExact{});
   if (screened_) {
