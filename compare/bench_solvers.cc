@@ -278,7 +278,7 @@ void RegisterAll() {
                                  "ipopt", file)
         ->Unit(benchmark::kMillisecond);
   }
-  // The certify targets (docs/certify.md): the middle part and each
+  // The certify targets (docs/certify/speed.md): the middle part and each
   // cambered bench section.
   for (const std::string file :
        {"middle.json", "bench/cambered-s7-0-N30.json",

@@ -1,8 +1,8 @@
 #pragma once
 
 // Containment of an inscribed solid S' in an elliptic cone S, proven for the
-// stored doubles (docs/certify.md, "Inscribed solids"). Shared by the
-// builder (inscribed_cone.h) and the certificate checker (check.h).
+// stored doubles (docs/certify/inscribed.md). Shared by the builder
+// (inscribed_cone.h) and the certificate checker (check.h).
 #include <string>
 #include <vector>
 

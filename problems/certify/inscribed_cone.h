@@ -1,7 +1,7 @@
 #pragma once
 
 // A solid inscribed in a thin elliptic cone whose lower bound is tighter
-// than the cone's own (docs/certify.md, "Inscribed solids"): paths outside
+// than the cone's own (docs/certify/inscribed.md): paths outside
 // the cone, or on its surface, are outside the inscribed solid, so its
 // certified optimum bounds the cone's from below.
 #include <nlohmann/json.hpp>

@@ -23,7 +23,7 @@ constexpr double kPolishRounding = 1e-10;
 // times the most any of the cross-check's 480 cambered segments of seeds
 // 1-12 uses (1749, Ceres), as in the proof search (proof_search.h). A proof
 // that does not close within it ends time_limit with the bound it reached;
-// the path is still the local solver's (docs/certify.md).
+// the path is still the local solver's (docs/certify/strategies.md).
 constexpr long kAutoNewtonSteps = 5000;
 
 // Feasible by the shared metrics, a robot's limits included, as

@@ -19,7 +19,7 @@ std::unique_ptr<Solver> WithGlobalStrategy(std::unique_ptr<Solver> backend);
 // (the paper's middle part) without a robot block. On the cross-check's 320
 // random segments and the bench sections it gives the same energies as the
 // first stage and searches in less time; on cones it can stop at a higher
-// energy and on cylinders it costs more (docs/certify.md).
+// energy and on cylinders it costs more (docs/certify/strategies.md).
 bool GlobalByDefault(const Problem& problem);
 
 }  // namespace bladepath::search

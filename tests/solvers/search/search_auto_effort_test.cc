@@ -18,7 +18,7 @@ using bladepath::testing::LoadPart;
 using bladepath::testing::SolveWith;
 
 // Cross-check seed 10, middle9, on_surface: with warm starts alone its
-// proof stayed at a 2.5 % gap for 175000 nodes (docs/certify.md).
+// proof stayed at a 2.5 % gap for 175000 nodes (docs/certify/not_done.md).
 Problem Seed10Middle9() {
   return ParseProblem(nlohmann::json::parse(R"({
     "name": "middle9-on_surface",
