@@ -1,6 +1,7 @@
 #pragma once
 
 #include <exception>
+#include <functional>
 #include <system_error>
 #include <thread>
 #include <vector>
@@ -54,5 +55,12 @@ void RunWorkers(int workers, const Work& work) {
     if (e) std::rethrow_exception(e);
   }
 }
+
+// RunWorkers on threads kept for the process (WorkerThreads() - 1 of them,
+// started on first use): for work run many times a second, where starting a
+// thread (about 50 us) would cost more than a share. The same contract and
+// the same results; where the pool is busy (another thread's call, or a
+// call from one of its own workers) the shares run one after another here.
+void RunPooled(int workers, const std::function<void(int, int)>& work);
 
 }  // namespace bladepath
