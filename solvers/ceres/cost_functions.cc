@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "solvers/ceres/ceres_internal.h"
 
@@ -47,11 +48,18 @@ bool ConstraintRowCost::EvaluateRows(double const* const* parameters,
                                      double** jacobians) const {
   using Vec = Eigen::Matrix<double, 3 * kSpan, 1>;
   using Mat = Eigen::Matrix<double, 3 * kSpan, 3 * kSpan>;
-  const bool off = robot_ && !state_->robot_rows;
+  const bool off = RobotRowsOff();
   Vec3 points[2];
   for (int u = 0; u < kSpan; ++u) {
     points[u] = Vec3(parameters[u][0], parameters[u][1], parameters[u][2]);
   }
+  // Prepare's rows hold where the points are bitwise those it read.
+  bool prepared = prepared_fresh_;
+  for (int u = 0; u < kSpan && prepared; ++u) {
+    prepared = std::memcmp(points[u].data(), prepared_at_[u].data(),
+                           sizeof(double) * 3) == 0;
+  }
+  prepared_fresh_ = false;
   const double s = state_->sqrt_weight;
   bool finite = true;
   for (int k = 0; k < num_residuals(); ++k) {
@@ -59,7 +67,8 @@ bool ConstraintRowCost::EvaluateRows(double const* const* parameters,
     Vec d = Vec::Zero();
     residuals[k] = 0.0;
     if (!off) {
-      const constraints::RowEval e = set_->Evaluate(row, points, true);
+      const constraints::RowEval e =
+          prepared ? prepared_[k] : set_->Evaluate(row, points, true);
       // An equality row's v = g - bound carries a NaN g to the residual.
       const bool equality = set_->lower(row) == set_->upper(row);
       const double v = equality
@@ -86,6 +95,20 @@ bool ConstraintRowCost::EvaluateRows(double const* const* parameters,
     }
   }
   return finite;
+}
+
+void ConstraintRowCost::Prepare(const Eigen::Ref<const Path>& path) const {
+  prepared_fresh_ = false;
+  if (RobotRowsOff()) return;
+  const int first = first_waypoint();
+  for (int u = 0; u < set_->span(); ++u) {
+    prepared_at_[u] = path.row(first + u).transpose();
+  }
+  prepared_.resize(num_residuals());
+  for (int k = 0; k < num_residuals(); ++k) {
+    prepared_[k] = set_->Evaluate(first_row_ + k, prepared_at_, true);
+  }
+  prepared_fresh_ = true;
 }
 
 double RowDistance(const constraints::ConstraintSet& set, int row,

@@ -52,15 +52,27 @@ class ConstraintRowCost final : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
+  // The first waypoint the rows read.
+  int first_waypoint() const { return set_->first_waypoint(first_row_); }
+  // Evaluates the rows at `path` ahead of Ceres (RowPrepass, on a worker):
+  // the next Evaluate at those same points reads them instead of calling
+  // the set, so each row still sees one call per Ceres evaluation.
+  void Prepare(const Eigen::Ref<const Path>& path) const;
+
  private:
   template <int kSpan>
   bool EvaluateRows(double const* const* parameters, double* residuals,
                     double** jacobians) const;
+  bool RobotRowsOff() const { return robot_ && !state_->robot_rows; }
 
   const constraints::ConstraintSet* set_;
   int first_row_;
   const PenaltyState* state_;
   bool robot_;
+  // Prepare's rows, their points, and whether Evaluate may still read them.
+  mutable std::vector<constraints::RowEval> prepared_;
+  mutable Vec3 prepared_at_[2];
+  mutable bool prepared_fresh_ = false;
 };
 
 // The distance (m) `path` lies outside row `row` of `set`: |v| / |grad g|,

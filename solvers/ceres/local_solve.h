@@ -21,6 +21,7 @@
 #include "problems/solver.h"
 #include "solvers/ceres/ceres_internal.h"
 #include "solvers/ceres/cost_functions.h"
+#include "solvers/ceres/row_prepass.h"
 #include "solvers/constraints/face.h"
 #include "solvers/constraints/robot_sets.h"
 #include "solvers/search/options.h"
@@ -145,7 +146,9 @@ class PathLeastSquares {
  public:
   // Feasibility modes: segments plus a penalty per free waypoint.
   PathLeastSquares(const Problem& problem, Path* path)
-      : problem_(ProblemOptions()) {
+      : prepass_(path),
+        problem_(
+            ProblemOptions(RowPrepass::Pays(problem) ? &prepass_ : nullptr)) {
     AddWaypoints(path);
     const int n = static_cast<int>(path->rows());
     // Every waypoint starts active on its nearest face: the inactive hinge
@@ -168,7 +171,7 @@ class PathLeastSquares {
   // Energy mode: segments plus sqrt(C_i) per free waypoint.
   PathLeastSquares(Path* path, const nn_sa::PenaltyNetwork* network,
                    const nn_sa::Temperatures* temperatures)
-      : problem_(ProblemOptions()) {
+      : prepass_(path), problem_(ProblemOptions(nullptr)) {
     AddWaypoints(path);
     const int n = static_cast<int>(path->rows());
     for (int i = 1; i + 1 < n; ++i) {
@@ -229,8 +232,9 @@ class PathLeastSquares {
   }
 
  private:
-  static ceres::Problem::Options ProblemOptions() {
+  static ceres::Problem::Options ProblemOptions(RowPrepass* prepass) {
     ceres::Problem::Options o;
+    o.evaluation_callback = prepass;
     o.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     // The blocks are built here, distinct and sized correctly, so Ceres's
     // per-block checks, whose cost grows with N, find nothing
@@ -247,8 +251,10 @@ class PathLeastSquares {
       const int first = set.first_waypoint(r);
       int end = r + 1;
       while (end < set.num_rows() && set.first_waypoint(end) == first) ++end;
-      costs_.push_back(std::make_unique<ConstraintRowCost>(&set, r, end - r,
-                                                           &state_, robot));
+      auto cost =
+          std::make_unique<ConstraintRowCost>(&set, r, end - r, &state_, robot);
+      prepass_.Add(cost.get());
+      costs_.push_back(std::move(cost));
       std::vector<double*> blocks;
       for (int u = 0; u < set.span(); ++u) {
         blocks.push_back(Block(path, first + u));
@@ -269,7 +275,9 @@ class PathLeastSquares {
     }
   }
 
-  // Cost functions outlive problem_ (members are destroyed in reverse).
+  // Cost functions and the prepass outlive problem_ (members are destroyed
+  // in reverse).
+  RowPrepass prepass_;
   SegmentCost segment_;
   std::shared_ptr<constraints::FaceSet> face_;  // null in energy mode
   constraints::ConstraintList sets_;

@@ -65,7 +65,7 @@ void ClearanceSet::ChooseFaces(const Eigen::Ref<const Path>& path,
   depths->assign(samples_ * steps, 0.0);
   // Each step's choice is its own (the faces' caches are per thread), so
   // the workers give the same faces and depths as one thread.
-  RunWorkers(WorkersFor(steps), [&](int w, int n) {
+  RunPooled(WorkersFor(steps), [&](int w, int n) {
     for (int i = w; i < steps; i += n) {
       const Vec3 a = path.row(i).transpose();
       const Vec3 b = path.row(i + 1).transpose();

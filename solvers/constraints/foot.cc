@@ -46,7 +46,7 @@ FootSet::FootSet(const Solid& solid, const Eigen::Ref<const Path>& path,
   // so the workers give the same rows as one thread.
   std::vector<char> row(std::max(num_waypoints_, 0), 0);
   const int free = std::max(num_waypoints_ - 2, 0);
-  RunWorkers(WorkersFor(free), [&](int w, int n) {
+  RunPooled(WorkersFor(free), [&](int w, int n) {
     for (int i = 1 + w; i + 1 < num_waypoints_; i += n) {
       row[i] = !prune || (kept && (*keep)[i] >= 0) ||
                !(Screen(path.row(i).transpose()) <

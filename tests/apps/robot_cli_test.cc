@@ -272,5 +272,54 @@ TEST(RobotCli, SolveWritesTheProblemFileThePlanReads) {
   EXPECT_EQ(ReadCsv(Temp("solved.csv")).size(), 6u);
 }
 
+// Everything but timing, for comparing two runs' results.
+nlohmann::json WithoutTiming(const nlohmann::json& j) {
+  if (j.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (const auto& [key, value] : j.items()) {
+      if (key.find("time") == std::string::npos)
+        out[key] = WithoutTiming(value);
+    }
+    return out;
+  }
+  if (j.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const nlohmann::json& v : j) out.push_back(WithoutTiming(v));
+    return out;
+  }
+  return j;
+}
+
+// The robot's rows on a lofted blade are screened (both backends) and, with
+// Ceres, evaluated ahead of each evaluation on worker threads
+// (solvers/ceres/row_prepass.h): one thread and three give the same result.
+TEST(RobotCli, ALoftSolveIsTheSameOnOneThreadAndOnThree) {
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(
+      testing::SourcePath("problems/robot/iea15-root-to-tip.json")));
+  j["solid"]["file"] =
+      testing::SourcePath("problems/blades/windio/IEA-15-240-RWT.windIO2.yaml");
+  j["solid"]["span"] = {0.3, 0.4};
+  j["start"]["s"] = 0.31;
+  j["goal"]["s"] = 0.37;
+  j["waypoints"] = 40;
+  const std::string problem = Write("loft-threads.json", j);
+  for (const std::string solver : {"ceres", "ipopt"}) {
+    nlohmann::json results[2];
+    for (int k = 0; k < 2; ++k) {
+      const std::string out =
+          Temp("loft-threads-" + solver + std::to_string(k));
+      const std::string cmd =
+          "BLADEPATH_THREADS=" + std::string(k ? "3" : "1") + " " +
+          BLADEPATH_CLI + " solve " + problem + " --solver " + solver +
+          " --out " + out + " >/dev/null 2>&1";
+      const int status = std::system(cmd.c_str());
+      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd;
+      results[k] = WithoutTiming(nlohmann::json::parse(std::ifstream(out)));
+    }
+    EXPECT_EQ(results[0]["status"], "converged") << solver;
+    EXPECT_EQ(results[0], results[1]) << solver;
+  }
+}
+
 }  // namespace
 }  // namespace bladepath
