@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "problems/parallel.h"
+
 namespace bladepath::ipopt {
 
 namespace {
@@ -13,11 +15,12 @@ constexpr int kLowerCol[6] = {0, 0, 1, 0, 1, 2};
 }  // namespace
 
 PathNlp::PathNlp(const Vec3& start, const Vec3& goal, int num_waypoints,
-                 constraints::ConstraintList sets)
+                 constraints::ConstraintList sets, bool workers)
     : start_(start),
       goal_(goal),
       num_waypoints_(num_waypoints),
-      sets_(std::move(sets)) {
+      sets_(std::move(sets)),
+      workers_(workers) {
   if (num_waypoints_ < 3) throw std::invalid_argument("PathNlp: N < 3");
   for (const auto& set : sets_) {
     const int span = set->span();
@@ -29,8 +32,30 @@ PathNlp::PathNlp(const Vec3& start, const Vec3& goal, int num_waypoints,
         throw std::invalid_argument("PathNlp: bad constraint set row");
       }
       for (int u = 0; u < span; ++u) nnz_ += is_free(first + u) ? 3 : 0;
+      index_.push_back({set.get(), r});
     }
     num_rows_ += set->num_rows();
+  }
+  rows_.resize(num_rows_);
+}
+
+void PathNlp::EvaluateRows(const double* x, bool derivatives,
+                           const double* lambda) const {
+  const auto wanted = [&](int k) {
+    return lambda == nullptr ||
+           (index_[k].first->has_hessian() && lambda[k] != 0.0);
+  };
+  const auto run = [&](int w, int n) {
+    for (int k = 0; k < num_rows_; ++k) {
+      const auto& [set, r] = index_[k];
+      if ((n > 1 && set->first_waypoint(r) % n != w) || !wanted(k)) continue;
+      rows_[k] = EvaluateSetRow(*set, r, x, derivatives);
+    }
+  };
+  if (workers_) {
+    RunPooled(WorkersFor(num_rows_), run);
+  } else {
+    run(0, 1);
   }
 }
 
@@ -69,11 +94,8 @@ void PathNlp::Gradient(const double* x, double* grad) const {
 }
 
 void PathNlp::Constraints(const double* x, double* g) const {
-  for (const auto& set : sets_) {
-    for (int r = 0; r < set->num_rows(); ++r) {
-      *g++ = EvaluateSetRow(*set, r, x, false).value;
-    }
-  }
+  EvaluateRows(x, false, nullptr);
+  for (int k = 0; k < num_rows_; ++k) g[k] = rows_[k].value;
 }
 
 void PathNlp::ConstraintBounds(double* lower, double* upper) const {
@@ -103,9 +125,11 @@ void PathNlp::JacobianStructure(int* rows, int* cols) const {
 }
 
 void PathNlp::JacobianValues(const double* x, double* values) const {
+  EvaluateRows(x, true, nullptr);
+  const constraints::RowEval* row = rows_.data();
   for (const auto& set : sets_) {
     for (int r = 0; r < set->num_rows(); ++r) {
-      const constraints::RowEval e = EvaluateSetRow(*set, r, x, true);
+      const constraints::RowEval& e = *row++;
       const int first = set->first_waypoint(r);
       for (int u = 0; u < set->span(); ++u) {
         if (!is_free(first + u)) continue;
@@ -140,13 +164,13 @@ void PathNlp::HessianStructure(int* rows, int* cols) const {
 }
 
 void PathNlp::AddSetHessian(const constraints::ConstraintSet& set,
-                            const double* x, const double* lambda,
-                            std::vector<Mat3>* diag,
+                            const constraints::RowEval* rows,
+                            const double* lambda, std::vector<Mat3>* diag,
                             std::vector<Mat3>* sub) const {
   if (!set.has_hessian()) return;
   for (int r = 0; r < set.num_rows(); ++r) {
     if (lambda[r] == 0.0) continue;
-    const constraints::RowEval e = EvaluateSetRow(set, r, x, true);
+    const constraints::RowEval& e = rows[r];
     const int first = set.first_waypoint(r);
     for (int u = 0; u < set.span(); ++u) {
       if (!is_free(first + u)) continue;
@@ -170,10 +194,13 @@ void PathNlp::HessianValues(const double* x, double obj_factor,
   std::vector<Mat3> sub(num_sub, -2.0 * obj_factor * Mat3::Identity());
   std::vector<Mat3> later_diag(sets_.size() > 1 ? num_free : 0, Mat3::Zero());
   std::vector<Mat3> later_sub(sets_.size() > 1 ? num_sub : 0, Mat3::Zero());
+  EvaluateRows(x, true, lambda);
+  const constraints::RowEval* rows = rows_.data();
   for (size_t k = 0; k < sets_.size(); ++k) {
-    AddSetHessian(*sets_[k], x, lambda, k == 0 ? &diag : &later_diag,
+    AddSetHessian(*sets_[k], rows, lambda, k == 0 ? &diag : &later_diag,
                   k == 0 ? &sub : &later_sub);
     lambda += sets_[k]->num_rows();
+    rows += sets_[k]->num_rows();
   }
   for (size_t k = 0; k < later_diag.size(); ++k) diag[k] += later_diag[k];
   for (size_t k = 0; k < later_sub.size(); ++k) sub[k] += later_sub[k];

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "problems/types.h"
@@ -19,8 +20,13 @@ using ConstraintRow = constraints::FaceRow;
 // waypoint it reads.
 class PathNlp {
  public:
+  // `workers`: evaluate the rows on the pooled worker threads
+  // (problems/parallel.h), worker w of n taking the rows whose first waypoint
+  // is w mod n; each row is still evaluated once per call, in the same order
+  // of calls, so the values are the same for any thread count. Worth it
+  // where rows are expensive (a robot's feet and chords).
   PathNlp(const Vec3& start, const Vec3& goal, int num_waypoints,
-          constraints::ConstraintList sets);
+          constraints::ConstraintList sets, bool workers = false);
 
   int num_waypoints() const { return num_waypoints_; }
   int num_variables() const { return 3 * (num_waypoints_ - 2); }
@@ -55,11 +61,17 @@ class PathNlp {
   constraints::RowEval EvaluateSetRow(const constraints::ConstraintSet& set,
                                       int row, const double* x,
                                       bool derivatives) const;
+  // Every row of every set at x, set by set, into rows_ (on the workers
+  // where workers_): with `lambda`, only the rows of sets with a Hessian and
+  // a nonzero multiplier.
+  void EvaluateRows(const double* x, bool derivatives,
+                    const double* lambda) const;
   // `set`'s rows times their multipliers `lambda`, added to the diagonal
-  // blocks `diag` and the blocks below them `sub` (k + 1, k).
-  void AddSetHessian(const constraints::ConstraintSet& set, const double* x,
-                     const double* lambda, std::vector<Mat3>* diag,
-                     std::vector<Mat3>* sub) const;
+  // blocks `diag` and the blocks below them `sub` (k + 1, k); `rows` the
+  // set's evaluated rows.
+  void AddSetHessian(const constraints::ConstraintSet& set,
+                     const constraints::RowEval* rows, const double* lambda,
+                     std::vector<Mat3>* diag, std::vector<Mat3>* sub) const;
 
   Vec3 start_;
   Vec3 goal_;
@@ -68,6 +80,10 @@ class PathNlp {
   int num_rows_ = 0;
   int nnz_ = 0;
   bool full_sub_blocks_ = false;
+  bool workers_ = false;
+  // Per global row: its set and row index, and its last evaluation.
+  std::vector<std::pair<const constraints::ConstraintSet*, int>> index_;
+  mutable std::vector<constraints::RowEval> rows_;
 };
 
 }  // namespace bladepath::ipopt

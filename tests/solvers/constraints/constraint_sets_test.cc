@@ -335,5 +335,46 @@ TEST(ConstraintSets, NnSaRefusesARobotNamingTheField) {
   }
 }
 
+// PathNlp's rows on the pooled workers (a robot problem's Ipopt): the same
+// values, Jacobian and Hessian as one thread, call after call (the sets'
+// per-row caches see the same calls). Two NLPs over sets of their own.
+TEST(ConstraintSets, PathNlpOnWorkersGivesTheSameBits) {
+  const int n_waypoints = 40;
+  const Problem p = Cylinder(0.8, n_waypoints,
+                             {{"step_max", 0.3},
+                              {"foot_radius", 0.05},
+                              {"foot_tolerance", 0.002},
+                              {"clearance", 0.02}});
+  Path path = StraightLinePath(p);
+  for (int i = 1; i + 1 < n_waypoints; ++i) path(i, 0) += 0.01 * (i % 3);
+  const ipopt::PathNlp serial(p.start, p.goal, n_waypoints,
+                              constraints::RobotSets(p, path), false);
+  const ipopt::PathNlp pooled(p.start, p.goal, n_waypoints,
+                              constraints::RobotSets(p, path), true);
+  const int n = serial.num_variables(), m = serial.num_constraints();
+  ASSERT_EQ(pooled.num_constraints(), m);
+  ASSERT_GT(m, 16);  // enough rows for two workers
+  std::vector<double> x(path.data() + 3, path.data() + 3 + n);
+  std::vector<double> lambda(m);
+  for (int r = 0; r < m; ++r) lambda[r] = r % 4 == 0 ? 0.0 : 0.1 * (r % 7);
+  for (int call = 0; call < 3; ++call) {
+    for (int k = 0; k < n; k += 5) x[k] += 1e-3 * (call + 1);
+    std::vector<double> g[2], jac[2], hess[2];
+    int k = 0;
+    for (const ipopt::PathNlp* nlp : {&serial, &pooled}) {
+      g[k].resize(m);
+      jac[k].resize(nlp->jacobian_nnz());
+      hess[k].resize(nlp->hessian_nnz());
+      nlp->Constraints(x.data(), g[k].data());
+      nlp->JacobianValues(x.data(), jac[k].data());
+      nlp->HessianValues(x.data(), 0.7, lambda.data(), hess[k].data());
+      ++k;
+    }
+    EXPECT_EQ(g[0], g[1]) << "call " << call;
+    EXPECT_EQ(jac[0], jac[1]) << "call " << call;
+    EXPECT_EQ(hess[0], hess[1]) << "call " << call;
+  }
+}
+
 }  // namespace
 }  // namespace bladepath
