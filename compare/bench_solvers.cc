@@ -114,6 +114,28 @@ void Solve(benchmark::State& state, const std::string& solver_name,
   }
 }
 
+// A robot problem, timed by the solve's own clock (wall_time_ms: what the
+// 100 ms target of docs/robot.md is about), not by the shared metrics that
+// Solve computes after it (on the lofted blade about 1.5 s). A result that
+// breaks a limit of the problem or its robot is an error.
+void RobotSolve(benchmark::State& state, const std::string& solver_name,
+                const std::string& file) {
+  const Problem& problem = CachedProblem(file);
+  const std::unique_ptr<Solver> solver = MakeSolver(solver_name);
+  const SolveRequest request = BuildRequest(problem, *solver, {});
+  SolveResult result;
+  for (auto _ : state) {
+    result = solver->Solve(problem, request);
+    state.SetIterationTime(result.wall_time_ms * 1e-3);
+  }
+  state.counters["energy"] = result.metrics.energy;
+  state.counters["steps"] =
+      result.metrics.robot ? result.metrics.robot->steps : 0;
+  state.SetLabel(StatusName(result.status));
+  const std::string violation = ConstraintViolation(problem, result.metrics);
+  if (!violation.empty()) state.SkipWithError(violation.c_str());
+}
+
 // The proven lower bound every result carries (problems/certify/
 // result_bound.h), alone, on one solver's path: Solve includes it after its
 // clock.
@@ -238,6 +260,13 @@ void RegisterAll() {
       Register("blades/" + s + "/" + problem, s,
                "blades/" + std::string(problem) + ".json", {}, kBladeGap);
     }
+  }
+  // The robot on IEA-15 from root to tip (docs/robot.md), Ipopt and Ceres.
+  for (const std::string s : {"ipopt", "ceres"}) {
+    benchmark::RegisterBenchmark(("robot/" + s + "/iea15-root-to-tip").c_str(),
+                                 RobotSolve, s, "robot/iea15-root-to-tip.json")
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond);
   }
   // Issue 15's wrap-round target: cambered segments of about 30 waypoints
   // against a 25-waypoint cylinder (problems/bench/README.md); the local
