@@ -18,7 +18,10 @@ namespace bladepath::ceres_backend {
 // of n taking the blocks whose first waypoint is w modulo n (a waypoint's
 // rows share its jets, which the faces keep per thread). Each row is still
 // evaluated once per Ceres evaluation, at the same points, so the results
-// are the same bits for any thread count.
+// are the same bits for any thread count. (Where a block's residual is not
+// finite Ceres stops that evaluation, and the rows after it, evaluated here
+// all the same, have seen one call more than on one thread without the
+// prepass; the next evaluation prepares them anew either way.)
 class RowPrepass final : public ceres::EvaluationCallback {
  public:
   explicit RowPrepass(const Path* path) : path_(path) {}
