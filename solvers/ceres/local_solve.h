@@ -147,8 +147,8 @@ class PathLeastSquares {
   // Feasibility modes: segments plus a penalty per free waypoint.
   PathLeastSquares(const Problem& problem, Path* path)
       : prepass_(path),
-        problem_(
-            ProblemOptions(RowPrepass::Pays(problem) ? &prepass_ : nullptr)) {
+        problem_(ProblemOptions(
+            constraints::RowsOnWorkers(problem) ? &prepass_ : nullptr)) {
     AddWaypoints(path);
     const int n = static_cast<int>(path->rows());
     // Every waypoint starts active on its nearest face: the inactive hinge

@@ -22,4 +22,20 @@ ConstraintList RobotSets(const Problem& problem,
 bool ChoicesChanged(const Problem& problem, const ConstraintList& sets,
                     const Eigen::Ref<const Path>& path, bool prune = false);
 
+// Whether a solver evaluates `problem`'s rows on the pooled workers
+// (problems/parallel.h): with a robot, whose rows (feet, chords) cost far
+// more than handing them over (about 10 us an evaluation). Without one the
+// rows are the faces' alone, and on a lofted blade the solver reuses their
+// jets on its own thread, which a worker's evaluation would leave in the
+// worker's cache (the faces keep them per thread): round the IEA-15 trailing
+// edge (problems/blades/round-trailing-edge.json) Ceres took 38.6 ms with
+// workers against 22.2 ms without, Ipopt 214.3 against 148.3 ms.
+inline bool RowsOnWorkers(const Problem& problem) {
+  return problem.robot.has_value();
+}
+
+// The worker of n that evaluates the rows whose first waypoint is `first`:
+// a waypoint's rows of every set on one thread, where its jets are.
+inline int RowWorker(int first, int n) { return first % n; }
+
 }  // namespace bladepath::constraints

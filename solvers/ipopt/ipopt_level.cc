@@ -296,11 +296,9 @@ LevelOutcome SolveLevel(Ipopt::IpoptApplication& app, const Problem& problem,
     constraints::ConstraintList all = {std::make_shared<constraints::FaceSet>(
         solid, problem.feasibility, rows)};
     all.insert(all.end(), sets.begin(), sets.end());
-    // A robot's rows (feet, chords) are worth the workers; the faces' alone
-    // are not.
     const PathNlp nlp(problem.start, problem.goal,
                       static_cast<int>(path->rows()), std::move(all),
-                      /*workers=*/problem.robot.has_value());
+                      constraints::RowsOnWorkers(problem));
     const SettledLevel* arrived_at = nullptr;
     const PathTnlp::Arrival arrival = [&](const double* x) {
       const Eigen::Map<const Path> iterate(x, path->rows() - 2, 3);

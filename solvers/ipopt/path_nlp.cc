@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "problems/parallel.h"
+#include "solvers/constraints/robot_sets.h"
 
 namespace bladepath::ipopt {
 
@@ -48,7 +49,10 @@ void PathNlp::EvaluateRows(const double* x, bool derivatives,
   const auto run = [&](int w, int n) {
     for (int k = 0; k < num_rows_; ++k) {
       const auto& [set, r] = index_[k];
-      if ((n > 1 && set->first_waypoint(r) % n != w) || !wanted(k)) continue;
+      if (!wanted(k) ||
+          (n > 1 && constraints::RowWorker(set->first_waypoint(r), n) != w)) {
+        continue;
+      }
       rows_[k] = EvaluateSetRow(*set, r, x, derivatives);
     }
   };

@@ -21,10 +21,10 @@ using ConstraintRow = constraints::FaceRow;
 class PathNlp {
  public:
   // `workers`: evaluate the rows on the pooled worker threads
-  // (problems/parallel.h), worker w of n taking the rows whose first waypoint
-  // is w mod n; each row is still evaluated once per call, in the same order
-  // of calls, so the values are the same for any thread count. Worth it
-  // where rows are expensive (a robot's feet and chords).
+  // (problems/parallel.h), each on constraints::RowWorker's worker; each row is
+  // still evaluated once per call, in the same order of calls, so the values
+  // are the same for any thread count (constraints::RowsOnWorkers says where it
+  // pays).
   PathNlp(const Vec3& start, const Vec3& goal, int num_waypoints,
           constraints::ConstraintList sets, bool workers = false);
 
