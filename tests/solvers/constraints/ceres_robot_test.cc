@@ -55,5 +55,34 @@ TEST(CeresRobot, TipAgreesWithIpopt) {
   EXPECT_GE(ceres.metrics.robot->goal_foot_margin, 0.0);
 }
 
+// Middle with a 20 mm foot (problems/robot/middle-foot-20mm.json,
+// docs/robot.md "Crossing an edge with a smaller foot"): the path crosses the
+// trailing edge onto the pressure face with the chord over the corner at the
+// clearance and a footprint at margin 0, so both rows are active.
+TEST(CeresRobot, MiddleWithA20mmFootCrossesTheTrailingEdge) {
+  const Problem p =
+      LoadProblem(testing::SourcePath("problems/robot/middle-foot-20mm.json"));
+  const SolveResult ceres = ExpectBothPlanAndAgree(p);
+  ASSERT_TRUE(ceres.metrics.robot.has_value());
+  EXPECT_NEAR(ceres.metrics.robot->max_segment_depth, *p.robot->clearance,
+              1e-6);
+  EXPECT_NEAR(ceres.metrics.robot->min_foot_margin, 0.0, 1e-6);
+  // From the suction face (y > 0) to the pressure face (y < 0).
+  EXPECT_GT(ceres.waypoints(0, 1), 0.0);
+  EXPECT_LT(ceres.waypoints(ceres.waypoints.rows() - 1, 1), 0.0);
+}
+
+// Round the IEA-15 leading edge with a 30 mm foot: the 50 mm foot of
+// iea15-round-leading-edge.json has no plan there, this one does, with the
+// reach and a foot margin active.
+TEST(CeresRobot, LeadingEdgeWithA30mmFootAgreesWithIpopt) {
+  const Problem p = LoadProblem(testing::SourcePath(
+      "problems/robot/iea15-round-leading-edge-foot-30mm.json"));
+  const SolveResult ceres = ExpectBothPlanAndAgree(p);
+  ASSERT_TRUE(ceres.metrics.robot.has_value());
+  EXPECT_NEAR(ceres.metrics.robot->max_step, p.robot->step_max, 1e-6);
+  EXPECT_NEAR(ceres.metrics.robot->min_foot_margin, 0.0, 1e-6);
+}
+
 }  // namespace
 }  // namespace bladepath
