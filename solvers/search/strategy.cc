@@ -42,6 +42,32 @@ std::vector<int> Structure(const Problem& problem, const Path& path) {
   return s;
 }
 
+// A robot's unsettled incumbent (its local solve ended infeasible) whose
+// step cuts through the solid between two faces may lack a footprint on the
+// face between them (middle's flat trailing edge, for a foot the corners'
+// chords do not clear): a re-solve from each cut's bridge move (CutMoves)
+// until one settles, which then stands in for the incumbent.
+constexpr int kMaxBridgeRepairs = 4;
+
+bool RepairByBridge(const Problem& problem, LocalSolver& solver,
+                    const Budget& budget, LocalResult* best, int* trials) {
+  for (const CutMove& move : CutMoves(problem, best->path)) {
+    if (move.kind != "bridge") continue;
+    if (*trials >= kMaxBridgeRepairs || budget.Exhausted()) return false;
+    Path start = best->path;
+    for (const auto& [i, target] : move.moves) {
+      start.row(i) = target.transpose();
+    }
+    ++*trials;
+    LocalResult trial = solver.Resolve(start);
+    if (trial.settled) {
+      *best = std::move(trial);
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
@@ -51,6 +77,12 @@ SearchPhaseResult RunSearchPhase(const Problem& problem, LocalSolver& solver,
   LocalResult& best = out.best;
   best = std::move(incumbent);
   const int n = problem.num_waypoints;
+  if (!best.settled && problem.robot && settings.cut_search &&
+      best.path.rows() == n && n <= CutSearchSettings{}.max_waypoints &&
+      !budget.Exhausted()) {
+    out.ran = out.bridge_repaired =
+        RepairByBridge(problem, solver, budget, &best, &out.bridge_trials);
+  }
   if (!best.settled || best.path.rows() != n ||
       n > CutSearchSettings{}.max_waypoints ||
       !(settings.cut_search || settings.discrete_start ||
@@ -196,6 +228,10 @@ void WriteSearchDetails(const SearchPhaseResult& r, json* details) {
   const DiscreteStart& d = r.discrete;
   (*details)["cut_search"] = {{"trials", r.cuts.trials},
                               {"accepted", r.cuts.accepted}};
+  if (r.bridge_trials > 0) {
+    (*details)["bridge_repair"] = {{"trials", r.bridge_trials},
+                                   {"settled", r.bridge_repaired}};
+  }
   (*details)["settled_reuses"] = r.settled_reuses;
   (*details)["discrete_start"] = {
       {"run", d.run},

@@ -58,8 +58,12 @@ SearchPhaseSettings DefaultSearchPhaseSettings();
 bool WayRoundGiven(std::string_view init);
 
 struct SearchPhaseResult {
-  bool ran = false;      // false: the incumbent came back untouched
-  LocalResult best;      // the incumbent, or the challenger that beat it
+  bool ran = false;  // false: the incumbent came back untouched
+  LocalResult best;  // the incumbent, or the challenger that beat it
+  // A robot's unsettled incumbent re-solved from bridge moves: how many,
+  // and whether one settled (it then replaced the incumbent).
+  int bridge_trials = 0;
+  bool bridge_repaired = false;
   CutSearchResult cuts;  // summed over every branch searched
   DiscreteStart discrete;
   nlohmann::json resolved_energies = nlohmann::json::array();
@@ -81,6 +85,8 @@ struct SearchPhaseResult {
 // incumbent is then proven within it of the global optimum.
 inline constexpr double kCertifiedStop = 1e-9;
 
+// A robot's unsettled incumbent first gets up to four re-solves from its
+// cuts' bridge moves (CutMoves); the first that settles replaces it.
 // Runs the phase if the incumbent is settled, has the problem's waypoint
 // count (at most CutSearchSettings::max_waypoints), some search is on, the
 // budget is not spent and the incumbent is not proven within

@@ -72,6 +72,26 @@ TEST(CeresRobot, MiddleWithA20mmFootCrossesTheTrailingEdge) {
   EXPECT_LT(ceres.waypoints(ceres.waypoints.rows() - 1, 1), 0.0);
 }
 
+// Middle with a 30 mm foot: Ipopt's first solve ends infeasible with no
+// footprint on the trailing edge (the chord over both corners too deep);
+// the search phase's bridge move puts one there and the re-solve plans it.
+// Ceres plans it too, its penalty ending above Ipopt's energy.
+TEST(CeresRobot, BridgeMovePutsAFootOnMiddlesTrailingEdge) {
+  Problem p =
+      LoadProblem(testing::SourcePath("problems/robot/middle-foot-20mm.json"));
+  p.robot->foot_radius = 0.03;
+  const SolveResult ipopt = testing::SolveWith("ipopt", p);
+  EXPECT_EQ(ipopt.status, SolveStatus::kConverged) << StatusName(ipopt.status);
+  ExpectRobotKept(p, ipopt, "ipopt");
+  ASSERT_TRUE(ipopt.details.contains("bridge_repair")) << ipopt.details;
+  EXPECT_TRUE(ipopt.details["bridge_repair"]["settled"].get<bool>());
+  EXPECT_GE(ipopt.details["waypoints_per_face"]["trailing_edge"].get<int>(), 1);
+  const SolveResult ceres = testing::SolveWith("ceres", p);
+  EXPECT_EQ(ceres.status, SolveStatus::kConverged) << StatusName(ceres.status);
+  ExpectRobotKept(p, ceres, "ceres");
+  EXPECT_GT(ceres.metrics.energy, ipopt.metrics.energy * (1.0 - 1e-10));
+}
+
 // Round the IEA-15 leading edge with a 30 mm foot: the 50 mm foot of
 // iea15-round-leading-edge.json has no plan there, this one does, with the
 // reach and a foot margin active.
