@@ -16,6 +16,76 @@ constexpr double kTieDistance = 1e-6;  // m
 // A sampled row inside its bound is reused while its sample point moves
 // less than this fraction of its margin (clearance.h).
 constexpr double kSampleReuse = 0.5;
+// Ipopt's sampled row at least this fraction of the clearance deep moves
+// its point to the deepest of its third of the chord, to this width of it.
+constexpr double kRefineFraction = 0.5;
+constexpr double kRefineWidth = 1e-11;
+// Either side of a refined t, in t, for the branches of a kink there.
+constexpr double kKinkStep = 1e-6;
+
+// The t in [lo, hi] where F - c |grad F| at (1 - t) a + t b is largest
+// (golden section: one maximum between samples, as a chord crossing an
+// edge has), and that value, started from t0 and its value v0.
+double DeepestT(const Face& f, const Vec3& a, const Vec3& b, double c,
+                double lo, double hi, double t0, double v0, double* value) {
+  const auto phi = [&](double t) {
+    const Vec3 q = (1.0 - t) * a + t * b;
+    return f.Value(q) - c * f.Gradient(q).norm();
+  };
+  const double lo0 = lo, hi0 = hi;
+  constexpr double kGolden = 0.6180339887498949;
+  double x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
+  double f1 = phi(x1), f2 = phi(x2);
+  while (hi - lo > kRefineWidth) {
+    if (f1 < f2) {
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + kGolden * (hi - lo);
+      f2 = phi(x2);
+    } else {
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - kGolden * (hi - lo);
+      f1 = phi(x1);
+    }
+  }
+  double best_t = t0, best = v0;
+  if (f1 > best) best = f1, best_t = x1;
+  if (f2 > best) best = f2, best_t = x2;
+  // A maximum at an end of the third (the next third rises past it).
+  for (const double end : {lo0, hi0}) {
+    const double v = phi(end);
+    if (v > best) best = v, best_t = end;
+  }
+  *value = best;
+  return best_t;
+}
+// The deepest point of a chord over an edge of the loft is often where the
+// in-plane nearest point jumps from one side to the other: a kink, where
+// the row rises along the chord on one side (slope s_m > 0) and falls on
+// the other (s_p < 0). There t* moves with the waypoints to keep the two
+// branches equal, and the gradient is the tie's, (s_m G_p - s_p G_m) /
+// (s_m - s_p) with G the branches' gradients at fixed t
+// (ClearanceSet::EvaluateExact's for two faces).
+void KinkGradient(const Face& f, const Vec3* points, double t, double c,
+                  Vec6* gradient) {
+  const Vec3 d = points[1] - points[0];
+  const auto branch = [&](double u, double* slope) {
+    const Vec3 q = (1.0 - u) * points[0] + u * points[1];
+    const Vec3 g = f.Gradient(q);
+    const Vec3 gq = g - c * (f.Hessian(q) * g) / g.norm();
+    *slope = gq.dot(d);
+    Vec6 out;
+    out << (1.0 - t) * gq, t * gq;
+    return out;
+  };
+  double sm = 0.0, sp = 0.0;
+  const Vec6 gm = branch(t - kKinkStep, &sm), gp = branch(t + kKinkStep, &sp);
+  if (sm > 0.0 && sp < 0.0) *gradient = (sm * gp - sp * gm) / (sm - sp);
+}
+
 }  // namespace
 
 ClearanceSet::ClearanceSet(const Solid& solid,
@@ -143,27 +213,44 @@ RowEval ClearanceSet::EvaluateExact(const Vec3* points,
 RowEval ClearanceSet::Evaluate(int row, const Vec3* points,
                                bool derivatives) const {
   if (exact_) return EvaluateExact(points, derivatives);
-  const double t = kClearanceSamples[rows_[row] % samples_];
-  const Vec3 q = (1.0 - t) * points[0] + t * points[1];
+  const int sample = rows_[row] % samples_;
+  const double t0 = kClearanceSamples[sample];
+  const Vec3 q0 = (1.0 - t0) * points[0] + t0 * points[1];
   const int face = faces_[rows_[row]];
   RowEval e;
   if (screened_) {
     // One row is evaluated by one thread at a time (a residual block).
     const SampleCache& c = cache_[row];
-    if (c.face == face && (q - c.at).norm() < kSampleReuse * c.margin) {
+    if (c.face == face && (q0 - c.at).norm() < kSampleReuse * c.margin) {
       e.value = c.value;  // inside the bound: no gradient needed
       return e;
     }
   }
   const Face& f = solid_->face(face);
-  const Vec3 grad = f.Gradient(q);
-  const double norm = grad.norm();
+  double t = t0;
+  Vec3 q = q0;
+  Vec3 grad = f.Gradient(q);
+  double norm = grad.norm();
   e.value = f.Value(q) - clearance_ * norm;
+  double depth = f.Value(q) / norm;  // first order
+  if (!screened_ && depth >= kRefineFraction * clearance_) {
+    // Near its bound the row holds the deepest point of its third of the
+    // chord, not a fixed one: a chord over an edge is deepest between.
+    // Ceres's penalty keeps the fixed points: with the moving one its
+    // coarse level took 56 iterations for 32 on IEA-15 root to tip.
+    const double lo = sample / static_cast<double>(samples_);
+    t = DeepestT(f, points[0], points[1], clearance_, lo, lo + 1.0 / samples_,
+                 t0, e.value, &e.value);
+    q = (1.0 - t) * points[0] + t * points[1];
+    grad = f.Gradient(q);
+    norm = grad.norm();
+    depth = f.Value(q) / norm;
+  }
   if (screened_) {
     // The first-order depth F / |grad F| moves about as fast as q (its
     // gradient is grad F / |grad F| to first order).
-    const double margin = clearance_ - f.Value(q) / norm;
-    cache_[row] = {q, e.value, margin > 0.0 ? margin : 0.0, face};
+    const double margin = clearance_ - depth;
+    cache_[row] = {q0, e.value, margin > 0.0 ? margin : 0.0, face};
     if (e.value <= 0.0) return e;  // zero penalty, zero gradient
   }
   if (!derivatives) return e;
@@ -181,6 +268,7 @@ RowEval ClearanceSet::Evaluate(int row, const Vec3* points,
       e.hessian.block<3, 3>(3 * u, 3 * v) = w[u] * w[v] * hq;
     }
   }
+  if (t != t0) KinkGradient(f, points, t, clearance_, &e.gradient);
   return e;
 }
 

@@ -31,9 +31,14 @@ namespace bladepath::constraints {
 // the path the set is built from (outside, the face q is most outside of):
 //   g = F_a(q) - clearance |grad F_a(q)| <= 0,
 // i.e. F_a / |grad F_a| <= clearance, the first-order distance to face a,
-// Hessian exact up to the face's third derivatives. max_segment_depth, an
-// upper bound on every chord's depth there too (BoundedChordDepth), judges;
-// the rows hold three points.
+// Hessian exact up to the face's third derivatives. With `prune` (Ipopt) a
+// row whose point is at least kPruneFraction x clearance deep holds instead
+// the largest g over its third of the chord (t in [k/3, (k+1)/3], golden
+// section): a chord over an edge is deepest between the fixed points. Its
+// gradient is the envelope theorem's at that t*, or, where t* is a kink
+// (the in-plane nearest point jumps between the edge's sides), the tie's,
+// as for two faces above. max_segment_depth, an upper bound on every
+// chord's depth there too (BoundedChordDepth), judges.
 // Without `prune` (Ceres) a row inside its bound is returned with a zero
 // gradient, and reused while its sample point has moved less than half its
 // margin clearance - F / |grad F| (that depth moves about as fast as the

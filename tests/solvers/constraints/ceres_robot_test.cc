@@ -104,5 +104,23 @@ TEST(CeresRobot, LeadingEdgeWithA30mmFootAgreesWithIpopt) {
   EXPECT_NEAR(ceres.metrics.robot->min_foot_margin, 0.0, 1e-6);
 }
 
+// Across the IEA-15 trailing edge with a 20 mm foot at N = 56: Ipopt's
+// clearance rows hold each chord's deepest point (clearance.h), and it plans
+// the crossing, a footprint on the blunt edge. Ceres, whose rows keep fixed
+// points, is judged by the same metrics: converged only if they find no
+// limit broken.
+TEST(CeresRobot, IpoptPlansTheTrailingEdgeWithA20mmFoot) {
+  const Problem p = LoadProblem(testing::SourcePath(
+      "problems/robot/iea15-round-trailing-edge-foot-20mm.json"));
+  const SolveResult ipopt = testing::SolveWith("ipopt", p);
+  EXPECT_EQ(ipopt.status, SolveStatus::kConverged) << StatusName(ipopt.status);
+  ExpectRobotKept(p, ipopt, "ipopt");
+  const SolveResult ceres = testing::SolveWith("ceres", p);
+  ASSERT_TRUE(ceres.metrics.robot.has_value());
+  EXPECT_TRUE(ceres.status != SolveStatus::kConverged ||
+              RobotViolation(*p.robot, *ceres.metrics.robot).empty())
+      << StatusName(ceres.status);
+}
+
 }  // namespace
 }  // namespace bladepath
