@@ -30,7 +30,7 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 rm -rf results/robot/figures
 for problem in iea15-round-leading-edge iea15-round-leading-edge-foot-30mm \
-  iea15-round-trailing-edge; do
+  iea15-round-trailing-edge iea15-round-trailing-edge-foot-20mm; do
   for solver in ipopt ceres; do
     # Exit 3 is a result that breaks a limit: it is drawn as such.
     "$BIN" solve "problems/robot/$problem.json" --solver "$solver" \
