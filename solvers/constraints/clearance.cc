@@ -62,6 +62,7 @@ double DeepestT(const Face& f, const Vec3& a, const Vec3& b, double c,
   *value = best;
   return best_t;
 }
+
 // The deepest point of a chord over an edge of the loft is often where the
 // in-plane nearest point jumps from one side to the other: a kink, where
 // the row rises along the chord on one side (slope s_m > 0) and falls on
@@ -232,19 +233,18 @@ RowEval ClearanceSet::Evaluate(int row, const Vec3* points,
   Vec3 grad = f.Gradient(q);
   double norm = grad.norm();
   e.value = f.Value(q) - clearance_ * norm;
-  double depth = f.Value(q) / norm;  // first order
+  const double depth = f.Value(q) / norm;  // first order
   if (!screened_ && depth >= kRefineFraction * clearance_) {
     // Near its bound the row holds the deepest point of its third of the
     // chord, not a fixed one: a chord over an edge is deepest between.
-    // Ceres's penalty keeps the fixed points: with the moving one its
-    // coarse level took 56 iterations for 32 on IEA-15 root to tip.
+    // Ceres's penalty keeps the fixed points, with which its continuation
+    // converges in fewer iterations.
     const double lo = sample / static_cast<double>(samples_);
     t = DeepestT(f, points[0], points[1], clearance_, lo, lo + 1.0 / samples_,
                  t0, e.value, &e.value);
     q = (1.0 - t) * points[0] + t * points[1];
     grad = f.Gradient(q);
     norm = grad.norm();
-    depth = f.Value(q) / norm;
   }
   if (screened_) {
     // The first-order depth F / |grad F| moves about as fast as q (its
