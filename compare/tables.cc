@@ -174,6 +174,35 @@ std::string FewestFootstepsLines(
   return out.str().empty() ? "" : out.str() + "\n";
 }
 
+// For runs of a problem with a robot block (a result with `robot`): per
+// solver, its first run's robot metrics against the limits, and the limit
+// it breaks, if any (the metrics' message).
+std::string RobotLines(
+    const std::map<std::string, std::vector<const RunRecord*>>& by_solver) {
+  std::ostringstream out;
+  for (const auto& [label, runs] : by_solver) {
+    const nlohmann::json& j = runs.front()->result;
+    if (!j.contains("robot") || !j["robot"].is_object()) continue;
+    const nlohmann::json& r = j["robot"];
+    const nlohmann::json& limits = r.value("limits", nlohmann::json::object());
+    out << "- " << label << ": robot: " << r.value("steps", -1)
+        << " steps, max_step " << Short(Num(r, "max_step")) << " m (step_max "
+        << Short(Num(limits, "step_max")) << " m), min_foot_margin "
+        << Short(Num(r, "min_foot_margin")) << " m, max_segment_depth "
+        << Short(Num(r, "max_segment_depth")) << " m";
+    if (limits.contains("clearance")) {
+      out << " (clearance " << Short(Num(limits, "clearance")) << " m)";
+    }
+    const nlohmann::json details = j.value("details", nlohmann::json::object());
+    const auto violation = details.find("constraint_violation");
+    if (violation != details.end() && violation->is_string()) {
+      out << "; breaks " << violation->get<std::string>();
+    }
+    out << "\n";
+  }
+  return out.str().empty() ? "" : out.str() + "\n";
+}
+
 }  // namespace
 
 std::string RunsCsv(const std::vector<RunRecord>& records) {
@@ -280,7 +309,7 @@ std::string ReportMarkdown(const std::string& suite_name,
           << Short(*std::min_element(t.begin(), t.end())) << "-"
           << Short(*std::max_element(t.begin(), t.end())) << " |\n";
     }
-    out << "\n" << FewestFootstepsLines(by_solver);
+    out << "\n" << FewestFootstepsLines(by_solver) << RobotLines(by_solver);
   }
   out << "## Overall\n\nShifted geometric mean of time with a shift of 1 "
          "ms.\n\n"

@@ -71,6 +71,12 @@ rm -f "$trace"
 # the middle part's escape order (Figure 7).
 python3 scripts/nn_sa_defaults.py "$BIN"
 python3 scripts/nn_sa_escape_order.py "$BIN"
-# The robot's forbidden foot zones on IEA-15 (docs/figures.md).
+# Every robot file with Ipopt and Ceres (docs/robot.md): the report gives
+# each run's robot metrics against its limits. results/robot/figures holds
+# the robot figures instead of the suite's: the robot's forbidden foot zones
+# on IEA-15 (docs/figures.md).
+find results/robot -mindepth 1 -maxdepth 1 ! -name figures -exec rm -rf {} +
+"$BIN" compare compare/suites/results-robot.json --out results/robot \
+  --jobs "$JOBS" >/dev/null
 "$ROOT/scripts/make_figures.sh" --robot
 echo "results regenerated" >&2

@@ -135,6 +135,20 @@ TEST(Compare, AutoWaypointRunsReportTheFewestFootsteps) {
         << solver;
   }
   EXPECT_EQ(report.find("(closed form)"), std::string::npos) << report;
+  // Each run's robot metrics against its limits, read from its result.
+  for (const char* solver : {"ipopt", "ceres"}) {
+    for (const char* steps : {"16", "14"}) {
+      EXPECT_NE(report.find(std::string("- ") + solver + ": robot: " + steps +
+                            " steps, max_step 0.1"),
+                std::string::npos)
+          << solver << " " << steps << "\n"
+          << report;
+    }
+  }
+  EXPECT_NE(report.find("m (step_max 0.2 m), min_foot_margin 0.000"),
+            std::string::npos);
+  EXPECT_NE(report.find("m (clearance 0.02 m)\n"), std::string::npos);
+  EXPECT_EQ(report.find("; breaks "), std::string::npos) << report;
 }
 
 TEST(Compare, BadSuitesAreInputErrors) {
