@@ -11,6 +11,7 @@
 #include "solvers/constraints/reach.h"
 #include "solvers/constraints/robot_sets.h"
 #include "solvers/ipopt/path_nlp.h"
+#include "tests/solvers/constraints/row_differences.h"
 #include "tests/test_util.h"
 
 namespace bladepath {
@@ -66,21 +67,10 @@ TEST(ConstraintSets, ReachDerivativesMatchFiniteDifferences) {
 // 1e-13 m, so the step is wider than ExpectDerivatives'.
 void ExpectClearanceGradient(const ConstraintSet& set, int row,
                              const Vec3* points) {
-  const RowEval e = set.Evaluate(row, points, true);
-  EXPECT_TRUE(e.hessian.isZero());
-  const double h = 1e-5;
-  for (int k = 0; k < 6; ++k) {
-    Vec3 plus[2] = {points[0], points[1]};
-    Vec3 minus[2] = {points[0], points[1]};
-    plus[k / 3][k % 3] += h;
-    minus[k / 3][k % 3] -= h;
-    const double fd = (set.Evaluate(row, plus, false).value -
-                       set.Evaluate(row, minus, false).value) /
-                      (2 * h);
-    // The gradient is taken at the deepest sample, within the branch and
-    // bound's last width of t*: to about 1e-6.
-    EXPECT_NEAR(e.gradient[k], fd, 1e-6) << "row " << row << " d/dx" << k;
-  }
+  EXPECT_TRUE(set.Evaluate(row, points, true).hessian.isZero());
+  // The gradient is taken at the deepest sample, within the branch and
+  // bound's last width of t*: to about 1e-6.
+  testing::ExpectRowGradient(set, row, points, 1e-5, 1e-6);
 }
 
 // Ipopt's form of the clearance set (pruned, every step kept): exact values

@@ -9,6 +9,7 @@
 
 #include "problems/problem.h"
 #include "solvers/constraints/clearance.h"
+#include "tests/solvers/constraints/row_differences.h"
 #include "tests/test_util.h"
 
 namespace bladepath {
@@ -78,17 +79,7 @@ TEST(LoftClearance, IpoptsRowHoldsTheDeepestPointOfItsThird) {
     EXPECT_GE(v, grid - 1e-12) << "row " << row;
     deeper += v > fixed + 1e-6;
     // The envelope theorem's gradient: that of the value at its t*.
-    const constraints::RowEval e = ipopt.Evaluate(row, pts, true);
-    const double h = 1e-6;
-    for (int d = 0; d < 6; ++d) {
-      Vec3 plus[2] = {pts[0], pts[1]}, minus[2] = {pts[0], pts[1]};
-      plus[d / 3][d % 3] += h;
-      minus[d / 3][d % 3] -= h;
-      const double fd = (ipopt.Evaluate(row, plus, false).value -
-                         ipopt.Evaluate(row, minus, false).value) /
-                        (2 * h);
-      EXPECT_NEAR(e.gradient[d], fd, 1e-6) << "row " << row << " d/dx" << d;
-    }
+    testing::ExpectRowGradient(ipopt, row, pts, 1e-6, 1e-6);
   }
   // The middle step runs over the edge: rows near their bound, and deepest
   // away from the fixed samples, so the refinement is what this tests.
