@@ -193,10 +193,12 @@ std::string RobotLines(
     if (limits.contains("clearance")) {
       out << " (clearance " << Short(Num(limits, "clearance")) << " m)";
     }
-    const nlohmann::json details = j.value("details", nlohmann::json::object());
-    const auto violation = details.find("constraint_violation");
-    if (violation != details.end() && violation->is_string()) {
-      out << "; breaks " << violation->get<std::string>();
+    const auto details = j.find("details");
+    if (details != j.end() && details->is_object()) {
+      const auto violation = details->find("constraint_violation");
+      if (violation != details->end() && violation->is_string()) {
+        out << "; breaks " << violation->get<std::string>();
+      }
     }
     out << "\n";
   }
